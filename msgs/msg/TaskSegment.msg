@@ -1,0 +1,15 @@
+# The current visuomotor target and hand goal (seed 002, section 3.3): a reach is a sequence of
+# segments, one per via point, then the target.
+uint8 KIND_VIA_POINT = 0
+uint8 KIND_TARGET = 1
+
+std_msgs/Header header
+uint32 index
+uint8 kind
+# Label of the object the gaze must fixate, and its position in the root frame [m].
+string visual_target_label
+geometry_msgs/Point visual_target
+# Goal palm position in the root frame [m] and hand configuration (9 joints) [rad].
+geometry_msgs/Point hand_goal
+float64[] hand_configuration
+bool final_segment

@@ -1,0 +1,4 @@
+//! The `cds_reach` multi-tool: user commands, one module each.
+
+pub mod bag;
+pub mod demo;

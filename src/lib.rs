@@ -1,0 +1,15 @@
+//! cds_reach: coupled dynamical systems for eye–arm–hand coordination (seed 002,
+//! Lukic, Santos-Victor & Billard) on a MuJoCo-simulated iCub, as ROS 2 nodes.
+//!
+//! Module map (one line each; see ARCHITECTURE.md for the data flow):
+//! - [`msgs`]: serde mirrors of the ROS 2 messages (standard and `cds_reach_msgs`), `.msg` parser.
+//! - [`ros`]: the thin node shell: `--ros-args`, parameters, QoS presets, sim time, rosout, watchdog.
+//! - [`bag`]: rosbag2 (MCAP) recording, reading and playback.
+//! - [`cli`]: the `cds_reach` user commands.
+//! - [`paths`]: where the checkout's config, models and venv are.
+
+pub mod bag;
+pub mod cli;
+pub mod msgs;
+pub mod paths;
+pub mod ros;

@@ -1,0 +1,38 @@
+//! `cds_reach`: the user commands of the suite (bags now; train, ds, kin, plan … as
+//! their issues land).
+
+use clap::{Parser, Subcommand};
+
+use cds_reach::cli;
+
+#[derive(Debug, Parser)]
+#[command(
+    name = "cds_reach",
+    version,
+    about = "Coupled dynamical systems reach-and-grasp on a simulated iCub"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// rosbag2 bags: record, info, play.
+    #[command(subcommand)]
+    Bag(cli::bag::BagCommand),
+    /// The main job: a smoke run of the suite against a real ROS 2 Jazzy peer.
+    Demo(cli::demo::DemoArgs),
+}
+
+fn main() {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Bag(c) => cli::bag::run(c),
+        Command::Demo(a) => cli::demo::run(a),
+    };
+    if let Err(e) = result {
+        eprintln!("error: {e:#}");
+        std::process::exit(1);
+    }
+}

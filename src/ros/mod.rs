@@ -1,0 +1,20 @@
+//! The thin ROS 2 shell every node shares: `--ros-args`, parameters, QoS presets,
+//! sim time, rosout logging, shutdown and watchdogs. Node cores never see it.
+
+pub mod clock;
+pub mod domain;
+pub mod param_yaml;
+pub mod params;
+pub mod qos;
+pub mod raw;
+pub mod ros_args;
+pub mod rosout_layer;
+pub mod shell;
+pub mod shutdown;
+pub mod watchdog;
+
+pub use params::{ParamSpec, ParamType};
+pub use qos::QosPreset;
+pub use ros_args::RosArgs;
+pub use shell::{NodeShell, ShellError};
+pub use watchdog::Watchdog;

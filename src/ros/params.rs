@@ -1,0 +1,222 @@
+//! Declared parameters: name, type, default, doc and an optional check.
+//!
+//! The shell declares these with ros2-client (so rclpy's parameter client can list,
+//! get and set them); a set of the wrong type or outside the check is refused with
+//! its reason and the node keeps its old value.
+
+use ros2_client::ParameterValue;
+
+/// The type of a parameter, as `rcl_interfaces/ParameterType` names it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ParamType {
+    Bool,
+    Integer,
+    Double,
+    String,
+    BoolArray,
+    IntegerArray,
+    DoubleArray,
+    StringArray,
+}
+
+impl ParamType {
+    /// The type of a value; `None` for NotSet and byte arrays.
+    pub fn of(v: &ParameterValue) -> Option<ParamType> {
+        Some(match v {
+            ParameterValue::Boolean(_) => ParamType::Bool,
+            ParameterValue::Integer(_) => ParamType::Integer,
+            ParameterValue::Double(_) => ParamType::Double,
+            ParameterValue::String(_) => ParamType::String,
+            ParameterValue::BooleanArray(_) => ParamType::BoolArray,
+            ParameterValue::IntegerArray(_) => ParamType::IntegerArray,
+            ParameterValue::DoubleArray(_) => ParamType::DoubleArray,
+            ParameterValue::StringArray(_) => ParamType::StringArray,
+            ParameterValue::NotSet | ParameterValue::ByteArray(_) => return None,
+        })
+    }
+}
+
+/// A value check beyond the type: returns the reason for refusing.
+pub type ParamCheck = fn(&ParameterValue) -> Result<(), String>;
+
+/// One declared parameter of a node.
+#[derive(Debug, Clone)]
+pub struct ParamSpec {
+    pub name: &'static str,
+    pub default: ParameterValue,
+    pub doc: &'static str,
+    pub check: Option<ParamCheck>,
+}
+
+impl ParamSpec {
+    pub fn new(name: &'static str, default: ParameterValue, doc: &'static str) -> Self {
+        ParamSpec {
+            name,
+            default,
+            doc,
+            check: None,
+        }
+    }
+    pub fn f64(name: &'static str, default: f64, doc: &'static str) -> Self {
+        Self::new(name, ParameterValue::Double(default), doc)
+    }
+    pub fn i64(name: &'static str, default: i64, doc: &'static str) -> Self {
+        Self::new(name, ParameterValue::Integer(default), doc)
+    }
+    pub fn bool(name: &'static str, default: bool, doc: &'static str) -> Self {
+        Self::new(name, ParameterValue::Boolean(default), doc)
+    }
+    pub fn string(name: &'static str, default: &str, doc: &'static str) -> Self {
+        Self::new(name, ParameterValue::String(default.to_string()), doc)
+    }
+    pub fn f64_array(name: &'static str, default: &[f64], doc: &'static str) -> Self {
+        Self::new(name, ParameterValue::DoubleArray(default.to_vec()), doc)
+    }
+    pub fn string_array(name: &'static str, default: &[&str], doc: &'static str) -> Self {
+        Self::new(
+            name,
+            ParameterValue::StringArray(default.iter().map(|s| s.to_string()).collect()),
+            doc,
+        )
+    }
+    pub fn with_check(mut self, check: ParamCheck) -> Self {
+        self.check = Some(check);
+        self
+    }
+
+    pub fn param_type(&self) -> Option<ParamType> {
+        ParamType::of(&self.default)
+    }
+
+    /// `value` converted to this parameter's type (an integer is taken for a double,
+    /// as users write `gain:=1`), or the reason it cannot be.
+    pub fn accept(&self, value: &ParameterValue) -> Result<ParameterValue, String> {
+        let value = match (self.param_type(), value) {
+            (Some(ParamType::Double), ParameterValue::Integer(i)) => {
+                ParameterValue::Double(*i as f64)
+            }
+            (Some(ParamType::DoubleArray), ParameterValue::IntegerArray(v)) => {
+                ParameterValue::DoubleArray(v.iter().map(|&i| i as f64).collect())
+            }
+            // An empty YAML list reads as a string array; take it for any array type.
+            (Some(ParamType::DoubleArray), ParameterValue::StringArray(v)) if v.is_empty() => {
+                ParameterValue::DoubleArray(Vec::new())
+            }
+            (Some(ParamType::IntegerArray), ParameterValue::StringArray(v)) if v.is_empty() => {
+                ParameterValue::IntegerArray(Vec::new())
+            }
+            _ => value.clone(),
+        };
+        if ParamType::of(&value) != self.param_type() {
+            return Err(format!(
+                "parameter `{}` is of type {:?}, got {:?}",
+                self.name,
+                self.param_type(),
+                ParamType::of(&value)
+            ));
+        }
+        if let ParameterValue::Double(x) = &value {
+            if !x.is_finite() {
+                return Err(format!("parameter `{}` must be finite, got {x}", self.name));
+            }
+        }
+        if let ParameterValue::DoubleArray(xs) = &value {
+            if xs.iter().any(|x| !x.is_finite()) {
+                return Err(format!(
+                    "parameter `{}` must hold finite numbers",
+                    self.name
+                ));
+            }
+        }
+        if let Some(check) = self.check {
+            check(&value).map_err(|r| format!("parameter `{}`: {r}", self.name))?;
+        }
+        Ok(value)
+    }
+}
+
+/// Typed reads of parameter values.
+pub trait ParamValueExt {
+    fn as_f64(&self) -> Option<f64>;
+    fn as_i64(&self) -> Option<i64>;
+    fn as_bool(&self) -> Option<bool>;
+    fn as_str(&self) -> Option<&str>;
+    fn as_f64_slice(&self) -> Option<&[f64]>;
+    fn as_string_slice(&self) -> Option<&[String]>;
+}
+
+impl ParamValueExt for ParameterValue {
+    fn as_f64(&self) -> Option<f64> {
+        match self {
+            ParameterValue::Double(x) => Some(*x),
+            ParameterValue::Integer(i) => Some(*i as f64),
+            _ => None,
+        }
+    }
+    fn as_i64(&self) -> Option<i64> {
+        match self {
+            ParameterValue::Integer(i) => Some(*i),
+            _ => None,
+        }
+    }
+    fn as_bool(&self) -> Option<bool> {
+        match self {
+            ParameterValue::Boolean(b) => Some(*b),
+            _ => None,
+        }
+    }
+    fn as_str(&self) -> Option<&str> {
+        match self {
+            ParameterValue::String(s) => Some(s),
+            _ => None,
+        }
+    }
+    fn as_f64_slice(&self) -> Option<&[f64]> {
+        match self {
+            ParameterValue::DoubleArray(v) => Some(v),
+            _ => None,
+        }
+    }
+    fn as_string_slice(&self) -> Option<&[String]> {
+        match self {
+            ParameterValue::StringArray(v) => Some(v),
+            _ => None,
+        }
+    }
+}
+
+/// Positive number check.
+pub fn positive(v: &ParameterValue) -> Result<(), String> {
+    match v.as_f64() {
+        Some(x) if x > 0.0 => Ok(()),
+        _ => Err("must be > 0".into()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn accepts_coerces_and_refuses() {
+        let s = ParamSpec::f64("gain", 1.0, "").with_check(positive);
+        assert_eq!(
+            s.accept(&ParameterValue::Integer(2)).unwrap(),
+            ParameterValue::Double(2.0)
+        );
+        assert!(s
+            .accept(&ParameterValue::String("x".into()))
+            .unwrap_err()
+            .contains("type"));
+        assert!(s
+            .accept(&ParameterValue::Double(-1.0))
+            .unwrap_err()
+            .contains("> 0"));
+        assert!(s
+            .accept(&ParameterValue::Double(f64::NAN))
+            .unwrap_err()
+            .contains("finite"));
+        let b = ParamSpec::bool("on", true, "");
+        assert!(b.accept(&ParameterValue::Integer(1)).is_err());
+    }
+}

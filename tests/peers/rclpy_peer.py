@@ -1,0 +1,275 @@
+#!/usr/bin/env python3
+"""A real ROS 2 Jazzy peer (rclpy + Fast DDS) for cds_reach's interop tests, bag tests and
+transport benchmarks. Every mode prints one JSON object per line on stdout; the last line
+is the result. Modes:
+
+  interop SPEC.json   For each entry {topic_in, topic_out, type, value}: publish `value`
+                      (built as the rclpy message) on topic_out until `--duration`, and
+                      compare every message received on topic_in with `value` field by field.
+  graph NODE          Wait for NODE in the graph; report its topics with types and exercise
+                      its parameters (list, get, set, a wrong-type set) with the parameter client.
+  listen TOPIC TYPE   Count messages (and their stamps' latency) for --duration seconds.
+  talk TOPIC TYPE     Publish test messages at --rate for --duration seconds (stamp = now).
+"""
+import argparse
+import array
+import importlib
+import json
+import sys
+import time
+
+import rclpy
+from rclpy.node import Node
+from rclpy.qos import (QoSProfile, ReliabilityPolicy, DurabilityPolicy, HistoryPolicy,
+                       qos_profile_sensor_data)
+
+
+def msg_class(type_name):
+    pkg, _, name = type_name.replace('/msg/', '/').partition('/')
+    return getattr(importlib.import_module(f'{pkg}.msg'), name)
+
+
+def to_plain(v):
+    """An rclpy message (or field value) as plain JSON-like Python data."""
+    if hasattr(v, 'get_fields_and_field_types'):
+        return {f: to_plain(getattr(v, f)) for f in v.get_fields_and_field_types()}
+    if isinstance(v, (bytes, bytearray)):
+        return list(v)
+    if isinstance(v, (list, tuple, array.array)) or type(v).__name__ == 'ndarray':
+        return [to_plain(x) for x in v]
+    if type(v).__module__ == 'numpy':
+        return v.item()
+    return v
+
+
+def from_plain(cls, data):
+    """Builds an rclpy message of class `cls` from plain data."""
+    msg = cls()
+    types = cls.get_fields_and_field_types()
+    for field, ftype in types.items():
+        if field not in data:
+            continue
+        value = data[field]
+        current = getattr(msg, field)
+        if hasattr(current, 'get_fields_and_field_types'):
+            setattr(msg, field, from_plain(type(current), value))
+        elif ftype.startswith('sequence<') and '/' in ftype:
+            inner = ftype[len('sequence<'):].rstrip('>').split(',')[0]
+            setattr(msg, field, [from_plain(msg_class(inner), x) for x in value])
+        elif ftype in ('sequence<uint8>', 'uint8[]') or ftype.startswith('sequence<uint8'):
+            setattr(msg, field, bytes(value))
+        elif isinstance(value, list) and '[' in ftype and '/' in ftype:
+            inner = ftype.split('[')[0]
+            setattr(msg, field, [from_plain(msg_class(inner), x) for x in value])
+        else:
+            setattr(msg, field, value)
+    return msg
+
+
+def diff(a, b, path=''):
+    if isinstance(a, dict) and isinstance(b, dict):
+        for k in set(a) | set(b):
+            d = diff(a.get(k), b.get(k), f'{path}.{k}')
+            if d:
+                return d
+        return None
+    if isinstance(a, list) and isinstance(b, list):
+        if len(a) != len(b):
+            return f'{path}: length {len(a)} != {len(b)}'
+        for i, (x, y) in enumerate(zip(a, b)):
+            d = diff(x, y, f'{path}[{i}]')
+            if d:
+                return d
+        return None
+    if a != b:
+        return f'{path}: {a!r} != {b!r}'
+    return None
+
+
+def qos_for(name):
+    if name == 'sensor':
+        return qos_profile_sensor_data
+    if name == 'latched':
+        return QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    return QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.VOLATILE, history=HistoryPolicy.KEEP_LAST)
+
+
+def emit(obj):
+    print(json.dumps(obj), flush=True)
+
+
+def mode_interop(node, args):
+    spec = json.load(open(args.spec))
+    results = {}
+    pubs = []
+    for entry in spec:
+        cls = msg_class(entry['type'])
+        key = entry['topic_in']
+        results[key] = {'type': entry['type'], 'received': 0, 'equal': 0, 'first_diff': None}
+        expected = entry['value']
+
+        def cb(msg, key=key, expected=expected):
+            r = results[key]
+            r['received'] += 1
+            d = diff(to_plain(msg), expected)
+            if d is None:
+                r['equal'] += 1
+            elif r['first_diff'] is None:
+                r['first_diff'] = d
+        node.create_subscription(cls, key, cb, qos_for(entry.get('qos', 'reliable')))
+        out = from_plain(cls, expected)
+        # Our own check that the rclpy message carries the spec exactly.
+        own = diff(to_plain(out), expected)
+        if own:
+            results[key]['first_diff'] = f'rclpy could not build the value: {own}'
+        pubs.append((node.create_publisher(cls, entry['topic_out'], qos_for(entry.get('qos', 'reliable'))), out))
+    end = time.time() + args.duration
+    next_pub = 0.0
+    emit({'ready': True})
+    while time.time() < end:
+        if time.time() >= next_pub:
+            for p, m in pubs:
+                p.publish(m)
+            next_pub = time.time() + 0.1
+        rclpy.spin_once(node, timeout_sec=0.01)
+        if args.stop_when_done and all(r['equal'] > 0 for r in results.values()):
+            # Keep publishing a little so the other side gets ours too.
+            end = min(end, time.time() + 1.0)
+    emit({'result': results})
+
+
+def mode_graph(node, args):
+    from rcl_interfaces.srv import ListParameters, GetParameters, SetParameters
+    from rcl_interfaces.msg import Parameter, ParameterValue, ParameterType
+    target = args.target
+    ns, _, name = target.rpartition('/')
+    ns = ns or '/'
+    deadline = time.time() + args.duration
+    seen = False
+    while time.time() < deadline and not seen:
+        rclpy.spin_once(node, timeout_sec=0.1)
+        seen = (name, ns) in node.get_node_names_and_namespaces()
+    out = {'node_seen': seen, 'nodes': [f'{n[1].rstrip("/")}/{n[0]}' for n in node.get_node_names_and_namespaces()]}
+    time.sleep(0.5)
+    rclpy.spin_once(node, timeout_sec=0.1)
+    out['topics'] = {t: ty for t, ty in node.get_topic_names_and_types()}
+
+    def call(srv_type, srv, req):
+        cli = node.create_client(srv_type, f'{target}/{srv}')
+        if not cli.wait_for_service(timeout_sec=10.0):
+            return None
+        fut = cli.call_async(req)
+        rclpy.spin_until_future_complete(node, fut, timeout_sec=10.0)
+        return fut.result()
+
+    r = call(ListParameters, 'list_parameters', ListParameters.Request())
+    out['param_names'] = list(r.result.names) if r else None
+    names = args.params.split(',') if args.params else []
+    r = call(GetParameters, 'get_parameters', GetParameters.Request(names=names))
+    out['param_values'] = [to_plain(v) for v in r.values] if r else None
+    if args.set_name:
+        pv = ParameterValue(type=ParameterType.PARAMETER_DOUBLE, double_value=float(args.set_value))
+        r = call(SetParameters, 'set_parameters', SetParameters.Request(parameters=[Parameter(name=args.set_name, value=pv)]))
+        out['set_ok'] = [to_plain(x) for x in r.results] if r else None
+        bad = ParameterValue(type=ParameterType.PARAMETER_STRING, string_value='not a number')
+        r = call(SetParameters, 'set_parameters', SetParameters.Request(parameters=[Parameter(name=args.set_name, value=bad)]))
+        out['set_wrong_type'] = [to_plain(x) for x in r.results] if r else None
+        r = call(GetParameters, 'get_parameters', GetParameters.Request(names=[args.set_name]))
+        out['after_set'] = [to_plain(v) for v in r.values] if r else None
+    emit({'result': out})
+
+
+def stamp_latency_ms(node, msg):
+    if not hasattr(msg, 'header'):
+        return None
+    s = msg.header.stamp
+    now = time.time_ns()
+    return (now - (s.sec * 1_000_000_000 + s.nanosec)) / 1e6
+
+
+def mode_listen(node, args):
+    cls = msg_class(args.type)
+    lat = []
+    seqs = []
+
+    def cb(msg):
+        l = stamp_latency_ms(node, msg)
+        if l is not None:
+            lat.append(l)
+        if hasattr(msg, 'header') and msg.header.frame_id.isdigit():
+            seqs.append(int(msg.header.frame_id))
+    node.create_subscription(cls, args.topic, cb, qos_for(args.qos))
+    emit({'ready': True})
+    end = time.time() + args.duration
+    while time.time() < end:
+        rclpy.spin_once(node, timeout_sec=0.01)
+    emit({'result': {'received': len(lat), 'latency_ms': lat, 'seqs': seqs}})
+
+
+def mode_talk(node, args):
+    cls = msg_class(args.type)
+    pub = node.create_publisher(cls, args.topic, qos_for(args.qos))
+    msg = cls()
+    if args.type.endswith('Image'):
+        msg.height, msg.width, msg.encoding, msg.step = 240, 320, 'rgb8', 960
+        msg.data = bytes(320 * 240 * 3)
+    elif args.type.endswith('JointState'):
+        msg.name = [f'joint_{i}' for i in range(41)]
+        msg.position = [0.1 * i for i in range(41)]
+    emit({'ready': True})
+    time.sleep(args.warmup)
+    period = 1.0 / args.rate
+    n = 0
+    start = time.time()
+    end = start + args.duration
+    while time.time() < end:
+        t = time.time_ns()
+        msg.header.stamp.sec = t // 1_000_000_000
+        msg.header.stamp.nanosec = t % 1_000_000_000
+        msg.header.frame_id = str(n)
+        pub.publish(msg)
+        n += 1
+        nxt = start + n * period
+        while time.time() < nxt:
+            rclpy.spin_once(node, timeout_sec=max(0.0, min(0.002, nxt - time.time())))
+    emit({'result': {'sent': n}})
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument('mode', choices=['interop', 'graph', 'listen', 'talk'])
+    ap.add_argument('rest', nargs='*')
+    ap.add_argument('--duration', type=float, default=10.0)
+    ap.add_argument('--rate', type=float, default=30.0)
+    ap.add_argument('--warmup', type=float, default=1.5)
+    ap.add_argument('--qos', default='reliable')
+    ap.add_argument('--params', default='')
+    ap.add_argument('--set-name', default='')
+    ap.add_argument('--set-value', default='0')
+    ap.add_argument('--stop-when-done', action='store_true')
+    ap.add_argument('--node-name', default='rclpy_peer')
+    args = ap.parse_args()
+    rclpy.init()
+    node = Node(args.node_name)
+    try:
+        if args.mode == 'interop':
+            args.spec = args.rest[0]
+            mode_interop(node, args)
+        elif args.mode == 'graph':
+            args.target = args.rest[0]
+            mode_graph(node, args)
+        elif args.mode == 'listen':
+            args.topic, args.type = args.rest[0], args.rest[1]
+            mode_listen(node, args)
+        elif args.mode == 'talk':
+            args.topic, args.type = args.rest[0], args.rest[1]
+            mode_talk(node, args)
+    finally:
+        node.destroy_node()
+        rclpy.shutdown()
+
+
+if __name__ == '__main__':
+    main()
