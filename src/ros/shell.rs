@@ -115,6 +115,20 @@ impl NodeShell {
         I: IntoIterator<Item = S>,
         S: Into<String>,
     {
+        Self::start_on_domain(domain::domain_id_from_env()?, default_name, specs, argv)
+    }
+
+    /// Starts the node on an explicit DDS domain (tests give each their own).
+    pub fn start_on_domain<I, S>(
+        domain: u16,
+        default_name: &str,
+        specs: Vec<ParamSpec>,
+        argv: I,
+    ) -> Result<Self, ShellError>
+    where
+        I: IntoIterator<Item = S>,
+        S: Into<String>,
+    {
         let args = RosArgs::parse(argv)?;
         rosout_layer::init_logging(args.log_level.as_deref());
         let name = args
@@ -125,7 +139,7 @@ impl NodeShell {
         let values = resolve_parameters(&specs, &args, &namespace, &name)?;
         let specs = Arc::new(specs);
 
-        let context = domain::context_from_env()?;
+        let context = domain::context_on(domain)?;
         let validator_specs = specs.clone();
         let mut options = NodeOptions::new()
             .enable_rosout(false)

@@ -1,0 +1,95 @@
+//! Helpers for tests that run a real rclpy peer in its own process.
+//!
+//! Each test that opens DDS uses its own ROS_DOMAIN_ID, listed here so that two
+//! never share one: interop_rclpy 21–23, bag_rosbag2 31–33, node_shell 41.
+#![allow(dead_code)]
+
+use std::io::{BufRead, BufReader};
+use std::path::PathBuf;
+use std::process::{Child, Command, Stdio};
+use std::sync::mpsc;
+use std::time::Duration;
+
+pub fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+pub fn venv_python() -> PathBuf {
+    let p = repo().join(".venv/bin/python");
+    assert!(
+        p.exists(),
+        "{} missing: run launch_scripts/setup.sh",
+        p.display()
+    );
+    p
+}
+
+/// A running rclpy peer whose JSON lines are read on a thread.
+pub struct Peer {
+    pub child: Child,
+    lines: mpsc::Receiver<serde_json::Value>,
+}
+
+impl Peer {
+    /// `tests/peers/rclpy_peer.py <args>` on `domain`.
+    pub fn spawn(domain: u16, args: &[&str]) -> Peer {
+        let mut child = Command::new(venv_python())
+            .arg(repo().join("tests/peers/rclpy_peer.py"))
+            .args(args)
+            .env("ROS_DOMAIN_ID", domain.to_string())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::inherit())
+            .spawn()
+            .expect("start the rclpy peer");
+        let stdout = child.stdout.take().expect("peer stdout");
+        let (tx, rx) = mpsc::channel();
+        std::thread::spawn(move || {
+            for line in BufReader::new(stdout).lines().map_while(Result::ok) {
+                if let Ok(v) = serde_json::from_str::<serde_json::Value>(&line) {
+                    if tx.send(v).is_err() {
+                        break;
+                    }
+                }
+            }
+        });
+        Peer { child, lines: rx }
+    }
+
+    /// Waits for the peer's `{"ready": true}`.
+    pub fn wait_ready(&self, timeout: Duration) {
+        loop {
+            let v = self
+                .lines
+                .recv_timeout(timeout)
+                .expect("the rclpy peer did not get ready");
+            if v.get("ready").is_some() {
+                return;
+            }
+        }
+    }
+
+    /// Waits for the peer's `{"result": …}` and the process's exit.
+    pub fn result(mut self, timeout: Duration) -> serde_json::Value {
+        loop {
+            match self.lines.recv_timeout(timeout) {
+                Ok(v) => {
+                    if let Some(r) = v.get("result") {
+                        let _ = self.child.wait();
+                        return r.clone();
+                    }
+                }
+                Err(e) => {
+                    let _ = self.child.kill();
+                    panic!("the rclpy peer gave no result: {e}");
+                }
+            }
+        }
+    }
+}
+
+impl Drop for Peer {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}

@@ -1,0 +1,444 @@
+//! Interop with a real ROS 2 Jazzy (rclpy + Fast DDS, its own process): every message
+//! type the nodes publish or take goes Rust → rclpy and rclpy → Rust and arrives
+//! field-by-field equal; rclpy sees our node, its topics and types, and gets and sets
+//! its parameters.
+
+mod common;
+
+use std::time::{Duration, Instant};
+
+use cds_reach::msgs::builtin_interfaces::Time;
+use cds_reach::msgs::cds_reach_msgs::*;
+use cds_reach::msgs::geometry_msgs::{Point, Pose, PoseStamped, Quaternion};
+use cds_reach::msgs::rosgraph_msgs::Clock;
+use cds_reach::msgs::sensor_msgs::{CameraInfo, Image, JointState, RegionOfInterest};
+use cds_reach::msgs::std_msgs::{Header, StringMsg};
+use cds_reach::msgs::RosMessage;
+use cds_reach::ros::{NodeShell, ParamSpec, QosPreset};
+use common::Peer;
+use ros2_client::{Publisher, Subscription};
+
+struct Probe {
+    name: String,
+    publish: Box<dyn Fn()>,
+    poll: Box<dyn FnMut() -> (usize, usize)>,
+    received: usize,
+    equal: usize,
+}
+
+fn probe<T: RosMessage + PartialEq + serde::Serialize + std::fmt::Debug>(
+    shell: &mut NodeShell,
+    name: &str,
+    sample: T,
+    spec: &mut Vec<serde_json::Value>,
+) -> Probe {
+    let to_py = format!("/interop/r2p/{name}");
+    let from_py = format!("/interop/p2r/{name}");
+    spec.push(serde_json::json!({
+        "topic_in": to_py, "topic_out": from_py, "type": T::ros_name(),
+        "value": serde_json::to_value(&sample).expect("json"),
+    }));
+    let publisher: Publisher<T> = shell
+        .publisher(&to_py, QosPreset::Command)
+        .expect("publisher");
+    let subscription: Subscription<T> = shell
+        .subscription(&from_py, QosPreset::Command)
+        .expect("subscription");
+    let sample_for_pub = sample.clone();
+    let label = name.to_string();
+    Probe {
+        name: name.to_string(),
+        publish: Box::new(move || {
+            let _ = publisher.publish(sample_for_pub.clone());
+        }),
+        poll: Box::new(move || {
+            let (mut n, mut eq) = (0, 0);
+            while let Ok(Some((msg, _))) = subscription.take() {
+                n += 1;
+                if msg == sample {
+                    eq += 1;
+                } else if n == 1 {
+                    eprintln!("{label}: received {msg:?}\nexpected {sample:?}");
+                }
+            }
+            (n, eq)
+        }),
+        received: 0,
+        equal: 0,
+    }
+}
+
+fn header(frame: &str) -> Header {
+    Header {
+        stamp: Time {
+            sec: 1_700_000_123,
+            nanosec: 456_789_012,
+        },
+        frame_id: frame.to_string(),
+    }
+}
+
+#[test]
+fn every_type_crosses_both_ways_field_by_field() {
+    let domain = 21;
+    let mut shell =
+        NodeShell::start_on_domain(domain, "interop_types", vec![], Vec::<String>::new())
+            .expect("node");
+    let mut spec = Vec::new();
+    let mut probes = vec![
+        probe(
+            &mut shell,
+            "string",
+            StringMsg {
+                data: "héllo, iCub ✓".into(),
+            },
+            &mut spec,
+        ),
+        probe(&mut shell, "string_empty", StringMsg::default(), &mut spec),
+        probe(
+            &mut shell,
+            "clock",
+            Clock {
+                clock: Time {
+                    sec: 12,
+                    nanosec: 345,
+                },
+            },
+            &mut spec,
+        ),
+        probe(&mut shell, "point", Point::new(0.1, -0.25, 1e-9), &mut spec),
+        probe(
+            &mut shell,
+            "pose_stamped",
+            PoseStamped {
+                header: header("root_link"),
+                pose: Pose {
+                    position: Point::new(-0.3, 0.1, 0.05),
+                    orientation: Quaternion {
+                        x: 0.0,
+                        y: 0.6,
+                        z: 0.0,
+                        w: 0.8,
+                    },
+                },
+            },
+            &mut spec,
+        ),
+        probe(
+            &mut shell,
+            "joint_state",
+            JointState {
+                header: header("root_link"),
+                name: (0..41).map(|i| format!("joint_{i}")).collect(),
+                position: (0..41).map(|i| i as f64 * 0.01 - 0.2).collect(),
+                velocity: (0..41).map(|i| -(i as f64) * 0.5).collect(),
+                effort: vec![],
+            },
+            &mut spec,
+        ),
+        probe(
+            &mut shell,
+            "joint_state_empty",
+            JointState::default(),
+            &mut spec,
+        ),
+        probe(
+            &mut shell,
+            "image",
+            Image {
+                header: header("r_eye_camera"),
+                height: 240,
+                width: 320,
+                encoding: "rgb8".into(),
+                is_bigendian: 0,
+                step: 960,
+                data: (0..320 * 240 * 3)
+                    .map(|i: u32| (i.wrapping_mul(2654435761) >> 24) as u8)
+                    .collect(),
+            },
+            &mut spec,
+        ),
+        probe(
+            &mut shell,
+            "image_empty",
+            Image {
+                encoding: "rgb8".into(),
+                ..Default::default()
+            },
+            &mut spec,
+        ),
+        probe(
+            &mut shell,
+            "camera_info",
+            CameraInfo {
+                header: header("r_eye_camera"),
+                height: 240,
+                width: 320,
+                distortion_model: "plumb_bob".into(),
+                d: vec![0.0, 0.01, 0.0, 0.0, -0.001],
+                k: [257.3, 0.0, 160.0, 0.0, 257.3, 120.0, 0.0, 0.0, 1.0],
+                r: [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
+                p: [
+                    257.3, 0.0, 160.0, 0.0, 0.0, 257.3, 120.0, 0.0, 0.0, 0.0, 1.0, 0.0,
+                ],
+                binning_x: 1,
+                binning_y: 2,
+                roi: RegionOfInterest {
+                    x_offset: 3,
+                    y_offset: 4,
+                    height: 5,
+                    width: 6,
+                    do_rectify: true,
+                },
+            },
+            &mut spec,
+        ),
+        probe(
+            &mut shell,
+            "ds_state",
+            DsState {
+                header: header("root_link"),
+                ds_name: "arm".into(),
+                state: vec![0.1, -0.2, 0.3],
+                velocity: vec![-0.01, 0.02, -0.03],
+                desired: vec![0.09, -0.19, 0.29],
+                attractor: vec![-0.3, 0.2, 0.1],
+                phase: 0.42,
+                attractor_reached: true,
+                segment_index: 2,
+            },
+            &mut spec,
+        ),
+        probe(
+            &mut shell,
+            "object_estimates",
+            ObjectEstimates {
+                header: header("root_link"),
+                objects: vec![
+                    ObjectEstimate {
+                        header: header("root_link"),
+                        label: "target".into(),
+                        status: ObjectEstimate::STATUS_OK,
+                        status_text: "ok".into(),
+                        seen_left: true,
+                        seen_right: true,
+                        centroid_left: [150.5, 121.25],
+                        centroid_right: [162.0, 119.75],
+                        blob_area_left: 812.0,
+                        blob_area_right: 790.0,
+                        retinal_error: [2.0, -0.25],
+                        position: Point::new(-0.32, 0.12, 0.04),
+                        confidence: 0.93,
+                        fixated: true,
+                    },
+                    ObjectEstimate {
+                        label: "obstacle".into(),
+                        status: ObjectEstimate::STATUS_NOT_SEEN,
+                        ..Default::default()
+                    },
+                ],
+            },
+            &mut spec,
+        ),
+        probe(
+            &mut shell,
+            "object_estimates_empty",
+            ObjectEstimates::default(),
+            &mut spec,
+        ),
+        probe(
+            &mut shell,
+            "obstacle_tags",
+            ObstacleTags {
+                header: header("root_link"),
+                obstacles: vec![ObstacleTag {
+                    header: header("root_link"),
+                    label: "obstacle".into(),
+                    tag: ObstacleTag::TAG_CERTAIN,
+                    side: ObstacleTag::SIDE_VENTRAL,
+                    obstacle_position: Point::new(-0.3, 0.05, 0.02),
+                    via_point: Point::new(-0.24, 0.05, 0.06),
+                    clearance: 0.012,
+                }],
+                predicted_path: (0..50)
+                    .map(|i| Point::new(-0.1 - i as f64 * 0.004, 0.2, 0.05))
+                    .collect(),
+            },
+            &mut spec,
+        ),
+        probe(
+            &mut shell,
+            "task_segment",
+            TaskSegment {
+                header: header("root_link"),
+                index: 1,
+                kind: TaskSegment::KIND_VIA_POINT,
+                visual_target_label: "obstacle".into(),
+                visual_target: Point::new(-0.3, 0.05, 0.02),
+                hand_goal: Point::new(-0.24, 0.05, 0.06),
+                hand_configuration: vec![0.0, 0.2, 0.4, 0.1, 0.3, 0.1, 0.3, 0.0, 0.5],
+                final_segment: false,
+            },
+            &mut spec,
+        ),
+    ];
+    let dir = tempfile::tempdir().expect("tempdir");
+    let spec_path = dir.path().join("spec.json");
+    std::fs::write(&spec_path, serde_json::to_vec(&spec).expect("spec")).expect("write spec");
+    let peer = Peer::spawn(
+        domain,
+        &[
+            "interop",
+            spec_path.to_str().expect("utf8"),
+            "--duration",
+            "40",
+            "--stop-when-done",
+        ],
+    );
+    peer.wait_ready(Duration::from_secs(30));
+
+    let start = Instant::now();
+    let mut last_pub = Instant::now() - Duration::from_secs(1);
+    while start.elapsed() < Duration::from_secs(40) {
+        if last_pub.elapsed() > Duration::from_millis(100) {
+            last_pub = Instant::now();
+            for p in &probes {
+                (p.publish)();
+            }
+        }
+        for p in probes.iter_mut() {
+            let (n, eq) = (p.poll)();
+            p.received += n;
+            p.equal += eq;
+        }
+        if probes.iter().all(|p| p.equal > 0) && start.elapsed() > Duration::from_secs(3) {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    // Keep publishing until the peer is done with its side.
+    let peer_result = {
+        let deadline = Instant::now() + Duration::from_secs(45);
+        let handle = std::thread::spawn(move || peer.result(Duration::from_secs(60)));
+        while !handle.is_finished() && Instant::now() < deadline {
+            for p in &probes {
+                (p.publish)();
+            }
+            std::thread::sleep(Duration::from_millis(100));
+        }
+        handle.join().expect("peer thread")
+    };
+
+    let mut failures = Vec::new();
+    for p in &probes {
+        if p.equal == 0 {
+            failures.push(format!(
+                "rclpy → Rust {}: received {}, equal {}",
+                p.name, p.received, p.equal
+            ));
+        }
+        let r = &peer_result[format!("/interop/r2p/{}", p.name)];
+        if r["equal"].as_u64().unwrap_or(0) == 0 || !r["first_diff"].is_null() {
+            failures.push(format!("Rust → rclpy {}: {r}", p.name));
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "interop failures:\n{}",
+        failures.join("\n")
+    );
+}
+
+#[test]
+fn rclpy_sees_node_topics_and_parameters() {
+    let domain = 22;
+    let dir = tempfile::tempdir().expect("tempdir");
+    let params = dir.path().join("params.yaml");
+    std::fs::write(
+        &params,
+        "/**:\n  ros__parameters:\n    label: from_wildcard\ninterop_target:\n  ros__parameters:\n    gain: 1.5\n    rate_hz: 10\n",
+    )
+    .expect("params");
+    let specs = vec![
+        ParamSpec::f64("gain", 1.0, "a gain"),
+        ParamSpec::i64("rate_hz", 30, "a rate"),
+        ParamSpec::string("label", "x", "a label"),
+    ];
+    let argv = [
+        "--ros-args",
+        "--params-file",
+        params.to_str().expect("utf8"),
+        "-p",
+        "rate_hz:=50",
+        "-r",
+        "__ns:=/robot",
+        "-r",
+        "/chatter:=/remapped_chatter",
+    ];
+    let mut shell =
+        NodeShell::start_on_domain(domain, "interop_target", specs, argv).expect("node");
+    assert_eq!(shell.param_f64("gain"), 1.5);
+    assert_eq!(shell.param_i64("rate_hz"), 50);
+    assert_eq!(shell.param_string("label"), "from_wildcard");
+    let chatter: Publisher<StringMsg> = shell
+        .publisher("/chatter", QosPreset::Command)
+        .expect("pub");
+    let status: Publisher<JointState> = shell
+        .publisher("status", QosPreset::SensorData)
+        .expect("pub");
+
+    let peer = Peer::spawn(
+        domain,
+        &[
+            "graph",
+            "/robot/interop_target",
+            "--duration",
+            "20",
+            "--params",
+            "gain,rate_hz,label",
+            "--set-name",
+            "gain",
+            "--set-value",
+            "2.5",
+        ],
+    );
+    let handle = std::thread::spawn(move || peer.result(Duration::from_secs(60)));
+    while !handle.is_finished() {
+        let _ = chatter.publish(StringMsg { data: "hi".into() });
+        let _ = status.publish(JointState::default());
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    let r = handle.join().expect("peer");
+    assert_eq!(r["node_seen"], true, "{r}");
+    assert_eq!(
+        r["topics"]["/remapped_chatter"][0], "std_msgs/msg/String",
+        "{r}"
+    );
+    assert_eq!(
+        r["topics"]["/robot/status"][0], "sensor_msgs/msg/JointState",
+        "{r}"
+    );
+    let names: Vec<&str> = r["param_names"]
+        .as_array()
+        .expect("names")
+        .iter()
+        .filter_map(|v| v.as_str())
+        .collect();
+    for n in ["gain", "rate_hz", "label", "use_sim_time"] {
+        assert!(names.contains(&n), "{n} not listed: {names:?}");
+    }
+    assert_eq!(r["param_values"][0]["double_value"], 1.5, "{r}");
+    assert_eq!(r["param_values"][1]["integer_value"], 50, "{r}");
+    assert_eq!(r["param_values"][2]["string_value"], "from_wildcard", "{r}");
+    assert_eq!(r["set_ok"][0]["successful"], true, "{r}");
+    assert_eq!(r["set_wrong_type"][0]["successful"], false, "{r}");
+    assert!(
+        r["set_wrong_type"][0]["reason"]
+            .as_str()
+            .unwrap_or("")
+            .contains("type"),
+        "{r}"
+    );
+    assert_eq!(r["after_set"][0]["double_value"], 2.5, "{r}");
+    assert_eq!(shell.param_f64("gain"), 2.5);
+}
