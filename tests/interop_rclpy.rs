@@ -442,3 +442,53 @@ fn rclpy_sees_node_topics_and_parameters() {
     assert_eq!(r["after_set"][0]["double_value"], 2.5, "{r}");
     assert_eq!(shell.param_f64("gain"), 2.5);
 }
+
+#[test]
+fn use_sim_time_follows_an_rclpy_clock() {
+    let domain = 23;
+    let shell = NodeShell::start_on_domain(
+        domain,
+        "sim_time_node",
+        vec![],
+        ["--ros-args", "-p", "use_sim_time:=true"],
+    )
+    .expect("node");
+    assert!(shell.param_bool("use_sim_time"));
+    assert_eq!(shell.now_ns(), 0, "no /clock yet: sim time is zero");
+    let talker = Peer::spawn(
+        domain,
+        &[
+            "talk",
+            "/clock",
+            "rosgraph_msgs/msg/Clock",
+            "--rate",
+            "200",
+            "--duration",
+            "4",
+            "--warmup",
+            "1",
+            "--qos",
+            "clock",
+        ],
+    );
+    let deadline = Instant::now() + Duration::from_secs(20);
+    let mut seen = 0;
+    while Instant::now() < deadline {
+        seen = shell.now_ns();
+        if seen > 1_000_000_000_000 {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let sent = talker.result(Duration::from_secs(30))["sent"]
+        .as_i64()
+        .expect("sent");
+    assert!(
+        seen > 1_000_000_000_000,
+        "sim time did not follow /clock: {seen}"
+    );
+    assert!(
+        seen <= 1_000_000_000_000 + sent * 1_000_000,
+        "sim time ahead of the clock: {seen}"
+    );
+}

@@ -31,8 +31,8 @@ fn sink() -> &'static Arc<Mutex<Option<RosoutSink>>> {
 pub fn init_logging(level: Option<&str>) {
     let filter = std::env::var("RUST_LOG")
         .ok()
-        .or_else(|| level.map(|l| format!("{},rustdds=warn,ros2_client=warn", l.to_lowercase())))
-        .unwrap_or_else(|| "info,rustdds=warn,ros2_client=warn".to_string());
+        .or_else(|| level.map(|l| format!("{},rustdds=off,ros2_client=warn", l.to_lowercase())))
+        .unwrap_or_else(|| "info,rustdds=off,ros2_client=warn".to_string());
     let fmt = tracing_subscriber::fmt::layer()
         .with_writer(std::io::stderr)
         .with_target(false);

@@ -5,6 +5,7 @@
 //! declaration before the node starts (error naming the file and key); live sets
 //! from rclpy or `ros2 param` are checked the same way and refused with the reason.
 
+use std::sync::atomic::{AtomicI64, Ordering};
 use std::sync::Arc;
 use std::thread::JoinHandle;
 
@@ -20,6 +21,8 @@ use super::qos::QosPreset;
 use super::ros_args::{RosArgs, RosArgsError};
 use super::rosout_layer;
 use super::shutdown::ShutdownFlag;
+use crate::msgs::builtin_interfaces::Time;
+use crate::msgs::rosgraph_msgs::Clock;
 use crate::msgs::RosMessage;
 
 /// Why a node could not start, or a topic could not be opened.
@@ -48,6 +51,7 @@ pub struct NodeShell {
     pub shutdown: ShutdownFlag,
     specs: Arc<Vec<ParamSpec>>,
     context: Context,
+    sim_time_ns: Arc<AtomicI64>,
     _spinner: Option<JoinHandle<()>>,
 }
 
@@ -179,8 +183,10 @@ impl NodeShell {
             shutdown,
             specs,
             context,
+            sim_time_ns: Arc::new(AtomicI64::new(0)),
             _spinner: Some(spin_thread),
         };
+        shell.follow_clock()?;
         match shell
             .publisher::<crate::msgs::rcl_interfaces::Log>("/rosout", QosPreset::LatchedState)
         {
@@ -299,9 +305,41 @@ impl NodeShell {
             .unwrap_or_default()
     }
 
-    /// Nanoseconds on the node's clock (sim time when `use_sim_time`).
+    /// Nanoseconds on the node's clock: the latest `/clock` when `use_sim_time` is
+    /// true (0 before the first tick), else the wall clock.
     pub fn now_ns(&self) -> i64 {
-        self.node.time_now().to_nanos()
+        if self.param_bool("use_sim_time") {
+            self.sim_time_ns.load(Ordering::Relaxed)
+        } else {
+            Time::now().to_nanos()
+        }
+    }
+
+    /// The node's clock as a message stamp.
+    pub fn now(&self) -> Time {
+        Time::from_nanos(self.now_ns())
+    }
+
+    /// Subscribes `/clock` (rosgraph_msgs/Clock, as simulators and `ros2 bag play`
+    /// publish it) and keeps the latest time for [`NodeShell::now_ns`].
+    fn follow_clock(&mut self) -> Result<(), ShellError> {
+        let sub: Subscription<Clock> = self.subscription("/clock", QosPreset::Clock)?;
+        let slot = self.sim_time_ns.clone();
+        std::thread::Builder::new()
+            .name("clock".into())
+            .spawn(move || {
+                futures::executor::block_on(async move {
+                    let stream = sub.async_stream();
+                    futures::pin_mut!(stream);
+                    while let Some(r) = futures::StreamExt::next(&mut stream).await {
+                        if let Ok((c, _)) = r {
+                            slot.store(c.clock.to_nanos(), Ordering::Relaxed);
+                        }
+                    }
+                })
+            })
+            .map_err(ShellError::Signals)?;
+        Ok(())
     }
 }
 

@@ -89,6 +89,8 @@ def diff(a, b, path=''):
 def qos_for(name):
     if name == 'sensor':
         return qos_profile_sensor_data
+    if name == 'clock':
+        return QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT)
     if name == 'latched':
         return QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                           durability=DurabilityPolicy.TRANSIENT_LOCAL)
@@ -226,9 +228,14 @@ def mode_talk(node, args):
     end = start + args.duration
     while time.time() < end:
         t = time.time_ns()
-        msg.header.stamp.sec = t // 1_000_000_000
-        msg.header.stamp.nanosec = t % 1_000_000_000
-        msg.header.frame_id = str(n)
+        if args.type.endswith('Clock'):
+            # Sim time: 1 ms per message from 1000 s.
+            ns = 1_000_000_000_000 + n * 1_000_000
+            msg.clock.sec, msg.clock.nanosec = ns // 1_000_000_000, ns % 1_000_000_000
+        else:
+            msg.header.stamp.sec = t // 1_000_000_000
+            msg.header.stamp.nanosec = t % 1_000_000_000
+            msg.header.frame_id = str(n)
         pub.publish(msg)
         n += 1
         nxt = start + n * period

@@ -1,0 +1,305 @@
+//! Bags: recorded by `cds_reach bag record` from live nodes (ours and rclpy's), read
+//! back by third-party readers (rosbags; mcap + mcap-ros2-support) with identical
+//! messages; `cds_reach bag play` reaches an rclpy subscriber; bad bag folders give
+//! clear errors and nothing is overwritten.
+
+mod common;
+
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+use cds_reach::bag::{BagError, BagReader, BagWriter};
+use cds_reach::msgs::builtin_interfaces::Time;
+use cds_reach::msgs::cds_reach_msgs::DsState;
+use cds_reach::msgs::sensor_msgs::{Image, JointState};
+use cds_reach::msgs::std_msgs::Header;
+use cds_reach::ros::raw::to_raw;
+use cds_reach::ros::{NodeShell, QosPreset};
+use common::Peer;
+
+fn read_with_third_party(bag: &std::path::Path) -> serde_json::Value {
+    let out = Command::new(common::venv_python())
+        .arg(common::repo().join("tests/peers/read_bag.py"))
+        .arg(bag)
+        .output()
+        .expect("run read_bag.py");
+    assert!(
+        out.status.success(),
+        "read_bag.py failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("read_bag.py JSON")
+}
+
+fn ds(i: u32) -> DsState {
+    DsState {
+        header: Header::new(
+            Time {
+                sec: 100 + i as i32,
+                nanosec: i * 1000,
+            },
+            "root_link",
+        ),
+        ds_name: "arm".into(),
+        state: vec![0.1 * i as f64, -0.2, 0.3],
+        velocity: vec![-0.01, 0.02 * i as f64, -0.03],
+        desired: vec![],
+        attractor: vec![-0.3, 0.2, 0.1],
+        phase: i as f64 / 40.0,
+        attractor_reached: i % 2 == 0,
+        segment_index: i,
+    }
+}
+
+fn image(i: u32) -> Image {
+    Image {
+        header: Header::new(Time { sec: 7, nanosec: i }, "r_eye_camera"),
+        height: 240,
+        width: 320,
+        encoding: "rgb8".into(),
+        is_bigendian: 0,
+        step: 960,
+        data: (0..320 * 240 * 3u32)
+            .map(|k| (k.wrapping_mul(31).wrapping_add(i * 7) % 251) as u8)
+            .collect(),
+    }
+}
+
+#[test]
+fn recorded_bag_reads_back_identically_with_third_party_readers() {
+    let domain = 31;
+    let dir = tempfile::tempdir().expect("tempdir");
+    let bag = dir.path().join("live_bag");
+    let mut recorder = Command::new(env!("CARGO_BIN_EXE_cds_reach"))
+        .args([
+            "bag",
+            "record",
+            "/bagtest/ds",
+            "/bagtest/image",
+            "/bagtest/joint_states",
+            "-o",
+        ])
+        .arg(&bag)
+        .args(["--duration", "9"])
+        .env("ROS_DOMAIN_ID", domain.to_string())
+        .spawn()
+        .expect("start recorder");
+    let talker = Peer::spawn(
+        domain,
+        &[
+            "talk",
+            "/bagtest/joint_states",
+            "sensor_msgs/msg/JointState",
+            "--rate",
+            "50",
+            "--duration",
+            "3",
+            "--warmup",
+            "3",
+        ],
+    );
+    let mut shell = NodeShell::start_on_domain(domain, "bag_source", vec![], Vec::<String>::new())
+        .expect("node");
+    let ds_pub = shell
+        .publisher::<DsState>("/bagtest/ds", QosPreset::Command)
+        .expect("pub");
+    let img_pub = shell
+        .publisher::<Image>("/bagtest/image", QosPreset::SensorData)
+        .expect("pub");
+    std::thread::sleep(Duration::from_secs(3));
+    let start = Instant::now();
+    for i in 0..40u32 {
+        ds_pub.publish(ds(i)).expect("publish ds");
+        if i % 4 == 0 {
+            img_pub.publish(image(i / 4)).expect("publish image");
+        }
+        let next = Duration::from_millis(20 * (i as u64 + 1));
+        if let Some(w) = next.checked_sub(start.elapsed()) {
+            std::thread::sleep(w);
+        }
+    }
+    let sent_js = talker.result(Duration::from_secs(30))["sent"]
+        .as_u64()
+        .expect("sent");
+    let status = recorder.wait().expect("recorder exit");
+    assert!(status.success(), "recorder failed");
+
+    let ours = BagReader::open(&bag).expect("our reader opens it");
+    let counts: std::collections::BTreeMap<_, _> = ours
+        .metadata
+        .topics_with_message_count
+        .iter()
+        .map(|t| (t.topic_metadata.name.clone(), t.message_count))
+        .collect();
+    assert_eq!(counts.get("/bagtest/ds"), Some(&40), "{counts:?}");
+    assert_eq!(counts.get("/bagtest/image"), Some(&10), "{counts:?}");
+
+    let third = read_with_third_party(&bag);
+    for reader in ["rosbags", "mcap_ros2"] {
+        let msgs = third[reader].as_array().expect("messages");
+        let on = |topic: &str| -> Vec<&serde_json::Value> {
+            msgs.iter()
+                .filter(|m| m["topic"] == topic)
+                .map(|m| &m["value"])
+                .collect()
+        };
+        let got_ds = on("/bagtest/ds");
+        let want_ds: Vec<serde_json::Value> = (0..40)
+            .map(|i| serde_json::to_value(ds(i)).expect("json"))
+            .collect();
+        assert_eq!(got_ds.len(), 40, "{reader}");
+        for (g, w) in got_ds.iter().zip(&want_ds) {
+            assert_eq!(*g, w, "{reader}: DsState differs");
+        }
+        let got_img = on("/bagtest/image");
+        assert_eq!(got_img.len(), 10, "{reader}");
+        for (i, g) in got_img.iter().enumerate() {
+            assert_eq!(
+                **g,
+                serde_json::to_value(image(i as u32)).expect("json"),
+                "{reader}: image {i} differs"
+            );
+        }
+        let got_js = on("/bagtest/joint_states");
+        assert!(
+            got_js.len() as f64 >= 0.9 * sent_js as f64,
+            "{reader}: {} of {sent_js} joint states",
+            got_js.len()
+        );
+        assert!(
+            got_js
+                .iter()
+                .all(|m| m["name"].as_array().map(|a| a.len()) == Some(41)),
+            "{reader}"
+        );
+    }
+}
+
+#[test]
+fn play_reaches_an_rclpy_subscriber() {
+    let domain = 32;
+    let dir = tempfile::tempdir().expect("tempdir");
+    let bag = dir.path().join("play_bag");
+    let mut w = BagWriter::create(&bag).expect("create");
+    w.add_topic(
+        "/playtest/joint_states",
+        "sensor_msgs/msg/JointState",
+        cds_reach::bag::metadata::qos_entry(true, false, 10),
+    )
+    .expect("topic");
+    let t0 = 1_000_000_000_000u64;
+    for i in 0..30u64 {
+        let js = JointState {
+            header: Header::new(Time::now(), i.to_string()),
+            name: vec!["r_elbow".into()],
+            position: vec![i as f64 * 0.01],
+            ..Default::default()
+        };
+        w.write(
+            "/playtest/joint_states",
+            t0 + i * 20_000_000,
+            &to_raw(&js).expect("raw").0,
+        )
+        .expect("write");
+    }
+    w.finish().expect("finish");
+
+    let listener = Peer::spawn(
+        domain,
+        &[
+            "listen",
+            "/playtest/joint_states",
+            "sensor_msgs/msg/JointState",
+            "--duration",
+            "8",
+            "--qos",
+            "reliable",
+        ],
+    );
+    listener.wait_ready(Duration::from_secs(30));
+    let started = Instant::now();
+    let status = Command::new(env!("CARGO_BIN_EXE_cds_reach"))
+        .args(["bag", "play"])
+        .arg(&bag)
+        .args(["--clock", "50", "--wait", "2"])
+        .env("ROS_DOMAIN_ID", domain.to_string())
+        .status()
+        .expect("play");
+    assert!(status.success());
+    // 30 messages 20 ms apart take 0.58 s of bag time (plus the discovery wait).
+    assert!(
+        started.elapsed() >= Duration::from_millis(2500),
+        "played faster than recorded"
+    );
+    let r = listener.result(Duration::from_secs(30));
+    let seqs: Vec<u64> = r["seqs"]
+        .as_array()
+        .expect("seqs")
+        .iter()
+        .filter_map(|v| v.as_u64())
+        .collect();
+    assert_eq!(seqs, (0..30).collect::<Vec<_>>(), "{r}");
+}
+
+#[test]
+fn bad_bag_folders_are_refused_clearly() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    // Missing.
+    let e = BagReader::open(&dir.path().join("nope"))
+        .err()
+        .expect("missing is an error");
+    assert!(matches!(e, BagError::Missing(_)), "{e}");
+    // Not a bag.
+    let not_bag = dir.path().join("not_bag");
+    std::fs::create_dir(&not_bag).expect("mkdir");
+    std::fs::write(not_bag.join("readme.txt"), "hello").expect("write");
+    let e = BagReader::open(&not_bag).err().expect("not a bag");
+    assert!(matches!(e, BagError::NotRosbag2 { .. }), "{e}");
+    std::fs::write(not_bag.join("metadata.yaml"), "just: [text").expect("write");
+    assert!(matches!(
+        BagReader::open(&not_bag).err(),
+        Some(BagError::NotRosbag2 { .. })
+    ));
+
+    // Truncated: a good bag whose MCAP file lost its second half.
+    let bag = dir.path().join("good");
+    let mut w = BagWriter::create(&bag).expect("create");
+    w.add_topic(
+        "/t",
+        "sensor_msgs/msg/JointState",
+        cds_reach::bag::metadata::qos_entry(true, false, 10),
+    )
+    .expect("topic");
+    for i in 0..200u64 {
+        let js = JointState {
+            name: vec!["a".into()],
+            position: vec![i as f64],
+            ..Default::default()
+        };
+        w.write("/t", i, &to_raw(&js).expect("raw").0)
+            .expect("write");
+    }
+    w.finish().expect("finish");
+    assert_eq!(
+        BagReader::open(&bag)
+            .expect("opens")
+            .messages()
+            .expect("reads")
+            .len(),
+        200
+    );
+    let mcap = bag.join("good_0.mcap");
+    let bytes = std::fs::read(&mcap).expect("read");
+    std::fs::write(&mcap, &bytes[..bytes.len() / 2]).expect("truncate");
+    let e = BagReader::open(&bag).err().expect("truncated is an error");
+    assert!(matches!(e, BagError::Damaged { .. }), "{e}");
+    assert!(e.to_string().contains("good_0.mcap"), "{e}");
+
+    // Recording into an existing folder is refused and leaves it alone.
+    let e = BagWriter::create(&not_bag).err().expect("exists");
+    assert!(matches!(e, BagError::Exists(_)), "{e}");
+    assert_eq!(
+        std::fs::read_to_string(not_bag.join("readme.txt")).expect("still there"),
+        "hello"
+    );
+}
