@@ -23,6 +23,9 @@ enum Command {
     Bag(cli::bag::BagCommand),
     /// The main job: a smoke run of the suite against a real ROS 2 Jazzy peer.
     Demo(cli::demo::DemoArgs),
+    /// Transport probes for `cargo bench --bench transport`.
+    #[command(subcommand, hide = true)]
+    Probe(cli::probe::ProbeCommand),
 }
 
 fn main() {
@@ -30,6 +33,7 @@ fn main() {
     let result = match cli.command {
         Command::Bag(c) => cli::bag::run(c),
         Command::Demo(a) => cli::demo::run(a),
+        Command::Probe(c) => cli::probe::run(c),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

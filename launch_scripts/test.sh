@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# The README's test command: installs what is missing (launch_scripts/setup.sh), then
+# runs every test: unit tests, real DDS between processes, a real ROS 2 Jazzy rclpy peer,
+# bags read back by third-party readers.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+bash launch_scripts/setup.sh
+command -v cargo >/dev/null || { echo "cargo not found: install Rust (rustup)" >&2; exit 1; }
+# Tests that open DDS pick their own ROS_DOMAIN_ID; none inherits the caller's.
+unset ROS_DOMAIN_ID
+cargo build --all-targets --locked 2>&1 | tail -n 3
+cargo test --locked -- --test-threads=2
