@@ -39,8 +39,18 @@ struct Kind {
     rate: f64,
 }
 
-const JOINT_STATE: Kind = Kind { name: "JointState 100 Hz", rust: "joint-state", ros: "sensor_msgs/msg/JointState", rate: 100.0 };
-const IMAGE: Kind = Kind { name: "Image 320x240 30 Hz", rust: "image", ros: "sensor_msgs/msg/Image", rate: 30.0 };
+const JOINT_STATE: Kind = Kind {
+    name: "JointState 100 Hz",
+    rust: "joint-state",
+    ros: "sensor_msgs/msg/JointState",
+    rate: 100.0,
+};
+const IMAGE: Kind = Kind {
+    name: "Image 320x240 30 Hz",
+    rust: "image",
+    ros: "sensor_msgs/msg/Image",
+    rate: 30.0,
+};
 
 fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -55,20 +65,36 @@ fn spawn(end: End, role: &str, kind: Kind, qos: &str, secs: f64, domain: u16) ->
         }
         End::Rclpy | End::RclpyProfile => {
             let mut c = Command::new(repo().join(".venv/bin/python"));
-            c.arg(repo().join("tests/peers/rclpy_peer.py")).args([role, "/bench/probe", kind.ros, "--qos", qos]);
+            c.arg(repo().join("tests/peers/rclpy_peer.py")).args([
+                role,
+                "/bench/probe",
+                kind.ros,
+                "--qos",
+                qos,
+            ]);
             if end == End::RclpyProfile {
-                c.env("FASTRTPS_DEFAULT_PROFILES_FILE", repo().join("config/fastdds_large_messages.xml"));
+                c.env(
+                    "FASTRTPS_DEFAULT_PROFILES_FILE",
+                    repo().join("config/fastdds_large_messages.xml"),
+                );
             }
             c
         }
     };
-    cmd.args(["--duration", &format!("{secs}"), "--rate", &format!("{}", kind.rate), "--warmup", "2"])
-        .env("ROS_DOMAIN_ID", domain.to_string())
-        .env("RUST_LOG", "off")
-        .stdout(Stdio::piped())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("spawn probe")
+    cmd.args([
+        "--duration",
+        &format!("{secs}"),
+        "--rate",
+        &format!("{}", kind.rate),
+        "--warmup",
+        "2",
+    ])
+    .env("ROS_DOMAIN_ID", domain.to_string())
+    .env("RUST_LOG", "off")
+    .stdout(Stdio::piped())
+    .stderr(Stdio::null())
+    .spawn()
+    .expect("spawn probe")
 }
 
 fn result(child: Child) -> serde_json::Value {
@@ -102,20 +128,38 @@ fn run_pair(talker: End, listener: End, kind: Kind, qos: &str, secs: f64, domain
     let t = spawn(talker, "talk", kind, qos, secs, domain);
     let sent = result(t)["sent"].as_u64().unwrap_or(0);
     let r = result(l);
-    let mut lat: Vec<f64> = r["latency_ms"].as_array().map(|a| a.iter().filter_map(|v| v.as_f64()).collect()).unwrap_or_default();
+    let mut lat: Vec<f64> = r["latency_ms"]
+        .as_array()
+        .map(|a| a.iter().filter_map(|v| v.as_f64()).collect())
+        .unwrap_or_default();
     let received = lat.len() as u64;
     // Drop the first 10 % (discovery, page faults).
     let skip = lat.len() / 10;
     lat.drain(..skip);
     lat.sort_by(|a, b| a.total_cmp(b));
-    Row { sent, received, p50: percentile(&lat, 0.5), p99: percentile(&lat, 0.99), max: lat.last().copied().unwrap_or(f64::NAN) }
+    Row {
+        sent,
+        received,
+        p50: percentile(&lat, 0.5),
+        p99: percentile(&lat, 0.99),
+        max: lat.last().copied().unwrap_or(f64::NAN),
+    }
 }
 
 fn cpu_seconds(pid: u32) -> f64 {
     let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).unwrap_or_default();
-    let fields: Vec<&str> = stat.rsplit_once(')').map(|(_, r)| r.split_whitespace().collect()).unwrap_or_default();
-    let ticks: f64 = fields.get(11).and_then(|s| s.parse::<f64>().ok()).unwrap_or(0.0)
-        + fields.get(12).and_then(|s| s.parse::<f64>().ok()).unwrap_or(0.0);
+    let fields: Vec<&str> = stat
+        .rsplit_once(')')
+        .map(|(_, r)| r.split_whitespace().collect())
+        .unwrap_or_default();
+    let ticks: f64 = fields
+        .get(11)
+        .and_then(|s| s.parse::<f64>().ok())
+        .unwrap_or(0.0)
+        + fields
+            .get(12)
+            .and_then(|s| s.parse::<f64>().ok())
+            .unwrap_or(0.0);
     ticks / 100.0
 }
 
@@ -123,7 +167,10 @@ fn main() {
     if std::env::args().any(|a| a == "--list") {
         return;
     }
-    let secs: f64 = std::env::var("SECONDS_PER_RUN").ok().and_then(|s| s.parse().ok()).unwrap_or(8.0);
+    let secs: f64 = std::env::var("SECONDS_PER_RUN")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(8.0);
     let mut domain = 150u16;
     println!("loopback, {secs} s per run, first 10 % dropped; latency = receive wall time - header stamp");
     println!("| message | QoS | path | sent | received | loss | p50 ms | p99 ms | max ms |");
@@ -135,7 +182,11 @@ fn main() {
         (End::Rust, End::RclpyProfile),
         (End::Rclpy, End::Rust),
     ];
-    for (kind, qos) in [(JOINT_STATE, "sensor"), (IMAGE, "sensor"), (IMAGE, "reliable")] {
+    for (kind, qos) in [
+        (JOINT_STATE, "sensor"),
+        (IMAGE, "sensor"),
+        (IMAGE, "reliable"),
+    ] {
         for (t, l) in paths {
             domain += 1;
             let r = run_pair(t, l, kind, qos, secs, domain);
@@ -155,10 +206,15 @@ fn main() {
     }
 
     // Recording overhead: Rust → Rust joint states and images with a recorder beside them.
-    println!("\nbag record beside Rust → Rust traffic (JointState 100 Hz + Image 30 Hz, sensor QoS):");
+    println!(
+        "\nbag record beside Rust → Rust traffic (JointState 100 Hz + Image 30 Hz, sensor QoS):"
+    );
     for with_recorder in [false, true] {
         domain += 1;
-        let dir = std::env::temp_dir().join(format!("cds_reach_bench_bag_{}_{domain}", std::process::id()));
+        let dir = std::env::temp_dir().join(format!(
+            "cds_reach_bench_bag_{}_{domain}",
+            std::process::id()
+        ));
         let recorder = with_recorder.then(|| {
             Command::new(env!("CARGO_BIN_EXE_cds_reach"))
                 .args(["bag", "record", "-e", "^/bench/", "-o"])
@@ -171,20 +227,49 @@ fn main() {
                 .spawn()
                 .expect("recorder")
         });
-        let js_l = spawn(End::Rust, "listen", JOINT_STATE, "sensor", secs + 5.0, domain);
+        let js_l = spawn(
+            End::Rust,
+            "listen",
+            JOINT_STATE,
+            "sensor",
+            secs + 5.0,
+            domain,
+        );
         let img_l = {
             let mut c = Command::new(env!("CARGO_BIN_EXE_cds_reach"));
-            c.args(["probe", "listen", "/bench/image", "image", "--qos", "sensor", "--duration", &format!("{}", secs + 5.0)])
-                .env("ROS_DOMAIN_ID", domain.to_string())
-                .env("RUST_LOG", "off")
-                .stdout(Stdio::piped())
-                .stderr(Stdio::null());
+            c.args([
+                "probe",
+                "listen",
+                "/bench/image",
+                "image",
+                "--qos",
+                "sensor",
+                "--duration",
+                &format!("{}", secs + 5.0),
+            ])
+            .env("ROS_DOMAIN_ID", domain.to_string())
+            .env("RUST_LOG", "off")
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null());
             c.spawn().expect("image listener")
         };
         std::thread::sleep(Duration::from_millis(500));
         let js_t = spawn(End::Rust, "talk", JOINT_STATE, "sensor", secs, domain);
         let img_t = Command::new(env!("CARGO_BIN_EXE_cds_reach"))
-            .args(["probe", "talk", "/bench/image", "image", "--qos", "sensor", "--rate", "30", "--warmup", "2", "--duration", &format!("{secs}")])
+            .args([
+                "probe",
+                "talk",
+                "/bench/image",
+                "image",
+                "--qos",
+                "sensor",
+                "--rate",
+                "30",
+                "--warmup",
+                "2",
+                "--duration",
+                &format!("{secs}"),
+            ])
             .env("ROS_DOMAIN_ID", domain.to_string())
             .env("RUST_LOG", "off")
             .stdout(Stdio::piped())
@@ -197,7 +282,10 @@ fn main() {
         let js_sent = result(js_t)["sent"].as_u64().unwrap_or(0);
         let img_sent = result(img_t)["sent"].as_u64().unwrap_or(0);
         let stats = |v: serde_json::Value| {
-            let mut lat: Vec<f64> = v["latency_ms"].as_array().map(|a| a.iter().filter_map(|x| x.as_f64()).collect()).unwrap_or_default();
+            let mut lat: Vec<f64> = v["latency_ms"]
+                .as_array()
+                .map(|a| a.iter().filter_map(|x| x.as_f64()).collect())
+                .unwrap_or_default();
             let n = lat.len();
             lat.drain(..n / 10);
             lat.sort_by(|a, b| a.total_cmp(b));
@@ -207,7 +295,9 @@ fn main() {
         let (img_n, img_p50, img_p99) = stats(result(img_l));
         let recorded = recorder.map(|c| {
             let _ = c.wait_with_output();
-            cds_reach::bag::BagReader::open(&dir).map(|b| b.metadata.message_count).unwrap_or(0)
+            cds_reach::bag::BagReader::open(&dir)
+                .map(|b| b.metadata.message_count)
+                .unwrap_or(0)
         });
         println!(
             "  recorder {}: joint states {js_n}/{js_sent} p50 {js_p50:.2} p99 {js_p99:.2} ms; images {img_n}/{img_sent} p50 {img_p50:.2} p99 {img_p99:.2} ms{}",

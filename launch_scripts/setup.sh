@@ -61,6 +61,7 @@ if [ -f msgs/package.xml ]; then
   say "building cds_reach_msgs for rclpy"
   build="$root/target/msgs_build"
   rm -rf "$build"
+  mkdir -p "$root/target"
   export CMAKE_PREFIX_PATH="$venv" AMENT_PREFIX_PATH="$venv"
   PATH="$venv/bin:$PATH" cmake -S msgs -B "$build" -DCMAKE_INSTALL_PREFIX="$venv" \
       -DPython3_EXECUTABLE="$venv/bin/python" -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF >"$build.log" 2>&1 \

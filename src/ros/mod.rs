@@ -3,6 +3,7 @@
 
 pub mod clock;
 pub mod domain;
+pub mod inbox;
 pub mod param_yaml;
 pub mod params;
 pub mod qos;
@@ -13,6 +14,7 @@ pub mod shell;
 pub mod shutdown;
 pub mod watchdog;
 
+pub use inbox::Inbox;
 pub use params::{ParamSpec, ParamType};
 pub use qos::QosPreset;
 pub use ros_args::RosArgs;

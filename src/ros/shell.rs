@@ -267,6 +267,20 @@ impl NodeShell {
             })
     }
 
+    /// An [`Inbox`](super::inbox::Inbox) on `topic`: a subscription that logs and skips
+    /// messages of the wrong type or size.
+    pub fn inbox<M: RosMessage>(
+        &mut self,
+        topic: &str,
+        qos: QosPreset,
+    ) -> Result<super::inbox::Inbox<M>, ShellError> {
+        let resolved = self.resolve_topic(topic);
+        Ok(super::inbox::Inbox::new(
+            self.subscription(topic, qos)?,
+            resolved,
+        ))
+    }
+
     /// The current value of a declared parameter (defaults to its declaration).
     pub fn param(&self, name: &str) -> ParameterValue {
         self.node

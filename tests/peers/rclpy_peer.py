@@ -195,8 +195,13 @@ def mode_listen(node, args):
     cls = msg_class(args.type)
     lat = []
     seqs = []
+    texts = []
+    count = [0]
 
     def cb(msg):
+        count[0] += 1
+        if hasattr(msg, 'msg') and hasattr(msg, 'level'):
+            texts.append(msg.msg)
         l = stamp_latency_ms(node, msg)
         if l is not None:
             lat.append(l)
@@ -207,7 +212,7 @@ def mode_listen(node, args):
     end = time.time() + args.duration
     while time.time() < end:
         rclpy.spin_once(node, timeout_sec=0.01)
-    emit({'result': {'received': len(lat), 'latency_ms': lat, 'seqs': seqs}})
+    emit({'result': {'received': len(lat), 'count': count[0], 'latency_ms': lat, 'seqs': seqs, 'texts': texts}})
 
 
 def mode_talk(node, args):
