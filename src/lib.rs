@@ -6,10 +6,12 @@
 //! - [`ros`]: the thin node shell: `--ros-args`, parameters, QoS presets, sim time, rosout, watchdog.
 //! - [`bag`]: rosbag2 (MCAP) recording, reading and playback.
 //! - [`cli`]: the `cds_reach` user commands.
+//! - [`kin`]: iCub kinematics from `urdf/icub.urdf`: chains, FK, Jacobians, palm IK, gaze.
 //! - [`paths`]: where the checkout's config, models and venv are.
 
 pub mod bag;
 pub mod cli;
+pub mod kin;
 pub mod msgs;
 pub mod paths;
 pub mod ros;

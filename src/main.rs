@@ -1,6 +1,8 @@
 //! `cds_reach`: the user commands of the suite (bags now; train, ds, kin, plan … as
 //! their issues land).
 
+use std::io::Write;
+
 use clap::{Parser, Subcommand};
 
 use cds_reach::cli;
@@ -21,6 +23,8 @@ enum Command {
     /// rosbag2 bags: record, info, play.
     #[command(subcommand)]
     Bag(cli::bag::BagCommand),
+    /// iCub kinematics: forward and inverse, JSON output.
+    Kin(cli::kin::KinArgs),
     /// The main job: a smoke run of the suite against a real ROS 2 Jazzy peer.
     Demo(cli::demo::DemoArgs),
     /// Transport probes for `cargo bench --bench transport`.
@@ -33,6 +37,10 @@ fn main() {
     let result = match cli.command {
         Command::Bag(c) => cli::bag::run(c),
         Command::Demo(a) => cli::demo::run(a),
+        Command::Kin(a) => cli::kin::run(&a).map(|json| {
+            // A closed pipe (`| head`) is not an error worth a panic.
+            let _ = writeln!(std::io::stdout(), "{json}");
+        }),
         Command::Probe(c) => cli::probe::run(c),
     };
     if let Err(e) = result {

@@ -2,4 +2,5 @@
 
 pub mod bag;
 pub mod demo;
+pub mod kin;
 pub mod probe;

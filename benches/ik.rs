@@ -1,0 +1,56 @@
+//! IK timing: palm position over torso + right arm (10 DoF) with the rest posture, on
+//! reachable targets (FK of random configurations), from the rest posture.
+use cds_reach::kin::{Icub, IkSettings, IkSolver};
+use criterion::{criterion_group, criterion_main, Criterion};
+use nalgebra::{Point3, SVector};
+use rand::{Rng, SeedableRng};
+
+fn bench_ik(c: &mut Criterion) {
+    let icub = Icub::load_default().expect("urdf/icub.urdf");
+    let chain = icub.chain("right_arm").expect("right_arm");
+    let solver = IkSolver::new(
+        icub.right_reach_chain().expect("chain"),
+        IkSettings::default(),
+    );
+    let rest = cds_reach::cli::kin::default_rest();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(42);
+    // workspace of the reaching task: random postures near the rest (±0.5 rad)
+    let targets: Vec<Point3<f64>> = (0..64)
+        .map(|_| {
+            let q: Vec<f64> = chain
+                .active
+                .iter()
+                .zip(rest.iter())
+                .map(|(a, r)| (r + rng.random_range(-0.5..0.5)).clamp(a.lower, a.upper))
+                .collect();
+            Point3::from(chain.fk(&q).expect("fk").translation.vector)
+        })
+        .collect();
+    let mut k = 0;
+    c.bench_function("ik_palm_position_10dof_workspace", |b| {
+        b.iter(|| {
+            k = (k + 1) % targets.len();
+            std::hint::black_box(solver.solve(&targets[k], &rest, &rest))
+        })
+    });
+    let wide: Vec<Point3<f64>> = (0..64)
+        .map(|_| {
+            let q: Vec<f64> = chain
+                .active
+                .iter()
+                .map(|a| rng.random_range(a.lower..=a.upper))
+                .collect();
+            Point3::from(chain.fk(&q).expect("fk").translation.vector)
+        })
+        .collect();
+    c.bench_function("ik_palm_position_10dof_full_range", |b| {
+        b.iter(|| {
+            k = (k + 1) % wide.len();
+            std::hint::black_box(solver.solve(&wide[k], &rest, &rest))
+        })
+    });
+    let _ = SVector::<f64, 3>::zeros();
+}
+
+criterion_group!(benches, bench_ik);
+criterion_main!(benches);
