@@ -13,6 +13,8 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/ObstacleTag.msg"
   "msg/ObstacleTags.msg"
   "msg/TaskSegment.msg"
+  "msg/SimGroundTruth.msg"
+  "msg/Perturbation.msg"
   DEPENDENCIES std_msgs geometry_msgs
 )
 

@@ -7,6 +7,7 @@
 //! - [`bag`]: rosbag2 (MCAP) recording, reading and playback.
 //! - [`cli`]: the `cds_reach` user commands.
 //! - [`kin`]: iCub kinematics from `urdf/icub.urdf`: chains, FK, Jacobians, palm IK, gaze.
+//! - [`sim`]: the MuJoCo iCub: scenes, model from the URDF, physics, ray-cast cameras, ground truth.
 //! - [`paths`]: where the checkout's config, models and venv are.
 
 pub mod bag;
@@ -15,3 +16,4 @@ pub mod kin;
 pub mod msgs;
 pub mod paths;
 pub mod ros;
+pub mod sim;

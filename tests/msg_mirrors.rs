@@ -141,6 +141,8 @@ fn mirrors_match_msg_definitions() {
     check::<msgs::cds_reach_msgs::ObstacleTag>(&mut errors);
     check::<msgs::cds_reach_msgs::ObstacleTags>(&mut errors);
     check::<msgs::cds_reach_msgs::TaskSegment>(&mut errors);
+    check::<msgs::cds_reach_msgs::SimGroundTruth>(&mut errors);
+    check::<msgs::cds_reach_msgs::Perturbation>(&mut errors);
     assert!(errors.is_empty(), "mirrors drifted:\n{}", errors.join("\n"));
 }
 

@@ -107,3 +107,29 @@ super::ros_message!(ObjectEstimates, "cds_reach_msgs", "ObjectEstimates");
 super::ros_message!(ObstacleTag, "cds_reach_msgs", "ObstacleTag");
 super::ros_message!(ObstacleTags, "cds_reach_msgs", "ObstacleTags");
 super::ros_message!(TaskSegment, "cds_reach_msgs", "TaskSegment");
+
+/// `cds_reach_msgs/msg/SimGroundTruth`: the simulator's truth, for tests and reports only.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct SimGroundTruth {
+    pub header: Header,
+    pub object_names: Vec<String>,
+    pub object_poses: Vec<super::geometry_msgs::Pose>,
+    pub palm_pose: super::geometry_msgs::Pose,
+    pub contacts: Vec<String>,
+    pub target_grasped: bool,
+    pub target_upright: bool,
+    pub obstacle_touched: bool,
+    pub obstacle_contact_steps: u32,
+    pub perturbations: u32,
+}
+
+/// `cds_reach_msgs/msg/Perturbation`: move a scene object at once.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Perturbation {
+    pub header: Header,
+    pub object: String,
+    pub displacement: super::geometry_msgs::Vector3,
+}
+
+super::ros_message!(SimGroundTruth, "cds_reach_msgs", "SimGroundTruth");
+super::ros_message!(Perturbation, "cds_reach_msgs", "Perturbation");

@@ -1,0 +1,17 @@
+# What the simulator knows and the controller must not use: for tests and reports only.
+std_msgs/Header header
+# Scene objects by name, their poses in the root frame.
+string[] object_names
+geometry_msgs/Pose[] object_poses
+# The right palm frame (r_hand) in the root frame.
+geometry_msgs/Pose palm_pose
+# Current contacts as "body_a|body_b" pairs (robot and scene bodies).
+string[] contacts
+# Grasp truth: thumb and at least one opposing finger on the target, target upright.
+bool target_grasped
+bool target_upright
+# Any contact of hand or arm with an obstacle since the start (and the count of steps with one).
+bool obstacle_touched
+uint32 obstacle_contact_steps
+# Perturbations that have happened so far.
+uint32 perturbations

@@ -1,0 +1,14 @@
+//! The simulated iCub (MuJoCo 3.17 through mujoco-rs): the scene description, the model
+//! built from `urdf/icub.urdf` plus the scene, the physics core and its cameras. The ROS
+//! shell around it is `src/bin/icub_sim.rs`.
+
+pub mod error;
+pub mod grasp;
+pub mod model_builder;
+pub mod raycast_camera;
+pub mod scene;
+pub mod sim_core;
+
+pub use error::SimError;
+pub use scene::Scene;
+pub use sim_core::{Eye, IcubSim, SimConfig};

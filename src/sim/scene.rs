@@ -1,0 +1,290 @@
+//! Scene files (`config/scenes/*.yaml`): the table, the objects in distinct saturated
+//! colours, the robot's initial posture and the perturbation (seed 002 §4.2).
+//!
+//! ```yaml
+//! table: { center: [-0.30, 0.0, -0.16], half_size: [0.20, 0.35, 0.01], rgba: [0.55, 0.45, 0.35, 1] }
+//! objects:
+//!   - { name: target, role: target, shape: wine_glass, xy: [-0.28, 0.05], rgba: [0.9, 0.1, 0.1, 1] }
+//!   - { name: obstacle, role: obstacle, shape: champagne_glass, xy: [-0.28, 0.15], rgba: [0.1, 0.2, 0.95, 1] }
+//! posture: { r_shoulder_pitch: -0.5, r_elbow: 0.9 }
+//! perturbation: { object: target, trigger_distance: [0.09, 0.15], displacement: [0.0, -0.05, 0.0], seed: 7 }
+//! random_target: { center: [-0.28, 0.05, 0.0], side: 0.15, seed: 3 }
+//! ```
+//! Positions are in the root frame (x backward, y right, z up); objects stand on the table.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use rand::{Rng, SeedableRng};
+use serde::Deserialize;
+
+use super::error::SimError;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Role {
+    Target,
+    Obstacle,
+    Other,
+}
+
+/// Object shapes at iCub scale (half the human study's glasses).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Shape {
+    /// Foot, stem and a round bowl: ~11 cm tall, bowl radius 3 cm.
+    WineGlass,
+    /// Foot, stem and a narrow flute: ~12 cm tall, flute radius 2 cm.
+    ChampagneGlass,
+    /// A plain cylinder of radius 2.5 cm and height 10 cm.
+    Cylinder,
+}
+
+impl Shape {
+    /// Height of the object above the table [m].
+    pub fn height(self) -> f64 {
+        match self {
+            Shape::WineGlass => 0.11,
+            Shape::ChampagneGlass => 0.12,
+            Shape::Cylinder => 0.10,
+        }
+    }
+    /// Largest radius [m] (for the planner's cylinder and vision's size cue).
+    pub fn radius(self) -> f64 {
+        match self {
+            Shape::WineGlass => 0.03,
+            Shape::ChampagneGlass => 0.02,
+            Shape::Cylinder => 0.025,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Table {
+    pub center: [f64; 3],
+    pub half_size: [f64; 3],
+    #[serde(default = "default_table_rgba")]
+    pub rgba: [f64; 4],
+}
+
+fn default_table_rgba() -> [f64; 4] {
+    [0.55, 0.45, 0.35, 1.0]
+}
+
+impl Table {
+    pub fn top_z(&self) -> f64 {
+        self.center[2] + self.half_size[2]
+    }
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SceneObject {
+    pub name: String,
+    pub role: Role,
+    pub shape: Shape,
+    /// Position of the object's axis on the table, root frame [m].
+    pub xy: [f64; 2],
+    pub rgba: [f64; 4],
+    #[serde(default = "default_mass")]
+    pub mass: f64,
+}
+
+fn default_mass() -> f64 {
+    0.05
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PerturbationSpec {
+    pub object: String,
+    /// The palm–object distance that triggers the jump is drawn uniformly from this range [m].
+    #[serde(default = "default_trigger")]
+    pub trigger_distance: [f64; 2],
+    pub displacement: [f64; 3],
+    #[serde(default)]
+    pub seed: u64,
+}
+
+fn default_trigger() -> [f64; 2] {
+    [0.09, 0.15]
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RandomTarget {
+    /// Centre of the cube [m]; only x and y are used (the target stands on the table).
+    pub center: [f64; 3],
+    /// Side of the cube [m] (seed 002 §4.2: 15 cm).
+    #[serde(default = "default_side")]
+    pub side: f64,
+    #[serde(default)]
+    pub seed: u64,
+}
+
+fn default_side() -> f64 {
+    0.15
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    #[serde(default)]
+    pub name: String,
+    pub table: Table,
+    pub objects: Vec<SceneObject>,
+    #[serde(default)]
+    pub posture: BTreeMap<String, f64>,
+    #[serde(default)]
+    pub perturbation: Option<PerturbationSpec>,
+    #[serde(default)]
+    pub random_target: Option<RandomTarget>,
+    /// The file it was read from (for errors).
+    #[serde(skip)]
+    pub file: PathBuf,
+}
+
+impl Scene {
+    /// Reads and checks a scene file; a random target is placed with its seed.
+    pub fn load(file: &Path) -> Result<Scene, SimError> {
+        let text = std::fs::read_to_string(file).map_err(|source| SimError::SceneIo {
+            file: file.to_path_buf(),
+            source,
+        })?;
+        Scene::parse(&text, file)
+    }
+
+    pub fn parse(text: &str, file: &Path) -> Result<Scene, SimError> {
+        let bad = |reason: String| SimError::Scene {
+            file: file.to_path_buf(),
+            reason,
+        };
+        let mut scene: Scene = serde_yaml::from_str(text).map_err(|e| bad(e.to_string()))?;
+        scene.file = file.to_path_buf();
+        if scene.name.is_empty() {
+            scene.name = file
+                .file_stem()
+                .and_then(|s| s.to_str())
+                .unwrap_or("scene")
+                .to_string();
+        }
+        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        if !finite(&scene.table.center)
+            || !finite(&scene.table.half_size)
+            || scene.table.half_size.iter().any(|h| *h <= 0.0)
+        {
+            return Err(bad(
+                "table: center must be finite and half_size positive".into()
+            ));
+        }
+        let mut names = std::collections::BTreeSet::new();
+        for (i, o) in scene.objects.iter().enumerate() {
+            if o.name.is_empty() || !names.insert(o.name.clone()) {
+                return Err(bad(format!(
+                    "objects[{i}]: name `{}` is empty or repeated",
+                    o.name
+                )));
+            }
+            if !finite(&o.xy) || !finite(&o.rgba) || !(o.mass.is_finite() && o.mass > 0.0) {
+                return Err(bad(format!(
+                    "objects[{i}] ({}): xy, rgba and mass must be finite, mass > 0",
+                    o.name
+                )));
+            }
+        }
+        if let Some(p) = &scene.perturbation {
+            if !names.contains(&p.object) {
+                return Err(bad(format!(
+                    "perturbation.object: no object `{}`",
+                    p.object
+                )));
+            }
+            let [lo, hi] = p.trigger_distance;
+            if !(lo.is_finite() && hi.is_finite() && 0.0 <= lo && lo <= hi)
+                || !finite(&p.displacement)
+            {
+                return Err(bad(
+                    "perturbation: trigger_distance must be [lo, hi] with 0 <= lo <= hi".into(),
+                ));
+            }
+        }
+        if let Some(r) = scene.random_target.clone() {
+            let Some(target) = scene.objects.iter_mut().find(|o| o.role == Role::Target) else {
+                return Err(bad(
+                    "random_target: the scene has no object with role target".into(),
+                ));
+            };
+            if !(r.side.is_finite() && r.side > 0.0) || !finite(&r.center) {
+                return Err(bad(
+                    "random_target: side must be > 0 and center finite".into()
+                ));
+            }
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(r.seed);
+            let h = r.side / 2.0;
+            target.xy = [
+                r.center[0] + rng.random_range(-h..=h),
+                r.center[1] + rng.random_range(-h..=h),
+            ];
+        }
+        Ok(scene)
+    }
+
+    /// The default scene shipped in `config/scenes/default.yaml`.
+    pub fn default_file() -> PathBuf {
+        crate::paths::config_dir()
+            .join("scenes")
+            .join("default.yaml")
+    }
+
+    pub fn object(&self, name: &str) -> Option<&SceneObject> {
+        self.objects.iter().find(|o| o.name == name)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const OK: &str = "table: { center: [-0.3, 0, -0.16], half_size: [0.2, 0.35, 0.01] }\nobjects:\n  - { name: target, role: target, shape: wine_glass, xy: [-0.28, 0.05], rgba: [1, 0, 0, 1] }\n";
+
+    #[test]
+    fn parses_and_names_errors() {
+        let s = Scene::parse(OK, Path::new("s.yaml")).unwrap();
+        assert_eq!(s.objects[0].shape, Shape::WineGlass);
+        assert!((s.table.top_z() + 0.15).abs() < 1e-12);
+        let e = Scene::parse(
+            "table: {center: [0,0,0]}\nobjects: []\n",
+            Path::new("bad.yaml"),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("bad.yaml") && e.contains("half_size"), "{e}");
+        let e = Scene::parse(
+            &format!("{OK}perturbation: {{ object: nope, displacement: [0, 0, 0] }}\n"),
+            Path::new("p.yaml"),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("nope"), "{e}");
+        let e = Scene::parse(&OK.replace("wine_glass", "teapot"), Path::new("t.yaml"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("teapot"), "{e}");
+    }
+
+    #[test]
+    fn random_target_is_seeded_and_inside_the_cube() {
+        let text =
+            format!("{OK}random_target: {{ center: [-0.28, 0.05, 0], side: 0.15, seed: 4 }}\n");
+        let a = Scene::parse(&text, Path::new("r.yaml")).unwrap();
+        let b = Scene::parse(&text, Path::new("r.yaml")).unwrap();
+        assert_eq!(a.objects[0].xy, b.objects[0].xy);
+        assert!(
+            (a.objects[0].xy[0] + 0.28).abs() <= 0.075
+                && (a.objects[0].xy[1] - 0.05).abs() <= 0.075
+        );
+        let c = Scene::parse(&text.replace("seed: 4", "seed: 5"), Path::new("r.yaml")).unwrap();
+        assert_ne!(a.objects[0].xy, c.objects[0].xy);
+    }
+}

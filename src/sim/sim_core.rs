@@ -1,0 +1,482 @@
+//! The simulator core: physics, position servos, joint states, cameras, ground truth
+//! and perturbations. Pure (no ROS): `src/bin/icub_sim.rs` wraps it.
+
+use std::collections::HashMap;
+use std::path::Path;
+use std::sync::Arc;
+
+use mujoco_rs::prelude::*;
+use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
+use rand::{Rng, SeedableRng};
+
+use super::error::SimError;
+use super::grasp::{self, HandPart};
+use super::model_builder::{self, SCENE_GROUP};
+use super::raycast_camera::{PinholeIntrinsics, RaycastCamera};
+use super::scene::{Role, Scene};
+use crate::kin::joint_names as names;
+use crate::msgs::cds_reach_msgs::SimGroundTruth;
+use crate::msgs::geometry_msgs::Pose;
+use crate::msgs::sensor_msgs::JointState;
+use crate::msgs::std_msgs::Header;
+
+/// Simulator settings (ROS parameters of `icub_sim`).
+#[derive(Debug, Clone)]
+pub struct SimConfig {
+    pub timestep: f64,
+    pub image_width: u32,
+    pub image_height: u32,
+    pub fovy_deg: f64,
+}
+
+impl Default for SimConfig {
+    fn default() -> Self {
+        SimConfig {
+            timestep: 0.001,
+            image_width: 320,
+            image_height: 240,
+            fovy_deg: 50.0,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Eye {
+    Left,
+    Right,
+}
+
+#[derive(Debug, Clone)]
+struct ActuatedJoint {
+    name: &'static str,
+    qpos: usize,
+    dof: usize,
+    actuator: usize,
+    range: [f64; 2],
+}
+
+#[derive(Debug, Clone)]
+struct ObjectIds {
+    name: String,
+    role: Role,
+    body: usize,
+    qpos: usize,
+}
+
+#[derive(Debug, Clone)]
+struct ScenePerturbation {
+    object: usize,
+    trigger_distance: f64,
+    displacement: Vector3<f64>,
+    fired: bool,
+}
+
+/// The simulated iCub and its scene.
+pub struct IcubSim {
+    data: MjData<Arc<MjModel>>,
+    joints: Vec<ActuatedJoint>,
+    joint_index: HashMap<&'static str, usize>,
+    /// Commanded eye version / vergence (the head port's virtual joints) [rad].
+    eyes_version: f64,
+    eyes_vergence: f64,
+    objects: Vec<ObjectIds>,
+    body_names: Vec<String>,
+    robot_body: Vec<bool>,
+    palm_body: usize,
+    cameras: [usize; 2],
+    cams: [RaycastCamera; 2],
+    perturbation: Option<ScenePerturbation>,
+    perturbations: u32,
+    obstacle_contact_steps: u32,
+}
+
+impl IcubSim {
+    /// Builds the model from the URDF and the scene and puts the robot in the scene's posture.
+    pub fn new(urdf: &Path, scene: &Scene, config: &SimConfig) -> Result<Self, SimError> {
+        let model = Arc::new(model_builder::build_model(
+            urdf,
+            scene,
+            config.fovy_deg,
+            config.timestep,
+        )?);
+        let id = |ty: MjtObjBase, name: &str| model.name_to_id(ty, name);
+        let mut joints = Vec::new();
+        for name in model_builder::actuated_joints() {
+            let j = id(MjtObjBase::mjOBJ_JOINT, name)
+                .ok_or_else(|| SimError::Model(format!("no joint {name}")))?;
+            let a = id(MjtObjBase::mjOBJ_ACTUATOR, name)
+                .ok_or_else(|| SimError::Model(format!("no actuator {name}")))?;
+            joints.push(ActuatedJoint {
+                name,
+                qpos: model.jnt_qposadr()[j] as usize,
+                dof: model.jnt_dofadr()[j] as usize,
+                actuator: a,
+                range: model.jnt_range()[j],
+            });
+        }
+        let joint_index = joints
+            .iter()
+            .enumerate()
+            .map(|(i, j)| (j.name, i))
+            .collect();
+        let nbody = model.ffi().nbody as usize;
+        let body_names: Vec<String> = (0..nbody)
+            .map(|b| {
+                model
+                    .id_to_name(MjtObjBase::mjOBJ_BODY, b)
+                    .unwrap_or("")
+                    .to_string()
+            })
+            .collect();
+        let mut objects = Vec::new();
+        for o in &scene.objects {
+            let body = id(MjtObjBase::mjOBJ_BODY, &o.name)
+                .ok_or_else(|| SimError::Model(format!("no body {}", o.name)))?;
+            let jnt = id(MjtObjBase::mjOBJ_JOINT, &format!("{}_free", o.name))
+                .ok_or_else(|| SimError::Model(format!("no free joint for {}", o.name)))?;
+            objects.push(ObjectIds {
+                name: o.name.clone(),
+                role: o.role,
+                body,
+                qpos: model.jnt_qposadr()[jnt] as usize,
+            });
+        }
+        let scene_body: Vec<bool> = body_names
+            .iter()
+            .map(|n| n == "world" || n == "table" || scene.object(n).is_some())
+            .collect();
+        let robot_body = scene_body.iter().map(|s| !s).collect();
+        let palm_body = id(MjtObjBase::mjOBJ_BODY, names::RIGHT_PALM)
+            .ok_or_else(|| SimError::Model("no palm body".into()))?;
+        let cameras = [
+            id(MjtObjBase::mjOBJ_CAMERA, model_builder::LEFT_CAMERA)
+                .ok_or_else(|| SimError::Model("no left camera".into()))?,
+            id(MjtObjBase::mjOBJ_CAMERA, model_builder::RIGHT_CAMERA)
+                .ok_or_else(|| SimError::Model("no right camera".into()))?,
+        ];
+        let intrinsics =
+            PinholeIntrinsics::from_fovy(config.image_width, config.image_height, config.fovy_deg);
+        let mut mask = [0u8; 6];
+        mask[0] = 1;
+        mask[SCENE_GROUP as usize] = 1;
+        let perturbation = match &scene.perturbation {
+            Some(p) => {
+                let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(p.seed);
+                let [lo, hi] = p.trigger_distance;
+                let d = if hi > lo {
+                    rng.random_range(lo..hi)
+                } else {
+                    lo
+                };
+                let object = objects.iter().position(|o| o.name == p.object).unwrap_or(0);
+                Some(ScenePerturbation {
+                    object,
+                    trigger_distance: d,
+                    displacement: Vector3::from(p.displacement),
+                    fired: false,
+                })
+            }
+            None => None,
+        };
+        let data = MjData::new(model.clone());
+        let mut sim = IcubSim {
+            data,
+            joints,
+            joint_index,
+            eyes_version: 0.0,
+            eyes_vergence: 0.0,
+            objects,
+            body_names,
+            robot_body,
+            palm_body,
+            cameras,
+            cams: [
+                RaycastCamera::new(intrinsics, mask),
+                RaycastCamera::new(intrinsics, mask),
+            ],
+            perturbation,
+            perturbations: 0,
+            obstacle_contact_steps: 0,
+        };
+        for (name, q) in &scene.posture {
+            sim.command(name, *q).map_err(|e| SimError::Scene {
+                file: scene.file.clone(),
+                reason: format!("posture: {e}"),
+            })?;
+        }
+        // Start in the commanded posture, at rest.
+        for j in &sim.joints {
+            let target = sim.data.ctrl()[j.actuator];
+            sim.data.qpos_mut()[j.qpos] = target;
+        }
+        sim.data.forward();
+        Ok(sim)
+    }
+
+    /// The joint names a command may use: the actuated joints and the head port's
+    /// `eyes_version` / `eyes_vergence`.
+    pub fn commandable_joints(&self) -> Vec<&'static str> {
+        let mut v: Vec<&'static str> = self.joints.iter().map(|j| j.name).collect();
+        v.extend(["eyes_version", "eyes_vergence"]);
+        v
+    }
+
+    /// Sets the position target of one joint, clamped to its limits; returns the value used.
+    pub fn command(&mut self, name: &str, position: f64) -> Result<f64, SimError> {
+        if !position.is_finite() {
+            return Err(SimError::NotFinite {
+                joint: name.to_string(),
+                value: position,
+            });
+        }
+        match name {
+            "eyes_version" | "eyes_vergence" => {
+                if name == "eyes_version" {
+                    self.eyes_version = position;
+                } else {
+                    self.eyes_vergence = position;
+                }
+                let (r, l) = names::eye_pans(self.eyes_version, self.eyes_vergence);
+                self.command(names::RIGHT_EYE_PAN, r)?;
+                self.command(names::LEFT_EYE_PAN, l)?;
+                Ok(position)
+            }
+            _ => {
+                let i = *self
+                    .joint_index
+                    .get(name)
+                    .ok_or_else(|| SimError::UnknownJoint(name.to_string()))?;
+                let j = &self.joints[i];
+                let q = position.clamp(j.range[0], j.range[1]);
+                self.data.ctrl_mut()[j.actuator] = q;
+                Ok(q)
+            }
+        }
+    }
+
+    /// One physics step, then the scene's perturbation check and contact accounting.
+    pub fn step(&mut self) {
+        self.data.step();
+        if self.obstacle_contact() {
+            self.obstacle_contact_steps += 1;
+        }
+        if let Some(p) = self.perturbation.clone() {
+            if !p.fired {
+                let palm = self.body_position(self.palm_body);
+                let obj = self.body_position(self.objects[p.object].body);
+                if (palm - obj).norm() < p.trigger_distance {
+                    let name = self.objects[p.object].name.clone();
+                    let _ = self.perturb(&name, p.displacement);
+                    if let Some(pp) = self.perturbation.as_mut() {
+                        pp.fired = true;
+                    }
+                }
+            }
+        }
+    }
+
+    /// Simulated time [ns].
+    pub fn time_ns(&self) -> i64 {
+        (self.data.ffi().time * 1e9).round() as i64
+    }
+
+    pub fn timestep(&self) -> f64 {
+        self.data.model().ffi().opt.timestep
+    }
+
+    /// Moves a scene object by `displacement` at once (seed 002 §4.2).
+    pub fn perturb(&mut self, object: &str, displacement: Vector3<f64>) -> Result<(), SimError> {
+        let Some(o) = self.objects.iter().find(|o| o.name == object).cloned() else {
+            return Err(SimError::UnknownObject {
+                object: object.to_string(),
+                known: self.objects.iter().map(|o| o.name.clone()).collect(),
+            });
+        };
+        if !displacement.iter().all(|x| x.is_finite()) {
+            return Err(SimError::NotFinite {
+                joint: format!("{object} displacement"),
+                value: f64::NAN,
+            });
+        }
+        let q = self.data.qpos_mut();
+        for k in 0..3 {
+            q[o.qpos + k] += displacement[k];
+        }
+        self.data.forward();
+        self.perturbations += 1;
+        Ok(())
+    }
+
+    fn body_position(&self, body: usize) -> Vector3<f64> {
+        Vector3::from(self.data.xpos()[body])
+    }
+
+    fn body_pose(&self, body: usize) -> Isometry3<f64> {
+        let p = self.data.xpos()[body];
+        let q = self.data.xquat()[body];
+        Isometry3::from_parts(
+            Translation3::new(p[0], p[1], p[2]),
+            UnitQuaternion::from_quaternion(Quaternion::new(q[0], q[1], q[2], q[3])),
+        )
+    }
+
+    /// Pose of a named scene object in the root frame.
+    pub fn object_pose(&self, name: &str) -> Option<Isometry3<f64>> {
+        self.objects
+            .iter()
+            .find(|o| o.name == name)
+            .map(|o| self.body_pose(o.body))
+    }
+
+    /// The right palm pose in the root frame.
+    pub fn palm_pose(&self) -> Isometry3<f64> {
+        self.body_pose(self.palm_body)
+    }
+
+    /// Body-name pairs of the current contacts.
+    pub fn contacts(&self) -> Vec<(usize, usize)> {
+        let model = self.data.model();
+        let geom_body = model.geom_bodyid();
+        let n = self.data.ffi().ncon.max(0) as usize;
+        let mut out = Vec::with_capacity(n);
+        if n == 0 || self.data.ffi().contact.is_null() {
+            return out;
+        }
+        // SAFETY: MuJoCo keeps `ncon` valid contacts at `contact` after a step.
+        let contacts = unsafe { std::slice::from_raw_parts(self.data.ffi().contact, n) };
+        for c in contacts {
+            let (g1, g2) = (c.geom[0], c.geom[1]);
+            if g1 >= 0 && g2 >= 0 {
+                out.push((
+                    geom_body[g1 as usize] as usize,
+                    geom_body[g2 as usize] as usize,
+                ));
+            }
+        }
+        out
+    }
+
+    fn obstacle_contact(&self) -> bool {
+        self.contacts().iter().any(|&(a, b)| {
+            let is_obstacle = |x: usize| {
+                self.objects
+                    .iter()
+                    .any(|o| o.body == x && o.role == Role::Obstacle)
+            };
+            (is_obstacle(a) && self.robot_body[b]) || (is_obstacle(b) && self.robot_body[a])
+        })
+    }
+
+    /// Joint states of the actuated joints plus the head port's version and vergence.
+    pub fn joint_state(&self, header: Header) -> JointState {
+        let q = self.data.qpos();
+        let v = self.data.qvel();
+        let f = self.data.actuator_force();
+        let mut js = JointState {
+            header,
+            ..Default::default()
+        };
+        for j in &self.joints {
+            js.name.push(j.name.to_string());
+            js.position.push(q[j.qpos]);
+            js.velocity.push(v[j.dof]);
+            js.effort.push(f[j.actuator]);
+        }
+        let get = |n: &str| self.joint_index.get(n).map(|&i| &self.joints[i]);
+        if let (Some(r), Some(l)) = (get(names::RIGHT_EYE_PAN), get(names::LEFT_EYE_PAN)) {
+            let (ver, verg) = names::version_vergence(q[r.qpos], q[l.qpos]);
+            let (dver, dverg) = names::version_vergence(v[r.dof], v[l.dof]);
+            js.name
+                .extend(["eyes_version".to_string(), "eyes_vergence".to_string()]);
+            js.position.extend([ver, verg]);
+            js.velocity.extend([dver, dverg]);
+            js.effort.extend([0.0, 0.0]);
+        }
+        js
+    }
+
+    /// Renders one eye's camera (rgb8) and returns it as an image message.
+    pub fn render(&mut self, eye: Eye, header: Header) -> crate::msgs::sensor_msgs::Image {
+        let k = match eye {
+            Eye::Left => 0,
+            Eye::Right => 1,
+        };
+        let cam_id = self.cameras[k];
+        self.cams[k].render(&mut self.data, cam_id);
+        self.cams[k].image(header)
+    }
+
+    pub fn intrinsics(&self) -> PinholeIntrinsics {
+        self.cams[0].intrinsics
+    }
+
+    /// Pose of an eye camera in the root frame (optical frame: z forward, x right, y down).
+    pub fn camera_pose(&self, eye: Eye) -> Isometry3<f64> {
+        let body = match eye {
+            Eye::Left => names::LEFT_CAMERA,
+            Eye::Right => names::RIGHT_CAMERA,
+        };
+        let id = self.body_names.iter().position(|n| n == body).unwrap_or(0);
+        self.body_pose(id)
+    }
+
+    /// Everything the simulator knows, for tests and reports.
+    pub fn ground_truth(&self, header: Header) -> SimGroundTruth {
+        let contacts = self.contacts();
+        let target = self.objects.iter().find(|o| o.role == Role::Target);
+        let mut on_target = Vec::new();
+        for &(a, b) in &contacts {
+            if let Some(t) = target {
+                if a == t.body && self.robot_body[b] {
+                    on_target.push(grasp::hand_part(&self.body_names[b]));
+                } else if b == t.body && self.robot_body[a] {
+                    on_target.push(grasp::hand_part(&self.body_names[a]));
+                }
+            }
+        }
+        let upright = target
+            .map(|t| {
+                let r = self.body_pose(t.body).rotation;
+                grasp::upright((r * Vector3::z()).z)
+            })
+            .unwrap_or(false);
+        SimGroundTruth {
+            header,
+            object_names: self.objects.iter().map(|o| o.name.clone()).collect(),
+            object_poses: self
+                .objects
+                .iter()
+                .map(|o| Pose::from(self.body_pose(o.body)))
+                .collect(),
+            palm_pose: Pose::from(self.palm_pose()),
+            contacts: contacts
+                .iter()
+                .map(|&(a, b)| format!("{}|{}", self.body_names[a], self.body_names[b]))
+                .collect(),
+            target_grasped: grasp::grasped(&on_target, upright),
+            target_upright: upright,
+            obstacle_touched: self.obstacle_contact_steps > 0,
+            obstacle_contact_steps: self.obstacle_contact_steps,
+            perturbations: self.perturbations,
+        }
+    }
+
+    /// The robot parts touching the target now.
+    pub fn parts_on_target(&self) -> Vec<HandPart> {
+        let Some(t) = self.objects.iter().find(|o| o.role == Role::Target) else {
+            return vec![];
+        };
+        self.contacts()
+            .iter()
+            .filter_map(|&(a, b)| {
+                if a == t.body && self.robot_body[b] {
+                    Some(grasp::hand_part(&self.body_names[b]))
+                } else if b == t.body && self.robot_body[a] {
+                    Some(grasp::hand_part(&self.body_names[a]))
+                } else {
+                    None
+                }
+            })
+            .collect()
+    }
+}
