@@ -1,0 +1,17 @@
+# Parameters of icub_sim (ROS 2 parameter file):
+#   icub_sim --ros-args --params-file config/icub_sim.yaml
+icub_sim:
+  ros__parameters:
+    scene: config/scenes/default.yaml
+    urdf: urdf/icub.urdf
+    real_time_factor: 1.0        # <= 0: as fast as possible
+    timestep: 0.001              # [s]
+    joint_state_rate_hz: 100.0   # sim time
+    camera_rate_hz: 30.0         # sim time, both eyes
+    clock_rate_hz: 200.0
+    ground_truth_rate_hz: 30.0
+    cameras: true
+    image_width: 320
+    image_height: 240
+    fovy_deg: 50.0
+    max_duration: 0.0            # [s] of sim time; 0 = until stopped

@@ -1,0 +1,189 @@
+//! `icub_sim` as a separate process over real DDS: joint states at >= 100 Hz and both
+//! cameras at >= 30 Hz of sim time, with /clock and ground truth; commands by joint name
+//! move the robot, bad commands and unknown perturbations are refused while the node
+//! keeps running; an rclpy subscriber receives the camera images.
+
+mod common;
+
+use std::process::{Child, Command};
+use std::time::{Duration, Instant};
+
+use cds_reach::msgs::cds_reach_msgs::{Perturbation, SimGroundTruth};
+use cds_reach::msgs::geometry_msgs::Vector3;
+use cds_reach::msgs::sensor_msgs::{Image, JointState};
+use cds_reach::ros::{NodeShell, QosPreset};
+use common::Peer;
+
+struct Node(Child);
+impl Drop for Node {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+fn position(js: &JointState, joint: &str) -> f64 {
+    js.name
+        .iter()
+        .position(|n| n == joint)
+        .map(|i| js.position[i])
+        .unwrap_or(f64::NAN)
+}
+
+#[test]
+fn icub_sim_publishes_obeys_and_survives_bad_input() {
+    let domain = 62;
+    let _sim = Node(
+        Command::new(env!("CARGO_BIN_EXE_icub_sim"))
+            .args(["--ros-args", "-p", "max_duration:=60.0"])
+            .env("ROS_DOMAIN_ID", domain.to_string())
+            .spawn()
+            .expect("start icub_sim"),
+    );
+    let images_py = Peer::spawn(
+        domain,
+        &[
+            "listen",
+            "/icub/cam/right/image_raw",
+            "sensor_msgs/msg/Image",
+            "--qos",
+            "sensor",
+            "--duration",
+            "8",
+        ],
+    );
+    let mut shell =
+        NodeShell::start_on_domain(domain, "sim_test", vec![], Vec::<String>::new()).expect("node");
+    let mut js_in = shell
+        .inbox::<JointState>("/icub/joint_states", QosPreset::SensorData)
+        .expect("sub");
+    let mut left_in = shell
+        .inbox::<Image>("/icub/cam/left/image_raw", QosPreset::SensorData)
+        .expect("sub");
+    let mut right_in = shell
+        .inbox::<Image>("/icub/cam/right/image_raw", QosPreset::SensorData)
+        .expect("sub");
+    let mut gt_in = shell
+        .inbox::<SimGroundTruth>("/icub/sim/ground_truth", QosPreset::Command)
+        .expect("sub");
+    let head = shell
+        .publisher::<JointState>("/icub/head/command", QosPreset::Command)
+        .expect("pub");
+    let perturb = shell
+        .publisher::<Perturbation>("/icub/sim/perturb", QosPreset::Command)
+        .expect("pub");
+
+    // Phase 1: no controller. Collect rates over sim time.
+    let mut js_stamps = Vec::new();
+    let mut left_stamps = Vec::new();
+    let mut right_stamps = Vec::new();
+    let mut first_js: Option<JointState> = None;
+    let mut last_js: Option<JointState> = None;
+    let mut last_gt: Option<SimGroundTruth> = None;
+    let start = Instant::now();
+    while start.elapsed() < Duration::from_secs(30) && js_stamps.len() < 400 {
+        js_in.drain(|m, _| {
+            js_stamps.push(m.header.stamp.to_nanos());
+            if first_js.is_none() {
+                first_js = Some(m.clone());
+            }
+            last_js = Some(m);
+        });
+        left_in.drain(|m, _| left_stamps.push(m.header.stamp.to_nanos()));
+        right_in.drain(|m, _| {
+            assert_eq!((m.width, m.height, m.encoding.as_str()), (320, 240, "rgb8"));
+            right_stamps.push(m.header.stamp.to_nanos())
+        });
+        gt_in.drain(|m, _| last_gt = Some(m));
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    let rate = |s: &[i64]| {
+        let span = (s.last().copied().unwrap_or(0) - s.first().copied().unwrap_or(0)) as f64 * 1e-9;
+        (s.len().saturating_sub(1)) as f64 / span.max(1e-9)
+    };
+    assert!(js_stamps.len() >= 400, "joint states: {}", js_stamps.len());
+    assert!(
+        rate(&js_stamps) >= 95.0,
+        "joint states at {:.1} Hz sim time",
+        rate(&js_stamps)
+    );
+    assert!(
+        left_stamps.len() >= 20 && right_stamps.len() >= 20,
+        "images {} {}",
+        left_stamps.len(),
+        right_stamps.len()
+    );
+    assert!(
+        rate(&right_stamps) >= 28.0,
+        "right camera at {:.1} Hz sim time",
+        rate(&right_stamps)
+    );
+    let (first, last) = (first_js.expect("js"), last_js.expect("js"));
+    assert!(
+        (position(&first, "r_elbow") - position(&last, "r_elbow")).abs() < 0.01,
+        "posture drifted"
+    );
+    let gt = last_gt.expect("ground truth");
+    assert_eq!(
+        gt.object_names,
+        vec!["target".to_string(), "obstacle".to_string()]
+    );
+    let target_y = gt.object_poses[0].position.y;
+
+    // Phase 2: commands (good and bad) and perturbations (known and unknown).
+    let cmd = |names: &[&str], q: &[f64]| JointState {
+        name: names.iter().map(|s| s.to_string()).collect(),
+        position: q.to_vec(),
+        ..Default::default()
+    };
+    let start = Instant::now();
+    let mut moved = false;
+    let mut perturbed = false;
+    while start.elapsed() < Duration::from_secs(20) && !(moved && perturbed) {
+        let _ = head.publish(cmd(
+            &["neck_yaw", "bogus_joint", "eyes_tilt"],
+            &[0.3, 1.0, f64::NAN],
+        ));
+        let _ = perturb.publish(Perturbation {
+            object: "teapot".into(),
+            ..Default::default()
+        });
+        if !perturbed {
+            let _ = perturb.publish(Perturbation {
+                object: "target".into(),
+                displacement: Vector3 {
+                    x: 0.0,
+                    y: -0.04,
+                    z: 0.0,
+                },
+                ..Default::default()
+            });
+        }
+        std::thread::sleep(Duration::from_millis(200));
+        if let Some(js) = js_in.latest() {
+            moved = (position(&js, "neck_yaw") - 0.3).abs() < 0.02;
+        }
+        if let Some(g) = gt_in.latest() {
+            if g.perturbations >= 1 {
+                perturbed = true;
+                assert!(
+                    (g.object_poses[0].position.y - (target_y - 0.04)).abs() < 0.02,
+                    "{:?}",
+                    g.object_poses[0]
+                );
+            }
+        }
+    }
+    assert!(moved, "neck_yaw did not follow the command");
+    assert!(perturbed, "the target was not perturbed");
+    // Still alive after the bad input.
+    std::thread::sleep(Duration::from_millis(300));
+    let mut alive = 0;
+    js_in.drain(|_, _| alive += 1);
+    assert!(alive > 0, "icub_sim stopped publishing");
+    let r = images_py.result(Duration::from_secs(30));
+    assert!(
+        r["count"].as_u64().unwrap_or(0) > 0,
+        "rclpy received no image: {r}"
+    );
+}
