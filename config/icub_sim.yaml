@@ -14,4 +14,5 @@ icub_sim:
     image_width: 320
     image_height: 240
     fovy_deg: 50.0
+    renderer: raycast            # raycast (CPU) | opengl (build with --features opengl; needs EGL)
     max_duration: 0.0            # [s] of sim time; 0 = until stopped

@@ -281,6 +281,64 @@ fn every_type_crosses_both_ways_field_by_field() {
             },
             &mut spec,
         ),
+        probe(
+            &mut shell,
+            "sim_ground_truth",
+            SimGroundTruth {
+                header: header("root_link"),
+                object_names: vec!["target".into(), "obstacle".into()],
+                object_poses: vec![
+                    Pose {
+                        position: Point::new(-0.27, 0.0, -0.1),
+                        orientation: Quaternion {
+                            x: 0.0,
+                            y: 0.0,
+                            z: 0.0,
+                            w: 1.0,
+                        },
+                    },
+                    Pose {
+                        position: Point::new(-0.25, 0.1, -0.1),
+                        orientation: Quaternion {
+                            x: 0.0,
+                            y: 0.0,
+                            z: 0.6,
+                            w: 0.8,
+                        },
+                    },
+                ],
+                palm_pose: Pose {
+                    position: Point::new(-0.2, 0.2, 0.0),
+                    orientation: Quaternion {
+                        x: 0.5,
+                        y: 0.5,
+                        z: 0.5,
+                        w: 0.5,
+                    },
+                },
+                contacts: vec!["r_thumb_distal|target".into()],
+                target_grasped: false,
+                target_upright: true,
+                obstacle_touched: true,
+                obstacle_contact_steps: 12,
+                perturbations: 1,
+            },
+            &mut spec,
+        ),
+        probe(
+            &mut shell,
+            "perturbation",
+            Perturbation {
+                header: header("root_link"),
+                object: "target".into(),
+                displacement: cds_reach::msgs::geometry_msgs::Vector3 {
+                    x: 0.0,
+                    y: -0.05,
+                    z: 0.0,
+                },
+            },
+            &mut spec,
+        ),
     ];
     let dir = tempfile::tempdir().expect("tempdir");
     let spec_path = dir.path().join("spec.json");

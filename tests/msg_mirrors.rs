@@ -160,6 +160,8 @@ fn every_custom_msg_file_has_a_mirror() {
         "ObstacleTag",
         "ObstacleTags",
         "TaskSegment",
+        "SimGroundTruth",
+        "Perturbation",
     ];
     for d in &defs {
         assert!(

@@ -17,7 +17,7 @@ use cds_reach::msgs::sensor_msgs::{CameraInfo, Image, JointState};
 use cds_reach::msgs::std_msgs::Header;
 use cds_reach::ros::params::positive;
 use cds_reach::ros::{Inbox, NodeShell, ParamSpec, QosPreset};
-use cds_reach::sim::{Eye, IcubSim, Scene, SimConfig};
+use cds_reach::sim::{Eye, IcubSim, RendererKind, Scene, SimConfig};
 use nalgebra::Vector3;
 
 fn specs() -> Vec<ParamSpec> {
@@ -53,6 +53,15 @@ fn specs() -> Vec<ParamSpec> {
         ParamSpec::i64("image_height", 240, "camera height [px]"),
         ParamSpec::f64("fovy_deg", 50.0, "camera vertical field of view [deg]")
             .with_check(positive),
+        ParamSpec::string(
+            "renderer",
+            "raycast",
+            "camera images: raycast (CPU) or opengl (feature `opengl`, EGL device)",
+        )
+        .with_check(|v| match v {
+            ros2_client::ParameterValue::String(s) => s.parse::<RendererKind>().map(|_| ()),
+            _ => Err("expected a string".into()),
+        }),
         ParamSpec::f64(
             "max_duration",
             0.0,
@@ -125,6 +134,10 @@ fn run() -> anyhow::Result<()> {
         image_width: shell.param_i64("image_width").clamp(8, 4096) as u32,
         image_height: shell.param_i64("image_height").clamp(8, 4096) as u32,
         fovy_deg: shell.param_f64("fovy_deg"),
+        renderer: shell
+            .param_string("renderer")
+            .parse()
+            .map_err(anyhow::Error::msg)?,
     };
     let mut sim = IcubSim::new(&resolve(&shell.param_string("urdf")), &scene, &config)?;
     tracing::info!(

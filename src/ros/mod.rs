@@ -1,7 +1,6 @@
 //! The thin ROS 2 shell every node shares: `--ros-args`, parameters, QoS presets,
 //! sim time, rosout logging, shutdown and watchdogs. Node cores never see it.
 
-pub mod clock;
 pub mod domain;
 pub mod inbox;
 pub mod param_yaml;

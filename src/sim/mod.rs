@@ -5,10 +5,12 @@
 pub mod error;
 pub mod grasp;
 pub mod model_builder;
+#[cfg(feature = "opengl")]
+pub mod opengl_camera;
 pub mod raycast_camera;
 pub mod scene;
 pub mod sim_core;
 
 pub use error::SimError;
 pub use scene::Scene;
-pub use sim_core::{Eye, IcubSim, SimConfig};
+pub use sim_core::{Eye, IcubSim, RendererKind, SimConfig};

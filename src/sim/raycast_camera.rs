@@ -151,14 +151,19 @@ impl RaycastCamera {
 
     /// The last rendered frame as a ROS image.
     pub fn image(&self, header: Header) -> Image {
-        Image {
-            header,
-            height: self.intrinsics.height,
-            width: self.intrinsics.width,
-            encoding: "rgb8".into(),
-            is_bigendian: 0,
-            step: self.intrinsics.width * 3,
-            data: self.rgb.clone(),
-        }
+        rgb8_image(&self.intrinsics, &self.rgb, header)
+    }
+}
+
+/// An rgb8 `sensor_msgs/Image` of a camera's frame.
+pub fn rgb8_image(intrinsics: &PinholeIntrinsics, rgb: &[u8], header: Header) -> Image {
+    Image {
+        header,
+        height: intrinsics.height,
+        width: intrinsics.width,
+        encoding: "rgb8".into(),
+        is_bigendian: 0,
+        step: intrinsics.width * 3,
+        data: rgb.to_vec(),
     }
 }

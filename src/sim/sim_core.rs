@@ -20,6 +20,26 @@ use crate::msgs::geometry_msgs::Pose;
 use crate::msgs::sensor_msgs::JointState;
 use crate::msgs::std_msgs::Header;
 
+/// How camera images are made.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RendererKind {
+    /// MuJoCo ray casting on the CPU (default; ~4 ms a frame here).
+    RayCast,
+    /// MuJoCo's OpenGL renderer (cargo feature `opengl`, needs an EGL device).
+    OpenGl,
+}
+
+impl std::str::FromStr for RendererKind {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "raycast" => Ok(RendererKind::RayCast),
+            "opengl" => Ok(RendererKind::OpenGl),
+            other => Err(format!("renderer `{other}`: expected raycast or opengl")),
+        }
+    }
+}
+
 /// Simulator settings (ROS parameters of `icub_sim`).
 #[derive(Debug, Clone)]
 pub struct SimConfig {
@@ -27,6 +47,7 @@ pub struct SimConfig {
     pub image_width: u32,
     pub image_height: u32,
     pub fovy_deg: f64,
+    pub renderer: RendererKind,
 }
 
 impl Default for SimConfig {
@@ -36,8 +57,15 @@ impl Default for SimConfig {
             image_width: 320,
             image_height: 240,
             fovy_deg: 50.0,
+            renderer: RendererKind::RayCast,
         }
     }
+}
+
+enum CameraBackend {
+    RayCast(RaycastCamera),
+    #[cfg(feature = "opengl")]
+    OpenGl(super::opengl_camera::OpenGlCamera),
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -84,7 +112,8 @@ pub struct IcubSim {
     robot_body: Vec<bool>,
     palm_body: usize,
     cameras: [usize; 2],
-    cams: [RaycastCamera; 2],
+    cams: [CameraBackend; 2],
+    intrinsics: PinholeIntrinsics,
     perturbation: Option<ScenePerturbation>,
     perturbations: u32,
     obstacle_contact_steps: u32,
@@ -178,6 +207,26 @@ impl IcubSim {
             }
             None => None,
         };
+        let cams = match config.renderer {
+            RendererKind::RayCast => [
+                CameraBackend::RayCast(RaycastCamera::new(intrinsics, mask)),
+                CameraBackend::RayCast(RaycastCamera::new(intrinsics, mask)),
+            ],
+            #[cfg(feature = "opengl")]
+            RendererKind::OpenGl => {
+                use super::opengl_camera::OpenGlCamera;
+                [
+                    CameraBackend::OpenGl(OpenGlCamera::new(&model, intrinsics)?),
+                    CameraBackend::OpenGl(OpenGlCamera::new(&model, intrinsics)?),
+                ]
+            }
+            #[cfg(not(feature = "opengl"))]
+            RendererKind::OpenGl => {
+                return Err(SimError::Model(
+                    "renderer opengl needs cds_reach built with `--features opengl`".into(),
+                ))
+            }
+        };
         let data = MjData::new(model.clone());
         let mut sim = IcubSim {
             data,
@@ -190,10 +239,8 @@ impl IcubSim {
             robot_body,
             palm_body,
             cameras,
-            cams: [
-                RaycastCamera::new(intrinsics, mask),
-                RaycastCamera::new(intrinsics, mask),
-            ],
+            cams,
+            intrinsics,
             perturbation,
             perturbations: 0,
             obstacle_contact_steps: 0,
@@ -402,12 +449,30 @@ impl IcubSim {
             Eye::Right => 1,
         };
         let cam_id = self.cameras[k];
-        self.cams[k].render(&mut self.data, cam_id);
-        self.cams[k].image(header)
+        match &mut self.cams[k] {
+            CameraBackend::RayCast(c) => {
+                c.render(&mut self.data, cam_id);
+                c.image(header)
+            }
+            #[cfg(feature = "opengl")]
+            CameraBackend::OpenGl(c) => {
+                let black;
+                let rgb = match c.render(&mut self.data, cam_id) {
+                    Ok(rgb) => rgb,
+                    Err(e) => {
+                        tracing::warn!("{e}");
+                        black =
+                            vec![0; (self.intrinsics.width * self.intrinsics.height * 3) as usize];
+                        &black
+                    }
+                };
+                super::raycast_camera::rgb8_image(&self.intrinsics, rgb, header)
+            }
+        }
     }
 
     pub fn intrinsics(&self) -> PinholeIntrinsics {
-        self.cams[0].intrinsics
+        self.intrinsics
     }
 
     /// Pose of an eye camera in the root frame (optical frame: z forward, x right, y down).
