@@ -7,8 +7,6 @@ fn main() {
     println!("cargo::rustc-link-arg=-Wl,-rpath,{}", dir.display());
     println!("cargo::rerun-if-changed=build.rs");
     if !dir.join("libmujoco.so").exists() {
-        println!(
-            "cargo::warning=.mujoco/libmujoco.so is missing: run launch_scripts/setup.sh first"
-        );
+        println!("cargo::warning=.mujoco/libmujoco.so is missing: run launch_scripts/setup.sh first");
     }
 }

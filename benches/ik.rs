@@ -8,10 +8,7 @@ use rand::{Rng, SeedableRng};
 fn bench_ik(c: &mut Criterion) {
     let icub = Icub::load_default().expect("urdf/icub.urdf");
     let chain = icub.chain("right_arm").expect("right_arm");
-    let solver = IkSolver::new(
-        icub.right_reach_chain().expect("chain"),
-        IkSettings::default(),
-    );
+    let solver = IkSolver::new(icub.right_reach_chain().expect("chain"), IkSettings::default());
     let rest = cds_reach::cli::kin::default_rest();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(42);
     // workspace of the reaching task: random postures near the rest (±0.5 rad)
@@ -35,11 +32,7 @@ fn bench_ik(c: &mut Criterion) {
     });
     let wide: Vec<Point3<f64>> = (0..64)
         .map(|_| {
-            let q: Vec<f64> = chain
-                .active
-                .iter()
-                .map(|a| rng.random_range(a.lower..=a.upper))
-                .collect();
+            let q: Vec<f64> = chain.active.iter().map(|a| rng.random_range(a.lower..=a.upper)).collect();
             Point3::from(chain.fk(&q).expect("fk").translation.vector)
         })
         .collect();

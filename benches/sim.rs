@@ -18,10 +18,7 @@ fn main() {
     let urdf = repo.join("urdf/icub.urdf");
     let t0 = Instant::now();
     let mut sim = IcubSim::new(&urdf, &scene, &SimConfig::default()).expect("sim");
-    println!(
-        "model build (URDF -> MJCF -> compile): {:.1} ms",
-        t0.elapsed().as_secs_f64() * 1e3
-    );
+    println!("model build (URDF -> MJCF -> compile): {:.1} ms", t0.elapsed().as_secs_f64() * 1e3);
 
     let sim_seconds = 10.0;
     let steps = (sim_seconds / sim.timestep()) as usize;
@@ -30,10 +27,7 @@ fn main() {
         sim.step();
     }
     let wall = t.elapsed().as_secs_f64();
-    println!(
-        "physics only: {sim_seconds} s sim in {wall:.3} s wall = {:.1}x real time",
-        sim_seconds / wall
-    );
+    println!("physics only: {sim_seconds} s sim in {wall:.3} s wall = {:.1}x real time", sim_seconds / wall);
 
     let mut render_ns = Vec::new();
     let t = Instant::now();

@@ -39,18 +39,9 @@ struct Kind {
     rate: f64,
 }
 
-const JOINT_STATE: Kind = Kind {
-    name: "JointState 100 Hz",
-    rust: "joint-state",
-    ros: "sensor_msgs/msg/JointState",
-    rate: 100.0,
-};
-const IMAGE: Kind = Kind {
-    name: "Image 320x240 30 Hz",
-    rust: "image",
-    ros: "sensor_msgs/msg/Image",
-    rate: 30.0,
-};
+const JOINT_STATE: Kind =
+    Kind { name: "JointState 100 Hz", rust: "joint-state", ros: "sensor_msgs/msg/JointState", rate: 100.0 };
+const IMAGE: Kind = Kind { name: "Image 320x240 30 Hz", rust: "image", ros: "sensor_msgs/msg/Image", rate: 30.0 };
 
 fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -65,36 +56,20 @@ fn spawn(end: End, role: &str, kind: Kind, qos: &str, secs: f64, domain: u16) ->
         }
         End::Rclpy | End::RclpyProfile => {
             let mut c = Command::new(repo().join(".venv/bin/python"));
-            c.arg(repo().join("tests/peers/rclpy_peer.py")).args([
-                role,
-                "/bench/probe",
-                kind.ros,
-                "--qos",
-                qos,
-            ]);
+            c.arg(repo().join("tests/peers/rclpy_peer.py")).args([role, "/bench/probe", kind.ros, "--qos", qos]);
             if end == End::RclpyProfile {
-                c.env(
-                    "FASTRTPS_DEFAULT_PROFILES_FILE",
-                    repo().join("config/fastdds_large_messages.xml"),
-                );
+                c.env("FASTRTPS_DEFAULT_PROFILES_FILE", repo().join("config/fastdds_large_messages.xml"));
             }
             c
         }
     };
-    cmd.args([
-        "--duration",
-        &format!("{secs}"),
-        "--rate",
-        &format!("{}", kind.rate),
-        "--warmup",
-        "2",
-    ])
-    .env("ROS_DOMAIN_ID", domain.to_string())
-    .env("RUST_LOG", "off")
-    .stdout(Stdio::piped())
-    .stderr(Stdio::null())
-    .spawn()
-    .expect("spawn probe")
+    cmd.args(["--duration", &format!("{secs}"), "--rate", &format!("{}", kind.rate), "--warmup", "2"])
+        .env("ROS_DOMAIN_ID", domain.to_string())
+        .env("RUST_LOG", "off")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("spawn probe")
 }
 
 fn result(child: Child) -> serde_json::Value {
@@ -128,10 +103,8 @@ fn run_pair(talker: End, listener: End, kind: Kind, qos: &str, secs: f64, domain
     let t = spawn(talker, "talk", kind, qos, secs, domain);
     let sent = result(t)["sent"].as_u64().unwrap_or(0);
     let r = result(l);
-    let mut lat: Vec<f64> = r["latency_ms"]
-        .as_array()
-        .map(|a| a.iter().filter_map(|v| v.as_f64()).collect())
-        .unwrap_or_default();
+    let mut lat: Vec<f64> =
+        r["latency_ms"].as_array().map(|a| a.iter().filter_map(|v| v.as_f64()).collect()).unwrap_or_default();
     let received = lat.len() as u64;
     // Drop the first 10 % (discovery, page faults).
     let skip = lat.len() / 10;
@@ -148,18 +121,9 @@ fn run_pair(talker: End, listener: End, kind: Kind, qos: &str, secs: f64, domain
 
 fn cpu_seconds(pid: u32) -> f64 {
     let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).unwrap_or_default();
-    let fields: Vec<&str> = stat
-        .rsplit_once(')')
-        .map(|(_, r)| r.split_whitespace().collect())
-        .unwrap_or_default();
-    let ticks: f64 = fields
-        .get(11)
-        .and_then(|s| s.parse::<f64>().ok())
-        .unwrap_or(0.0)
-        + fields
-            .get(12)
-            .and_then(|s| s.parse::<f64>().ok())
-            .unwrap_or(0.0);
+    let fields: Vec<&str> = stat.rsplit_once(')').map(|(_, r)| r.split_whitespace().collect()).unwrap_or_default();
+    let ticks: f64 = fields.get(11).and_then(|s| s.parse::<f64>().ok()).unwrap_or(0.0)
+        + fields.get(12).and_then(|s| s.parse::<f64>().ok()).unwrap_or(0.0);
     ticks / 100.0
 }
 
@@ -167,10 +131,7 @@ fn main() {
     if std::env::args().any(|a| a == "--list") {
         return;
     }
-    let secs: f64 = std::env::var("SECONDS_PER_RUN")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(8.0);
+    let secs: f64 = std::env::var("SECONDS_PER_RUN").ok().and_then(|s| s.parse().ok()).unwrap_or(8.0);
     let mut domain = 150u16;
     println!("loopback, {secs} s per run, first 10 % dropped; latency = receive wall time - header stamp");
     println!("| message | QoS | path | sent | received | loss | p50 ms | p99 ms | max ms |");
@@ -182,11 +143,7 @@ fn main() {
         (End::Rust, End::RclpyProfile),
         (End::Rclpy, End::Rust),
     ];
-    for (kind, qos) in [
-        (JOINT_STATE, "sensor"),
-        (IMAGE, "sensor"),
-        (IMAGE, "reliable"),
-    ] {
+    for (kind, qos) in [(JOINT_STATE, "sensor"), (IMAGE, "sensor"), (IMAGE, "reliable")] {
         for (t, l) in paths {
             domain += 1;
             let r = run_pair(t, l, kind, qos, secs, domain);
@@ -206,15 +163,10 @@ fn main() {
     }
 
     // Recording overhead: Rust → Rust joint states and images with a recorder beside them.
-    println!(
-        "\nbag record beside Rust → Rust traffic (JointState 100 Hz + Image 30 Hz, sensor QoS):"
-    );
+    println!("\nbag record beside Rust → Rust traffic (JointState 100 Hz + Image 30 Hz, sensor QoS):");
     for with_recorder in [false, true] {
         domain += 1;
-        let dir = std::env::temp_dir().join(format!(
-            "cds_reach_bench_bag_{}_{domain}",
-            std::process::id()
-        ));
+        let dir = std::env::temp_dir().join(format!("cds_reach_bench_bag_{}_{domain}", std::process::id()));
         let recorder = with_recorder.then(|| {
             Command::new(env!("CARGO_BIN_EXE_cds_reach"))
                 .args(["bag", "record", "-e", "^/bench/", "-o"])
@@ -227,14 +179,7 @@ fn main() {
                 .spawn()
                 .expect("recorder")
         });
-        let js_l = spawn(
-            End::Rust,
-            "listen",
-            JOINT_STATE,
-            "sensor",
-            secs + 5.0,
-            domain,
-        );
+        let js_l = spawn(End::Rust, "listen", JOINT_STATE, "sensor", secs + 5.0, domain);
         let img_l = {
             let mut c = Command::new(env!("CARGO_BIN_EXE_cds_reach"));
             c.args([
@@ -282,10 +227,8 @@ fn main() {
         let js_sent = result(js_t)["sent"].as_u64().unwrap_or(0);
         let img_sent = result(img_t)["sent"].as_u64().unwrap_or(0);
         let stats = |v: serde_json::Value| {
-            let mut lat: Vec<f64> = v["latency_ms"]
-                .as_array()
-                .map(|a| a.iter().filter_map(|x| x.as_f64()).collect())
-                .unwrap_or_default();
+            let mut lat: Vec<f64> =
+                v["latency_ms"].as_array().map(|a| a.iter().filter_map(|x| x.as_f64()).collect()).unwrap_or_default();
             let n = lat.len();
             lat.drain(..n / 10);
             lat.sort_by(|a, b| a.total_cmp(b));
@@ -295,9 +238,7 @@ fn main() {
         let (img_n, img_p50, img_p99) = stats(result(img_l));
         let recorded = recorder.map(|c| {
             let _ = c.wait_with_output();
-            cds_reach::bag::BagReader::open(&dir)
-                .map(|b| b.metadata.message_count)
-                .unwrap_or(0)
+            cds_reach::bag::BagReader::open(&dir).map(|b| b.metadata.message_count).unwrap_or(0)
         });
         println!(
             "  recorder {}: joint states {js_n}/{js_sent} p50 {js_p50:.2} p99 {js_p99:.2} ms; images {img_n}/{img_sent} p50 {img_p50:.2} p99 {img_p99:.2} ms{}",

@@ -8,11 +8,7 @@ use clap::{Parser, Subcommand};
 use cds_reach::cli;
 
 #[derive(Debug, Parser)]
-#[command(
-    name = "cds_reach",
-    version,
-    about = "Coupled dynamical systems reach-and-grasp on a simulated iCub"
-)]
+#[command(name = "cds_reach", version, about = "Coupled dynamical systems reach-and-grasp on a simulated iCub")]
 struct Cli {
     #[command(subcommand)]
     command: Command,

@@ -4,9 +4,7 @@ use std::path::PathBuf;
 
 /// The repository root: `CDS_REACH_ROOT` if set, else the folder this crate was built from.
 pub fn repo_root() -> PathBuf {
-    std::env::var_os("CDS_REACH_ROOT")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")))
+    std::env::var_os("CDS_REACH_ROOT").map(PathBuf::from).unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")))
 }
 
 /// `config/` under the repository root.

@@ -23,23 +23,13 @@ fn read_with_third_party(bag: &std::path::Path) -> serde_json::Value {
         .arg(bag)
         .output()
         .expect("run read_bag.py");
-    assert!(
-        out.status.success(),
-        "read_bag.py failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert!(out.status.success(), "read_bag.py failed: {}", String::from_utf8_lossy(&out.stderr));
     serde_json::from_slice(&out.stdout).expect("read_bag.py JSON")
 }
 
 fn ds(i: u32) -> DsState {
     DsState {
-        header: Header::new(
-            Time {
-                sec: 100 + i as i32,
-                nanosec: i * 1000,
-            },
-            "root_link",
-        ),
+        header: Header::new(Time { sec: 100 + i as i32, nanosec: i * 1000 }, "root_link"),
         ds_name: "arm".into(),
         state: vec![0.1 * i as f64, -0.2, 0.3],
         velocity: vec![-0.01, 0.02 * i as f64, -0.03],
@@ -59,9 +49,7 @@ fn image(i: u32) -> Image {
         encoding: "rgb8".into(),
         is_bigendian: 0,
         step: 960,
-        data: (0..320 * 240 * 3u32)
-            .map(|k| (k.wrapping_mul(31).wrapping_add(i * 7) % 251) as u8)
-            .collect(),
+        data: (0..320 * 240 * 3u32).map(|k| (k.wrapping_mul(31).wrapping_add(i * 7) % 251) as u8).collect(),
     }
 }
 
@@ -71,14 +59,7 @@ fn recorded_bag_reads_back_identically_with_third_party_readers() {
     let dir = tempfile::tempdir().expect("tempdir");
     let bag = dir.path().join("live_bag");
     let mut recorder = Command::new(env!("CARGO_BIN_EXE_cds_reach"))
-        .args([
-            "bag",
-            "record",
-            "/bagtest/ds",
-            "/bagtest/image",
-            "/bagtest/joint_states",
-            "-o",
-        ])
+        .args(["bag", "record", "/bagtest/ds", "/bagtest/image", "/bagtest/joint_states", "-o"])
         .arg(&bag)
         .args(["--duration", "9"])
         .env("ROS_DOMAIN_ID", domain.to_string())
@@ -98,14 +79,9 @@ fn recorded_bag_reads_back_identically_with_third_party_readers() {
             "3",
         ],
     );
-    let mut shell = NodeShell::start_on_domain(domain, "bag_source", vec![], Vec::<String>::new())
-        .expect("node");
-    let ds_pub = shell
-        .publisher::<DsState>("/bagtest/ds", QosPreset::Command)
-        .expect("pub");
-    let img_pub = shell
-        .publisher::<Image>("/bagtest/image", QosPreset::SensorData)
-        .expect("pub");
+    let mut shell = NodeShell::start_on_domain(domain, "bag_source", vec![], Vec::<String>::new()).expect("node");
+    let ds_pub = shell.publisher::<DsState>("/bagtest/ds", QosPreset::Command).expect("pub");
+    let img_pub = shell.publisher::<Image>("/bagtest/image", QosPreset::SensorData).expect("pub");
     std::thread::sleep(Duration::from_secs(3));
     let start = Instant::now();
     for i in 0..40u32 {
@@ -118,9 +94,7 @@ fn recorded_bag_reads_back_identically_with_third_party_readers() {
             std::thread::sleep(w);
         }
     }
-    let sent_js = talker.result(Duration::from_secs(30))["sent"]
-        .as_u64()
-        .expect("sent");
+    let sent_js = talker.result(Duration::from_secs(30))["sent"].as_u64().expect("sent");
     let status = recorder.wait().expect("recorder exit");
     assert!(status.success(), "recorder failed");
 
@@ -138,15 +112,10 @@ fn recorded_bag_reads_back_identically_with_third_party_readers() {
     for reader in ["rosbags", "mcap_ros2"] {
         let msgs = third[reader].as_array().expect("messages");
         let on = |topic: &str| -> Vec<&serde_json::Value> {
-            msgs.iter()
-                .filter(|m| m["topic"] == topic)
-                .map(|m| &m["value"])
-                .collect()
+            msgs.iter().filter(|m| m["topic"] == topic).map(|m| &m["value"]).collect()
         };
         let got_ds = on("/bagtest/ds");
-        let want_ds: Vec<serde_json::Value> = (0..40)
-            .map(|i| serde_json::to_value(ds(i)).expect("json"))
-            .collect();
+        let want_ds: Vec<serde_json::Value> = (0..40).map(|i| serde_json::to_value(ds(i)).expect("json")).collect();
         assert_eq!(got_ds.len(), 40, "{reader}");
         for (g, w) in got_ds.iter().zip(&want_ds) {
             assert_eq!(*g, w, "{reader}: DsState differs");
@@ -154,24 +123,11 @@ fn recorded_bag_reads_back_identically_with_third_party_readers() {
         let got_img = on("/bagtest/image");
         assert_eq!(got_img.len(), 10, "{reader}");
         for (i, g) in got_img.iter().enumerate() {
-            assert_eq!(
-                **g,
-                serde_json::to_value(image(i as u32)).expect("json"),
-                "{reader}: image {i} differs"
-            );
+            assert_eq!(**g, serde_json::to_value(image(i as u32)).expect("json"), "{reader}: image {i} differs");
         }
         let got_js = on("/bagtest/joint_states");
-        assert!(
-            got_js.len() as f64 >= 0.9 * sent_js as f64,
-            "{reader}: {} of {sent_js} joint states",
-            got_js.len()
-        );
-        assert!(
-            got_js
-                .iter()
-                .all(|m| m["name"].as_array().map(|a| a.len()) == Some(41)),
-            "{reader}"
-        );
+        assert!(got_js.len() as f64 >= 0.9 * sent_js as f64, "{reader}: {} of {sent_js} joint states", got_js.len());
+        assert!(got_js.iter().all(|m| m["name"].as_array().map(|a| a.len()) == Some(41)), "{reader}");
     }
 }
 
@@ -195,26 +151,13 @@ fn play_reaches_an_rclpy_subscriber() {
             position: vec![i as f64 * 0.01],
             ..Default::default()
         };
-        w.write(
-            "/playtest/joint_states",
-            t0 + i * 20_000_000,
-            &to_raw(&js).expect("raw").0,
-        )
-        .expect("write");
+        w.write("/playtest/joint_states", t0 + i * 20_000_000, &to_raw(&js).expect("raw").0).expect("write");
     }
     w.finish().expect("finish");
 
     let listener = Peer::spawn(
         domain,
-        &[
-            "listen",
-            "/playtest/joint_states",
-            "sensor_msgs/msg/JointState",
-            "--duration",
-            "8",
-            "--qos",
-            "reliable",
-        ],
+        &["listen", "/playtest/joint_states", "sensor_msgs/msg/JointState", "--duration", "8", "--qos", "reliable"],
     );
     listener.wait_ready(Duration::from_secs(30));
     let started = Instant::now();
@@ -227,17 +170,9 @@ fn play_reaches_an_rclpy_subscriber() {
         .expect("play");
     assert!(status.success());
     // 30 messages 20 ms apart take 0.58 s of bag time (plus the discovery wait).
-    assert!(
-        started.elapsed() >= Duration::from_millis(2500),
-        "played faster than recorded"
-    );
+    assert!(started.elapsed() >= Duration::from_millis(2500), "played faster than recorded");
     let r = listener.result(Duration::from_secs(30));
-    let seqs: Vec<u64> = r["seqs"]
-        .as_array()
-        .expect("seqs")
-        .iter()
-        .filter_map(|v| v.as_u64())
-        .collect();
+    let seqs: Vec<u64> = r["seqs"].as_array().expect("seqs").iter().filter_map(|v| v.as_u64()).collect();
     assert_eq!(seqs, (0..30).collect::<Vec<_>>(), "{r}");
 }
 
@@ -245,9 +180,7 @@ fn play_reaches_an_rclpy_subscriber() {
 fn bad_bag_folders_are_refused_clearly() {
     let dir = tempfile::tempdir().expect("tempdir");
     // Missing.
-    let e = BagReader::open(&dir.path().join("nope"))
-        .err()
-        .expect("missing is an error");
+    let e = BagReader::open(&dir.path().join("nope")).err().expect("missing is an error");
     assert!(matches!(e, BagError::Missing(_)), "{e}");
     // Not a bag.
     let not_bag = dir.path().join("not_bag");
@@ -256,38 +189,19 @@ fn bad_bag_folders_are_refused_clearly() {
     let e = BagReader::open(&not_bag).err().expect("not a bag");
     assert!(matches!(e, BagError::NotRosbag2 { .. }), "{e}");
     std::fs::write(not_bag.join("metadata.yaml"), "just: [text").expect("write");
-    assert!(matches!(
-        BagReader::open(&not_bag).err(),
-        Some(BagError::NotRosbag2 { .. })
-    ));
+    assert!(matches!(BagReader::open(&not_bag).err(), Some(BagError::NotRosbag2 { .. })));
 
     // Truncated: a good bag whose MCAP file lost its second half.
     let bag = dir.path().join("good");
     let mut w = BagWriter::create(&bag).expect("create");
-    w.add_topic(
-        "/t",
-        "sensor_msgs/msg/JointState",
-        cds_reach::bag::metadata::qos_entry(true, false, 10),
-    )
-    .expect("topic");
+    w.add_topic("/t", "sensor_msgs/msg/JointState", cds_reach::bag::metadata::qos_entry(true, false, 10))
+        .expect("topic");
     for i in 0..200u64 {
-        let js = JointState {
-            name: vec!["a".into()],
-            position: vec![i as f64],
-            ..Default::default()
-        };
-        w.write("/t", i, &to_raw(&js).expect("raw").0)
-            .expect("write");
+        let js = JointState { name: vec!["a".into()], position: vec![i as f64], ..Default::default() };
+        w.write("/t", i, &to_raw(&js).expect("raw").0).expect("write");
     }
     w.finish().expect("finish");
-    assert_eq!(
-        BagReader::open(&bag)
-            .expect("opens")
-            .messages()
-            .expect("reads")
-            .len(),
-        200
-    );
+    assert_eq!(BagReader::open(&bag).expect("opens").messages().expect("reads").len(), 200);
     let mcap = bag.join("good_0.mcap");
     let bytes = std::fs::read(&mcap).expect("read");
     std::fs::write(&mcap, &bytes[..bytes.len() / 2]).expect("truncate");
@@ -298,8 +212,5 @@ fn bad_bag_folders_are_refused_clearly() {
     // Recording into an existing folder is refused and leaves it alone.
     let e = BagWriter::create(&not_bag).err().expect("exists");
     assert!(matches!(e, BagError::Exists(_)), "{e}");
-    assert_eq!(
-        std::fs::read_to_string(not_bag.join("readme.txt")).expect("still there"),
-        "hello"
-    );
+    assert_eq!(std::fs::read_to_string(not_bag.join("readme.txt")).expect("still there"), "hello");
 }

@@ -23,11 +23,7 @@ impl Drop for Node {
 }
 
 fn position(js: &JointState, joint: &str) -> f64 {
-    js.name
-        .iter()
-        .position(|n| n == joint)
-        .map(|i| js.position[i])
-        .unwrap_or(f64::NAN)
+    js.name.iter().position(|n| n == joint).map(|i| js.position[i]).unwrap_or(f64::NAN)
 }
 
 #[test]
@@ -42,36 +38,15 @@ fn icub_sim_publishes_obeys_and_survives_bad_input() {
     );
     let images_py = Peer::spawn(
         domain,
-        &[
-            "listen",
-            "/icub/cam/right/image_raw",
-            "sensor_msgs/msg/Image",
-            "--qos",
-            "sensor",
-            "--duration",
-            "8",
-        ],
+        &["listen", "/icub/cam/right/image_raw", "sensor_msgs/msg/Image", "--qos", "sensor", "--duration", "8"],
     );
-    let mut shell =
-        NodeShell::start_on_domain(domain, "sim_test", vec![], Vec::<String>::new()).expect("node");
-    let mut js_in = shell
-        .inbox::<JointState>("/icub/joint_states", QosPreset::SensorData)
-        .expect("sub");
-    let mut left_in = shell
-        .inbox::<Image>("/icub/cam/left/image_raw", QosPreset::SensorData)
-        .expect("sub");
-    let mut right_in = shell
-        .inbox::<Image>("/icub/cam/right/image_raw", QosPreset::SensorData)
-        .expect("sub");
-    let mut gt_in = shell
-        .inbox::<SimGroundTruth>("/icub/sim/ground_truth", QosPreset::Command)
-        .expect("sub");
-    let head = shell
-        .publisher::<JointState>("/icub/head/command", QosPreset::Command)
-        .expect("pub");
-    let perturb = shell
-        .publisher::<Perturbation>("/icub/sim/perturb", QosPreset::Command)
-        .expect("pub");
+    let mut shell = NodeShell::start_on_domain(domain, "sim_test", vec![], Vec::<String>::new()).expect("node");
+    let mut js_in = shell.inbox::<JointState>("/icub/joint_states", QosPreset::SensorData).expect("sub");
+    let mut left_in = shell.inbox::<Image>("/icub/cam/left/image_raw", QosPreset::SensorData).expect("sub");
+    let mut right_in = shell.inbox::<Image>("/icub/cam/right/image_raw", QosPreset::SensorData).expect("sub");
+    let mut gt_in = shell.inbox::<SimGroundTruth>("/icub/sim/ground_truth", QosPreset::Command).expect("sub");
+    let head = shell.publisher::<JointState>("/icub/head/command", QosPreset::Command).expect("pub");
+    let perturb = shell.publisher::<Perturbation>("/icub/sim/perturb", QosPreset::Command).expect("pub");
 
     // Phase 1: no controller. Collect rates over sim time.
     let mut js_stamps = Vec::new();
@@ -102,32 +77,13 @@ fn icub_sim_publishes_obeys_and_survives_bad_input() {
         (s.len().saturating_sub(1)) as f64 / span.max(1e-9)
     };
     assert!(js_stamps.len() >= 400, "joint states: {}", js_stamps.len());
-    assert!(
-        rate(&js_stamps) >= 95.0,
-        "joint states at {:.1} Hz sim time",
-        rate(&js_stamps)
-    );
-    assert!(
-        left_stamps.len() >= 20 && right_stamps.len() >= 20,
-        "images {} {}",
-        left_stamps.len(),
-        right_stamps.len()
-    );
-    assert!(
-        rate(&right_stamps) >= 28.0,
-        "right camera at {:.1} Hz sim time",
-        rate(&right_stamps)
-    );
+    assert!(rate(&js_stamps) >= 95.0, "joint states at {:.1} Hz sim time", rate(&js_stamps));
+    assert!(left_stamps.len() >= 20 && right_stamps.len() >= 20, "images {} {}", left_stamps.len(), right_stamps.len());
+    assert!(rate(&right_stamps) >= 28.0, "right camera at {:.1} Hz sim time", rate(&right_stamps));
     let (first, last) = (first_js.expect("js"), last_js.expect("js"));
-    assert!(
-        (position(&first, "r_elbow") - position(&last, "r_elbow")).abs() < 0.01,
-        "posture drifted"
-    );
+    assert!((position(&first, "r_elbow") - position(&last, "r_elbow")).abs() < 0.01, "posture drifted");
     let gt = last_gt.expect("ground truth");
-    assert_eq!(
-        gt.object_names,
-        vec!["target".to_string(), "obstacle".to_string()]
-    );
+    assert_eq!(gt.object_names, vec!["target".to_string(), "obstacle".to_string()]);
     let target_y = gt.object_poses[0].position.y;
 
     // Phase 2: commands (good and bad) and perturbations (known and unknown).
@@ -140,22 +96,12 @@ fn icub_sim_publishes_obeys_and_survives_bad_input() {
     let mut moved = false;
     let mut perturbed = false;
     while start.elapsed() < Duration::from_secs(20) && !(moved && perturbed) {
-        let _ = head.publish(cmd(
-            &["neck_yaw", "bogus_joint", "eyes_tilt"],
-            &[0.3, 1.0, f64::NAN],
-        ));
-        let _ = perturb.publish(Perturbation {
-            object: "teapot".into(),
-            ..Default::default()
-        });
+        let _ = head.publish(cmd(&["neck_yaw", "bogus_joint", "eyes_tilt"], &[0.3, 1.0, f64::NAN]));
+        let _ = perturb.publish(Perturbation { object: "teapot".into(), ..Default::default() });
         if !perturbed {
             let _ = perturb.publish(Perturbation {
                 object: "target".into(),
-                displacement: Vector3 {
-                    x: 0.0,
-                    y: -0.04,
-                    z: 0.0,
-                },
+                displacement: Vector3 { x: 0.0, y: -0.04, z: 0.0 },
                 ..Default::default()
             });
         }
@@ -166,11 +112,7 @@ fn icub_sim_publishes_obeys_and_survives_bad_input() {
         if let Some(g) = gt_in.latest() {
             if g.perturbations >= 1 {
                 perturbed = true;
-                assert!(
-                    (g.object_poses[0].position.y - (target_y - 0.04)).abs() < 0.02,
-                    "{:?}",
-                    g.object_poses[0]
-                );
+                assert!((g.object_poses[0].position.y - (target_y - 0.04)).abs() < 0.02, "{:?}", g.object_poses[0]);
             }
         }
     }
@@ -182,8 +124,5 @@ fn icub_sim_publishes_obeys_and_survives_bad_input() {
     js_in.drain(|_, _| alive += 1);
     assert!(alive > 0, "icub_sim stopped publishing");
     let r = images_py.result(Duration::from_secs(30));
-    assert!(
-        r["count"].as_u64().unwrap_or(0) > 0,
-        "rclpy received no image: {r}"
-    );
+    assert!(r["count"].as_u64().unwrap_or(0) > 0, "rclpy received no image: {r}");
 }

@@ -38,12 +38,8 @@ fn probe<T: RosMessage + PartialEq + serde::Serialize + std::fmt::Debug>(
         "topic_in": to_py, "topic_out": from_py, "type": T::ros_name(),
         "value": serde_json::to_value(&sample).expect("json"),
     }));
-    let publisher: Publisher<T> = shell
-        .publisher(&to_py, QosPreset::Command)
-        .expect("publisher");
-    let subscription: Subscription<T> = shell
-        .subscription(&from_py, QosPreset::Command)
-        .expect("subscription");
+    let publisher: Publisher<T> = shell.publisher(&to_py, QosPreset::Command).expect("publisher");
+    let subscription: Subscription<T> = shell.subscription(&from_py, QosPreset::Command).expect("subscription");
     let sample_for_pub = sample.clone();
     let label = name.to_string();
     Probe {
@@ -69,43 +65,18 @@ fn probe<T: RosMessage + PartialEq + serde::Serialize + std::fmt::Debug>(
 }
 
 fn header(frame: &str) -> Header {
-    Header {
-        stamp: Time {
-            sec: 1_700_000_123,
-            nanosec: 456_789_012,
-        },
-        frame_id: frame.to_string(),
-    }
+    Header { stamp: Time { sec: 1_700_000_123, nanosec: 456_789_012 }, frame_id: frame.to_string() }
 }
 
 #[test]
 fn every_type_crosses_both_ways_field_by_field() {
     let domain = 21;
-    let mut shell =
-        NodeShell::start_on_domain(domain, "interop_types", vec![], Vec::<String>::new())
-            .expect("node");
+    let mut shell = NodeShell::start_on_domain(domain, "interop_types", vec![], Vec::<String>::new()).expect("node");
     let mut spec = Vec::new();
     let mut probes = vec![
-        probe(
-            &mut shell,
-            "string",
-            StringMsg {
-                data: "héllo, iCub ✓".into(),
-            },
-            &mut spec,
-        ),
+        probe(&mut shell, "string", StringMsg { data: "héllo, iCub ✓".into() }, &mut spec),
         probe(&mut shell, "string_empty", StringMsg::default(), &mut spec),
-        probe(
-            &mut shell,
-            "clock",
-            Clock {
-                clock: Time {
-                    sec: 12,
-                    nanosec: 345,
-                },
-            },
-            &mut spec,
-        ),
+        probe(&mut shell, "clock", Clock { clock: Time { sec: 12, nanosec: 345 } }, &mut spec),
         probe(&mut shell, "point", Point::new(0.1, -0.25, 1e-9), &mut spec),
         probe(
             &mut shell,
@@ -114,12 +85,7 @@ fn every_type_crosses_both_ways_field_by_field() {
                 header: header("root_link"),
                 pose: Pose {
                     position: Point::new(-0.3, 0.1, 0.05),
-                    orientation: Quaternion {
-                        x: 0.0,
-                        y: 0.6,
-                        z: 0.0,
-                        w: 0.8,
-                    },
+                    orientation: Quaternion { x: 0.0, y: 0.6, z: 0.0, w: 0.8 },
                 },
             },
             &mut spec,
@@ -136,12 +102,7 @@ fn every_type_crosses_both_ways_field_by_field() {
             },
             &mut spec,
         ),
-        probe(
-            &mut shell,
-            "joint_state_empty",
-            JointState::default(),
-            &mut spec,
-        ),
+        probe(&mut shell, "joint_state_empty", JointState::default(), &mut spec),
         probe(
             &mut shell,
             "image",
@@ -152,21 +113,11 @@ fn every_type_crosses_both_ways_field_by_field() {
                 encoding: "rgb8".into(),
                 is_bigendian: 0,
                 step: 960,
-                data: (0..320 * 240 * 3)
-                    .map(|i: u32| (i.wrapping_mul(2654435761) >> 24) as u8)
-                    .collect(),
+                data: (0..320 * 240 * 3).map(|i: u32| (i.wrapping_mul(2654435761) >> 24) as u8).collect(),
             },
             &mut spec,
         ),
-        probe(
-            &mut shell,
-            "image_empty",
-            Image {
-                encoding: "rgb8".into(),
-                ..Default::default()
-            },
-            &mut spec,
-        ),
+        probe(&mut shell, "image_empty", Image { encoding: "rgb8".into(), ..Default::default() }, &mut spec),
         probe(
             &mut shell,
             "camera_info",
@@ -178,18 +129,10 @@ fn every_type_crosses_both_ways_field_by_field() {
                 d: vec![0.0, 0.01, 0.0, 0.0, -0.001],
                 k: [257.3, 0.0, 160.0, 0.0, 257.3, 120.0, 0.0, 0.0, 1.0],
                 r: [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
-                p: [
-                    257.3, 0.0, 160.0, 0.0, 0.0, 257.3, 120.0, 0.0, 0.0, 0.0, 1.0, 0.0,
-                ],
+                p: [257.3, 0.0, 160.0, 0.0, 0.0, 257.3, 120.0, 0.0, 0.0, 0.0, 1.0, 0.0],
                 binning_x: 1,
                 binning_y: 2,
-                roi: RegionOfInterest {
-                    x_offset: 3,
-                    y_offset: 4,
-                    height: 5,
-                    width: 6,
-                    do_rectify: true,
-                },
+                roi: RegionOfInterest { x_offset: 3, y_offset: 4, height: 5, width: 6, do_rectify: true },
             },
             &mut spec,
         ),
@@ -240,12 +183,7 @@ fn every_type_crosses_both_ways_field_by_field() {
             },
             &mut spec,
         ),
-        probe(
-            &mut shell,
-            "object_estimates_empty",
-            ObjectEstimates::default(),
-            &mut spec,
-        ),
+        probe(&mut shell, "object_estimates_empty", ObjectEstimates::default(), &mut spec),
         probe(
             &mut shell,
             "obstacle_tags",
@@ -260,9 +198,7 @@ fn every_type_crosses_both_ways_field_by_field() {
                     via_point: Point::new(-0.24, 0.05, 0.06),
                     clearance: 0.012,
                 }],
-                predicted_path: (0..50)
-                    .map(|i| Point::new(-0.1 - i as f64 * 0.004, 0.2, 0.05))
-                    .collect(),
+                predicted_path: (0..50).map(|i| Point::new(-0.1 - i as f64 * 0.004, 0.2, 0.05)).collect(),
             },
             &mut spec,
         ),
@@ -290,31 +226,16 @@ fn every_type_crosses_both_ways_field_by_field() {
                 object_poses: vec![
                     Pose {
                         position: Point::new(-0.27, 0.0, -0.1),
-                        orientation: Quaternion {
-                            x: 0.0,
-                            y: 0.0,
-                            z: 0.0,
-                            w: 1.0,
-                        },
+                        orientation: Quaternion { x: 0.0, y: 0.0, z: 0.0, w: 1.0 },
                     },
                     Pose {
                         position: Point::new(-0.25, 0.1, -0.1),
-                        orientation: Quaternion {
-                            x: 0.0,
-                            y: 0.0,
-                            z: 0.6,
-                            w: 0.8,
-                        },
+                        orientation: Quaternion { x: 0.0, y: 0.0, z: 0.6, w: 0.8 },
                     },
                 ],
                 palm_pose: Pose {
                     position: Point::new(-0.2, 0.2, 0.0),
-                    orientation: Quaternion {
-                        x: 0.5,
-                        y: 0.5,
-                        z: 0.5,
-                        w: 0.5,
-                    },
+                    orientation: Quaternion { x: 0.5, y: 0.5, z: 0.5, w: 0.5 },
                 },
                 contacts: vec!["r_thumb_distal|target".into()],
                 target_grasped: false,
@@ -331,11 +252,7 @@ fn every_type_crosses_both_ways_field_by_field() {
             Perturbation {
                 header: header("root_link"),
                 object: "target".into(),
-                displacement: cds_reach::msgs::geometry_msgs::Vector3 {
-                    x: 0.0,
-                    y: -0.05,
-                    z: 0.0,
-                },
+                displacement: cds_reach::msgs::geometry_msgs::Vector3 { x: 0.0, y: -0.05, z: 0.0 },
             },
             &mut spec,
         ),
@@ -343,16 +260,8 @@ fn every_type_crosses_both_ways_field_by_field() {
     let dir = tempfile::tempdir().expect("tempdir");
     let spec_path = dir.path().join("spec.json");
     std::fs::write(&spec_path, serde_json::to_vec(&spec).expect("spec")).expect("write spec");
-    let peer = Peer::spawn(
-        domain,
-        &[
-            "interop",
-            spec_path.to_str().expect("utf8"),
-            "--duration",
-            "40",
-            "--stop-when-done",
-        ],
-    );
+    let peer =
+        Peer::spawn(domain, &["interop", spec_path.to_str().expect("utf8"), "--duration", "40", "--stop-when-done"]);
     peer.wait_ready(Duration::from_secs(30));
 
     let start = Instant::now();
@@ -390,21 +299,14 @@ fn every_type_crosses_both_ways_field_by_field() {
     let mut failures = Vec::new();
     for p in &probes {
         if p.equal == 0 {
-            failures.push(format!(
-                "rclpy → Rust {}: received {}, equal {}",
-                p.name, p.received, p.equal
-            ));
+            failures.push(format!("rclpy → Rust {}: received {}, equal {}", p.name, p.received, p.equal));
         }
         let r = &peer_result[format!("/interop/r2p/{}", p.name)];
         if r["equal"].as_u64().unwrap_or(0) == 0 || !r["first_diff"].is_null() {
             failures.push(format!("Rust → rclpy {}: {r}", p.name));
         }
     }
-    assert!(
-        failures.is_empty(),
-        "interop failures:\n{}",
-        failures.join("\n")
-    );
+    assert!(failures.is_empty(), "interop failures:\n{}", failures.join("\n"));
 }
 
 #[test]
@@ -433,17 +335,12 @@ fn rclpy_sees_node_topics_and_parameters() {
         "-r",
         "/chatter:=/remapped_chatter",
     ];
-    let mut shell =
-        NodeShell::start_on_domain(domain, "interop_target", specs, argv).expect("node");
+    let mut shell = NodeShell::start_on_domain(domain, "interop_target", specs, argv).expect("node");
     assert_eq!(shell.param_f64("gain"), 1.5);
     assert_eq!(shell.param_i64("rate_hz"), 50);
     assert_eq!(shell.param_string("label"), "from_wildcard");
-    let chatter: Publisher<StringMsg> = shell
-        .publisher("/chatter", QosPreset::Command)
-        .expect("pub");
-    let status: Publisher<JointState> = shell
-        .publisher("status", QosPreset::SensorData)
-        .expect("pub");
+    let chatter: Publisher<StringMsg> = shell.publisher("/chatter", QosPreset::Command).expect("pub");
+    let status: Publisher<JointState> = shell.publisher("status", QosPreset::SensorData).expect("pub");
 
     let peer = Peer::spawn(
         domain,
@@ -468,20 +365,9 @@ fn rclpy_sees_node_topics_and_parameters() {
     }
     let r = handle.join().expect("peer");
     assert_eq!(r["node_seen"], true, "{r}");
-    assert_eq!(
-        r["topics"]["/remapped_chatter"][0], "std_msgs/msg/String",
-        "{r}"
-    );
-    assert_eq!(
-        r["topics"]["/robot/status"][0], "sensor_msgs/msg/JointState",
-        "{r}"
-    );
-    let names: Vec<&str> = r["param_names"]
-        .as_array()
-        .expect("names")
-        .iter()
-        .filter_map(|v| v.as_str())
-        .collect();
+    assert_eq!(r["topics"]["/remapped_chatter"][0], "std_msgs/msg/String", "{r}");
+    assert_eq!(r["topics"]["/robot/status"][0], "sensor_msgs/msg/JointState", "{r}");
+    let names: Vec<&str> = r["param_names"].as_array().expect("names").iter().filter_map(|v| v.as_str()).collect();
     for n in ["gain", "rate_hz", "label", "use_sim_time"] {
         assert!(names.contains(&n), "{n} not listed: {names:?}");
     }
@@ -490,13 +376,7 @@ fn rclpy_sees_node_topics_and_parameters() {
     assert_eq!(r["param_values"][2]["string_value"], "from_wildcard", "{r}");
     assert_eq!(r["set_ok"][0]["successful"], true, "{r}");
     assert_eq!(r["set_wrong_type"][0]["successful"], false, "{r}");
-    assert!(
-        r["set_wrong_type"][0]["reason"]
-            .as_str()
-            .unwrap_or("")
-            .contains("type"),
-        "{r}"
-    );
+    assert!(r["set_wrong_type"][0]["reason"].as_str().unwrap_or("").contains("type"), "{r}");
     assert_eq!(r["after_set"][0]["double_value"], 2.5, "{r}");
     assert_eq!(shell.param_f64("gain"), 2.5);
 }
@@ -504,13 +384,8 @@ fn rclpy_sees_node_topics_and_parameters() {
 #[test]
 fn use_sim_time_follows_an_rclpy_clock() {
     let domain = 23;
-    let shell = NodeShell::start_on_domain(
-        domain,
-        "sim_time_node",
-        vec![],
-        ["--ros-args", "-p", "use_sim_time:=true"],
-    )
-    .expect("node");
+    let shell = NodeShell::start_on_domain(domain, "sim_time_node", vec![], ["--ros-args", "-p", "use_sim_time:=true"])
+        .expect("node");
     assert!(shell.param_bool("use_sim_time"));
     assert_eq!(shell.now_ns(), 0, "no /clock yet: sim time is zero");
     let talker = Peer::spawn(
@@ -538,15 +413,7 @@ fn use_sim_time_follows_an_rclpy_clock() {
         }
         std::thread::sleep(Duration::from_millis(20));
     }
-    let sent = talker.result(Duration::from_secs(30))["sent"]
-        .as_i64()
-        .expect("sent");
-    assert!(
-        seen > 1_000_000_000_000,
-        "sim time did not follow /clock: {seen}"
-    );
-    assert!(
-        seen <= 1_000_000_000_000 + sent * 1_000_000,
-        "sim time ahead of the clock: {seen}"
-    );
+    let sent = talker.result(Duration::from_secs(30))["sent"].as_i64().expect("sent");
+    assert!(seen > 1_000_000_000_000, "sim time did not follow /clock: {seen}");
+    assert!(seen <= 1_000_000_000_000 + sent * 1_000_000, "sim time ahead of the clock: {seen}");
 }

@@ -2,19 +2,13 @@
 
 use cds_reach::kin::gaze::{Fixation, GazeKinematics, HeadJoints};
 use cds_reach::kin::icub::REACH_DOF;
-use cds_reach::kin::{
-    joint_names as names, Chain, FixedChain, Icub, IkOutcome, IkSettings, IkSolver,
-};
+use cds_reach::kin::{joint_names as names, Chain, FixedChain, Icub, IkOutcome, IkSettings, IkSolver};
 use nalgebra::{Point3, SVector, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 fn random_q(chain: &Chain, rng: &mut ChaCha8Rng) -> Vec<f64> {
-    chain
-        .active
-        .iter()
-        .map(|a| rng.random_range(a.lower..=a.upper))
-        .collect()
+    chain.active.iter().map(|a| rng.random_range(a.lower..=a.upper)).collect()
 }
 
 fn rest() -> SVector<f64, REACH_DOF> {
@@ -38,14 +32,8 @@ fn geometric_jacobian_matches_finite_differences_on_every_named_chain() {
                 let lin = (tp.translation.vector - tip.translation.vector) / h;
                 let ang = (tp.rotation * tip.rotation.inverse()).scaled_axis() / h;
                 let col = jac.column(k);
-                assert!(
-                    (lin - col.fixed_rows::<3>(0)).norm() < 1e-4,
-                    "{name} joint {k} linear"
-                );
-                assert!(
-                    (ang - col.fixed_rows::<3>(3)).norm() < 1e-4,
-                    "{name} joint {k} angular"
-                );
+                assert!((lin - col.fixed_rows::<3>(0)).norm() < 1e-4, "{name} joint {k} linear");
+                assert!((ang - col.fixed_rows::<3>(3)).norm() < 1e-4, "{name} joint {k} angular");
             }
         }
     }
@@ -56,10 +44,7 @@ fn jacobian_of_a_chain_with_mimic_joints_sums_the_coupled_columns() {
     let icub = Icub::load_default().unwrap();
     // palm -> index tip: r_hand_finger, r_index_proximal, r_index_distal (+ its mimic)
     let chain = Chain::new(&icub.model, names::RIGHT_PALM, "r_index_distal_2_link").unwrap();
-    assert_eq!(
-        chain.active_names(),
-        vec!["r_hand_finger", "r_index_proximal", "r_index_distal"]
-    );
+    assert_eq!(chain.active_names(), vec!["r_hand_finger", "r_index_proximal", "r_index_distal"]);
     let q = vec![0.1, 0.4, 0.6];
     let (tip, jac) = chain.jacobian(&q).unwrap();
     let mut qp = q.clone();
@@ -107,10 +92,7 @@ fn ik_reaches_random_reachable_palm_positions_within_a_millimetre_and_the_limits
             assert!((p - target.coords).norm() <= 1e-3);
         }
     }
-    eprintln!(
-        "IK: {reached}/{n} random reachable targets reached, worst error {:.3} mm",
-        worst * 1e3
-    );
+    eprintln!("IK: {reached}/{n} random reachable targets reached, worst error {:.3} mm", worst * 1e3);
     assert!(reached >= 95, "only {reached}/{n} reached");
 }
 
@@ -125,12 +107,7 @@ fn ik_on_the_reaching_workspace_stays_near_the_rest_posture() {
     rest_b[4] = 1.2; // elbow out
     let qa = *solver.solve(&target, &rest(), &rest_a).q();
     let qb = *solver.solve(&target, &rest(), &rest_b).q();
-    assert!(
-        qa[4] < qb[4] - 0.2,
-        "rest posture should steer shoulder roll: {} vs {}",
-        qa[4],
-        qb[4]
-    );
+    assert!(qa[4] < qb[4] - 0.2, "rest posture should steer shoulder roll: {} vs {}", qa[4], qb[4]);
     // both reach
     for q in [qa, qb] {
         let p = solver.chain.fk(&q).translation.vector;
@@ -144,12 +121,7 @@ fn unreachable_target_reports_the_nearest_reachable_point() {
     let solver = IkSolver::new(icub.right_reach_chain().unwrap(), IkSettings::default());
     let target = Point3::new(-1.0, 0.2, 0.1); // a metre in front of the waist
     match solver.solve(&target, &rest(), &rest()) {
-        IkOutcome::Unreachable {
-            q,
-            nearest,
-            distance,
-            ..
-        } => {
+        IkOutcome::Unreachable { q, nearest, distance, .. } => {
             let p = solver.chain.fk(&q).translation.vector;
             assert!((p - nearest.coords).norm() < 1e-9);
             assert!((distance - (target - nearest).norm()).abs() < 1e-9);
@@ -166,56 +138,28 @@ fn fixation_point_of_converged_eyes_lies_in_front_and_its_inverse_fixates_it() {
     let icub = Icub::load_default().unwrap();
     let gaze = GazeKinematics::new(&icub).unwrap();
     let torso = [0.0; 3];
-    let head = HeadJoints {
-        eyes_vergence: 0.2,
-        ..Default::default()
-    };
+    let head = HeadJoints { eyes_vergence: 0.2, ..Default::default() };
     let Fixation::Point { point, gap } = gaze.fixation(&torso, &head) else {
         panic!("positive vergence must converge the axes")
     };
     assert!(gap < 1e-6, "symmetric eyes intersect, gap {gap}");
-    assert!(
-        point.x < -0.1,
-        "fixation in front of the face (−x): {point}"
-    );
+    assert!(point.x < -0.1, "fixation in front of the face (−x): {point}");
     assert!(point.y.abs() < 1e-6);
     let (cr, cl) = gaze.cameras(&torso, &head);
-    assert!(
-        cr.translation.y > cl.translation.y,
-        "right camera on the robot's right (+y)"
-    );
+    assert!(cr.translation.y > cl.translation.y, "right camera on the robot's right (+y)");
     // zero vergence: parallel axes
-    assert!(matches!(
-        gaze.fixation(&torso, &HeadJoints::default()),
-        Fixation::AtInfinity { .. }
-    ));
+    assert!(matches!(gaze.fixation(&torso, &HeadJoints::default()), Fixation::AtInfinity { .. }));
 
     // inverse over random targets in front of the robot
     let mut rng = ChaCha8Rng::seed_from_u64(4);
     for _ in 0..30 {
-        let target = Point3::new(
-            rng.random_range(-0.45..-0.2),
-            rng.random_range(-0.15..0.25),
-            rng.random_range(-0.05..0.3),
-        );
-        let torso = [
-            rng.random_range(-0.1..0.3),
-            0.0,
-            rng.random_range(-0.2..0.2),
-        ];
+        let target =
+            Point3::new(rng.random_range(-0.45..-0.2), rng.random_range(-0.15..0.25), rng.random_range(-0.05..0.3));
+        let torso = [rng.random_range(-0.1..0.3), 0.0, rng.random_range(-0.2..0.2)];
         let sol = gaze.fixate(&torso, &target, &HeadJoints::default(), 1e-3);
-        assert!(
-            sol.fixated,
-            "target {target}: retinal error {}",
-            sol.retinal_error
-        );
-        let Fixation::Point { point, .. } = gaze.fixation(&torso, &sol.head) else {
-            panic!("no fixation")
-        };
-        assert!(
-            (point - target).norm() < 5e-3,
-            "fixation {point} vs target {target}"
-        );
+        assert!(sol.fixated, "target {target}: retinal error {}", sol.retinal_error);
+        let Fixation::Point { point, .. } = gaze.fixation(&torso, &sol.head) else { panic!("no fixation") };
+        assert!((point - target).norm() < 5e-3, "fixation {point} vs target {target}");
         let (r, l) = names::eye_pans(sol.head.eyes_version, sol.head.eyes_vergence);
         assert!(r.abs() <= 50f64.to_radians() + 1e-9 && l.abs() <= 50f64.to_radians() + 1e-9);
         assert!(sol.head.eyes_vergence > 0.0);
@@ -254,21 +198,10 @@ fn model_has_the_icub_joint_set_and_frames() {
     }
     assert_eq!(actuated.len(), 3 + 3 + 3 + 7 + 7 + 9);
     for (joint, leader, mult) in names::RIGHT_HAND_MIMIC {
-        let m = icub
-            .model
-            .joint(joint)
-            .and_then(|j| j.mimic.clone())
-            .unwrap_or_else(|| panic!("{joint} mimic"));
+        let m = icub.model.joint(joint).and_then(|j| j.mimic.clone()).unwrap_or_else(|| panic!("{joint} mimic"));
         assert_eq!((m.leader.as_str(), m.multiplier), (leader, mult));
     }
-    for f in [
-        names::ROOT,
-        names::RIGHT_PALM,
-        names::LEFT_PALM,
-        names::RIGHT_CAMERA,
-        names::LEFT_CAMERA,
-        names::HEAD,
-    ] {
+    for f in [names::ROOT, names::RIGHT_PALM, names::LEFT_PALM, names::RIGHT_CAMERA, names::LEFT_CAMERA, names::HEAD] {
         assert!(icub.model.has_link(f), "missing frame {f}");
     }
     assert!(icub.model.collisions.len() > 20);

@@ -3,13 +3,7 @@ use cds_reach::cli::kin::{run, FkArgs, IkArgs, KinArgs, KinCommand};
 use serde_json::Value;
 
 fn fk(q: &str) -> anyhow::Result<Value> {
-    let args = KinArgs {
-        urdf: None,
-        command: KinCommand::Fk(FkArgs {
-            chain: "right_arm".into(),
-            q: q.into(),
-        }),
-    };
+    let args = KinArgs { urdf: None, command: KinCommand::Fk(FkArgs { chain: "right_arm".into(), q: q.into() }) };
     Ok(serde_json::from_str(&run(&args)?)?)
 }
 
@@ -33,12 +27,7 @@ fn fk_by_list_and_by_name_agree_and_print_position_quaternion_and_matrix() {
     assert_eq!(a["pose"], b["pose"]);
     assert_eq!(a["pose"]["frame"], "r_hand");
     assert_eq!(a["pose"]["position"].as_array().unwrap().len(), 3);
-    let q: Vec<f64> = a["pose"]["quaternion_wxyz"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|v| v.as_f64().unwrap())
-        .collect();
+    let q: Vec<f64> = a["pose"]["quaternion_wxyz"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
     assert!((q.iter().map(|v| v * v).sum::<f64>() - 1.0).abs() < 1e-9);
     assert_eq!(a["pose"]["rotation"].as_array().unwrap().len(), 3);
     assert_eq!(a["joints"]["r_elbow"].as_f64(), Some(0.8));
@@ -69,10 +58,7 @@ fn ik_reports_reached_or_unreachable_with_the_nearest_point() {
     assert!(ik("nan,0,0", None).is_err());
     assert!(ik("0,0", None).is_err());
     assert!(
-        ik("0,0,0", Some(r#"{"bogus": 1}"#))
-            .unwrap_err()
-            .to_string()
-            .contains("bogus")
+        ik("0,0,0", Some(r#"{"bogus": 1}"#)).unwrap_err().to_string().contains("bogus")
             || format!("{:#}", ik("0,0,0", Some(r#"{"bogus": 1}"#)).unwrap_err()).contains("bogus")
     );
 }
@@ -86,8 +72,5 @@ fn committed_urdf_is_what_the_generator_produces() {
         .expect("python3 for urdf/gen_icub_urdf.py");
     assert!(out.status.success());
     let committed = std::fs::read_to_string(format!("{dir}/urdf/icub.urdf")).unwrap();
-    assert!(
-        String::from_utf8_lossy(&out.stdout) == committed,
-        "urdf/icub.urdf is stale: re-run the generator"
-    );
+    assert!(String::from_utf8_lossy(&out.stdout) == committed, "urdf/icub.urdf is stale: re-run the generator");
 }

@@ -25,13 +25,7 @@ fn primitive_format(ros: &str) -> Option<Format> {
 }
 
 /// Compares the traced container `rust_name` with the definition of `pkg/name`.
-fn compare(
-    registry: &Registry,
-    resolver: &MsgResolver,
-    rust_name: &str,
-    pkg: &str,
-    name: &str,
-) -> Result<(), String> {
+fn compare(registry: &Registry, resolver: &MsgResolver, rust_name: &str, pkg: &str, name: &str) -> Result<(), String> {
     let def = resolver.definition(pkg, name).map_err(|e| e.to_string())?;
     let Some(ContainerFormat::Struct(fields)) = registry.get(rust_name) else {
         return Err(format!("{rust_name}: not a struct in the trace"));
@@ -39,43 +33,26 @@ fn compare(
     let rust_fields: Vec<_> = fields.iter().map(|f| f.name.as_str()).collect();
     let ros_fields: Vec<_> = def.fields.iter().map(|f| f.name.as_str()).collect();
     if rust_fields != ros_fields {
-        return Err(format!(
-            "{pkg}/{name}: fields {rust_fields:?} != .msg {ros_fields:?}"
-        ));
+        return Err(format!("{pkg}/{name}: fields {rust_fields:?} != .msg {ros_fields:?}"));
     }
     for (rf, mf) in fields.iter().zip(&def.fields) {
         let elem = match (&mf.arity, &rf.value) {
             (Arity::Scalar, f) => f.clone(),
-            (Arity::Fixed(n), Format::TupleArray { content, size }) if size == n => {
-                (**content).clone()
-            }
+            (Arity::Fixed(n), Format::TupleArray { content, size }) if size == n => (**content).clone(),
             (Arity::Unbounded | Arity::Bounded(_), Format::Seq(inner)) => (**inner).clone(),
             (Arity::Unbounded | Arity::Bounded(_), Format::Bytes) => Format::U8,
-            (a, f) => {
-                return Err(format!(
-                    "{pkg}/{name}.{}: arity {a:?} but mirror is {f:?}",
-                    mf.name
-                ))
-            }
+            (a, f) => return Err(format!("{pkg}/{name}.{}: arity {a:?} but mirror is {f:?}", mf.name)),
         };
         match &mf.base {
             BaseType::Primitive(p) => {
                 let want = primitive_format(p).ok_or(format!("unknown primitive {p}"))?;
                 if elem != want {
-                    return Err(format!(
-                        "{pkg}/{name}.{}: {p} but mirror is {elem:?}",
-                        mf.name
-                    ));
+                    return Err(format!("{pkg}/{name}.{}: {p} but mirror is {elem:?}", mf.name));
                 }
             }
             BaseType::Message { package, name: sub } => match elem {
                 Format::TypeName(rust_sub) => compare(registry, resolver, &rust_sub, package, sub)?,
-                other => {
-                    return Err(format!(
-                        "{pkg}/{name}.{}: {package}/{sub} but mirror is {other:?}",
-                        mf.name
-                    ))
-                }
+                other => return Err(format!("{pkg}/{name}.{}: {package}/{sub} but mirror is {other:?}", mf.name)),
             },
         }
     }
@@ -99,19 +76,10 @@ fn check<T: RosMessage + serde::de::DeserializeOwned>(errors: &mut Vec<String>) 
         }
     };
     let Format::TypeName(rust_name) = format else {
-        errors.push(format!(
-            "{}: top level is not a named struct",
-            T::ros_name()
-        ));
+        errors.push(format!("{}: top level is not a named struct", T::ros_name()));
         return;
     };
-    if let Err(e) = compare(
-        &registry,
-        &MsgResolver::from_env(),
-        &rust_name,
-        T::PACKAGE,
-        T::NAME,
-    ) {
+    if let Err(e) = compare(&registry, &MsgResolver::from_env(), &rust_name, T::PACKAGE, T::NAME) {
         errors.push(e);
     }
 }
@@ -148,11 +116,9 @@ fn mirrors_match_msg_definitions() {
 
 #[test]
 fn every_custom_msg_file_has_a_mirror() {
-    let defs = cds_reach::msgs::msg_def::parse_package_dir(
-        "cds_reach_msgs",
-        &cds_reach::paths::repo_root().join("msgs"),
-    )
-    .expect("msgs/ parses");
+    let defs =
+        cds_reach::msgs::msg_def::parse_package_dir("cds_reach_msgs", &cds_reach::paths::repo_root().join("msgs"))
+            .expect("msgs/ parses");
     let mirrored = [
         "DsState",
         "ObjectEstimate",
@@ -164,11 +130,7 @@ fn every_custom_msg_file_has_a_mirror() {
         "Perturbation",
     ];
     for d in &defs {
-        assert!(
-            mirrored.contains(&d.name.as_str()),
-            "msgs/msg/{}.msg has no Rust mirror",
-            d.name
-        );
+        assert!(mirrored.contains(&d.name.as_str()), "msgs/msg/{}.msg has no Rust mirror", d.name);
     }
     assert_eq!(defs.len(), mirrored.len());
 }

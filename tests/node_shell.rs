@@ -16,31 +16,19 @@ use rustdds::{QosPolicyBuilder, TopicKind};
 #[test]
 fn wrong_type_messages_are_skipped_and_counted() {
     let domain = 42;
-    let mut shell =
-        NodeShell::start_on_domain(domain, "careful", vec![], Vec::<String>::new()).expect("node");
-    let mut inbox = shell
-        .inbox::<JointState>("/shelltest/js", QosPreset::Command)
-        .expect("inbox");
-    let good = shell
-        .publisher::<JointState>("/shelltest/js", QosPreset::Command)
-        .expect("pub");
+    let mut shell = NodeShell::start_on_domain(domain, "careful", vec![], Vec::<String>::new()).expect("node");
+    let mut inbox = shell.inbox::<JointState>("/shelltest/js", QosPreset::Command).expect("inbox");
+    let good = shell.publisher::<JointState>("/shelltest/js", QosPreset::Command).expect("pub");
     // A second participant that writes raw bytes under the JointState type.
     let ctx = cds_reach::ros::domain::context_on(domain).expect("context");
     let dp = ctx.domain_participant();
     let qos = QosPolicyBuilder::new()
-        .reliability(Reliability::Reliable {
-            max_blocking_time: rustdds::Duration::from_millis(100),
-        })
+        .reliability(Reliability::Reliable { max_blocking_time: rustdds::Duration::from_millis(100) })
         .durability(Durability::Volatile)
         .history(History::KeepLast { depth: 10 })
         .build();
     let topic = dp
-        .create_topic(
-            "rt/shelltest/js".into(),
-            "sensor_msgs::msg::dds_::JointState_".into(),
-            &qos,
-            TopicKind::NoKey,
-        )
+        .create_topic("rt/shelltest/js".into(), "sensor_msgs::msg::dds_::JointState_".into(), &qos, TopicKind::NoKey)
         .expect("topic");
     let bad = dp
         .create_publisher(&qos)
@@ -51,20 +39,12 @@ fn wrong_type_messages_are_skipped_and_counted() {
     let mut got = 0;
     while start.elapsed() < Duration::from_secs(15) && (got < 5 || inbox.rejected() < 2) {
         let _ = bad.write(RawCdr(vec![0, 1, 0, 0, 0xff, 0xff, 0xff, 0x7f]), None);
-        let _ = good.publish(JointState {
-            name: vec!["r_elbow".into()],
-            position: vec![0.5],
-            ..Default::default()
-        });
+        let _ = good.publish(JointState { name: vec!["r_elbow".into()], position: vec![0.5], ..Default::default() });
         got += inbox.drain(|m, _| assert_eq!(m.name, vec!["r_elbow".to_string()]));
         std::thread::sleep(Duration::from_millis(50));
     }
     assert!(got >= 5, "good messages received: {got}");
-    assert!(
-        inbox.rejected() >= 2,
-        "bad messages rejected: {}",
-        inbox.rejected()
-    );
+    assert!(inbox.rejected() >= 2, "bad messages rejected: {}", inbox.rejected());
 }
 
 #[test]
@@ -84,8 +64,5 @@ fn malformed_parameter_file_names_the_file() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(stderr.contains("broken_params.yaml"), "{stderr}");
     assert!(!stderr.contains("panicked"), "{stderr}");
-    assert!(
-        !dir.path().join("bag").exists(),
-        "no bag is made when the node cannot start"
-    );
+    assert!(!dir.path().join("bag").exists(), "no bag is made when the node cannot start");
 }

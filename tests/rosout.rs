@@ -11,20 +11,9 @@ use common::Peer;
 #[test]
 fn logs_reach_rosout() {
     let domain = 41;
-    let _shell = NodeShell::start_on_domain(domain, "talkative", vec![], Vec::<String>::new())
-        .expect("node");
-    let peer = Peer::spawn(
-        domain,
-        &[
-            "listen",
-            "/rosout",
-            "rcl_interfaces/msg/Log",
-            "--duration",
-            "6",
-            "--qos",
-            "latched",
-        ],
-    );
+    let _shell = NodeShell::start_on_domain(domain, "talkative", vec![], Vec::<String>::new()).expect("node");
+    let peer =
+        Peer::spawn(domain, &["listen", "/rosout", "rcl_interfaces/msg/Log", "--duration", "6", "--qos", "latched"]);
     peer.wait_ready(Duration::from_secs(30));
     let start = Instant::now();
     while start.elapsed() < Duration::from_secs(4) {
@@ -32,11 +21,6 @@ fn logs_reach_rosout() {
         std::thread::sleep(Duration::from_millis(200));
     }
     let r = peer.result(Duration::from_secs(30));
-    let texts: Vec<&str> = r["texts"]
-        .as_array()
-        .expect("texts")
-        .iter()
-        .filter_map(|t| t.as_str())
-        .collect();
+    let texts: Vec<&str> = r["texts"].as_array().expect("texts").iter().filter_map(|t| t.as_str()).collect();
     assert!(texts.iter().any(|t| t.starts_with("hello rosout")), "{r}");
 }

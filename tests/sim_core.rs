@@ -17,22 +17,13 @@ fn repo() -> PathBuf {
 
 fn sim(scene: &str) -> (IcubSim, Scene) {
     let scene = Scene::load(&repo().join("config/scenes").join(scene)).expect("scene");
-    let s = IcubSim::new(
-        &repo().join("urdf/icub.urdf"),
-        &scene,
-        &SimConfig::default(),
-    )
-    .expect("sim");
+    let s = IcubSim::new(&repo().join("urdf/icub.urdf"), &scene, &SimConfig::default()).expect("sim");
     (s, scene)
 }
 
 fn position(s: &IcubSim, joint: &str) -> f64 {
     let js = s.joint_state(Header::default());
-    js.name
-        .iter()
-        .position(|n| n == joint)
-        .map(|i| js.position[i])
-        .expect("joint")
+    js.name.iter().position(|n| n == joint).map(|i| js.position[i]).expect("joint")
 }
 
 #[test]
@@ -47,10 +38,7 @@ fn holds_posture_without_a_controller() {
     }
     let target = s.object_pose("target").expect("target").translation.vector;
     let spec = scene.object("target").expect("target");
-    assert!(
-        (target.x - spec.xy[0]).abs() < 0.005 && (target.y - spec.xy[1]).abs() < 0.005,
-        "target moved: {target}"
-    );
+    assert!((target.x - spec.xy[0]).abs() < 0.005 && (target.y - spec.xy[1]).abs() < 0.005, "target moved: {target}");
     assert!(s.ground_truth(Header::default()).target_upright);
 }
 
@@ -69,27 +57,13 @@ fn tracks_commands_within_limits_and_refuses_bad_ones() {
     for _ in 0..3000 {
         s.step();
     }
-    for (joint, want) in [
-        ("r_wrist_prosup", 0.4),
-        ("neck_yaw", 0.3),
-        ("r_elbow", 0.7628),
-    ] {
-        assert!(
-            (position(&s, joint) - want).abs() < 0.02,
-            "{joint} {}",
-            position(&s, joint)
-        );
+    for (joint, want) in [("r_wrist_prosup", 0.4), ("neck_yaw", 0.3), ("r_elbow", 0.7628)] {
+        assert!((position(&s, joint) - want).abs() < 0.02, "{joint} {}", position(&s, joint));
     }
     assert!((position(&s, "eyes_version") - 0.1).abs() < 0.02);
     assert!((position(&s, "eyes_vergence") - 0.2).abs() < 0.02);
-    assert!(matches!(
-        s.command("r_elbow", f64::NAN),
-        Err(SimError::NotFinite { .. })
-    ));
-    assert!(matches!(
-        s.command("r_elbw", 0.1),
-        Err(SimError::UnknownJoint(_))
-    ));
+    assert!(matches!(s.command("r_elbow", f64::NAN), Err(SimError::NotFinite { .. })));
+    assert!(matches!(s.command("r_elbw", 0.1), Err(SimError::UnknownJoint(_))));
     assert!(s.time_ns() >= 3_000_000_000);
 }
 
@@ -100,42 +74,26 @@ fn cameras_see_the_objects_where_the_kinematics_put_them() {
     let k = s.intrinsics();
     for eye in [Eye::Left, Eye::Right] {
         let img = s.render(eye, Header::default());
-        assert_eq!(
-            (img.width, img.height, img.step, img.encoding.as_str()),
-            (320, 240, 960, "rgb8")
-        );
+        assert_eq!((img.width, img.height, img.step, img.encoding.as_str()), (320, 240, 960, "rgb8"));
         assert_eq!(img.data.len(), 320 * 240 * 3);
         // Project the target's bowl centre with the camera pose and look at that pixel.
         let cam = s.camera_pose(eye);
-        let bowl =
-            s.object_pose("target").expect("target") * nalgebra::Point3::new(0.0, 0.0, 0.083);
+        let bowl = s.object_pose("target").expect("target") * nalgebra::Point3::new(0.0, 0.0, 0.083);
         let p = cam.inverse() * bowl;
         assert!(p.z > 0.0, "target behind the {eye:?} camera: {p}");
         let (u, v) = (k.fx * p.x / p.z + k.cx, k.fy * p.y / p.z + k.cy);
-        assert!(
-            (0.0..320.0).contains(&u) && (0.0..240.0).contains(&v),
-            "target outside the {eye:?} image: {u},{v}"
-        );
+        assert!((0.0..320.0).contains(&u) && (0.0..240.0).contains(&v), "target outside the {eye:?} image: {u},{v}");
         let i = 3 * (v.round() as usize * 320 + u.round() as usize);
         let (r, g, b) = (img.data[i], img.data[i + 1], img.data[i + 2]);
         assert!(
             r > 100 && r as u32 > 2 * g as u32 && r as u32 > 2 * b as u32,
             "{eye:?} pixel {u:.0},{v:.0} is {r},{g},{b}, not red"
         );
-        let red = img
-            .data
-            .chunks_exact(3)
-            .filter(|p| p[0] > 100 && p[0] as u32 > 2 * (p[1] as u32 + p[2] as u32))
-            .count();
-        let blue = img
-            .data
-            .chunks_exact(3)
-            .filter(|p| p[2] > 100 && p[2] as u32 > 2 * (p[0] as u32 + p[1] as u32))
-            .count();
-        assert!(
-            red > 100 && blue > 50,
-            "{eye:?}: {red} red and {blue} blue pixels"
-        );
+        let red =
+            img.data.chunks_exact(3).filter(|p| p[0] > 100 && p[0] as u32 > 2 * (p[1] as u32 + p[2] as u32)).count();
+        let blue =
+            img.data.chunks_exact(3).filter(|p| p[2] > 100 && p[2] as u32 > 2 * (p[0] as u32 + p[1] as u32)).count();
+        assert!(red > 100 && blue > 50, "{eye:?}: {red} red and {blue} blue pixels");
     }
 }
 
@@ -143,14 +101,10 @@ fn cameras_see_the_objects_where_the_kinematics_put_them() {
 fn perturbations_by_request_and_by_trigger() {
     let (mut s, _) = sim("default.yaml");
     let before = s.object_pose("target").expect("target").translation.vector;
-    s.perturb("target", Vector3::new(0.0, -0.04, 0.0))
-        .expect("perturb");
+    s.perturb("target", Vector3::new(0.0, -0.04, 0.0)).expect("perturb");
     let after = s.object_pose("target").expect("target").translation.vector;
     assert!((after - before - Vector3::new(0.0, -0.04, 0.0)).norm() < 1e-9);
-    assert!(matches!(
-        s.perturb("teapot", Vector3::zeros()),
-        Err(SimError::UnknownObject { .. })
-    ));
+    assert!(matches!(s.perturb("teapot", Vector3::zeros()), Err(SimError::UnknownObject { .. })));
     assert_eq!(s.ground_truth(Header::default()).perturbations, 1);
 
     // The scene's trigger: drive the palm towards the target (IK) and it jumps once,
@@ -158,20 +112,9 @@ fn perturbations_by_request_and_by_trigger() {
     let (mut s, scene) = sim("default.yaml");
     let start = s.object_pose("target").expect("target").translation.vector;
     let icub = Icub::load_default().expect("kinematics");
-    let solver = IkSolver::new(
-        icub.right_reach_chain().expect("chain"),
-        IkSettings::default(),
-    );
-    let reach: Vec<&str> = names::TORSO
-        .iter()
-        .chain(names::RIGHT_ARM.iter())
-        .copied()
-        .collect();
-    let q0 = SVector::<f64, 10>::from_iterator(
-        reach
-            .iter()
-            .map(|j| scene.posture.get(*j).copied().unwrap_or(0.0)),
-    );
+    let solver = IkSolver::new(icub.right_reach_chain().expect("chain"), IkSettings::default());
+    let reach: Vec<&str> = names::TORSO.iter().chain(names::RIGHT_ARM.iter()).copied().collect();
+    let q0 = SVector::<f64, 10>::from_iterator(reach.iter().map(|j| scene.posture.get(*j).copied().unwrap_or(0.0)));
     let goal = Point3::new(start.x, start.y + 0.03, start.z + 0.08);
     let q = *solver.solve(&goal, &q0, &q0).q();
     let mut moved = false;
@@ -190,14 +133,7 @@ fn perturbations_by_request_and_by_trigger() {
         }
     }
     let gt = s.ground_truth(Header::default());
-    assert!(
-        moved,
-        "no jump; palm ended at {}",
-        s.palm_pose().translation.vector
-    );
+    assert!(moved, "no jump; palm ended at {}", s.palm_pose().translation.vector);
     assert_eq!(gt.perturbations, 1);
-    assert!(
-        (0.085..=0.155).contains(&palm_at_jump),
-        "jumped at palm distance {palm_at_jump}"
-    );
+    assert!((0.085..=0.155).contains(&palm_at_jump), "jumped at palm distance {palm_at_jump}");
 }

@@ -15,10 +15,7 @@ pub enum BagError {
     #[error("{path}: the MCAP file is damaged or truncated: {reason}")]
     Damaged { path: PathBuf, reason: String },
     #[error("{path}: {source}")]
-    Io {
-        path: PathBuf,
-        source: std::io::Error,
-    },
+    Io { path: PathBuf, source: std::io::Error },
     #[error("MCAP: {0}")]
     Mcap(#[from] mcap::McapError),
     #[error("topic {0} has not been added to the bag")]

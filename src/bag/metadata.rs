@@ -83,28 +83,20 @@ impl BagMetadata {
             path: folder.to_path_buf(),
             reason: format!("cannot read metadata.yaml: {e}"),
         })?;
-        let file: MetadataFile = serde_yaml::from_str(&text).map_err(|e| BagError::NotRosbag2 {
-            path: path.clone(),
-            reason: e.to_string(),
-        })?;
+        let file: MetadataFile = serde_yaml::from_str(&text)
+            .map_err(|e| BagError::NotRosbag2 { path: path.clone(), reason: e.to_string() })?;
         let m = file.rosbag2_bagfile_information;
         if m.storage_identifier != "mcap" {
             return Err(BagError::NotRosbag2 {
                 path,
-                reason: format!(
-                    "storage `{}` is not supported (only mcap)",
-                    m.storage_identifier
-                ),
+                reason: format!("storage `{}` is not supported (only mcap)", m.storage_identifier),
             });
         }
         Ok(m)
     }
 
     pub fn to_yaml(&self) -> String {
-        serde_yaml::to_string(&MetadataFile {
-            rosbag2_bagfile_information: self.clone(),
-        })
-        .unwrap_or_default()
+        serde_yaml::to_string(&MetadataFile { rosbag2_bagfile_information: self.clone() }).unwrap_or_default()
     }
 }
 

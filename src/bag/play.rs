@@ -31,12 +31,7 @@ pub struct PlayOptions {
 
 impl Default for PlayOptions {
     fn default() -> Self {
-        PlayOptions {
-            rate: 1.0,
-            clock_hz: None,
-            discovery_wait: Duration::from_secs(1),
-            reliable: true,
-        }
+        PlayOptions { rate: 1.0, clock_hz: None, discovery_wait: Duration::from_secs(1), reliable: true }
     }
 }
 
@@ -48,21 +43,15 @@ pub fn play(
     shutdown: &ShutdownFlag,
 ) -> Result<u64, BagError> {
     if !(options.rate.is_finite() && options.rate > 0.0) {
-        return Err(BagError::Dds(format!(
-            "rate must be > 0, got {}",
-            options.rate
-        )));
+        return Err(BagError::Dds(format!("rate must be > 0, got {}", options.rate)));
     }
     let messages = reader.messages()?;
     let participant = context.domain_participant();
-    let publisher = participant
-        .create_publisher(&QosPolicyBuilder::new().build())
-        .map_err(|e| BagError::Dds(e.to_string()))?;
+    let publisher =
+        participant.create_publisher(&QosPolicyBuilder::new().build()).map_err(|e| BagError::Dds(e.to_string()))?;
     let qos = QosPolicyBuilder::new()
         .reliability(if options.reliable {
-            Reliability::Reliable {
-                max_blocking_time: rustdds::Duration::from_millis(100),
-            }
+            Reliability::Reliable { max_blocking_time: rustdds::Duration::from_millis(100) }
         } else {
             Reliability::BestEffort
         })
@@ -74,12 +63,7 @@ pub fn play(
         let name = &t.topic_metadata.name;
         let (pkg, ty) = split_type_name(&t.topic_metadata.type_name)?;
         let dds_topic = participant
-            .create_topic(
-                format!("rt{name}"),
-                format!("{pkg}::msg::dds_::{ty}_"),
-                &qos,
-                TopicKind::NoKey,
-            )
+            .create_topic(format!("rt{name}"), format!("{pkg}::msg::dds_::{ty}_"), &qos, TopicKind::NoKey)
             .map_err(|e| BagError::Dds(e.to_string()))?;
         let w = publisher
             .create_datawriter_no_key::<RawCdr, RawCdrAdapter>(&dds_topic, Some(qos.clone()))
@@ -122,9 +106,7 @@ pub fn play(
         if let (Some(w), Some(period)) = (&clock_writer, clock_period_ns) {
             if last.is_none_or(|l| t_ns >= l + period) {
                 *last = Some(t_ns);
-                if let Ok(raw) = to_raw(&Clock {
-                    clock: Time::from_nanos(t_ns as i64),
-                }) {
+                if let Ok(raw) = to_raw(&Clock { clock: Time::from_nanos(t_ns as i64) }) {
                     let _ = w.write(raw, None);
                 }
             }
@@ -134,8 +116,7 @@ pub fn play(
         if shutdown.requested() {
             break;
         }
-        let offset =
-            Duration::from_nanos(((m.log_time_ns - bag_start) as f64 / options.rate) as u64);
+        let offset = Duration::from_nanos(((m.log_time_ns - bag_start) as f64 / options.rate) as u64);
         // Sleep in slices so that /clock keeps ticking between sparse messages.
         loop {
             let elapsed = wall_start.elapsed();

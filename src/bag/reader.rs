@@ -27,62 +27,33 @@ impl BagReader {
     /// Opens the folder, checks metadata.yaml and the MCAP file's structure.
     pub fn open(folder: &Path) -> Result<Self, BagError> {
         let metadata = BagMetadata::load(folder)?;
-        let rel = metadata
-            .relative_file_paths
-            .first()
-            .ok_or_else(|| BagError::NotRosbag2 {
-                path: folder.to_path_buf(),
-                reason: "metadata.yaml lists no storage file".into(),
-            })?;
-        let mcap_path = folder.join(rel);
-        let bytes = std::fs::read(&mcap_path).map_err(|source| BagError::Io {
-            path: mcap_path.clone(),
-            source,
+        let rel = metadata.relative_file_paths.first().ok_or_else(|| BagError::NotRosbag2 {
+            path: folder.to_path_buf(),
+            reason: "metadata.yaml lists no storage file".into(),
         })?;
+        let mcap_path = folder.join(rel);
+        let bytes = std::fs::read(&mcap_path).map_err(|source| BagError::Io { path: mcap_path.clone(), source })?;
         // A finished file has a summary; a truncated one does not.
         match mcap::Summary::read(&bytes) {
             Ok(Some(_)) => {}
             Ok(None) => {
-                return Err(BagError::Damaged {
-                    path: mcap_path,
-                    reason: "no summary section (not finished?)".into(),
-                })
+                return Err(BagError::Damaged { path: mcap_path, reason: "no summary section (not finished?)".into() })
             }
-            Err(e) => {
-                return Err(BagError::Damaged {
-                    path: mcap_path,
-                    reason: e.to_string(),
-                })
-            }
+            Err(e) => return Err(BagError::Damaged { path: mcap_path, reason: e.to_string() }),
         }
-        Ok(BagReader {
-            folder: folder.to_path_buf(),
-            metadata,
-            mcap_path,
-            bytes,
-        })
+        Ok(BagReader { folder: folder.to_path_buf(), metadata, mcap_path, bytes })
     }
 
     /// All messages in log-time order.
     pub fn messages(&self) -> Result<Vec<BagMessage>, BagError> {
-        let stream = mcap::MessageStream::new(&self.bytes).map_err(|e| BagError::Damaged {
-            path: self.mcap_path.clone(),
-            reason: e.to_string(),
-        })?;
+        let stream = mcap::MessageStream::new(&self.bytes)
+            .map_err(|e| BagError::Damaged { path: self.mcap_path.clone(), reason: e.to_string() })?;
         let mut out = Vec::new();
         for m in stream {
-            let m = m.map_err(|e| BagError::Damaged {
-                path: self.mcap_path.clone(),
-                reason: e.to_string(),
-            })?;
+            let m = m.map_err(|e| BagError::Damaged { path: self.mcap_path.clone(), reason: e.to_string() })?;
             out.push(BagMessage {
                 topic: m.channel.topic.clone(),
-                ros_type: m
-                    .channel
-                    .schema
-                    .as_ref()
-                    .map(|s| s.name.clone())
-                    .unwrap_or_default(),
+                ros_type: m.channel.schema.as_ref().map(|s| s.name.clone()).unwrap_or_default(),
                 log_time_ns: m.log_time,
                 data: m.data.into_owned(),
             });
@@ -95,21 +66,12 @@ impl BagReader {
     pub fn info(&self) -> String {
         let m = &self.metadata;
         let mut s = String::new();
-        s.push_str(&format!(
-            "Files:             {}\n",
-            m.relative_file_paths.join(", ")
-        ));
+        s.push_str(&format!("Files:             {}\n", m.relative_file_paths.join(", ")));
         s.push_str(&format!("Bag size:          {} B\n", self.bytes.len()));
         s.push_str(&format!("Storage id:        {}\n", m.storage_identifier));
         s.push_str(&format!("ROS distro:        {}\n", m.ros_distro));
-        s.push_str(&format!(
-            "Duration:          {:.3} s\n",
-            m.duration.nanoseconds as f64 * 1e-9
-        ));
-        s.push_str(&format!(
-            "Start:             {} ns\n",
-            m.starting_time.nanoseconds_since_epoch
-        ));
+        s.push_str(&format!("Duration:          {:.3} s\n", m.duration.nanoseconds as f64 * 1e-9));
+        s.push_str(&format!("Start:             {} ns\n", m.starting_time.nanoseconds_since_epoch));
         s.push_str(&format!("Messages:          {}\n", m.message_count));
         s.push_str("Topic information:\n");
         for t in &m.topics_with_message_count {

@@ -67,15 +67,8 @@ pub fn ros_topic_of(dds_name: &str, dds_type: &str) -> Option<(String, String)> 
 }
 
 enum Event {
-    NewTopic {
-        topic: String,
-        ros_type: String,
-    },
-    Message {
-        topic: String,
-        time_ns: u64,
-        raw: RawCdr,
-    },
+    NewTopic { topic: String, ros_type: String },
+    Message { topic: String, time_ns: u64, raw: RawCdr },
 }
 
 /// Records until the duration, the message budget or a shutdown signal; returns the
@@ -95,9 +88,8 @@ pub fn record(
         .build()
         .map_err(|e| BagError::Dds(e.to_string()))?;
     let participant = context.domain_participant();
-    let subscriber = participant
-        .create_subscriber(&QosPolicyBuilder::new().build())
-        .map_err(|e| BagError::Dds(e.to_string()))?;
+    let subscriber =
+        participant.create_subscriber(&QosPolicyBuilder::new().build()).map_err(|e| BagError::Dds(e.to_string()))?;
     let reader_qos = QosPolicyBuilder::new()
         .reliability(Reliability::BestEffort)
         .durability(Durability::Volatile)
@@ -112,10 +104,7 @@ pub fn record(
         if shutdown.requested() || options.duration.is_some_and(|d| started.elapsed() >= d) {
             break;
         }
-        if options
-            .max_messages
-            .is_some_and(|m| writer.message_count() >= m)
-        {
+        if options.max_messages.is_some_and(|m| writer.message_count() >= m) {
             break;
         }
         if last_discovery.is_none_or(|t| t.elapsed() > Duration::from_millis(100)) {
@@ -128,24 +117,13 @@ pub fn record(
                     continue;
                 }
                 let dds_topic = participant
-                    .create_topic(
-                        t.name.clone(),
-                        t.type_name.clone(),
-                        &reader_qos,
-                        TopicKind::NoKey,
-                    )
+                    .create_topic(t.name.clone(), t.type_name.clone(), &reader_qos, TopicKind::NoKey)
                     .map_err(|e| BagError::Dds(e.to_string()))?;
                 let reader = subscriber
-                    .create_simple_datareader_no_key::<RawCdr, RawCdrAdapter>(
-                        &dds_topic,
-                        Some(reader_qos.clone()),
-                    )
+                    .create_simple_datareader_no_key::<RawCdr, RawCdrAdapter>(&dds_topic, Some(reader_qos.clone()))
                     .map_err(|e| BagError::Dds(e.to_string()))?;
                 subscribed.insert(topic.clone());
-                let _ = tx.send(Event::NewTopic {
-                    topic: topic.clone(),
-                    ros_type,
-                });
+                let _ = tx.send(Event::NewTopic { topic: topic.clone(), ros_type });
                 let tx = tx.clone();
                 runtime.spawn(async move {
                     let stream = reader.as_async_stream();
@@ -154,14 +132,7 @@ pub fn record(
                         if let Ok(change) = sample {
                             let time_ns = Time::now().to_nanos() as u64;
                             let raw = change.into_value();
-                            if tx
-                                .send(Event::Message {
-                                    topic: topic.clone(),
-                                    time_ns,
-                                    raw,
-                                })
-                                .is_err()
-                            {
+                            if tx.send(Event::Message { topic: topic.clone(), time_ns, raw }).is_err() {
                                 break;
                             }
                         }
@@ -175,16 +146,9 @@ pub fn record(
                     tracing::info!("recording {topic} [{ros_type}]");
                     writer.add_topic(&topic, &ros_type, qos_entry(false, false, 100))?;
                 }
-                Event::Message {
-                    topic,
-                    time_ns,
-                    raw,
-                } => writer.write(&topic, time_ns, &raw.0)?,
+                Event::Message { topic, time_ns, raw } => writer.write(&topic, time_ns, &raw.0)?,
             }
-            if options
-                .max_messages
-                .is_some_and(|m| writer.message_count() >= m)
-            {
+            if options.max_messages.is_some_and(|m| writer.message_count() >= m) {
                 break;
             }
         }
@@ -197,18 +161,9 @@ pub fn record(
     // Drain what already arrived.
     while let Ok(ev) = rx.try_recv() {
         match ev {
-            Event::NewTopic { topic, ros_type } => {
-                writer.add_topic(&topic, &ros_type, qos_entry(false, false, 100))?
-            }
-            Event::Message {
-                topic,
-                time_ns,
-                raw,
-            } => {
-                if options
-                    .max_messages
-                    .is_none_or(|m| writer.message_count() < m)
-                {
+            Event::NewTopic { topic, ros_type } => writer.add_topic(&topic, &ros_type, qos_entry(false, false, 100))?,
+            Event::Message { topic, time_ns, raw } => {
+                if options.max_messages.is_none_or(|m| writer.message_count() < m) {
                     writer.write(&topic, time_ns, &raw.0)?
                 }
             }
@@ -225,26 +180,11 @@ mod tests {
     #[test]
     fn maps_dds_names() {
         assert_eq!(
-            ros_topic_of(
-                "rt/icub/joint_states",
-                "sensor_msgs::msg::dds_::JointState_"
-            ),
-            Some((
-                "/icub/joint_states".into(),
-                "sensor_msgs/msg/JointState".into()
-            ))
+            ros_topic_of("rt/icub/joint_states", "sensor_msgs::msg::dds_::JointState_"),
+            Some(("/icub/joint_states".into(), "sensor_msgs/msg/JointState".into()))
         );
-        assert_eq!(
-            ros_topic_of("rq/x/get_parametersRequest", "a::srv::dds_::B_"),
-            None
-        );
-        assert_eq!(
-            ros_topic_of(
-                "ros_discovery_info",
-                "rmw_dds_common::msg::dds_::ParticipantEntitiesInfo_"
-            ),
-            None
-        );
+        assert_eq!(ros_topic_of("rq/x/get_parametersRequest", "a::srv::dds_::B_"), None);
+        assert_eq!(ros_topic_of("ros_discovery_info", "rmw_dds_common::msg::dds_::ParticipantEntitiesInfo_"), None);
     }
 
     #[test]
@@ -255,10 +195,7 @@ mod tests {
             ..Default::default()
         };
         assert!(o.wants("/a") && o.wants("/cam/left") && !o.wants("/b"));
-        let all = RecordOptions {
-            all: true,
-            ..Default::default()
-        };
+        let all = RecordOptions { all: true, ..Default::default() };
         assert!(all.wants("/b") && !all.wants("/rosout"));
     }
 }

@@ -6,9 +6,7 @@ use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 
 use super::error::BagError;
-use super::metadata::{
-    self, BagMetadata, FileInfo, Nanoseconds, NanosecondsSinceEpoch, TopicMetadata, TopicWithCount,
-};
+use super::metadata::{self, BagMetadata, FileInfo, Nanoseconds, NanosecondsSinceEpoch, TopicMetadata, TopicWithCount};
 use crate::msgs::msg_def::MsgResolver;
 
 struct TopicEntry {
@@ -37,21 +35,11 @@ impl BagWriter {
         if folder.exists() {
             return Err(BagError::Exists(folder.to_path_buf()));
         }
-        std::fs::create_dir_all(folder).map_err(|source| BagError::Io {
-            path: folder.to_path_buf(),
-            source,
-        })?;
-        let stem = folder
-            .file_name()
-            .and_then(|s| s.to_str())
-            .unwrap_or("bag")
-            .to_string();
+        std::fs::create_dir_all(folder).map_err(|source| BagError::Io { path: folder.to_path_buf(), source })?;
+        let stem = folder.file_name().and_then(|s| s.to_str()).unwrap_or("bag").to_string();
         let file_name = format!("{stem}_0.mcap");
         let path = folder.join(&file_name);
-        let file = File::create(&path).map_err(|source| BagError::Io {
-            path: path.clone(),
-            source,
-        })?;
+        let file = File::create(&path).map_err(|source| BagError::Io { path: path.clone(), source })?;
         let mcap = mcap::WriteOptions::new()
             .profile("ros2")
             .library("cds_reach")
@@ -73,12 +61,7 @@ impl BagWriter {
 
     /// Adds a topic of `ros_type` (`pkg/msg/Type`); its definition is looked up
     /// with [`MsgResolver`] and stored as the channel's schema.
-    pub fn add_topic(
-        &mut self,
-        topic: &str,
-        ros_type: &str,
-        qos: serde_yaml::Value,
-    ) -> Result<(), BagError> {
+    pub fn add_topic(&mut self, topic: &str, ros_type: &str, qos: serde_yaml::Value) -> Result<(), BagError> {
         if self.topics.contains_key(topic) {
             return Ok(());
         }
@@ -88,22 +71,15 @@ impl BagWriter {
             Some(id) => *id,
             None => {
                 let text = self.resolver.full_definition_text(&ros_type)?;
-                let id = self
-                    .mcap
-                    .add_schema(&ros_type, "ros2msg", text.as_bytes())?;
+                let id = self.mcap.add_schema(&ros_type, "ros2msg", text.as_bytes())?;
                 self.schemas.insert(ros_type.clone(), id);
                 id
             }
         };
         let qos_list = serde_yaml::Value::Sequence(vec![qos]);
         let mut channel_meta = BTreeMap::new();
-        channel_meta.insert(
-            "offered_qos_profiles".to_string(),
-            serde_yaml::to_string(&qos_list).unwrap_or_default(),
-        );
-        let channel_id = self
-            .mcap
-            .add_channel(schema_id, topic, "cdr", &channel_meta)?;
+        channel_meta.insert("offered_qos_profiles".to_string(), serde_yaml::to_string(&qos_list).unwrap_or_default());
+        let channel_id = self.mcap.add_channel(schema_id, topic, "cdr", &channel_meta)?;
         self.topics.insert(
             topic.to_string(),
             TopicEntry {
@@ -123,10 +99,7 @@ impl BagWriter {
 
     /// Writes one serialised message (CDR with its 4-byte header) received at `log_time_ns`.
     pub fn write(&mut self, topic: &str, log_time_ns: u64, data: &[u8]) -> Result<(), BagError> {
-        let entry = self
-            .topics
-            .get_mut(topic)
-            .ok_or_else(|| BagError::UnknownTopic(topic.to_string()))?;
+        let entry = self.topics.get_mut(topic).ok_or_else(|| BagError::UnknownTopic(topic.to_string()))?;
         entry.count += 1;
         self.sequence = self.sequence.wrapping_add(1);
         self.mcap.write_to_known_channel(
@@ -156,32 +129,21 @@ impl BagWriter {
         let meta = BagMetadata {
             version: metadata::ROSBAG2_VERSION,
             storage_identifier: "mcap".into(),
-            duration: Nanoseconds {
-                nanoseconds: duration,
-            },
-            starting_time: NanosecondsSinceEpoch {
-                nanoseconds_since_epoch: start,
-            },
+            duration: Nanoseconds { nanoseconds: duration },
+            starting_time: NanosecondsSinceEpoch { nanoseconds_since_epoch: start },
             message_count: count,
             topics_with_message_count: self
                 .topics
                 .values()
-                .map(|t| TopicWithCount {
-                    topic_metadata: t.metadata.clone(),
-                    message_count: t.count,
-                })
+                .map(|t| TopicWithCount { topic_metadata: t.metadata.clone(), message_count: t.count })
                 .collect(),
             compression_format: String::new(),
             compression_mode: String::new(),
             relative_file_paths: vec![self.file_name.clone()],
             files: vec![FileInfo {
                 path: self.file_name.clone(),
-                starting_time: NanosecondsSinceEpoch {
-                    nanoseconds_since_epoch: start,
-                },
-                duration: Nanoseconds {
-                    nanoseconds: duration,
-                },
+                starting_time: NanosecondsSinceEpoch { nanoseconds_since_epoch: start },
+                duration: Nanoseconds { nanoseconds: duration },
                 message_count: count,
             }],
             custom_data: None,
@@ -190,10 +152,7 @@ impl BagWriter {
         let yaml = meta.to_yaml();
         let mut md = BTreeMap::new();
         md.insert("serialized_metadata".to_string(), yaml.clone());
-        self.mcap.write_metadata(&mcap::records::Metadata {
-            name: "rosbag2".into(),
-            metadata: md,
-        })?;
+        self.mcap.write_metadata(&mcap::records::Metadata { name: "rosbag2".into(), metadata: md })?;
         self.mcap.finish()?;
         let path = self.folder.join("metadata.yaml");
         std::fs::write(&path, yaml).map_err(|source| BagError::Io { path, source })?;

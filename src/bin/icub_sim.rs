@@ -22,37 +22,18 @@ use nalgebra::Vector3;
 
 fn specs() -> Vec<ParamSpec> {
     vec![
-        ParamSpec::string(
-            "scene",
-            "config/scenes/default.yaml",
-            "scene file (relative to the repository or absolute)",
-        ),
+        ParamSpec::string("scene", "config/scenes/default.yaml", "scene file (relative to the repository or absolute)"),
         ParamSpec::string("urdf", "urdf/icub.urdf", "robot URDF (the single truth)"),
-        ParamSpec::f64(
-            "real_time_factor",
-            1.0,
-            "sim seconds per wall second; <= 0 runs as fast as possible",
-        ),
+        ParamSpec::f64("real_time_factor", 1.0, "sim seconds per wall second; <= 0 runs as fast as possible"),
         ParamSpec::f64("timestep", 0.001, "physics step [s]").with_check(positive),
-        ParamSpec::f64(
-            "joint_state_rate_hz",
-            100.0,
-            "joint state rate [Hz, sim time]",
-        )
-        .with_check(positive),
+        ParamSpec::f64("joint_state_rate_hz", 100.0, "joint state rate [Hz, sim time]").with_check(positive),
         ParamSpec::f64("camera_rate_hz", 30.0, "camera rate [Hz, sim time]").with_check(positive),
         ParamSpec::f64("clock_rate_hz", 200.0, "/clock rate [Hz, sim time]").with_check(positive),
-        ParamSpec::f64(
-            "ground_truth_rate_hz",
-            30.0,
-            "ground truth rate [Hz, sim time]",
-        )
-        .with_check(positive),
+        ParamSpec::f64("ground_truth_rate_hz", 30.0, "ground truth rate [Hz, sim time]").with_check(positive),
         ParamSpec::bool("cameras", true, "render and publish the eye cameras"),
         ParamSpec::i64("image_width", 320, "camera width [px]"),
         ParamSpec::i64("image_height", 240, "camera height [px]"),
-        ParamSpec::f64("fovy_deg", 50.0, "camera vertical field of view [deg]")
-            .with_check(positive),
+        ParamSpec::f64("fovy_deg", 50.0, "camera vertical field of view [deg]").with_check(positive),
         ParamSpec::string(
             "renderer",
             "raycast",
@@ -62,22 +43,14 @@ fn specs() -> Vec<ParamSpec> {
             ros2_client::ParameterValue::String(s) => s.parse::<RendererKind>().map(|_| ()),
             _ => Err("expected a string".into()),
         }),
-        ParamSpec::f64(
-            "max_duration",
-            0.0,
-            "stop after this much sim time [s]; 0 = run until stopped",
-        ),
+        ParamSpec::f64("max_duration", 0.0, "stop after this much sim time [s]; 0 = run until stopped"),
     ]
 }
 
 /// The joints each command topic may move (the iCub's control boards).
 fn part_joints(part: &str) -> Vec<&'static str> {
     match part {
-        "head" => names::NECK
-            .iter()
-            .chain(names::EYES.iter())
-            .copied()
-            .collect(),
+        "head" => names::NECK.iter().chain(names::EYES.iter()).copied().collect(),
         "torso" => names::TORSO.to_vec(),
         "right_arm" => names::RIGHT_ARM.to_vec(),
         "right_hand" => names::RIGHT_HAND.to_vec(),
@@ -95,10 +68,7 @@ struct Every {
 
 impl Every {
     fn hz(hz: f64) -> Self {
-        Every {
-            period_ns: (1e9 / hz).round().max(1.0) as i64,
-            next_ns: 0,
-        }
+        Every { period_ns: (1e9 / hz).round().max(1.0) as i64, next_ns: 0 }
     }
     fn due(&mut self, now_ns: i64) -> bool {
         if now_ns >= self.next_ns {
@@ -120,10 +90,7 @@ fn resolve(path: &str) -> PathBuf {
 }
 
 fn header(t_ns: i64, frame: &str) -> Header {
-    Header::new(
-        cds_reach::msgs::builtin_interfaces::Time::from_nanos(t_ns),
-        frame,
-    )
+    Header::new(cds_reach::msgs::builtin_interfaces::Time::from_nanos(t_ns), frame)
 }
 
 fn run() -> anyhow::Result<()> {
@@ -134,17 +101,10 @@ fn run() -> anyhow::Result<()> {
         image_width: shell.param_i64("image_width").clamp(8, 4096) as u32,
         image_height: shell.param_i64("image_height").clamp(8, 4096) as u32,
         fovy_deg: shell.param_f64("fovy_deg"),
-        renderer: shell
-            .param_string("renderer")
-            .parse()
-            .map_err(anyhow::Error::msg)?,
+        renderer: shell.param_string("renderer").parse().map_err(anyhow::Error::msg)?,
     };
     let mut sim = IcubSim::new(&resolve(&shell.param_string("urdf")), &scene, &config)?;
-    tracing::info!(
-        "scene {} loaded: {} objects",
-        scene.name,
-        scene.objects.len()
-    );
+    tracing::info!("scene {} loaded: {} objects", scene.name, scene.objects.len());
 
     let clock_pub = shell.publisher::<Clock>("/clock", QosPreset::Clock)?;
     let js_pub = shell.publisher::<JointState>("/icub/joint_states", QosPreset::SensorData)?;
@@ -159,11 +119,7 @@ fn run() -> anyhow::Result<()> {
     let gt_pub = shell.publisher::<SimGroundTruth>("/icub/sim/ground_truth", QosPreset::Command)?;
     let mut commands: Vec<(&str, Vec<&'static str>, Inbox<JointState>)> = Vec::new();
     for part in PARTS {
-        commands.push((
-            part,
-            part_joints(part),
-            shell.inbox(&format!("/icub/{part}/command"), QosPreset::Command)?,
-        ));
+        commands.push((part, part_joints(part), shell.inbox(&format!("/icub/{part}/command"), QosPreset::Command)?));
     }
     let mut perturb_inbox = shell.inbox::<Perturbation>("/icub/sim/perturb", QosPreset::Command)?;
 
@@ -188,9 +144,7 @@ fn run() -> anyhow::Result<()> {
                     };
                     if !allowed.iter().any(|a| a == name) {
                         if warned.insert(format!("{part}/{name}")) {
-                            tracing::warn!(
-                                "/icub/{part}/command: `{name}` is not a joint of {part}; ignored"
-                            );
+                            tracing::warn!("/icub/{part}/command: `{name}` is not a joint of {part}; ignored");
                         }
                         continue;
                     }
@@ -214,20 +168,14 @@ fn run() -> anyhow::Result<()> {
         steps += 1;
         let t = sim.time_ns();
         if clock_every.due(t) {
-            let _ = clock_pub.publish(Clock {
-                clock: cds_reach::msgs::builtin_interfaces::Time::from_nanos(t),
-            });
+            let _ = clock_pub.publish(Clock { clock: cds_reach::msgs::builtin_interfaces::Time::from_nanos(t) });
         }
         if js_every.due(t) {
             let _ = js_pub.publish(sim.joint_state(header(t, "")));
         }
         if cameras && cam_every.due(t) {
-            for (k, (eye, frame)) in [
-                (Eye::Left, names::LEFT_CAMERA),
-                (Eye::Right, names::RIGHT_CAMERA),
-            ]
-            .into_iter()
-            .enumerate()
+            for (k, (eye, frame)) in
+                [(Eye::Left, names::LEFT_CAMERA), (Eye::Right, names::RIGHT_CAMERA)].into_iter().enumerate()
             {
                 let img = sim.render(eye, header(t, frame));
                 let _ = img_pubs[k].publish(img);
@@ -255,10 +203,7 @@ fn run() -> anyhow::Result<()> {
             }
         }
     }
-    tracing::info!(
-        "icub_sim stopping at sim time {:.3} s",
-        sim.time_ns() as f64 * 1e-9
-    );
+    tracing::info!("icub_sim stopping at sim time {:.3} s", sim.time_ns() as f64 * 1e-9);
     Ok(())
 }
 

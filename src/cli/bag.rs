@@ -68,9 +68,7 @@ fn ros_argv(extra: &[String]) -> Vec<String> {
     if extra.is_empty() || extra[0] == "--ros-args" {
         extra.to_vec()
     } else {
-        std::iter::once("--ros-args".to_string())
-            .chain(extra.iter().cloned())
-            .collect()
+        std::iter::once("--ros-args".to_string()).chain(extra.iter().cloned()).collect()
     }
 }
 
@@ -86,11 +84,7 @@ pub fn run(cmd: BagCommand) -> anyhow::Result<()> {
                 anyhow::bail!("name topics, or give --regex or --all");
             }
             let regex = a.regex.as_deref().map(Regex::new).transpose()?;
-            let shell = NodeShell::start_with_args(
-                "cds_reach_bag_recorder",
-                vec![],
-                ros_argv(&a.ros_args),
-            )?;
+            let shell = NodeShell::start_with_args("cds_reach_bag_recorder", vec![], ros_argv(&a.ros_args))?;
             let options = RecordOptions {
                 topics: a.topics,
                 regex,
@@ -115,8 +109,7 @@ pub fn run(cmd: BagCommand) -> anyhow::Result<()> {
         }
         BagCommand::Play(a) => {
             let reader = BagReader::open(&a.bag)?;
-            let shell =
-                NodeShell::start_with_args("cds_reach_bag_player", vec![], ros_argv(&a.ros_args))?;
+            let shell = NodeShell::start_with_args("cds_reach_bag_player", vec![], ros_argv(&a.ros_args))?;
             let options = PlayOptions {
                 rate: a.rate,
                 clock_hz: a.clock,

@@ -50,16 +50,8 @@ impl Drop for Process {
 
 fn sibling_binary(name: &str) -> anyhow::Result<PathBuf> {
     let exe = std::env::current_exe()?;
-    let p = exe
-        .parent()
-        .context("no folder of the executable")?
-        .join(name);
-    anyhow::ensure!(
-        p.exists(),
-        "{} not found next to {} (cargo build --bins)",
-        p.display(),
-        exe.display()
-    );
+    let p = exe.parent().context("no folder of the executable")?.join(name);
+    anyhow::ensure!(p.exists(), "{} not found next to {} (cargo build --bins)", p.display(), exe.display());
     Ok(p)
 }
 
@@ -67,34 +59,17 @@ fn spawn_listener(topic: &str, ty: &str, secs: f64) -> anyhow::Result<Child> {
     let repo = crate::paths::repo_root();
     Ok(Command::new(crate::paths::venv_python())
         .arg(repo.join("tests/peers/rclpy_peer.py"))
-        .args([
-            "listen",
-            topic,
-            ty,
-            "--qos",
-            "sensor",
-            "--duration",
-            &format!("{secs}"),
-        ])
+        .args(["listen", topic, ty, "--qos", "sensor", "--duration", &format!("{secs}")])
         .arg("--node-name")
-        .arg(format!(
-            "demo_listener_{}",
-            topic.replace('/', "_").trim_matches('_')
-        ))
-        .env(
-            "FASTRTPS_DEFAULT_PROFILES_FILE",
-            repo.join("config/fastdds_large_messages.xml"),
-        )
+        .arg(format!("demo_listener_{}", topic.replace('/', "_").trim_matches('_')))
+        .env("FASTRTPS_DEFAULT_PROFILES_FILE", repo.join("config/fastdds_large_messages.xml"))
         .stdout(Stdio::piped())
         .spawn()?)
 }
 
 fn listener_count(child: Child) -> anyhow::Result<u64> {
     let out = child.wait_with_output()?;
-    for line in BufReader::new(&out.stdout[..])
-        .lines()
-        .map_while(Result::ok)
-    {
+    for line in BufReader::new(&out.stdout[..]).lines().map_while(Result::ok) {
         if let Ok(v) = serde_json::from_str::<serde_json::Value>(&line) {
             if let Some(n) = v.pointer("/result/count").and_then(|n| n.as_u64()) {
                 return Ok(n);
@@ -114,11 +89,7 @@ fn save_png(path: &Path, img: &Image) -> anyhow::Result<()> {
 }
 
 fn joint_command(names: &[&str], q: &[f64]) -> JointState {
-    JointState {
-        name: names.iter().map(|s| s.to_string()).collect(),
-        position: q.to_vec(),
-        ..Default::default()
-    }
+    JointState { name: names.iter().map(|s| s.to_string()).collect(), position: q.to_vec(), ..Default::default() }
 }
 
 /// Minimum-jerk blend 0 → 1 over s ∈ [0, 1].
@@ -131,16 +102,10 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
     std::fs::create_dir_all(&args.out)?;
     let scene_file = args.scene.clone().unwrap_or_else(Scene::default_file);
     let scene = Scene::load(&scene_file)?;
-    let target = scene
-        .objects
-        .iter()
-        .find(|o| o.role == crate::sim::scene::Role::Target)
-        .context("scene has no target")?;
+    let target =
+        scene.objects.iter().find(|o| o.role == crate::sim::scene::Role::Target).context("scene has no target")?;
     let bowl = Point3::new(target.xy[0], target.xy[1], scene.table.top_z() + 0.08);
-    let bag_dir = args.out.join(format!(
-        "bag_{}",
-        chrono::Utc::now().format("%Y%m%d_%H%M%S")
-    ));
+    let bag_dir = args.out.join(format!("bag_{}", chrono::Utc::now().format("%Y%m%d_%H%M%S")));
     let listen_secs = args.duration + 6.0;
 
     let _sim = Process(
@@ -150,16 +115,8 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
             .spawn()
             .context("start icub_sim")?,
     );
-    let js_listener = spawn_listener(
-        "/icub/joint_states",
-        "sensor_msgs/msg/JointState",
-        listen_secs,
-    )?;
-    let img_listener = spawn_listener(
-        "/icub/cam/right/image_raw",
-        "sensor_msgs/msg/Image",
-        listen_secs,
-    )?;
+    let js_listener = spawn_listener("/icub/joint_states", "sensor_msgs/msg/JointState", listen_secs)?;
+    let img_listener = spawn_listener("/icub/cam/right/image_raw", "sensor_msgs/msg/Image", listen_secs)?;
 
     let mut shell = NodeShell::start_with_args("cds_reach_demo", vec![], Vec::<String>::new())?;
     let mut js_in = shell.inbox::<JointState>("/icub/joint_states", QosPreset::SensorData)?;
@@ -177,9 +134,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         ..Default::default()
     };
     let bag_for_thread = bag_dir.clone();
-    let recorder = std::thread::spawn(move || {
-        record(&recorder_ctx, &bag_for_thread, &rec_opts, &shutdown, |_| {})
-    });
+    let recorder = std::thread::spawn(move || record(&recorder_ctx, &bag_for_thread, &rec_opts, &shutdown, |_| {}));
 
     // Wait for the robot.
     let deadline = Instant::now() + Duration::from_secs(20);
@@ -190,22 +145,11 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         anyhow::ensure!(Instant::now() < deadline, "no joint states from icub_sim");
         std::thread::sleep(Duration::from_millis(20));
     };
-    let at = |js: &JointState, n: &str| {
-        js.name
-            .iter()
-            .position(|x| x == n)
-            .map(|i| js.position[i])
-            .unwrap_or(0.0)
-    };
+    let at = |js: &JointState, n: &str| js.name.iter().position(|x| x == n).map(|i| js.position[i]).unwrap_or(0.0);
 
     // Gaze: fixate the bowl; reach: palm 6 cm above the bowl, keeping the joints near the start.
     let icub = Icub::load_default()?;
     let gaze = GazeKinematics::new(&icub)?;
-    let torso0 = [
-        at(&first, "torso_pitch"),
-        at(&first, "torso_roll"),
-        at(&first, "torso_yaw"),
-    ];
     let head0 = HeadJoints {
         neck_pitch: at(&first, "neck_pitch"),
         neck_roll: at(&first, "neck_roll"),
@@ -214,16 +158,13 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         eyes_version: at(&first, "eyes_version"),
         eyes_vergence: at(&first, "eyes_vergence"),
     };
-    let look = gaze.fixate(&torso0, &bowl, &head0, 1e-3);
-    let reach_names: Vec<&str> = names::TORSO
-        .iter()
-        .chain(names::RIGHT_ARM.iter())
-        .copied()
-        .collect();
+    let reach_names: Vec<&str> = names::TORSO.iter().chain(names::RIGHT_ARM.iter()).copied().collect();
     let q0 = SVector::<f64, 10>::from_iterator(reach_names.iter().map(|n| at(&first, n)));
     let solver = IkSolver::new(icub.right_reach_chain()?, IkSettings::default());
     let goal = Point3::new(bowl.x, bowl.y + 0.02, bowl.z + 0.06);
     let q1 = *solver.solve(&goal, &q0, &q0).q();
+    // The head rides on the torso: fixate for the torso the reach ends in.
+    let look = gaze.fixate(&[q1[0], q1[1], q1[2]], &bowl, &head0, 1e-3);
 
     let start = Instant::now();
     let move_secs = (args.duration * 0.6).max(1.0);
@@ -234,14 +175,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         let s = min_jerk(start.elapsed().as_secs_f64() / move_secs);
         let h = |a: f64, b: f64| a + s * (b - a);
         let _ = head_pub.publish(joint_command(
-            &[
-                "neck_pitch",
-                "neck_roll",
-                "neck_yaw",
-                "eyes_tilt",
-                "eyes_version",
-                "eyes_vergence",
-            ],
+            &["neck_pitch", "neck_roll", "neck_yaw", "eyes_tilt", "eyes_version", "eyes_vergence"],
             &[
                 h(head0.neck_pitch, look.head.neck_pitch),
                 h(head0.neck_roll, look.head.neck_roll),
@@ -264,9 +198,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         js_in.drain(|_, _| {});
         std::thread::sleep(Duration::from_millis(10));
     }
-    let meta = recorder
-        .join()
-        .map_err(|_| anyhow::anyhow!("recorder thread panicked"))??;
+    let meta = recorder.join().map_err(|_| anyhow::anyhow!("recorder thread panicked"))??;
     let got_js = listener_count(js_listener)?;
     let got_img = listener_count(img_listener)?;
     if let Some(img) = &last_img {
@@ -275,8 +207,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
     let palm_report = match &last_gt {
         Some(g) => {
             let p = g.palm_pose.position;
-            let e =
-                ((p.x - goal.x).powi(2) + (p.y - goal.y).powi(2) + (p.z - goal.z).powi(2)).sqrt();
+            let e = ((p.x - goal.x).powi(2) + (p.y - goal.y).powi(2) + (p.z - goal.z).powi(2)).sqrt();
             format!(
                 "palm at ({:.3}, {:.3}, {:.3}) m, {:.1} mm from the goal; obstacle touched: {}",
                 p.x,

@@ -19,10 +19,7 @@ use crate::kin::{Chain, IkOutcome, IkSettings, IkSolver};
 
 /// `kin` arguments.
 #[derive(Debug, clap::Parser)]
-#[command(
-    name = "kin",
-    about = "iCub kinematics (FK / IK) on urdf/icub.urdf, JSON output"
-)]
+#[command(name = "kin", about = "iCub kinematics (FK / IK) on urdf/icub.urdf, JSON output")]
 pub struct KinArgs {
     /// URDF file (default: the package's urdf/icub.urdf or $CDS_REACH_URDF).
     #[arg(long, global = true)]
@@ -96,38 +93,22 @@ impl PoseJson {
 /// The iCub home posture of the right arm with an upright torso (radians): a natural rest.
 pub fn default_rest() -> SVector<f64, REACH_DOF> {
     let deg = std::f64::consts::PI / 180.0;
-    SVector::<f64, REACH_DOF>::from([
-        0.0,
-        0.0,
-        0.0,
-        -30.0 * deg,
-        30.0 * deg,
-        0.0,
-        45.0 * deg,
-        0.0,
-        0.0,
-        0.0,
-    ])
+    SVector::<f64, REACH_DOF>::from([0.0, 0.0, 0.0, -30.0 * deg, 30.0 * deg, 0.0, 45.0 * deg, 0.0, 0.0, 0.0])
 }
 
 /// Parses a configuration for `chain`: comma-separated values in chain order, or a JSON
 /// object by joint name (joints not named keep `defaults`). Unknown names and NaN are errors.
-pub fn parse_configuration(
-    text: &str,
-    chain: &Chain,
-    defaults: &[f64],
-) -> Result<Vec<f64>, KinError> {
+pub fn parse_configuration(text: &str, chain: &Chain, defaults: &[f64]) -> Result<Vec<f64>, KinError> {
     let trimmed = text.trim();
     let mut q = defaults.to_vec();
     if trimmed.is_empty() {
         return Ok(q);
     }
     if trimmed.starts_with('{') {
-        let map: BTreeMap<String, f64> =
-            serde_json::from_str(trimmed).map_err(|e| KinError::BadInput {
-                what: format!("joint configuration {trimmed}"),
-                message: format!("not a JSON object of joint name -> number (NaN is refused): {e}"),
-            })?;
+        let map: BTreeMap<String, f64> = serde_json::from_str(trimmed).map_err(|e| KinError::BadInput {
+            what: format!("joint configuration {trimmed}"),
+            message: format!("not a JSON object of joint name -> number (NaN is refused): {e}"),
+        })?;
         for (name, value) in map {
             let i = chain.index_of(&name)?;
             q[i] = ensure_finite(&format!("joint \"{name}\""), value)?;
@@ -136,12 +117,7 @@ pub fn parse_configuration(
         let values = parse_numbers(trimmed, "configuration")?;
         if values.len() != chain.dof() {
             return Err(KinError::WrongLength {
-                what: format!(
-                    "--q for chain {} -> {} ({})",
-                    chain.base,
-                    chain.tip,
-                    chain.active_names().join(",")
-                ),
+                what: format!("--q for chain {} -> {} ({})", chain.base, chain.tip, chain.active_names().join(",")),
                 expected: chain.dof(),
                 got: values.len(),
             });
@@ -172,12 +148,7 @@ fn load(urdf: &Option<PathBuf>) -> anyhow::Result<Icub> {
 }
 
 fn by_name(chain: &Chain, q: &[f64]) -> BTreeMap<String, f64> {
-    chain
-        .active
-        .iter()
-        .zip(q)
-        .map(|(a, v)| (a.name.clone(), *v))
-        .collect()
+    chain.active.iter().zip(q).map(|(a, v)| (a.name.clone(), *v)).collect()
 }
 
 /// `kin fk`: prints the tip pose and the joints used.
@@ -206,10 +177,7 @@ pub fn run_ik(urdf: &Option<PathBuf>, args: &IkArgs) -> anyhow::Result<String> {
     let chain = icub.chain("right_arm")?;
     let target_values = parse_numbers(&args.target, "--target")?;
     if target_values.len() != 3 {
-        bail!(
-            "--target takes x,y,z (3 values), got {}",
-            target_values.len()
-        );
+        bail!("--target takes x,y,z (3 values), got {}", target_values.len());
     }
     ensure_finite("--tolerance", args.tolerance)?;
     let target = Point3::new(target_values[0], target_values[1], target_values[2]);
@@ -222,17 +190,10 @@ pub fn run_ik(urdf: &Option<PathBuf>, args: &IkArgs) -> anyhow::Result<String> {
         Some(t) => parse_configuration(t, &chain, &rest).context("--start")?,
         None => rest.clone(),
     };
-    let settings = IkSettings {
-        tolerance: args.tolerance,
-        ..IkSettings::default()
-    };
+    let settings = IkSettings { tolerance: args.tolerance, ..IkSettings::default() };
     let solver = IkSolver::new(icub.right_reach_chain()?, settings);
     let t0 = std::time::Instant::now();
-    let outcome = solver.solve(
-        &target,
-        &SVector::from_column_slice(&start),
-        &SVector::from_column_slice(&rest),
-    );
+    let outcome = solver.solve(&target, &SVector::from_column_slice(&start), &SVector::from_column_slice(&rest));
     let micros = t0.elapsed().as_secs_f64() * 1e6;
     let q = outcome.q().as_slice().to_vec();
     let pose = chain.fk(&q)?;
@@ -249,20 +210,10 @@ pub fn run_ik(urdf: &Option<PathBuf>, args: &IkArgs) -> anyhow::Result<String> {
         joints: BTreeMap<String, f64>,
     }
     let (status, error_m, nearest, iterations) = match &outcome {
-        IkOutcome::Reached {
-            error, iterations, ..
-        } => ("reached", *error, None, *iterations),
-        IkOutcome::Unreachable {
-            nearest,
-            distance,
-            iterations,
-            ..
-        } => (
-            "unreachable",
-            *distance,
-            Some([nearest.x, nearest.y, nearest.z]),
-            *iterations,
-        ),
+        IkOutcome::Reached { error, iterations, .. } => ("reached", *error, None, *iterations),
+        IkOutcome::Unreachable { nearest, distance, iterations, .. } => {
+            ("unreachable", *distance, Some([nearest.x, nearest.y, nearest.z]), *iterations)
+        }
     };
     let out = Out {
         status,

@@ -72,14 +72,8 @@ pub fn run(cmd: ProbeCommand) -> anyhow::Result<()> {
 fn talk(a: ProbeArgs) -> anyhow::Result<()> {
     let mut shell = NodeShell::start_with_args("probe_talker", vec![], Vec::<String>::new())?;
     let (js_pub, img_pub) = match a.msg_type {
-        ProbeType::JointState => (
-            Some(shell.publisher::<JointState>(&a.topic, a.qos.preset())?),
-            None,
-        ),
-        ProbeType::Image => (
-            None,
-            Some(shell.publisher::<Image>(&a.topic, a.qos.preset())?),
-        ),
+        ProbeType::JointState => (Some(shell.publisher::<JointState>(&a.topic, a.qos.preset())?), None),
+        ProbeType::Image => (None, Some(shell.publisher::<Image>(&a.topic, a.qos.preset())?)),
     };
     let mut js = JointState {
         name: (0..41).map(|i| format!("joint_{i}")).collect(),
@@ -158,8 +152,6 @@ fn listen(a: ProbeArgs) -> anyhow::Result<()> {
             }
         }
     }
-    emit(
-        serde_json::json!({"result": {"received": latency_ms.len(), "latency_ms": latency_ms, "seqs": seqs}}),
-    );
+    emit(serde_json::json!({"result": {"received": latency_ms.len(), "latency_ms": latency_ms, "seqs": seqs}}));
     Ok(())
 }

@@ -13,11 +13,7 @@ pub enum JointSource {
     /// The `i`-th entry of the chain's configuration vector.
     Active(usize),
     /// `multiplier * q[leader] + offset` (URDF `<mimic>`).
-    Mimic {
-        leader: usize,
-        multiplier: f64,
-        offset: f64,
-    },
+    Mimic { leader: usize, multiplier: f64, offset: f64 },
 }
 
 /// Revolute or prismatic motion of a chain joint.
@@ -62,19 +58,16 @@ impl Chain {
     pub fn new(model: &RobotModel, base: &str, tip: &str) -> Result<Self, KinError> {
         for link in [base, tip] {
             if !model.has_link(link) {
-                return Err(KinError::UnknownLink {
-                    link: link.to_string(),
-                });
+                return Err(KinError::UnknownLink { link: link.to_string() });
             }
         }
         // walk up from the tip
         let mut path = Vec::new();
         let mut link = tip.to_string();
         while link != base {
-            let joint = model.parent_joint(&link).ok_or_else(|| KinError::NoChain {
-                base: base.to_string(),
-                tip: tip.to_string(),
-            })?;
+            let joint = model
+                .parent_joint(&link)
+                .ok_or_else(|| KinError::NoChain { base: base.to_string(), tip: tip.to_string() })?;
             path.push(joint);
             link = joint.parent.clone();
         }
@@ -88,25 +81,13 @@ impl Chain {
             if spec.kind == JointKind::Fixed {
                 continue;
             }
-            let motion = if spec.kind == JointKind::Prismatic {
-                Motion::Translation
-            } else {
-                Motion::Rotation
-            };
+            let motion = if spec.kind == JointKind::Prismatic { Motion::Translation } else { Motion::Rotation };
             let source = if spec.mimic.is_some() {
                 // resolved below, once all active joints are known
-                JointSource::Mimic {
-                    leader: usize::MAX,
-                    multiplier: 1.0,
-                    offset: 0.0,
-                }
+                JointSource::Mimic { leader: usize::MAX, multiplier: 1.0, offset: 0.0 }
             } else {
                 let (lower, upper) = spec.limits.unwrap_or((f64::NEG_INFINITY, f64::INFINITY));
-                active.push(ActiveJoint {
-                    name: spec.name.clone(),
-                    lower,
-                    upper,
-                });
+                active.push(ActiveJoint { name: spec.name.clone(), lower, upper });
                 JointSource::Active(active.len() - 1)
             };
             joints.push(ChainJoint {
@@ -118,34 +99,19 @@ impl Chain {
             });
             accumulated = Isometry3::identity();
         }
-        for (joint, spec) in joints
-            .iter_mut()
-            .zip(path.iter().filter(|s| s.kind != JointKind::Fixed))
-        {
+        for (joint, spec) in joints.iter_mut().zip(path.iter().filter(|s| s.kind != JointKind::Fixed)) {
             if let Some(m) = &spec.mimic {
-                let leader = active
-                    .iter()
-                    .position(|a| a.name == m.leader)
-                    .ok_or_else(|| KinError::MimicOutsideChain {
+                let leader =
+                    active.iter().position(|a| a.name == m.leader).ok_or_else(|| KinError::MimicOutsideChain {
                         base: base.to_string(),
                         tip: tip.to_string(),
                         joint: spec.name.clone(),
                         leader: m.leader.clone(),
                     })?;
-                joint.source = JointSource::Mimic {
-                    leader,
-                    multiplier: m.multiplier,
-                    offset: m.offset,
-                };
+                joint.source = JointSource::Mimic { leader, multiplier: m.multiplier, offset: m.offset };
             }
         }
-        Ok(Self {
-            base: base.to_string(),
-            tip: tip.to_string(),
-            joints,
-            tip_offset: accumulated,
-            active,
-        })
+        Ok(Self { base: base.to_string(), tip: tip.to_string(), joints, tip_offset: accumulated, active })
     }
 
     /// Number of entries of the configuration vector.
@@ -163,10 +129,7 @@ impl Chain {
         self.active
             .iter()
             .position(|a| a.name == name)
-            .ok_or_else(|| KinError::UnknownJoint {
-                joint: name.to_string(),
-                known: self.active_names().join(", "),
-            })
+            .ok_or_else(|| KinError::UnknownJoint { joint: name.to_string(), known: self.active_names().join(", ") })
     }
 
     /// Checks length and finiteness of a user configuration.
@@ -196,11 +159,7 @@ impl Chain {
     pub(crate) fn joint_value(joint: &ChainJoint, q: &[f64]) -> f64 {
         match joint.source {
             JointSource::Active(i) => q[i],
-            JointSource::Mimic {
-                leader,
-                multiplier,
-                offset,
-            } => multiplier * q[leader] + offset,
+            JointSource::Mimic { leader, multiplier, offset } => multiplier * q[leader] + offset,
         }
     }
 }

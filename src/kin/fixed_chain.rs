@@ -22,10 +22,7 @@ impl<const N: usize> FixedChain<N> {
     pub fn from_chain(chain: &Chain) -> Result<Self, KinError> {
         if chain.joints.len() != N || chain.dof() != N {
             return Err(KinError::WrongLength {
-                what: format!(
-                    "moving joints of chain {} -> {} for a fixed-size chain",
-                    chain.base, chain.tip
-                ),
+                what: format!("moving joints of chain {} -> {} for a fixed-size chain", chain.base, chain.tip),
                 expected: N,
                 got: chain.joints.len(),
             });
@@ -47,14 +44,7 @@ impl<const N: usize> FixedChain<N> {
             upper[i] = chain.active[i].upper;
         }
         let names = std::array::from_fn(|i| chain.active[i].name.clone());
-        Ok(Self {
-            names,
-            fixed_before,
-            axes,
-            tip_offset: chain.tip_offset,
-            lower,
-            upper,
-        })
+        Ok(Self { names, fixed_before, axes, tip_offset: chain.tip_offset, lower, upper })
     }
 
     /// Tip pose at `q`.
@@ -69,20 +59,14 @@ impl<const N: usize> FixedChain<N> {
 
     #[inline]
     fn rotation(axis: &Vector3<f64>, angle: f64) -> Isometry3<f64> {
-        Isometry3::from_parts(
-            Translation3::identity(),
-            UnitQuaternion::from_scaled_axis(axis * angle),
-        )
+        Isometry3::from_parts(Translation3::identity(), UnitQuaternion::from_scaled_axis(axis * angle))
     }
 
     /// Tip position and the 3 × N position Jacobian (`z_i × (p_e − p_i)`).
     #[inline]
     pub fn position_jacobian(&self, q: &SVector<f64, N>) -> (Point3<f64>, SMatrix<f64, 3, N>) {
         let (tip, jac) = self.jacobian(q);
-        (
-            Point3::from(tip.translation.vector),
-            jac.fixed_rows::<3>(0).into_owned(),
-        )
+        (Point3::from(tip.translation.vector), jac.fixed_rows::<3>(0).into_owned())
     }
 
     /// Tip pose and the 6 × N geometric Jacobian (linear rows first).

@@ -11,14 +11,12 @@ use super::error::KinError;
 #[inline]
 pub fn joint_motion(joint: &ChainJoint, value: f64) -> Isometry3<f64> {
     match joint.motion {
-        Motion::Rotation => Isometry3::from_parts(
-            Translation3::identity(),
-            UnitQuaternion::from_axis_angle(&joint.axis, value),
-        ),
-        Motion::Translation => Isometry3::from_parts(
-            Translation3::from(joint.axis.into_inner() * value),
-            UnitQuaternion::identity(),
-        ),
+        Motion::Rotation => {
+            Isometry3::from_parts(Translation3::identity(), UnitQuaternion::from_axis_angle(&joint.axis, value))
+        }
+        Motion::Translation => {
+            Isometry3::from_parts(Translation3::from(joint.axis.into_inner() * value), UnitQuaternion::identity())
+        }
     }
 }
 

@@ -110,30 +110,10 @@ impl GazeKinematics {
     pub fn new(icub: &Icub) -> Result<Self, KinError> {
         let right = FixedChain::<8>::from_chain(&icub.chain("right_eye")?)?;
         let left = FixedChain::<8>::from_chain(&icub.chain("left_eye")?)?;
-        let head_lower = SVector::<f64, 4>::from([
-            right.lower[3],
-            right.lower[4],
-            right.lower[5],
-            right.lower[6],
-        ]);
-        let head_upper = SVector::<f64, 4>::from([
-            right.upper[3],
-            right.upper[4],
-            right.upper[5],
-            right.upper[6],
-        ]);
-        let pan_range = (
-            right.lower[7].max(left.lower[7]),
-            right.upper[7].min(left.upper[7]),
-        );
-        Ok(Self {
-            right,
-            left,
-            head_lower,
-            head_upper,
-            pan_range,
-            max_vergence: 50f64.to_radians(),
-        })
+        let head_lower = SVector::<f64, 4>::from([right.lower[3], right.lower[4], right.lower[5], right.lower[6]]);
+        let head_upper = SVector::<f64, 4>::from([right.upper[3], right.upper[4], right.upper[5], right.upper[6]]);
+        let pan_range = (right.lower[7].max(left.lower[7]), right.upper[7].min(left.upper[7]));
+        Ok(Self { right, left, head_lower, head_upper, pan_range, max_vergence: 50f64.to_radians() })
     }
 
     fn chain_q(torso: &[f64; 3], head: &HeadJoints, pan: f64) -> SVector<f64, 8> {
@@ -152,10 +132,7 @@ impl GazeKinematics {
     /// Poses of the right and left camera frames in the root frame.
     pub fn cameras(&self, torso: &[f64; 3], head: &HeadJoints) -> (Isometry3<f64>, Isometry3<f64>) {
         let (r, l) = eye_pans(head.eyes_version, head.eyes_vergence);
-        (
-            self.right.fk(&Self::chain_q(torso, head, r)),
-            self.left.fk(&Self::chain_q(torso, head, l)),
-        )
+        (self.right.fk(&Self::chain_q(torso, head, r)), self.left.fk(&Self::chain_q(torso, head, l)))
     }
 
     /// Fixation point of a head + eyes configuration (root frame).
@@ -167,13 +144,7 @@ impl GazeKinematics {
     /// Neck + eye joints that fixate `target` (root frame), starting from `start`.
     /// Joint limits are respected; `fixated` says whether the retinal error is below
     /// `tolerance` (rad).
-    pub fn fixate(
-        &self,
-        torso: &[f64; 3],
-        target: &Point3<f64>,
-        start: &HeadJoints,
-        tolerance: f64,
-    ) -> GazeSolution {
+    pub fn fixate(&self, torso: &[f64; 3], target: &Point3<f64>, start: &HeadJoints, tolerance: f64) -> GazeSolution {
         // rest posture: eyes centred, neck roll 0; the neck pitch/yaw are nearly free
         let rest = SVector::<f64, 6>::zeros();
         let weights = SVector::<f64, 6>::from([0.05, 1.0, 0.05, 0.5, 0.5, 0.0]);
@@ -194,8 +165,7 @@ impl GazeKinematics {
                 let mut xm = x;
                 xp[k] += h;
                 xm[k] -= h;
-                let col = (self.retinal(torso, &xp, target) - self.retinal(torso, &xm, target))
-                    / (2.0 * h);
+                let col = (self.retinal(torso, &xp, target) - self.retinal(torso, &xm, target)) / (2.0 * h);
                 jac.set_column(k, &col);
             }
             let rest_step = -(x - rest).component_mul(&weights) * 0.2;
@@ -289,9 +259,7 @@ pub fn closest_point_of_axes(right: &Isometry3<f64>, left: &Isometry3<f64>) -> F
     let e = d_l.dot(&w);
     let denom = 1.0 - b * b;
     if denom < 1e-12 {
-        return Fixation::AtInfinity {
-            direction: (d_r + d_l).normalize(),
-        };
+        return Fixation::AtInfinity { direction: (d_r + d_l).normalize() };
     }
     let s = (b * e - d) / denom;
     let t = (e - b * d) / denom;
@@ -300,8 +268,5 @@ pub fn closest_point_of_axes(right: &Isometry3<f64>, left: &Isometry3<f64>) -> F
     }
     let p_r = o_r + d_r * s;
     let p_l = o_l + d_l * t;
-    Fixation::Point {
-        point: Point3::from((p_r + p_l) * 0.5),
-        gap: (p_r - p_l).norm(),
-    }
+    Fixation::Point { point: Point3::from((p_r + p_l) * 0.5), gap: (p_r - p_l).norm() }
 }

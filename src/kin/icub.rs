@@ -31,9 +31,7 @@ impl Icub {
     pub fn default_urdf_path() -> PathBuf {
         match std::env::var_os("CDS_REACH_URDF") {
             Some(p) => PathBuf::from(p),
-            None => Path::new(env!("CARGO_MANIFEST_DIR"))
-                .join("urdf")
-                .join("icub.urdf"),
+            None => Path::new(env!("CARGO_MANIFEST_DIR")).join("urdf").join("icub.urdf"),
         }
     }
 
@@ -44,23 +42,15 @@ impl Icub {
 
     /// Loads a URDF file.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, KinError> {
-        Ok(Self {
-            model: RobotModel::load(path)?,
-        })
+        Ok(Self { model: RobotModel::load(path)? })
     }
 
     /// A named chain (see [`NAMED_CHAINS`]).
     pub fn chain(&self, name: &str) -> Result<Chain, KinError> {
-        let (_, base, tip) = NAMED_CHAINS
-            .iter()
-            .find(|(n, _, _)| *n == name)
-            .ok_or_else(|| KinError::UnknownChain {
+        let (_, base, tip) =
+            NAMED_CHAINS.iter().find(|(n, _, _)| *n == name).ok_or_else(|| KinError::UnknownChain {
                 name: name.to_string(),
-                known: NAMED_CHAINS
-                    .iter()
-                    .map(|c| c.0)
-                    .collect::<Vec<_>>()
-                    .join(", "),
+                known: NAMED_CHAINS.iter().map(|c| c.0).collect::<Vec<_>>().join(", "),
             })?;
         Chain::new(&self.model, base, tip)
     }

@@ -67,19 +67,9 @@ impl Default for IkSettings {
 #[derive(Debug, Clone, PartialEq)]
 pub enum IkOutcome<const N: usize> {
     /// `‖x_d − p(q)‖ ≤ tolerance`.
-    Reached {
-        q: SVector<f64, N>,
-        position: Point3<f64>,
-        error: f64,
-        iterations: usize,
-    },
+    Reached { q: SVector<f64, N>, position: Point3<f64>, error: f64, iterations: usize },
     /// The target is out of reach: `nearest` is the closest point found, at `distance`.
-    Unreachable {
-        q: SVector<f64, N>,
-        nearest: Point3<f64>,
-        distance: f64,
-        iterations: usize,
-    },
+    Unreachable { q: SVector<f64, N>, nearest: Point3<f64>, distance: f64, iterations: usize },
 }
 
 impl<const N: usize> IkOutcome<N> {
@@ -108,9 +98,7 @@ impl<const N: usize> IkOutcome<N> {
     }
     fn with_iterations(mut self, n: usize) -> Self {
         match &mut self {
-            Self::Reached { iterations, .. } | Self::Unreachable { iterations, .. } => {
-                *iterations = n
-            }
+            Self::Reached { iterations, .. } | Self::Unreachable { iterations, .. } => *iterations = n,
         }
         self
     }
@@ -127,11 +115,7 @@ pub struct IkSolver<const N: usize> {
 
 impl<const N: usize> IkSolver<N> {
     pub fn new(chain: FixedChain<N>, settings: IkSettings) -> Self {
-        Self {
-            chain,
-            settings,
-            rest_weights: SVector::repeat(1.0),
-        }
+        Self { chain, settings, rest_weights: SVector::repeat(1.0) }
     }
 
     /// Solves for the palm position `target`, starting from `q_start` (e.g. the current
@@ -141,12 +125,7 @@ impl<const N: usize> IkSolver<N> {
     /// If the first descent ends above the tolerance (a local minimum at the joint limits
     /// or a truly unreachable target), it is restarted from the rest posture and from the
     /// middle of the joint ranges; the best result is returned.
-    pub fn solve(
-        &self,
-        target: &Point3<f64>,
-        q_start: &SVector<f64, N>,
-        q_rest: &SVector<f64, N>,
-    ) -> IkOutcome<N> {
+    pub fn solve(&self, target: &Point3<f64>, q_start: &SVector<f64, N>, q_rest: &SVector<f64, N>) -> IkOutcome<N> {
         let mut best = self.descend(target, q_start, q_rest);
         if best.reached() {
             return best;
@@ -168,12 +147,7 @@ impl<const N: usize> IkSolver<N> {
     }
 
     /// One damped least-squares descent from `q_start`.
-    pub fn descend(
-        &self,
-        target: &Point3<f64>,
-        q_start: &SVector<f64, N>,
-        q_rest: &SVector<f64, N>,
-    ) -> IkOutcome<N> {
+    pub fn descend(&self, target: &Point3<f64>, q_start: &SVector<f64, N>, q_rest: &SVector<f64, N>) -> IkOutcome<N> {
         let s = &self.settings;
         let mut q = self.chain.clamp(q_start);
         let mut best_error = f64::INFINITY;
@@ -187,12 +161,7 @@ impl<const N: usize> IkSolver<N> {
             if err <= s.tolerance {
                 settled += 1;
                 if settled > s.rest_iterations {
-                    return IkOutcome::Reached {
-                        q,
-                        position: p,
-                        error: err,
-                        iterations,
-                    };
+                    return IkOutcome::Reached { q, position: p, error: err, iterations };
                 }
             }
             if iterations >= s.max_iterations {
@@ -208,11 +177,7 @@ impl<const N: usize> IkSolver<N> {
                 }
             }
             iterations += 1;
-            let e_step = if err > s.max_task_step {
-                e * (s.max_task_step / err)
-            } else {
-                e
-            };
+            let e_step = if err > s.max_task_step { e * (s.max_task_step / err) } else { e };
             let rest_step = -(q - q_rest).component_mul(&self.rest_weights) * s.rest_gain;
             // damping fades near the goal, so the null-space projection becomes exact there
             let lambda = s.damping * (err / (10.0 * s.tolerance)).min(1.0);
@@ -222,19 +187,9 @@ impl<const N: usize> IkSolver<N> {
         let (p, _) = self.chain.position_jacobian(&q);
         let distance = (target - p).norm();
         if distance <= s.tolerance {
-            IkOutcome::Reached {
-                q,
-                position: p,
-                error: distance,
-                iterations,
-            }
+            IkOutcome::Reached { q, position: p, error: distance, iterations }
         } else {
-            IkOutcome::Unreachable {
-                q,
-                nearest: p,
-                distance,
-                iterations,
-            }
+            IkOutcome::Unreachable { q, nearest: p, distance, iterations }
         }
     }
 
@@ -264,8 +219,7 @@ impl<const N: usize> IkSolver<N> {
             };
             let j_pinv: SMatrix<f64, N, 3> = js.transpose() * a_inv;
             let task = j_pinv * e;
-            let projected_rest =
-                rest_step.component_mul(&free) - j_pinv * (js * rest_step.component_mul(&free));
+            let projected_rest = rest_step.component_mul(&free) - j_pinv * (js * rest_step.component_mul(&free));
             dq = task + projected_rest;
             let largest = dq.amax();
             if largest > self.settings.max_joint_step {

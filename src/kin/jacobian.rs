@@ -24,9 +24,7 @@ impl Chain {
             };
             let (column, factor) = match joint.source {
                 JointSource::Active(i) => (i, 1.0),
-                JointSource::Mimic {
-                    leader, multiplier, ..
-                } => (leader, multiplier),
+                JointSource::Mimic { leader, multiplier, .. } => (leader, multiplier),
             };
             for r in 0..3 {
                 jac[(r, column)] += factor * lin[r];

@@ -75,32 +75,22 @@ impl RobotModel {
     /// Reads and validates a URDF file.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, KinError> {
         let file = path.as_ref().to_path_buf();
-        let text = std::fs::read_to_string(&file).map_err(|e| KinError::UrdfRead {
-            file: file.clone(),
-            reason: e.to_string(),
-        })?;
+        let text = std::fs::read_to_string(&file)
+            .map_err(|e| KinError::UrdfRead { file: file.clone(), reason: e.to_string() })?;
         Self::from_urdf_str(&text, file)
     }
 
     /// Parses URDF text; `file` is only used to name the source in errors.
     pub fn from_urdf_str(text: &str, file: PathBuf) -> Result<Self, KinError> {
-        let robot = urdf_rs::read_from_string(text).map_err(|e| KinError::UrdfParse {
-            file: file.clone(),
-            message: e.to_string(),
-        })?;
-        let element_error = |element: String, message: String| KinError::UrdfElement {
-            file: file.clone(),
-            element,
-            message,
-        };
+        let robot = urdf_rs::read_from_string(text)
+            .map_err(|e| KinError::UrdfParse { file: file.clone(), message: e.to_string() })?;
+        let element_error =
+            |element: String, message: String| KinError::UrdfElement { file: file.clone(), element, message };
         let links: Vec<String> = robot.links.iter().map(|l| l.name.clone()).collect();
         let mut seen_links = HashMap::new();
         for name in &links {
             if seen_links.insert(name.clone(), ()).is_some() {
-                return Err(element_error(
-                    format!("link \"{name}\""),
-                    "defined twice".into(),
-                ));
+                return Err(element_error(format!("link \"{name}\""), "defined twice".into()));
             }
         }
         let mut joints = Vec::with_capacity(robot.joints.len());
@@ -113,28 +103,17 @@ impl RobotModel {
                 urdf_rs::JointType::Continuous => JointKind::Continuous,
                 urdf_rs::JointType::Prismatic => JointKind::Prismatic,
                 urdf_rs::JointType::Fixed => JointKind::Fixed,
-                ref other => {
-                    return Err(element_error(
-                        element,
-                        format!("unsupported joint type {other:?}"),
-                    ))
-                }
+                ref other => return Err(element_error(element, format!("unsupported joint type {other:?}"))),
             };
             for (role, link) in [("parent", &j.parent.link), ("child", &j.child.link)] {
                 if !seen_links.contains_key(link) {
-                    return Err(element_error(
-                        element,
-                        format!("{role} link \"{link}\" is not defined"),
-                    ));
+                    return Err(element_error(element, format!("{role} link \"{link}\" is not defined")));
                 }
             }
             let xyz = *j.origin.xyz;
             let rpy = *j.origin.rpy;
             if xyz.iter().chain(rpy.iter()).any(|v| !v.is_finite()) {
-                return Err(element_error(
-                    element,
-                    "<origin> has a non-finite value".into(),
-                ));
+                return Err(element_error(element, "<origin> has a non-finite value".into()));
             }
             let origin = Isometry3::from_parts(
                 Translation3::new(xyz[0], xyz[1], xyz[2]),
@@ -145,10 +124,7 @@ impl RobotModel {
                 Vector3::x_axis()
             } else {
                 Unit::try_new(axis_raw, 1e-9).ok_or_else(|| {
-                    element_error(
-                        element.clone(),
-                        format!("<axis xyz> {axis_raw:?} has no direction"),
-                    )
+                    element_error(element.clone(), format!("<axis xyz> {axis_raw:?} has no direction"))
                 })?
             };
             let limits = match kind {
@@ -169,14 +145,8 @@ impl RobotModel {
                 multiplier: m.multiplier.unwrap_or(1.0),
                 offset: m.offset.unwrap_or(0.0),
             });
-            if parent_joint_of_link
-                .insert(j.child.link.clone(), joints.len())
-                .is_some()
-            {
-                return Err(element_error(
-                    element,
-                    format!("link \"{}\" already has a parent joint", j.child.link),
-                ));
+            if parent_joint_of_link.insert(j.child.link.clone(), joints.len()).is_some() {
+                return Err(element_error(element, format!("link \"{}\" already has a parent joint", j.child.link)));
             }
             if joint_by_name.insert(j.name.clone(), joints.len()).is_some() {
                 return Err(element_error(element, "defined twice".into()));
@@ -203,15 +173,7 @@ impl RobotModel {
             }
         }
         let collisions = collect_collisions(&robot, &element_error)?;
-        Ok(Self {
-            file,
-            name: robot.name,
-            links,
-            joints,
-            collisions,
-            joint_by_name,
-            parent_joint_of_link,
-        })
+        Ok(Self { file, name: robot.name, links, joints, collisions, joint_by_name, parent_joint_of_link })
     }
 
     /// The joint called `name`.
@@ -221,9 +183,7 @@ impl RobotModel {
 
     /// The joint whose child is `link` (`None` for the root).
     pub fn parent_joint(&self, link: &str) -> Option<&JointSpec> {
-        self.parent_joint_of_link
-            .get(link)
-            .map(|&i| &self.joints[i])
+        self.parent_joint_of_link.get(link).map(|&i| &self.joints[i])
     }
 
     /// Whether the model has a link called `name`.
@@ -250,13 +210,10 @@ fn collect_collisions(
         for (k, c) in link.collision.iter().enumerate() {
             let element = format!("link \"{}\" <collision> #{k}", link.name);
             let shape = match &c.geometry {
-                urdf_rs::Geometry::Box { size } => CollisionShape::Box {
-                    size: Vector3::from(**size),
-                },
-                urdf_rs::Geometry::Cylinder { radius, length } => CollisionShape::Cylinder {
-                    radius: *radius,
-                    length: *length,
-                },
+                urdf_rs::Geometry::Box { size } => CollisionShape::Box { size: Vector3::from(**size) },
+                urdf_rs::Geometry::Cylinder { radius, length } => {
+                    CollisionShape::Cylinder { radius: *radius, length: *length }
+                }
                 urdf_rs::Geometry::Sphere { radius } => CollisionShape::Sphere { radius: *radius },
                 other => {
                     return Err(element_error(
@@ -307,17 +264,11 @@ mod tests {
     fn errors_name_the_file_and_the_element() {
         let bad_link = GOOD.replace(r#"<child link="b"/>"#, r#"<child link="nowhere"/>"#);
         let e = load_str(&bad_link).unwrap_err().to_string();
-        assert!(
-            e.contains("test.urdf") && e.contains("joint \"j\"") && e.contains("nowhere"),
-            "{e}"
-        );
+        assert!(e.contains("test.urdf") && e.contains("joint \"j\"") && e.contains("nowhere"), "{e}");
 
         let zero_axis = GOOD.replace(r#"<axis xyz="0 0 1"/>"#, r#"<axis xyz="0 0 0"/>"#);
         let e = load_str(&zero_axis).unwrap_err().to_string();
-        assert!(
-            e.contains("test.urdf") && e.contains("joint \"j\"") && e.contains("axis"),
-            "{e}"
-        );
+        assert!(e.contains("test.urdf") && e.contains("joint \"j\"") && e.contains("axis"), "{e}");
 
         let bad_limits = GOOD.replace(r#"lower="-1" upper="1""#, r#"lower="1" upper="-1""#);
         let e = load_str(&bad_limits).unwrap_err().to_string();
@@ -327,14 +278,10 @@ mod tests {
         let e = load_str(&bad_mimic).unwrap_err().to_string();
         assert!(e.contains("ghost") && e.contains("joint \"j\""), "{e}");
 
-        let e = load_str("<robot name=\"r\"><link name=\"a\"></robot>")
-            .unwrap_err()
-            .to_string();
+        let e = load_str("<robot name=\"r\"><link name=\"a\"></robot>").unwrap_err().to_string();
         assert!(e.contains("test.urdf"), "{e}");
 
-        let e = RobotModel::load("/nonexistent/icub.urdf")
-            .unwrap_err()
-            .to_string();
+        let e = RobotModel::load("/nonexistent/icub.urdf").unwrap_err().to_string();
         assert!(e.contains("/nonexistent/icub.urdf"), "{e}");
     }
 }

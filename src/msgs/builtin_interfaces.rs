@@ -3,9 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 /// `builtin_interfaces/msg/Time`: seconds and nanoseconds since the epoch (or sim start).
-#[derive(
-    Debug, Clone, Copy, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize,
-)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 pub struct Time {
     pub sec: i32,
     pub nanosec: u32,
@@ -15,10 +13,7 @@ impl Time {
     /// The time `nanos` nanoseconds after zero; negative values saturate at zero.
     pub fn from_nanos(nanos: i64) -> Self {
         let nanos = nanos.max(0);
-        Time {
-            sec: (nanos / 1_000_000_000).min(i32::MAX as i64) as i32,
-            nanosec: (nanos % 1_000_000_000) as u32,
-        }
+        Time { sec: (nanos / 1_000_000_000).min(i32::MAX as i64) as i32, nanosec: (nanos % 1_000_000_000) as u32 }
     }
 
     /// Nanoseconds since zero.
@@ -33,9 +28,7 @@ impl Time {
 
     /// The wall clock now.
     pub fn now() -> Self {
-        let d = std::time::SystemTime::now()
-            .duration_since(std::time::UNIX_EPOCH)
-            .unwrap_or_default();
+        let d = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).unwrap_or_default();
         Time::from_nanos(d.as_nanos() as i64)
     }
 }
@@ -63,13 +56,7 @@ mod tests {
     #[test]
     fn nanos_round_trip() {
         let t = Time::from_nanos(12_345_678_901);
-        assert_eq!(
-            t,
-            Time {
-                sec: 12,
-                nanosec: 345_678_901
-            }
-        );
+        assert_eq!(t, Time { sec: 12, nanosec: 345_678_901 });
         assert_eq!(t.to_nanos(), 12_345_678_901);
         assert_eq!(Time::from_nanos(-5), Time::default());
     }

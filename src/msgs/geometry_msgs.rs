@@ -52,12 +52,7 @@ pub struct Quaternion {
 
 impl Default for Quaternion {
     fn default() -> Self {
-        Quaternion {
-            x: 0.0,
-            y: 0.0,
-            z: 0.0,
-            w: 1.0,
-        }
+        Quaternion { x: 0.0, y: 0.0, z: 0.0, w: 1.0 }
     }
 }
 
@@ -72,15 +67,7 @@ impl From<nalgebra::Isometry3<f64>> for Pose {
     fn from(iso: nalgebra::Isometry3<f64>) -> Self {
         let t = iso.translation.vector;
         let q = iso.rotation.into_inner();
-        Pose {
-            position: Point::new(t.x, t.y, t.z),
-            orientation: Quaternion {
-                x: q.i,
-                y: q.j,
-                z: q.k,
-                w: q.w,
-            },
-        }
+        Pose { position: Point::new(t.x, t.y, t.z), orientation: Quaternion { x: q.i, y: q.j, z: q.k, w: q.w } }
     }
 }
 

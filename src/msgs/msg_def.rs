@@ -14,22 +14,11 @@ use thiserror::Error;
 #[derive(Debug, Error)]
 pub enum MsgDefError {
     #[error("{file}:{line}: cannot parse `{text}`: {reason}")]
-    Parse {
-        file: String,
-        line: usize,
-        text: String,
-        reason: String,
-    },
+    Parse { file: String, line: usize, text: String, reason: String },
     #[error("no definition of {ros_type} in {searched:?}")]
-    NotFound {
-        ros_type: String,
-        searched: Vec<PathBuf>,
-    },
+    NotFound { ros_type: String, searched: Vec<PathBuf> },
     #[error("cannot read {path}: {source}")]
-    Io {
-        path: PathBuf,
-        source: std::io::Error,
-    },
+    Io { path: PathBuf, source: std::io::Error },
     #[error("type name `{0}` is not of the form package/Type or package/msg/Type")]
     BadTypeName(String),
 }
@@ -80,8 +69,8 @@ pub struct MessageDefinition {
 }
 
 const PRIMITIVES: &[&str] = &[
-    "bool", "byte", "char", "float32", "float64", "int8", "uint8", "int16", "uint16", "int32",
-    "uint32", "int64", "uint64", "string", "wstring",
+    "bool", "byte", "char", "float32", "float64", "int8", "uint8", "int16", "uint16", "int32", "uint32", "int64",
+    "uint64", "string", "wstring",
 ];
 
 /// Splits `pkg/Type` or `pkg/msg/Type` (or the DDS `pkg::msg::dds_::Type_`).
@@ -116,9 +105,7 @@ impl MessageDefinition {
                 text: raw.to_string(),
                 reason: reason.to_string(),
             };
-            let (ty, rest) = line
-                .split_once(char::is_whitespace)
-                .ok_or_else(|| err("expected `type name`"))?;
+            let (ty, rest) = line.split_once(char::is_whitespace).ok_or_else(|| err("expected `type name`"))?;
             let rest = rest.trim();
             if let Some((cname, value)) = rest.split_once('=') {
                 constants.push(Constant {
@@ -128,16 +115,9 @@ impl MessageDefinition {
                 });
                 continue;
             }
-            let fname = rest
-                .split_whitespace()
-                .next()
-                .ok_or_else(|| err("missing field name"))?;
+            let fname = rest.split_whitespace().next().ok_or_else(|| err("missing field name"))?;
             let (base, arity) = parse_field_type(ty, package).map_err(|r| err(&r))?;
-            fields.push(Field {
-                name: fname.to_string(),
-                base,
-                arity,
-            });
+            fields.push(Field { name: fname.to_string(), base, arity });
         }
         Ok(MessageDefinition {
             package: package.to_string(),
@@ -159,11 +139,7 @@ fn parse_field_type(ty: &str, package: &str) -> Result<(BaseType, Arity), String
             } else if let Some(n) = inner.strip_prefix("<=") {
                 Arity::Bounded(n.parse().map_err(|_| format!("bad bound `{n}`"))?)
             } else {
-                Arity::Fixed(
-                    inner
-                        .parse()
-                        .map_err(|_| format!("bad array size `{inner}`"))?,
-                )
+                Arity::Fixed(inner.parse().map_err(|_| format!("bad array size `{inner}`"))?)
             };
             (&ty[..open], arity)
         }
@@ -174,14 +150,8 @@ fn parse_field_type(ty: &str, package: &str) -> Result<(BaseType, Arity), String
         return Ok((BaseType::Primitive(elem.to_string()), arity));
     }
     let base = match elem.split('/').collect::<Vec<_>>().as_slice() {
-        [n] => BaseType::Message {
-            package: package.to_string(),
-            name: n.to_string(),
-        },
-        [p, n] | [p, "msg", n] => BaseType::Message {
-            package: p.to_string(),
-            name: n.to_string(),
-        },
+        [n] => BaseType::Message { package: package.to_string(), name: n.to_string() },
+        [p, n] | [p, "msg", n] => BaseType::Message { package: p.to_string(), name: n.to_string() },
         _ => return Err(format!("bad type `{elem}`")),
     };
     Ok((base, arity))
@@ -210,10 +180,7 @@ impl MsgResolver {
             share_dirs.extend(std::env::split_paths(&prefixes).map(|p| p.join("share")));
         }
         share_dirs.push(repo.join(".venv").join("share"));
-        MsgResolver {
-            own_package_dir: repo.join("msgs"),
-            share_dirs,
-        }
+        MsgResolver { own_package_dir: repo.join("msgs"), share_dirs }
     }
 
     fn candidates(&self, package: &str, name: &str) -> Vec<PathBuf> {
@@ -232,17 +199,12 @@ impl MsgResolver {
         let candidates = self.candidates(package, name);
         for path in &candidates {
             if path.is_file() {
-                let text = std::fs::read_to_string(path).map_err(|source| MsgDefError::Io {
-                    path: path.clone(),
-                    source,
-                })?;
+                let text =
+                    std::fs::read_to_string(path).map_err(|source| MsgDefError::Io { path: path.clone(), source })?;
                 return MessageDefinition::parse(package, name, &text, &path.display().to_string());
             }
         }
-        Err(MsgDefError::NotFound {
-            ros_type: format!("{package}/{name}"),
-            searched: candidates,
-        })
+        Err(MsgDefError::NotFound { ros_type: format!("{package}/{name}"), searched: candidates })
     }
 
     /// rosbag2's `ros2msg` schema text: the type's definition, then each nested type's
@@ -283,29 +245,15 @@ impl MsgResolver {
 /// Reads every `.msg` file of a package folder (`<dir>/msg/*.msg`).
 pub fn parse_package_dir(package: &str, dir: &Path) -> Result<Vec<MessageDefinition>, MsgDefError> {
     let msg_dir = dir.join("msg");
-    let entries = std::fs::read_dir(&msg_dir).map_err(|source| MsgDefError::Io {
-        path: msg_dir.clone(),
-        source,
-    })?;
+    let entries = std::fs::read_dir(&msg_dir).map_err(|source| MsgDefError::Io { path: msg_dir.clone(), source })?;
     let mut defs = Vec::new();
     for e in entries.flatten() {
         let path = e.path();
         if path.extension().is_some_and(|x| x == "msg") {
-            let name = path
-                .file_stem()
-                .and_then(|s| s.to_str())
-                .unwrap_or_default()
-                .to_string();
-            let text = std::fs::read_to_string(&path).map_err(|source| MsgDefError::Io {
-                path: path.clone(),
-                source,
-            })?;
-            defs.push(MessageDefinition::parse(
-                package,
-                &name,
-                &text,
-                &path.display().to_string(),
-            )?);
+            let name = path.file_stem().and_then(|s| s.to_str()).unwrap_or_default().to_string();
+            let text =
+                std::fs::read_to_string(&path).map_err(|source| MsgDefError::Io { path: path.clone(), source })?;
+            defs.push(MessageDefinition::parse(package, &name, &text, &path.display().to_string())?);
         }
     }
     defs.sort_by(|a, b| a.name.cmp(&b.name));
@@ -328,10 +276,7 @@ mod tests {
         assert_eq!(d.fields[2].arity, Arity::Unbounded);
         assert_eq!(
             d.fields[3].base,
-            BaseType::Message {
-                package: "sensor_msgs".into(),
-                name: "RegionOfInterest".into()
-            }
+            BaseType::Message { package: "sensor_msgs".into(), name: "RegionOfInterest".into() }
         );
         assert_eq!(d.fields[4].arity, Arity::Bounded(4));
     }
@@ -346,15 +291,9 @@ mod tests {
 
     #[test]
     fn splits_type_names() {
-        assert_eq!(
-            split_type_name("a/msg/B").unwrap(),
-            ("a".into(), "B".into())
-        );
+        assert_eq!(split_type_name("a/msg/B").unwrap(), ("a".into(), "B".into()));
         assert_eq!(split_type_name("a/B").unwrap(), ("a".into(), "B".into()));
-        assert_eq!(
-            split_type_name("a::msg::dds_::B_").unwrap(),
-            ("a".into(), "B".into())
-        );
+        assert_eq!(split_type_name("a::msg::dds_::B_").unwrap(), ("a".into(), "B".into()));
         assert!(split_type_name("nope").is_err());
     }
 }

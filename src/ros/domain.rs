@@ -23,12 +23,7 @@ pub fn domain_id_from_env() -> Result<u16, DomainError> {
     match std::env::var("ROS_DOMAIN_ID") {
         Err(_) => Ok(0),
         Ok(s) if s.trim().is_empty() => Ok(0),
-        Ok(s) => s
-            .trim()
-            .parse::<u16>()
-            .ok()
-            .filter(|d| *d <= 232)
-            .ok_or(DomainError::BadDomainId(s)),
+        Ok(s) => s.trim().parse::<u16>().ok().filter(|d| *d <= 232).ok_or(DomainError::BadDomainId(s)),
     }
 }
 
@@ -43,14 +38,9 @@ pub fn context_on(domain: u16) -> Result<Context, DomainError> {
         .socket_receive_buffer_size(SOCKET_BUFFER_BYTES)
         .socket_send_buffer_size(SOCKET_BUFFER_BYTES)
         .build()
-        .map_err(|e| DomainError::Participant {
-            domain,
-            reason: e.to_string(),
-        })?;
-    Context::from_domain_participant(participant).map_err(|e| DomainError::Participant {
-        domain,
-        reason: format!("{e:?}"),
-    })
+        .map_err(|e| DomainError::Participant { domain, reason: e.to_string() })?;
+    Context::from_domain_participant(participant)
+        .map_err(|e| DomainError::Participant { domain, reason: format!("{e:?}") })
 }
 
 /// A context on the domain of `ROS_DOMAIN_ID`.

@@ -13,11 +13,7 @@ pub struct Inbox<M> {
 
 impl<M: 'static + serde::de::DeserializeOwned> Inbox<M> {
     pub fn new(subscription: Subscription<M>, topic: impl Into<String>) -> Self {
-        Inbox {
-            subscription,
-            topic: topic.into(),
-            rejected: 0,
-        }
+        Inbox { subscription, topic: topic.into(), rejected: 0 }
     }
 
     /// Hands every waiting good message to `f`; returns how many there were.
@@ -32,10 +28,7 @@ impl<M: 'static + serde::de::DeserializeOwned> Inbox<M> {
                 Ok(None) => return n,
                 Err(e) => {
                     if self.rejected == 0 {
-                        tracing::warn!(
-                            "{}: ignoring a message that is not of the topic's type: {e:?}",
-                            self.topic
-                        );
+                        tracing::warn!("{}: ignoring a message that is not of the topic's type: {e:?}", self.topic);
                     }
                     self.rejected += 1;
                 }

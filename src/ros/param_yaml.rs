@@ -20,21 +20,11 @@ use thiserror::Error;
 #[derive(Debug, Error)]
 pub enum ParamFileError {
     #[error("cannot read parameter file {file}: {source}")]
-    Io {
-        file: PathBuf,
-        source: std::io::Error,
-    },
+    Io { file: PathBuf, source: std::io::Error },
     #[error("parameter file {file} is not valid YAML: {source}")]
-    Yaml {
-        file: PathBuf,
-        source: serde_yaml::Error,
-    },
+    Yaml { file: PathBuf, source: serde_yaml::Error },
     #[error("parameter file {file}: {key}: {reason}")]
-    Bad {
-        file: PathBuf,
-        key: String,
-        reason: String,
-    },
+    Bad { file: PathBuf, key: String, reason: String },
 }
 
 /// Reads the parameters that `file` sets for the node `/namespace/name`, in file order.
@@ -43,10 +33,8 @@ pub fn load_for_node(
     namespace: &str,
     name: &str,
 ) -> Result<Vec<(String, ParameterValue)>, ParamFileError> {
-    let text = std::fs::read_to_string(file).map_err(|source| ParamFileError::Io {
-        file: file.to_path_buf(),
-        source,
-    })?;
+    let text =
+        std::fs::read_to_string(file).map_err(|source| ParamFileError::Io { file: file.to_path_buf(), source })?;
     parse_for_node(&text, file, namespace, name)
 }
 
@@ -63,10 +51,7 @@ pub fn parse_for_node(
         reason: reason.to_string(),
     };
     let doc: serde_yaml::Value =
-        serde_yaml::from_str(text).map_err(|source| ParamFileError::Yaml {
-            file: file.to_path_buf(),
-            source,
-        })?;
+        serde_yaml::from_str(text).map_err(|source| ParamFileError::Yaml { file: file.to_path_buf(), source })?;
     let top = match &doc {
         serde_yaml::Value::Mapping(m) => m,
         serde_yaml::Value::Null => return Ok(Vec::new()),
@@ -74,15 +59,9 @@ pub fn parse_for_node(
     };
     let mut out = Vec::new();
     for (node_key, node_val) in top {
-        let node_key = node_key
-            .as_str()
-            .ok_or_else(|| bad("<top>", "node names must be strings"))?;
-        let body = node_val
-            .as_mapping()
-            .ok_or_else(|| bad(node_key, "expected a mapping with `ros__parameters`"))?;
-        let params = body
-            .get("ros__parameters")
-            .ok_or_else(|| bad(node_key, "missing `ros__parameters`"))?;
+        let node_key = node_key.as_str().ok_or_else(|| bad("<top>", "node names must be strings"))?;
+        let body = node_val.as_mapping().ok_or_else(|| bad(node_key, "expected a mapping with `ros__parameters`"))?;
+        let params = body.get("ros__parameters").ok_or_else(|| bad(node_key, "missing `ros__parameters`"))?;
         if !node_pattern_matches(node_key, namespace, name) {
             continue;
         }
@@ -101,12 +80,7 @@ fn flatten(
     let map = match v {
         serde_yaml::Value::Mapping(m) => m,
         serde_yaml::Value::Null => return Ok(()),
-        _ => {
-            return Err(bad(
-                &format!("{node_key}.ros__parameters"),
-                "expected a mapping of parameters",
-            ))
-        }
+        _ => return Err(bad(&format!("{node_key}.ros__parameters"), "expected a mapping of parameters")),
     };
     for (k, val) in map {
         let k = k
@@ -114,16 +88,11 @@ fn flatten(
             .map(str::to_string)
             .or_else(|| serde_yaml::to_string(k).ok().map(|s| s.trim().to_string()))
             .unwrap_or_default();
-        let full = if prefix.is_empty() {
-            k
-        } else {
-            format!("{prefix}.{k}")
-        };
+        let full = if prefix.is_empty() { k } else { format!("{prefix}.{k}") };
         if val.is_mapping() {
             flatten(val, &full, node_key, out, bad)?;
         } else {
-            let pv = yaml_to_parameter(val)
-                .map_err(|reason| bad(&format!("{node_key}.{full}"), &reason))?;
+            let pv = yaml_to_parameter(val).map_err(|reason| bad(&format!("{node_key}.{full}"), &reason))?;
             out.push((full, pv));
         }
     }
@@ -134,11 +103,7 @@ fn flatten(
 /// select the node `/namespace/name`?
 pub fn node_pattern_matches(pattern: &str, namespace: &str, name: &str) -> bool {
     let ns = namespace.trim_matches('/');
-    let fqn = if ns.is_empty() {
-        name.to_string()
-    } else {
-        format!("{ns}/{name}")
-    };
+    let fqn = if ns.is_empty() { name.to_string() } else { format!("{ns}/{name}") };
     let p = pattern.trim_start_matches('/');
     if p == "**" {
         return true;
@@ -171,17 +136,9 @@ pub fn yaml_to_parameter(v: &serde_yaml::Value) -> Result<ParameterValue, String
             } else if items.iter().all(Y::is_number) {
                 ParameterValue::DoubleArray(items.iter().filter_map(Y::as_f64).collect())
             } else if items.iter().all(Y::is_string) {
-                ParameterValue::StringArray(
-                    items
-                        .iter()
-                        .filter_map(|s| s.as_str().map(str::to_string))
-                        .collect(),
-                )
+                ParameterValue::StringArray(items.iter().filter_map(|s| s.as_str().map(str::to_string)).collect())
             } else {
-                return Err(
-                    "an array must hold values of one type (bool, integer, double or string)"
-                        .into(),
-                );
+                return Err("an array must hold values of one type (bool, integer, double or string)".into());
             }
         }
         Y::Null => return Err("a parameter needs a value".into()),
@@ -218,10 +175,7 @@ other:
                 ("use_sim_time".into(), ParameterValue::Boolean(true)),
                 ("rate".into(), ParameterValue::Integer(30)),
                 ("camera.width".into(), ParameterValue::Integer(320)),
-                (
-                    "camera.gains".into(),
-                    ParameterValue::DoubleArray(vec![1.0, 2.5])
-                ),
+                ("camera.gains".into(), ParameterValue::DoubleArray(vec![1.0, 2.5])),
             ]
         );
     }
@@ -239,27 +193,14 @@ other:
 
     #[test]
     fn errors_name_file_and_key() {
-        let e = parse_for_node(
-            "vision:\n  ros__parameters:\n    v: [1, a]\n",
-            Path::new("cfg.yaml"),
-            "/",
-            "vision",
-        )
-        .unwrap_err()
-        .to_string();
-        assert!(e.contains("cfg.yaml") && e.contains("vision.v"), "{e}");
-        let e = parse_for_node(
-            "vision:\n  params: {}\n",
-            Path::new("cfg.yaml"),
-            "/",
-            "vision",
-        )
-        .unwrap_err()
-        .to_string();
-        assert!(e.contains("ros__parameters"), "{e}");
-        let e = parse_for_node("vision: [\n", Path::new("cfg.yaml"), "/", "vision")
+        let e = parse_for_node("vision:\n  ros__parameters:\n    v: [1, a]\n", Path::new("cfg.yaml"), "/", "vision")
             .unwrap_err()
             .to_string();
+        assert!(e.contains("cfg.yaml") && e.contains("vision.v"), "{e}");
+        let e =
+            parse_for_node("vision:\n  params: {}\n", Path::new("cfg.yaml"), "/", "vision").unwrap_err().to_string();
+        assert!(e.contains("ros__parameters"), "{e}");
+        let e = parse_for_node("vision: [\n", Path::new("cfg.yaml"), "/", "vision").unwrap_err().to_string();
         assert!(e.contains("cfg.yaml") && e.contains("YAML"), "{e}");
     }
 }

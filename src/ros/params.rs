@@ -50,12 +50,7 @@ pub struct ParamSpec {
 
 impl ParamSpec {
     pub fn new(name: &'static str, default: ParameterValue, doc: &'static str) -> Self {
-        ParamSpec {
-            name,
-            default,
-            doc,
-            check: None,
-        }
+        ParamSpec { name, default, doc, check: None }
     }
     pub fn f64(name: &'static str, default: f64, doc: &'static str) -> Self {
         Self::new(name, ParameterValue::Double(default), doc)
@@ -73,11 +68,7 @@ impl ParamSpec {
         Self::new(name, ParameterValue::DoubleArray(default.to_vec()), doc)
     }
     pub fn string_array(name: &'static str, default: &[&str], doc: &'static str) -> Self {
-        Self::new(
-            name,
-            ParameterValue::StringArray(default.iter().map(|s| s.to_string()).collect()),
-            doc,
-        )
+        Self::new(name, ParameterValue::StringArray(default.iter().map(|s| s.to_string()).collect()), doc)
     }
     pub fn with_check(mut self, check: ParamCheck) -> Self {
         self.check = Some(check);
@@ -92,9 +83,7 @@ impl ParamSpec {
     /// as users write `gain:=1`), or the reason it cannot be.
     pub fn accept(&self, value: &ParameterValue) -> Result<ParameterValue, String> {
         let value = match (self.param_type(), value) {
-            (Some(ParamType::Double), ParameterValue::Integer(i)) => {
-                ParameterValue::Double(*i as f64)
-            }
+            (Some(ParamType::Double), ParameterValue::Integer(i)) => ParameterValue::Double(*i as f64),
             (Some(ParamType::DoubleArray), ParameterValue::IntegerArray(v)) => {
                 ParameterValue::DoubleArray(v.iter().map(|&i| i as f64).collect())
             }
@@ -122,10 +111,7 @@ impl ParamSpec {
         }
         if let ParameterValue::DoubleArray(xs) = &value {
             if xs.iter().any(|x| !x.is_finite()) {
-                return Err(format!(
-                    "parameter `{}` must hold finite numbers",
-                    self.name
-                ));
+                return Err(format!("parameter `{}` must hold finite numbers", self.name));
             }
         }
         if let Some(check) = self.check {
@@ -200,22 +186,10 @@ mod tests {
     #[test]
     fn accepts_coerces_and_refuses() {
         let s = ParamSpec::f64("gain", 1.0, "").with_check(positive);
-        assert_eq!(
-            s.accept(&ParameterValue::Integer(2)).unwrap(),
-            ParameterValue::Double(2.0)
-        );
-        assert!(s
-            .accept(&ParameterValue::String("x".into()))
-            .unwrap_err()
-            .contains("type"));
-        assert!(s
-            .accept(&ParameterValue::Double(-1.0))
-            .unwrap_err()
-            .contains("> 0"));
-        assert!(s
-            .accept(&ParameterValue::Double(f64::NAN))
-            .unwrap_err()
-            .contains("finite"));
+        assert_eq!(s.accept(&ParameterValue::Integer(2)).unwrap(), ParameterValue::Double(2.0));
+        assert!(s.accept(&ParameterValue::String("x".into())).unwrap_err().contains("type"));
+        assert!(s.accept(&ParameterValue::Double(-1.0)).unwrap_err().contains("> 0"));
+        assert!(s.accept(&ParameterValue::Double(f64::NAN)).unwrap_err().contains("finite"));
         let b = ParamSpec::bool("on", true, "");
         assert!(b.accept(&ParameterValue::Integer(1)).is_err());
     }

@@ -22,19 +22,16 @@ pub enum QosPreset {
 
 impl QosPreset {
     pub fn profile(self) -> QosProfile {
-        let reliable = Reliability::Reliable {
-            when_full: WhenFull::Wait(Duration::from_millis(100)),
-        };
+        let reliable = Reliability::Reliable { when_full: WhenFull::Wait(Duration::from_millis(100)) };
         let base = QosProfile::publisher_default();
         match self {
             QosPreset::SensorData => base
                 .reliability(Reliability::BestEffort)
                 .durability(Durability::Volatile)
                 .history(History::KeepLast { depth: 5 }),
-            QosPreset::Command => base
-                .reliability(reliable)
-                .durability(Durability::Volatile)
-                .history(History::KeepLast { depth: 10 }),
+            QosPreset::Command => {
+                base.reliability(reliable).durability(Durability::Volatile).history(History::KeepLast { depth: 10 })
+            }
             QosPreset::LatchedState => base
                 .reliability(reliable)
                 .durability(Durability::TransientLocal)

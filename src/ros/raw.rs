@@ -25,10 +25,7 @@ pub struct RawCdrError(String);
 /// rustdds adapter reading and writing [`RawCdr`].
 pub struct RawCdrAdapter;
 
-const ENCODINGS: [RepresentationIdentifier; 2] = [
-    RepresentationIdentifier::CDR_LE,
-    RepresentationIdentifier::CDR_BE,
-];
+const ENCODINGS: [RepresentationIdentifier; 2] = [RepresentationIdentifier::CDR_LE, RepresentationIdentifier::CDR_BE];
 
 impl DeserializerAdapter<RawCdr> for RawCdrAdapter {
     type Error = RawCdrError;
@@ -50,11 +47,7 @@ pub struct RawCdrDecoder;
 impl<'de> Decode<'de, RawCdr> for RawCdrDecoder {
     type Error = RawCdrError;
 
-    fn decode_bytes(
-        self,
-        input_bytes: &'de [u8],
-        encoding: RepresentationIdentifier,
-    ) -> Result<RawCdr, RawCdrError> {
+    fn decode_bytes(self, input_bytes: &'de [u8], encoding: RepresentationIdentifier) -> Result<RawCdr, RawCdrError> {
         let mut v = Vec::with_capacity(input_bytes.len() + 4);
         v.extend_from_slice(&encoding.to_bytes());
         v.extend_from_slice(&[0, 0]);
@@ -77,9 +70,7 @@ impl SerializerAdapter<RawCdr> for RawCdrAdapter {
 
     fn to_bytes(value: &RawCdr) -> Result<Bytes, RawCdrError> {
         if value.0.get(..2) != Some(&RepresentationIdentifier::CDR_LE.to_bytes()[..]) {
-            return Err(RawCdrError(
-                "only little-endian CDR can be republished".into(),
-            ));
+            return Err(RawCdrError("only little-endian CDR can be republished".into()));
         }
         Ok(Bytes::copy_from_slice(value.payload()))
     }
@@ -88,18 +79,14 @@ impl SerializerAdapter<RawCdr> for RawCdrAdapter {
 /// Serialises a typed message to rosbag2's raw form (CDR LE with header).
 pub fn to_raw<M: serde::Serialize>(msg: &M) -> Result<RawCdr, String> {
     let mut v = vec![0x00, 0x01, 0x00, 0x00];
-    let body =
-        cdr_encoding::to_vec::<M, byteorder::LittleEndian>(msg).map_err(|e| e.to_string())?;
+    let body = cdr_encoding::to_vec::<M, byteorder::LittleEndian>(msg).map_err(|e| e.to_string())?;
     v.extend_from_slice(&body);
     Ok(RawCdr(v))
 }
 
 /// Deserialises rosbag2's raw form into a typed message.
 pub fn from_raw<M: serde::de::DeserializeOwned>(raw: &RawCdr) -> Result<M, String> {
-    let header = raw
-        .0
-        .get(..2)
-        .ok_or("message shorter than its CDR header")?;
+    let header = raw.0.get(..2).ok_or("message shorter than its CDR header")?;
     let payload = raw.payload();
     let r = if header == RepresentationIdentifier::CDR_BE.to_bytes() {
         cdr_encoding::from_bytes::<M, byteorder::BigEndian>(payload)
@@ -116,11 +103,7 @@ mod tests {
 
     #[test]
     fn typed_raw_round_trip() {
-        let js = JointState {
-            name: vec!["a".into(), "bc".into()],
-            position: vec![1.0, -2.5],
-            ..Default::default()
-        };
+        let js = JointState { name: vec!["a".into(), "bc".into()], position: vec![1.0, -2.5], ..Default::default() };
         let raw = to_raw(&js).unwrap();
         assert_eq!(&raw.0[..4], &[0, 1, 0, 0]);
         let back: JointState = from_raw(&raw).unwrap();

@@ -59,11 +59,7 @@ impl RosArgs {
                 out.rest.push(arg);
                 continue;
             }
-            let mut value_of = |flag: &str| {
-                it.next().ok_or(RosArgsError::MissingValue {
-                    flag: flag.to_string(),
-                })
-            };
+            let mut value_of = |flag: &str| it.next().ok_or(RosArgsError::MissingValue { flag: flag.to_string() });
             match arg.as_str() {
                 "--" => in_ros = false,
                 "-p" | "--param" => {
@@ -76,10 +72,7 @@ impl RosArgs {
                     let v = value_of(&arg)?;
                     let (from, to) = split_assignment(&arg, &v)?;
                     // `node:from:=to` targets one node; we accept and drop the node prefix.
-                    let from = from
-                        .rsplit_once(':')
-                        .map(|(_, f)| f.to_string())
-                        .unwrap_or(from);
+                    let from = from.rsplit_once(':').map(|(_, f)| f.to_string()).unwrap_or(from);
                     match from.as_str() {
                         "__ns" => out.namespace = Some(to),
                         "__node" | "__name" => out.node_name = Some(to),
@@ -88,8 +81,7 @@ impl RosArgs {
                 }
                 "--log-level" => {
                     let v = value_of(&arg)?;
-                    out.log_level =
-                        Some(v.rsplit_once(":=").map(|(_, l)| l.to_string()).unwrap_or(v));
+                    out.log_level = Some(v.rsplit_once(":=").map(|(_, l)| l.to_string()).unwrap_or(v));
                 }
                 "-e" | "--enclave" => {
                     value_of(&arg)?;
@@ -110,9 +102,7 @@ impl RosArgs {
         self.remaps
             .iter()
             .rev()
-            .find(|(from, _)| {
-                from == topic || from.trim_start_matches('/') == topic.trim_start_matches('/')
-            })
+            .find(|(from, _)| from == topic || from.trim_start_matches('/') == topic.trim_start_matches('/'))
             .map(|(_, to)| to.as_str())
             .unwrap_or(topic)
     }
@@ -122,18 +112,14 @@ fn split_assignment(flag: &str, arg: &str) -> Result<(String, String), RosArgsEr
     arg.split_once(":=")
         .filter(|(name, _)| !name.is_empty())
         .map(|(n, v)| (n.to_string(), v.to_string()))
-        .ok_or_else(|| RosArgsError::NotAnAssignment {
-            flag: flag.to_string(),
-            arg: arg.to_string(),
-        })
+        .ok_or_else(|| RosArgsError::NotAnAssignment { flag: flag.to_string(), arg: arg.to_string() })
 }
 
 /// A parameter value written on the command line, read as YAML as rcl does
 /// (`true`, `3`, `0.5`, `[1.0, 2.0]`, anything else a string).
 pub fn parse_param_value(text: &str) -> ParameterValue {
     match serde_yaml::from_str::<serde_yaml::Value>(text) {
-        Ok(v) => super::param_yaml::yaml_to_parameter(&v)
-            .unwrap_or_else(|_| ParameterValue::String(text.to_string())),
+        Ok(v) => super::param_yaml::yaml_to_parameter(&v).unwrap_or_else(|_| ParameterValue::String(text.to_string())),
         Err(_) => ParameterValue::String(text.to_string()),
     }
 }
@@ -173,14 +159,8 @@ mod tests {
         assert_eq!(a.rest, vec!["--scene", "x", "tail"]);
         assert_eq!(a.params[0], ("rate".into(), ParameterValue::Integer(30)));
         assert_eq!(a.params[1], ("gain".into(), ParameterValue::Double(0.5)));
-        assert_eq!(
-            a.params[2],
-            ("name".into(), ParameterValue::String("abc".into()))
-        );
-        assert_eq!(
-            a.params[3],
-            ("v".into(), ParameterValue::DoubleArray(vec![1.0, 2.0]))
-        );
+        assert_eq!(a.params[2], ("name".into(), ParameterValue::String("abc".into())));
+        assert_eq!(a.params[3], ("v".into(), ParameterValue::DoubleArray(vec![1.0, 2.0])));
         assert_eq!(a.params_files, vec![PathBuf::from("f.yaml")]);
         assert_eq!(a.remap("/a"), "/b");
         assert_eq!(a.remap("a"), "/b");
@@ -192,17 +172,11 @@ mod tests {
 
     #[test]
     fn reports_malformed_arguments() {
-        assert_eq!(
-            RosArgs::parse(["--ros-args", "-p"]).unwrap_err(),
-            RosArgsError::MissingValue { flag: "-p".into() }
-        );
+        assert_eq!(RosArgs::parse(["--ros-args", "-p"]).unwrap_err(), RosArgsError::MissingValue { flag: "-p".into() });
         assert!(matches!(
             RosArgs::parse(["--ros-args", "-p", "novalue"]).unwrap_err(),
             RosArgsError::NotAnAssignment { .. }
         ));
-        assert!(matches!(
-            RosArgs::parse(["--ros-args", "--bogus"]).unwrap_err(),
-            RosArgsError::Unknown(_)
-        ));
+        assert!(matches!(RosArgs::parse(["--ros-args", "--bogus"]).unwrap_err(), RosArgsError::Unknown(_)));
     }
 }

@@ -33,9 +33,7 @@ pub fn init_logging(level: Option<&str>) {
         .ok()
         .or_else(|| level.map(|l| format!("{},rustdds=off,ros2_client=warn", l.to_lowercase())))
         .unwrap_or_else(|| "info,rustdds=off,ros2_client=warn".to_string());
-    let fmt = tracing_subscriber::fmt::layer()
-        .with_writer(std::io::stderr)
-        .with_target(false);
+    let fmt = tracing_subscriber::fmt::layer().with_writer(std::io::stderr).with_target(false);
     let _ = tracing_subscriber::registry()
         .with(EnvFilter::try_new(&filter).unwrap_or_else(|_| EnvFilter::new("info")))
         .with(fmt)
@@ -46,10 +44,7 @@ pub fn init_logging(level: Option<&str>) {
 /// Sends this process's log records at INFO and above to `publisher` from now on.
 pub fn attach_rosout(node_name: &str, publisher: Publisher<Log>) {
     if let Ok(mut s) = sink().lock() {
-        *s = Some(RosoutSink {
-            node_name: node_name.to_string(),
-            publisher,
-        });
+        *s = Some(RosoutSink { node_name: node_name.to_string(), publisher });
     }
 }
 
@@ -83,10 +78,7 @@ impl<S: Subscriber> Layer<S> for RosoutLayer {
         }
         // The transport's own records would loop back through the transport.
         let target = meta.target();
-        if target.starts_with("rustdds")
-            || target.starts_with("ros2_client")
-            || target.starts_with("mio")
-        {
+        if target.starts_with("rustdds") || target.starts_with("ros2_client") || target.starts_with("mio") {
             return;
         }
         let Ok(guard) = sink().try_lock() else { return };

@@ -9,9 +9,7 @@ use std::sync::atomic::{AtomicI64, Ordering};
 use std::sync::Arc;
 use std::thread::JoinHandle;
 
-use ros2_client::{
-    Context, Name, Node, NodeName, NodeOptions, ParameterValue, Publisher, Subscription,
-};
+use ros2_client::{Context, Name, Node, NodeName, NodeOptions, ParameterValue, Publisher, Subscription};
 use thiserror::Error;
 
 use super::domain::{self, DomainError};
@@ -62,26 +60,18 @@ pub fn resolve_parameters(
     namespace: &str,
     name: &str,
 ) -> Result<Vec<(String, ParameterValue)>, ShellError> {
-    let mut values: Vec<(String, ParameterValue)> = specs
-        .iter()
-        .map(|s| (s.name.to_string(), s.default.clone()))
-        .collect();
+    let mut values: Vec<(String, ParameterValue)> =
+        specs.iter().map(|s| (s.name.to_string(), s.default.clone())).collect();
     let mut sources: Vec<(String, Vec<(String, ParameterValue)>)> = Vec::new();
     for f in &args.params_files {
-        sources.push((
-            f.display().to_string(),
-            param_yaml::load_for_node(f, namespace, name)?,
-        ));
+        sources.push((f.display().to_string(), param_yaml::load_for_node(f, namespace, name)?));
     }
     sources.push(("command line (-p)".to_string(), args.params.clone()));
     for (source_name, assignments) in sources {
         for (key, value) in assignments {
             if key == "use_sim_time" {
                 let ParameterValue::Boolean(_) = value else {
-                    return Err(ShellError::Param {
-                        source_name,
-                        reason: "use_sim_time must be a bool".into(),
-                    });
+                    return Err(ShellError::Param { source_name, reason: "use_sim_time must be a bool".into() });
                 };
                 values.retain(|(n, _)| n != "use_sim_time");
                 values.push((key, value));
@@ -91,10 +81,8 @@ pub fn resolve_parameters(
                 tracing::warn!("{source_name}: `{key}` is not a parameter of {name}; ignored");
                 continue;
             };
-            let accepted = spec.accept(&value).map_err(|reason| ShellError::Param {
-                source_name: source_name.clone(),
-                reason,
-            })?;
+            let accepted =
+                spec.accept(&value).map_err(|reason| ShellError::Param { source_name: source_name.clone(), reason })?;
             if let Some(slot) = values.iter_mut().find(|(n, _)| n == &key) {
                 slot.1 = accepted;
             }
@@ -110,11 +98,7 @@ impl NodeShell {
     }
 
     /// Starts the node from the given arguments (without the program name).
-    pub fn start_with_args<I, S>(
-        default_name: &str,
-        specs: Vec<ParamSpec>,
-        argv: I,
-    ) -> Result<Self, ShellError>
+    pub fn start_with_args<I, S>(default_name: &str, specs: Vec<ParamSpec>, argv: I) -> Result<Self, ShellError>
     where
         I: IntoIterator<Item = S>,
         S: Into<String>,
@@ -135,39 +119,25 @@ impl NodeShell {
     {
         let args = RosArgs::parse(argv)?;
         rosout_layer::init_logging(args.log_level.as_deref());
-        let name = args
-            .node_name
-            .clone()
-            .unwrap_or_else(|| default_name.to_string());
+        let name = args.node_name.clone().unwrap_or_else(|| default_name.to_string());
         let namespace = args.namespace.clone().unwrap_or_else(|| "/".to_string());
         let values = resolve_parameters(&specs, &args, &namespace, &name)?;
         let specs = Arc::new(specs);
 
         let context = domain::context_on(domain)?;
         let validator_specs = specs.clone();
-        let mut options = NodeOptions::new()
-            .enable_rosout(false)
-            .start_parameter_services(true)
-            .parameter_validator(Box::new(move |pname: &str, value: &ParameterValue| {
-                validate_live_set(&validator_specs, pname, value)
-            }));
+        let mut options = NodeOptions::new().enable_rosout(false).start_parameter_services(true).parameter_validator(
+            Box::new(move |pname: &str, value: &ParameterValue| validate_live_set(&validator_specs, pname, value)),
+        );
         for (pname, value) in &values {
             options = options.declare_parameter(pname, value.clone());
         }
-        let node_name = NodeName::new(&namespace, &name).map_err(|e| ShellError::Node {
-            name: name.clone(),
-            reason: format!("{e}"),
-        })?;
+        let node_name = NodeName::new(&namespace, &name)
+            .map_err(|e| ShellError::Node { name: name.clone(), reason: format!("{e}") })?;
         let mut node = context
             .new_node(node_name, options)
-            .map_err(|e| ShellError::Node {
-                name: name.clone(),
-                reason: format!("{e:?}"),
-            })?;
-        let spinner = node.spinner().map_err(|e| ShellError::Node {
-            name: name.clone(),
-            reason: format!("{e:?}"),
-        })?;
+            .map_err(|e| ShellError::Node { name: name.clone(), reason: format!("{e:?}") })?;
+        let spinner = node.spinner().map_err(|e| ShellError::Node { name: name.clone(), reason: format!("{e:?}") })?;
         let spin_thread = std::thread::Builder::new()
             .name(format!("{name}-spinner"))
             .spawn(move || {
@@ -187,17 +157,11 @@ impl NodeShell {
             _spinner: Some(spin_thread),
         };
         shell.follow_clock()?;
-        match shell
-            .publisher::<crate::msgs::rcl_interfaces::Log>("/rosout", QosPreset::LatchedState)
-        {
+        match shell.publisher::<crate::msgs::rcl_interfaces::Log>("/rosout", QosPreset::LatchedState) {
             Ok(p) => rosout_layer::attach_rosout(&name, p),
             Err(e) => tracing::warn!("no /rosout: {e}"),
         }
-        tracing::info!(
-            "{} started on domain {}",
-            shell.node.fully_qualified_name(),
-            shell.node.domain_id()
-        );
+        tracing::info!("{} started on domain {}", shell.node.fully_qualified_name(), shell.node.domain_id());
         Ok(shell)
     }
 
@@ -217,80 +181,45 @@ impl NodeShell {
         }
     }
 
-    fn topic_for<M: RosMessage>(
-        &self,
-        topic: &str,
-        qos: QosPreset,
-    ) -> Result<(String, rustdds::Topic), ShellError> {
+    fn topic_for<M: RosMessage>(&self, topic: &str, qos: QosPreset) -> Result<(String, rustdds::Topic), ShellError> {
         let resolved = self.resolve_topic(topic);
-        let name = Name::parse(&resolved).map_err(|e| ShellError::Topic {
-            topic: resolved.clone(),
-            reason: format!("{e}"),
-        })?;
+        let name = Name::parse(&resolved)
+            .map_err(|e| ShellError::Topic { topic: resolved.clone(), reason: format!("{e}") })?;
         let t = self
             .node
             .create_topic(&name, M::type_name(), &qos.profile())
-            .map_err(|e| ShellError::Topic {
-                topic: resolved.clone(),
-                reason: format!("{e:?}"),
-            })?;
+            .map_err(|e| ShellError::Topic { topic: resolved.clone(), reason: format!("{e:?}") })?;
         Ok((resolved, t))
     }
 
     /// A publisher of `M` on `topic` (remapped) with the preset's QoS.
-    pub fn publisher<M: RosMessage>(
-        &mut self,
-        topic: &str,
-        qos: QosPreset,
-    ) -> Result<Publisher<M>, ShellError> {
+    pub fn publisher<M: RosMessage>(&mut self, topic: &str, qos: QosPreset) -> Result<Publisher<M>, ShellError> {
         let (resolved, t) = self.topic_for::<M>(topic, qos)?;
         self.node
             .create_publisher(&t, Some(qos.profile()))
-            .map_err(|e| ShellError::Topic {
-                topic: resolved,
-                reason: format!("{e:?}"),
-            })
+            .map_err(|e| ShellError::Topic { topic: resolved, reason: format!("{e:?}") })
     }
 
     /// A subscription to `M` on `topic` (remapped) with the preset's QoS.
-    pub fn subscription<M: RosMessage>(
-        &mut self,
-        topic: &str,
-        qos: QosPreset,
-    ) -> Result<Subscription<M>, ShellError> {
+    pub fn subscription<M: RosMessage>(&mut self, topic: &str, qos: QosPreset) -> Result<Subscription<M>, ShellError> {
         let (resolved, t) = self.topic_for::<M>(topic, qos)?;
         self.node
             .create_subscription(&t, Some(qos.profile()))
-            .map_err(|e| ShellError::Topic {
-                topic: resolved,
-                reason: format!("{e:?}"),
-            })
+            .map_err(|e| ShellError::Topic { topic: resolved, reason: format!("{e:?}") })
     }
 
     /// An [`Inbox`](super::inbox::Inbox) on `topic`: a subscription that logs and skips
     /// messages of the wrong type or size.
-    pub fn inbox<M: RosMessage>(
-        &mut self,
-        topic: &str,
-        qos: QosPreset,
-    ) -> Result<super::inbox::Inbox<M>, ShellError> {
+    pub fn inbox<M: RosMessage>(&mut self, topic: &str, qos: QosPreset) -> Result<super::inbox::Inbox<M>, ShellError> {
         let resolved = self.resolve_topic(topic);
-        Ok(super::inbox::Inbox::new(
-            self.subscription(topic, qos)?,
-            resolved,
-        ))
+        Ok(super::inbox::Inbox::new(self.subscription(topic, qos)?, resolved))
     }
 
     /// The current value of a declared parameter (defaults to its declaration).
     pub fn param(&self, name: &str) -> ParameterValue {
         self.node
             .get_parameter(name)
-            .or_else(|| {
-                self.specs
-                    .iter()
-                    .find(|s| s.name == name)
-                    .map(|s| s.default.clone())
-            })
+            .or_else(|| self.specs.iter().find(|s| s.name == name).map(|s| s.default.clone()))
             .unwrap_or(ParameterValue::NotSet)
     }
 
@@ -307,16 +236,10 @@ impl NodeShell {
         self.param(name).as_str().unwrap_or_default().to_string()
     }
     pub fn param_f64_array(&self, name: &str) -> Vec<f64> {
-        self.param(name)
-            .as_f64_slice()
-            .map(<[f64]>::to_vec)
-            .unwrap_or_default()
+        self.param(name).as_f64_slice().map(<[f64]>::to_vec).unwrap_or_default()
     }
     pub fn param_string_array(&self, name: &str) -> Vec<String> {
-        self.param(name)
-            .as_string_slice()
-            .map(<[String]>::to_vec)
-            .unwrap_or_default()
+        self.param(name).as_string_slice().map(<[String]>::to_vec).unwrap_or_default()
     }
 
     /// Nanoseconds on the node's clock: the latest `/clock` when `use_sim_time` is
@@ -358,27 +281,17 @@ impl NodeShell {
 }
 
 /// The validator for sets arriving over the parameter services.
-fn validate_live_set(
-    specs: &[ParamSpec],
-    name: &str,
-    value: &ParameterValue,
-) -> Result<(), String> {
+fn validate_live_set(specs: &[ParamSpec], name: &str, value: &ParameterValue) -> Result<(), String> {
     if name == "use_sim_time" {
         return match value {
             ParameterValue::Boolean(_) => Ok(()),
             _ => Err("use_sim_time must be a bool".into()),
         };
     }
-    let spec = specs
-        .iter()
-        .find(|s| s.name == name)
-        .ok_or_else(|| format!("`{name}` is not a parameter of this node"))?;
+    let spec =
+        specs.iter().find(|s| s.name == name).ok_or_else(|| format!("`{name}` is not a parameter of this node"))?;
     if ParamType::of(value) != spec.param_type() {
-        return Err(format!(
-            "parameter `{name}` is of type {:?}, got {:?}",
-            spec.param_type(),
-            ParamType::of(value)
-        ));
+        return Err(format!("parameter `{name}` is of type {:?}, got {:?}", spec.param_type(), ParamType::of(value)));
     }
     spec.accept(value).map(|_| ())
 }
@@ -388,11 +301,7 @@ mod tests {
     use super::*;
 
     fn specs() -> Vec<ParamSpec> {
-        vec![
-            ParamSpec::f64("gain", 1.0, ""),
-            ParamSpec::i64("rate_hz", 30, ""),
-            ParamSpec::string("label", "x", ""),
-        ]
+        vec![ParamSpec::f64("gain", 1.0, ""), ParamSpec::i64("rate_hz", 30, ""), ParamSpec::string("label", "x", "")]
     }
 
     #[test]
@@ -400,14 +309,7 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let f = dir.path().join("p.yaml");
         std::fs::write(&f, "n:\n  ros__parameters:\n    gain: 2\n    rate_hz: 10\n").unwrap();
-        let args = RosArgs::parse([
-            "--ros-args",
-            "--params-file",
-            f.to_str().unwrap(),
-            "-p",
-            "rate_hz:=50",
-        ])
-        .unwrap();
+        let args = RosArgs::parse(["--ros-args", "--params-file", f.to_str().unwrap(), "-p", "rate_hz:=50"]).unwrap();
         let v = resolve_parameters(&specs(), &args, "/", "n").unwrap();
         assert!(v.contains(&("gain".into(), ParameterValue::Double(2.0))));
         assert!(v.contains(&("rate_hz".into(), ParameterValue::Integer(50))));
@@ -420,9 +322,7 @@ mod tests {
         let f = dir.path().join("bad.yaml");
         std::fs::write(&f, "n:\n  ros__parameters:\n    rate_hz: fast\n").unwrap();
         let args = RosArgs::parse(["--ros-args", "--params-file", f.to_str().unwrap()]).unwrap();
-        let e = resolve_parameters(&specs(), &args, "/", "n")
-            .unwrap_err()
-            .to_string();
+        let e = resolve_parameters(&specs(), &args, "/", "n").unwrap_err().to_string();
         assert!(e.contains("bad.yaml") && e.contains("rate_hz"), "{e}");
     }
 
@@ -430,11 +330,7 @@ mod tests {
     fn live_sets_are_type_checked() {
         let s = specs();
         assert!(validate_live_set(&s, "gain", &ParameterValue::Double(3.0)).is_ok());
-        assert!(
-            validate_live_set(&s, "gain", &ParameterValue::String("a".into()))
-                .unwrap_err()
-                .contains("type")
-        );
+        assert!(validate_live_set(&s, "gain", &ParameterValue::String("a".into())).unwrap_err().contains("type"));
         assert!(validate_live_set(&s, "nope", &ParameterValue::Double(3.0)).is_err());
     }
 }

@@ -33,12 +33,7 @@ pub struct Watchdog {
 
 impl Watchdog {
     pub fn new(name: impl Into<String>, deadline: Duration) -> Self {
-        Watchdog {
-            name: name.into(),
-            deadline,
-            last_fed_ns: None,
-            expired: false,
-        }
+        Watchdog { name: name.into(), deadline, last_fed_ns: None, expired: false }
     }
 
     pub fn name(&self) -> &str {

@@ -7,10 +7,7 @@ use thiserror::Error;
 #[derive(Debug, Error)]
 pub enum SimError {
     #[error("cannot read scene {file}: {source}")]
-    SceneIo {
-        file: PathBuf,
-        source: std::io::Error,
-    },
+    SceneIo { file: PathBuf, source: std::io::Error },
     #[error("scene {file}: {reason}")]
     Scene { file: PathBuf, reason: String },
     #[error("URDF {file}: {reason}")]

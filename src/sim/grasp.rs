@@ -15,18 +15,11 @@ pub enum HandPart {
 pub fn hand_part(link: &str) -> HandPart {
     if link.contains("thumb") {
         HandPart::Thumb
-    } else if ["index", "middle", "ring", "little"]
-        .iter()
-        .any(|f| link.contains(f))
-    {
+    } else if ["index", "middle", "ring", "little"].iter().any(|f| link.contains(f)) {
         HandPart::Finger
     } else if link == "r_hand" || link == "l_hand" {
         HandPart::Palm
-    } else if link.contains("shoulder")
-        || link.contains("arm")
-        || link.contains("elbow")
-        || link.contains("wrist")
-    {
+    } else if link.contains("shoulder") || link.contains("arm") || link.contains("elbow") || link.contains("wrist") {
         HandPart::Arm
     } else {
         HandPart::OtherRobot
@@ -40,9 +33,7 @@ pub fn upright(z_axis_world_z: f64) -> bool {
 
 /// Grasped: thumb and an opposing finger on the target, target upright.
 pub fn grasped(parts_on_target: &[HandPart], target_upright: bool) -> bool {
-    target_upright
-        && parts_on_target.contains(&HandPart::Thumb)
-        && parts_on_target.contains(&HandPart::Finger)
+    target_upright && parts_on_target.contains(&HandPart::Thumb) && parts_on_target.contains(&HandPart::Finger)
 }
 
 #[cfg(test)]

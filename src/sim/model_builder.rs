@@ -91,7 +91,9 @@ fn object_geoms(o: &SceneObject) -> String {
 fn scene_bodies(scene: &Scene) -> String {
     let t = &scene.table;
     let mut out = String::new();
-    out.push_str(r#"<light name="key" pos="-0.6 0.3 1.2" dir="0.5 -0.2 -1" directional="true" diffuse="0.8 0.8 0.8"/>"#);
+    out.push_str(
+        r#"<light name="key" pos="-0.6 0.3 1.2" dir="0.5 -0.2 -1" directional="true" diffuse="0.8 0.8 0.8"/>"#,
+    );
     out.push_str(&format!(
         r#"<geom name="floor" type="plane" size="2 2 0.01" pos="0 0 -0.8" rgba="0.35 0.35 0.38 1" group="{SCENE_GROUP}"/>"#
     ));
@@ -117,10 +119,7 @@ fn actuators() -> String {
     let mut out = String::from("<actuator>");
     for j in actuated_joints() {
         let g = servo_gains(j);
-        out.push_str(&format!(
-            r#"<position name="{j}" joint="{j}" kp="{}" kv="{}" inheritrange="1"/>"#,
-            g.kp, g.kv
-        ));
+        out.push_str(&format!(r#"<position name="{j}" joint="{j}" kp="{}" kv="{}" inheritrange="1"/>"#, g.kp, g.kv));
     }
     out.push_str("</actuator>");
     out
@@ -128,51 +127,33 @@ fn actuators() -> String {
 
 /// The robot's URDF as MJCF text (through MuJoCo's own URDF compiler).
 pub fn urdf_as_mjcf(urdf: &Path) -> Result<String, SimError> {
-    let err = |reason: String| SimError::Urdf {
-        file: urdf.to_path_buf(),
-        reason,
-    };
+    let err = |reason: String| SimError::Urdf { file: urdf.to_path_buf(), reason };
     if !urdf.is_file() {
         return Err(err("no such file".into()));
     }
     let mut spec = MjSpec::from_xml(urdf).map_err(|e| err(format!("{e}")))?;
     // MuJoCo writes only a compiled spec.
     spec.compile().map_err(|e| err(format!("{e}")))?;
-    spec.save_xml_string(1 << 22)
-        .map_err(|e| err(format!("cannot convert to MJCF: {e}")))
+    spec.save_xml_string(1 << 22).map_err(|e| err(format!("cannot convert to MJCF: {e}")))
 }
 
 /// Puts `<camera>` into the body named `body` (self-closing or not).
 fn insert_camera(mjcf: &str, body: &str, camera: &str, fovy_deg: f64) -> Result<String, SimError> {
     let cam = format!(r#"<camera name="{camera}" xyaxes="1 0 0 0 -1 0" fovy="{fovy_deg}"/>"#);
     let key = format!(r#"<body name="{body}""#);
-    let start = mjcf
-        .find(&key)
-        .ok_or_else(|| SimError::Model(format!("the robot has no body `{body}` for a camera")))?;
-    let end = start
-        + mjcf[start..]
-            .find('>')
-            .ok_or_else(|| SimError::Model("unterminated body tag".into()))?;
+    let start =
+        mjcf.find(&key).ok_or_else(|| SimError::Model(format!("the robot has no body `{body}` for a camera")))?;
+    let end = start + mjcf[start..].find('>').ok_or_else(|| SimError::Model("unterminated body tag".into()))?;
     let tag = &mjcf[start..end];
     Ok(if let Some(open) = tag.strip_suffix('/') {
-        format!(
-            "{}{}>{cam}</body>{}",
-            &mjcf[..start],
-            open,
-            &mjcf[end + 1..]
-        )
+        format!("{}{}>{cam}</body>{}", &mjcf[..start], open, &mjcf[end + 1..])
     } else {
         format!("{}>{cam}{}", &mjcf[..end], &mjcf[end + 1..])
     })
 }
 
 /// The whole scene as MJCF text.
-pub fn scene_mjcf(
-    urdf: &Path,
-    scene: &Scene,
-    fovy_deg: f64,
-    timestep: f64,
-) -> Result<String, SimError> {
+pub fn scene_mjcf(urdf: &Path, scene: &Scene, fovy_deg: f64, timestep: f64) -> Result<String, SimError> {
     // The iCub's position control compensates gravity; MuJoCo's gravcomp does the same
     // for every robot body, so the servos only track (scene objects keep their weight).
     let robot = urdf_as_mjcf(urdf)?;
@@ -182,38 +163,22 @@ pub fn scene_mjcf(
     let settings = format!(
         r#"<option timestep="{timestep}" integrator="implicitfast" cone="elliptic"/><default><joint damping="0.05" armature="0.01"/></default><visual><global offwidth="640" offheight="480"/><map znear="0.01"/></visual>"#
     );
-    let close_world = mjcf
-        .rfind("</worldbody>")
-        .ok_or_else(|| SimError::Model("MJCF without </worldbody>".into()))?;
+    let close_world = mjcf.rfind("</worldbody>").ok_or_else(|| SimError::Model("MJCF without </worldbody>".into()))?;
     mjcf.insert_str(close_world, &scene_bodies(scene));
-    let close = mjcf
-        .rfind("</mujoco>")
-        .ok_or_else(|| SimError::Model("MJCF without </mujoco>".into()))?;
+    let close = mjcf.rfind("</mujoco>").ok_or_else(|| SimError::Model("MJCF without </mujoco>".into()))?;
     mjcf.insert_str(close, &actuators());
-    let head = mjcf
-        .find('>')
-        .ok_or_else(|| SimError::Model("MJCF without a root tag".into()))?
-        + 1;
+    let head = mjcf.find('>').ok_or_else(|| SimError::Model("MJCF without a root tag".into()))? + 1;
     mjcf.insert_str(head, &settings);
     Ok(mjcf)
 }
 
 /// Compiles the scene into a MuJoCo model.
-pub fn build_model(
-    urdf: &Path,
-    scene: &Scene,
-    fovy_deg: f64,
-    timestep: f64,
-) -> Result<MjModel, SimError> {
+pub fn build_model(urdf: &Path, scene: &Scene, fovy_deg: f64, timestep: f64) -> Result<MjModel, SimError> {
     let mjcf = scene_mjcf(urdf, scene, fovy_deg, timestep)?;
     MjModel::from_xml_string(&mjcf).map_err(|e| SimError::Model(format!("{e}")))
 }
 
 /// Roles of the scene objects, by name.
 pub fn roles(scene: &Scene) -> Vec<(String, Role)> {
-    scene
-        .objects
-        .iter()
-        .map(|o| (o.name.clone(), o.role))
-        .collect()
+    scene.objects.iter().map(|o| (o.name.clone(), o.role)).collect()
 }

@@ -25,22 +25,13 @@ impl OpenGlCamera {
             .build(model)
             .map_err(|e| SimError::Model(format!("OpenGL renderer: {e}")))?;
         let n = (intrinsics.width * intrinsics.height * 3) as usize;
-        Ok(OpenGlCamera {
-            intrinsics,
-            renderer,
-            rgb: vec![0; n],
-        })
+        Ok(OpenGlCamera { intrinsics, renderer, rgb: vec![0; n] })
     }
 
     /// Renders model camera `cam_id`; on a GL failure the frame is black and the error returned.
-    pub fn render<M: ModelType>(
-        &mut self,
-        data: &mut MjData<M>,
-        cam_id: usize,
-    ) -> Result<&[u8], SimError> {
+    pub fn render<M: ModelType>(&mut self, data: &mut MjData<M>, cam_id: usize) -> Result<&[u8], SimError> {
         self.renderer.set_camera(MjvCamera::new_fixed(cam_id));
-        let gl =
-            |e: mujoco_rs::renderer::RendererError| SimError::Model(format!("OpenGL render: {e}"));
+        let gl = |e: mujoco_rs::renderer::RendererError| SimError::Model(format!("OpenGL render: {e}"));
         self.renderer.sync_data(data).map_err(gl)?;
         self.renderer.render().map_err(gl)?;
         match self.renderer.rgb_flat() {

@@ -30,14 +30,7 @@ impl PinholeIntrinsics {
     /// The intrinsics of a MuJoCo camera of vertical field of view `fovy_deg`.
     pub fn from_fovy(width: u32, height: u32, fovy_deg: f64) -> Self {
         let fy = (height as f64 / 2.0) / (fovy_deg.to_radians() / 2.0).tan();
-        PinholeIntrinsics {
-            width,
-            height,
-            fx: fy,
-            fy,
-            cx: (width as f64 - 1.0) / 2.0,
-            cy: (height as f64 - 1.0) / 2.0,
-        }
+        PinholeIntrinsics { width, height, fx: fy, fy, cx: (width as f64 - 1.0) / 2.0, cy: (height as f64 - 1.0) / 2.0 }
     }
 
     /// `sensor_msgs/CameraInfo` of this camera (no distortion).
@@ -50,9 +43,7 @@ impl PinholeIntrinsics {
             d: vec![0.0; 5],
             k: [self.fx, 0.0, self.cx, 0.0, self.fy, self.cy, 0.0, 0.0, 1.0],
             r: [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
-            p: [
-                self.fx, 0.0, self.cx, 0.0, 0.0, self.fy, self.cy, 0.0, 0.0, 0.0, 1.0, 0.0,
-            ],
+            p: [self.fx, 0.0, self.cx, 0.0, 0.0, self.fy, self.cy, 0.0, 0.0, 0.0, 1.0, 0.0],
             binning_x: 0,
             binning_y: 0,
             roi: Default::default(),

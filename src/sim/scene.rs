@@ -148,93 +148,60 @@ pub struct Scene {
 impl Scene {
     /// Reads and checks a scene file; a random target is placed with its seed.
     pub fn load(file: &Path) -> Result<Scene, SimError> {
-        let text = std::fs::read_to_string(file).map_err(|source| SimError::SceneIo {
-            file: file.to_path_buf(),
-            source,
-        })?;
+        let text =
+            std::fs::read_to_string(file).map_err(|source| SimError::SceneIo { file: file.to_path_buf(), source })?;
         Scene::parse(&text, file)
     }
 
     pub fn parse(text: &str, file: &Path) -> Result<Scene, SimError> {
-        let bad = |reason: String| SimError::Scene {
-            file: file.to_path_buf(),
-            reason,
-        };
+        let bad = |reason: String| SimError::Scene { file: file.to_path_buf(), reason };
         let mut scene: Scene = serde_yaml::from_str(text).map_err(|e| bad(e.to_string()))?;
         scene.file = file.to_path_buf();
         if scene.name.is_empty() {
-            scene.name = file
-                .file_stem()
-                .and_then(|s| s.to_str())
-                .unwrap_or("scene")
-                .to_string();
+            scene.name = file.file_stem().and_then(|s| s.to_str()).unwrap_or("scene").to_string();
         }
         let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
         if !finite(&scene.table.center)
             || !finite(&scene.table.half_size)
             || scene.table.half_size.iter().any(|h| *h <= 0.0)
         {
-            return Err(bad(
-                "table: center must be finite and half_size positive".into()
-            ));
+            return Err(bad("table: center must be finite and half_size positive".into()));
         }
         let mut names = std::collections::BTreeSet::new();
         for (i, o) in scene.objects.iter().enumerate() {
             if o.name.is_empty() || !names.insert(o.name.clone()) {
-                return Err(bad(format!(
-                    "objects[{i}]: name `{}` is empty or repeated",
-                    o.name
-                )));
+                return Err(bad(format!("objects[{i}]: name `{}` is empty or repeated", o.name)));
             }
             if !finite(&o.xy) || !finite(&o.rgba) || !(o.mass.is_finite() && o.mass > 0.0) {
-                return Err(bad(format!(
-                    "objects[{i}] ({}): xy, rgba and mass must be finite, mass > 0",
-                    o.name
-                )));
+                return Err(bad(format!("objects[{i}] ({}): xy, rgba and mass must be finite, mass > 0", o.name)));
             }
         }
         if let Some(p) = &scene.perturbation {
             if !names.contains(&p.object) {
-                return Err(bad(format!(
-                    "perturbation.object: no object `{}`",
-                    p.object
-                )));
+                return Err(bad(format!("perturbation.object: no object `{}`", p.object)));
             }
             let [lo, hi] = p.trigger_distance;
-            if !(lo.is_finite() && hi.is_finite() && 0.0 <= lo && lo <= hi)
-                || !finite(&p.displacement)
-            {
-                return Err(bad(
-                    "perturbation: trigger_distance must be [lo, hi] with 0 <= lo <= hi".into(),
-                ));
+            if !(lo.is_finite() && hi.is_finite() && 0.0 <= lo && lo <= hi) || !finite(&p.displacement) {
+                return Err(bad("perturbation: trigger_distance must be [lo, hi] with 0 <= lo <= hi".into()));
             }
         }
         if let Some(r) = scene.random_target.clone() {
             let Some(target) = scene.objects.iter_mut().find(|o| o.role == Role::Target) else {
-                return Err(bad(
-                    "random_target: the scene has no object with role target".into(),
-                ));
+                return Err(bad("random_target: the scene has no object with role target".into()));
             };
             if !(r.side.is_finite() && r.side > 0.0) || !finite(&r.center) {
-                return Err(bad(
-                    "random_target: side must be > 0 and center finite".into()
-                ));
+                return Err(bad("random_target: side must be > 0 and center finite".into()));
             }
             let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(r.seed);
             let h = r.side / 2.0;
-            target.xy = [
-                r.center[0] + rng.random_range(-h..=h),
-                r.center[1] + rng.random_range(-h..=h),
-            ];
+            target.xy = [r.center[0] + rng.random_range(-h..=h), r.center[1] + rng.random_range(-h..=h)];
         }
         Ok(scene)
     }
 
     /// The default scene shipped in `config/scenes/default.yaml`.
     pub fn default_file() -> PathBuf {
-        crate::paths::config_dir()
-            .join("scenes")
-            .join("default.yaml")
+        crate::paths::config_dir().join("scenes").join("default.yaml")
     }
 
     pub fn object(&self, name: &str) -> Option<&SceneObject> {
@@ -253,12 +220,7 @@ mod tests {
         let s = Scene::parse(OK, Path::new("s.yaml")).unwrap();
         assert_eq!(s.objects[0].shape, Shape::WineGlass);
         assert!((s.table.top_z() + 0.15).abs() < 1e-12);
-        let e = Scene::parse(
-            "table: {center: [0,0,0]}\nobjects: []\n",
-            Path::new("bad.yaml"),
-        )
-        .unwrap_err()
-        .to_string();
+        let e = Scene::parse("table: {center: [0,0,0]}\nobjects: []\n", Path::new("bad.yaml")).unwrap_err().to_string();
         assert!(e.contains("bad.yaml") && e.contains("half_size"), "{e}");
         let e = Scene::parse(
             &format!("{OK}perturbation: {{ object: nope, displacement: [0, 0, 0] }}\n"),
@@ -267,23 +229,17 @@ mod tests {
         .unwrap_err()
         .to_string();
         assert!(e.contains("nope"), "{e}");
-        let e = Scene::parse(&OK.replace("wine_glass", "teapot"), Path::new("t.yaml"))
-            .unwrap_err()
-            .to_string();
+        let e = Scene::parse(&OK.replace("wine_glass", "teapot"), Path::new("t.yaml")).unwrap_err().to_string();
         assert!(e.contains("teapot"), "{e}");
     }
 
     #[test]
     fn random_target_is_seeded_and_inside_the_cube() {
-        let text =
-            format!("{OK}random_target: {{ center: [-0.28, 0.05, 0], side: 0.15, seed: 4 }}\n");
+        let text = format!("{OK}random_target: {{ center: [-0.28, 0.05, 0], side: 0.15, seed: 4 }}\n");
         let a = Scene::parse(&text, Path::new("r.yaml")).unwrap();
         let b = Scene::parse(&text, Path::new("r.yaml")).unwrap();
         assert_eq!(a.objects[0].xy, b.objects[0].xy);
-        assert!(
-            (a.objects[0].xy[0] + 0.28).abs() <= 0.075
-                && (a.objects[0].xy[1] - 0.05).abs() <= 0.075
-        );
+        assert!((a.objects[0].xy[0] + 0.28).abs() <= 0.075 && (a.objects[0].xy[1] - 0.05).abs() <= 0.075);
         let c = Scene::parse(&text.replace("seed: 4", "seed: 5"), Path::new("r.yaml")).unwrap();
         assert_ne!(a.objects[0].xy, c.objects[0].xy);
     }

@@ -122,19 +122,13 @@ pub struct IcubSim {
 impl IcubSim {
     /// Builds the model from the URDF and the scene and puts the robot in the scene's posture.
     pub fn new(urdf: &Path, scene: &Scene, config: &SimConfig) -> Result<Self, SimError> {
-        let model = Arc::new(model_builder::build_model(
-            urdf,
-            scene,
-            config.fovy_deg,
-            config.timestep,
-        )?);
+        let model = Arc::new(model_builder::build_model(urdf, scene, config.fovy_deg, config.timestep)?);
         let id = |ty: MjtObjBase, name: &str| model.name_to_id(ty, name);
         let mut joints = Vec::new();
         for name in model_builder::actuated_joints() {
-            let j = id(MjtObjBase::mjOBJ_JOINT, name)
-                .ok_or_else(|| SimError::Model(format!("no joint {name}")))?;
-            let a = id(MjtObjBase::mjOBJ_ACTUATOR, name)
-                .ok_or_else(|| SimError::Model(format!("no actuator {name}")))?;
+            let j = id(MjtObjBase::mjOBJ_JOINT, name).ok_or_else(|| SimError::Model(format!("no joint {name}")))?;
+            let a =
+                id(MjtObjBase::mjOBJ_ACTUATOR, name).ok_or_else(|| SimError::Model(format!("no actuator {name}")))?;
             joints.push(ActuatedJoint {
                 name,
                 qpos: model.jnt_qposadr()[j] as usize,
@@ -143,24 +137,14 @@ impl IcubSim {
                 range: model.jnt_range()[j],
             });
         }
-        let joint_index = joints
-            .iter()
-            .enumerate()
-            .map(|(i, j)| (j.name, i))
-            .collect();
+        let joint_index = joints.iter().enumerate().map(|(i, j)| (j.name, i)).collect();
         let nbody = model.ffi().nbody as usize;
-        let body_names: Vec<String> = (0..nbody)
-            .map(|b| {
-                model
-                    .id_to_name(MjtObjBase::mjOBJ_BODY, b)
-                    .unwrap_or("")
-                    .to_string()
-            })
-            .collect();
+        let body_names: Vec<String> =
+            (0..nbody).map(|b| model.id_to_name(MjtObjBase::mjOBJ_BODY, b).unwrap_or("").to_string()).collect();
         let mut objects = Vec::new();
         for o in &scene.objects {
-            let body = id(MjtObjBase::mjOBJ_BODY, &o.name)
-                .ok_or_else(|| SimError::Model(format!("no body {}", o.name)))?;
+            let body =
+                id(MjtObjBase::mjOBJ_BODY, &o.name).ok_or_else(|| SimError::Model(format!("no body {}", o.name)))?;
             let jnt = id(MjtObjBase::mjOBJ_JOINT, &format!("{}_free", o.name))
                 .ok_or_else(|| SimError::Model(format!("no free joint for {}", o.name)))?;
             objects.push(ObjectIds {
@@ -170,21 +154,18 @@ impl IcubSim {
                 qpos: model.jnt_qposadr()[jnt] as usize,
             });
         }
-        let scene_body: Vec<bool> = body_names
-            .iter()
-            .map(|n| n == "world" || n == "table" || scene.object(n).is_some())
-            .collect();
+        let scene_body: Vec<bool> =
+            body_names.iter().map(|n| n == "world" || n == "table" || scene.object(n).is_some()).collect();
         let robot_body = scene_body.iter().map(|s| !s).collect();
-        let palm_body = id(MjtObjBase::mjOBJ_BODY, names::RIGHT_PALM)
-            .ok_or_else(|| SimError::Model("no palm body".into()))?;
+        let palm_body =
+            id(MjtObjBase::mjOBJ_BODY, names::RIGHT_PALM).ok_or_else(|| SimError::Model("no palm body".into()))?;
         let cameras = [
             id(MjtObjBase::mjOBJ_CAMERA, model_builder::LEFT_CAMERA)
                 .ok_or_else(|| SimError::Model("no left camera".into()))?,
             id(MjtObjBase::mjOBJ_CAMERA, model_builder::RIGHT_CAMERA)
                 .ok_or_else(|| SimError::Model("no right camera".into()))?,
         ];
-        let intrinsics =
-            PinholeIntrinsics::from_fovy(config.image_width, config.image_height, config.fovy_deg);
+        let intrinsics = PinholeIntrinsics::from_fovy(config.image_width, config.image_height, config.fovy_deg);
         let mut mask = [0u8; 6];
         mask[0] = 1;
         mask[SCENE_GROUP as usize] = 1;
@@ -192,11 +173,7 @@ impl IcubSim {
             Some(p) => {
                 let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(p.seed);
                 let [lo, hi] = p.trigger_distance;
-                let d = if hi > lo {
-                    rng.random_range(lo..hi)
-                } else {
-                    lo
-                };
+                let d = if hi > lo { rng.random_range(lo..hi) } else { lo };
                 let object = objects.iter().position(|o| o.name == p.object).unwrap_or(0);
                 Some(ScenePerturbation {
                     object,
@@ -222,9 +199,7 @@ impl IcubSim {
             }
             #[cfg(not(feature = "opengl"))]
             RendererKind::OpenGl => {
-                return Err(SimError::Model(
-                    "renderer opengl needs cds_reach built with `--features opengl`".into(),
-                ))
+                return Err(SimError::Model("renderer opengl needs cds_reach built with `--features opengl`".into()))
             }
         };
         let data = MjData::new(model.clone());
@@ -246,10 +221,8 @@ impl IcubSim {
             obstacle_contact_steps: 0,
         };
         for (name, q) in &scene.posture {
-            sim.command(name, *q).map_err(|e| SimError::Scene {
-                file: scene.file.clone(),
-                reason: format!("posture: {e}"),
-            })?;
+            sim.command(name, *q)
+                .map_err(|e| SimError::Scene { file: scene.file.clone(), reason: format!("posture: {e}") })?;
         }
         // Start in the commanded posture, at rest.
         for j in &sim.joints {
@@ -271,10 +244,7 @@ impl IcubSim {
     /// Sets the position target of one joint, clamped to its limits; returns the value used.
     pub fn command(&mut self, name: &str, position: f64) -> Result<f64, SimError> {
         if !position.is_finite() {
-            return Err(SimError::NotFinite {
-                joint: name.to_string(),
-                value: position,
-            });
+            return Err(SimError::NotFinite { joint: name.to_string(), value: position });
         }
         match name {
             "eyes_version" | "eyes_vergence" => {
@@ -289,10 +259,7 @@ impl IcubSim {
                 Ok(position)
             }
             _ => {
-                let i = *self
-                    .joint_index
-                    .get(name)
-                    .ok_or_else(|| SimError::UnknownJoint(name.to_string()))?;
+                let i = *self.joint_index.get(name).ok_or_else(|| SimError::UnknownJoint(name.to_string()))?;
                 let j = &self.joints[i];
                 let q = position.clamp(j.range[0], j.range[1]);
                 self.data.ctrl_mut()[j.actuator] = q;
@@ -340,10 +307,7 @@ impl IcubSim {
             });
         };
         if !displacement.iter().all(|x| x.is_finite()) {
-            return Err(SimError::NotFinite {
-                joint: format!("{object} displacement"),
-                value: f64::NAN,
-            });
+            return Err(SimError::NotFinite { joint: format!("{object} displacement"), value: f64::NAN });
         }
         let q = self.data.qpos_mut();
         for k in 0..3 {
@@ -369,10 +333,7 @@ impl IcubSim {
 
     /// Pose of a named scene object in the root frame.
     pub fn object_pose(&self, name: &str) -> Option<Isometry3<f64>> {
-        self.objects
-            .iter()
-            .find(|o| o.name == name)
-            .map(|o| self.body_pose(o.body))
+        self.objects.iter().find(|o| o.name == name).map(|o| self.body_pose(o.body))
     }
 
     /// The right palm pose in the root frame.
@@ -394,10 +355,7 @@ impl IcubSim {
         for c in contacts {
             let (g1, g2) = (c.geom[0], c.geom[1]);
             if g1 >= 0 && g2 >= 0 {
-                out.push((
-                    geom_body[g1 as usize] as usize,
-                    geom_body[g2 as usize] as usize,
-                ));
+                out.push((geom_body[g1 as usize] as usize, geom_body[g2 as usize] as usize));
             }
         }
         out
@@ -405,11 +363,7 @@ impl IcubSim {
 
     fn obstacle_contact(&self) -> bool {
         self.contacts().iter().any(|&(a, b)| {
-            let is_obstacle = |x: usize| {
-                self.objects
-                    .iter()
-                    .any(|o| o.body == x && o.role == Role::Obstacle)
-            };
+            let is_obstacle = |x: usize| self.objects.iter().any(|o| o.body == x && o.role == Role::Obstacle);
             (is_obstacle(a) && self.robot_body[b]) || (is_obstacle(b) && self.robot_body[a])
         })
     }
@@ -419,10 +373,7 @@ impl IcubSim {
         let q = self.data.qpos();
         let v = self.data.qvel();
         let f = self.data.actuator_force();
-        let mut js = JointState {
-            header,
-            ..Default::default()
-        };
+        let mut js = JointState { header, ..Default::default() };
         for j in &self.joints {
             js.name.push(j.name.to_string());
             js.position.push(q[j.qpos]);
@@ -433,8 +384,7 @@ impl IcubSim {
         if let (Some(r), Some(l)) = (get(names::RIGHT_EYE_PAN), get(names::LEFT_EYE_PAN)) {
             let (ver, verg) = names::version_vergence(q[r.qpos], q[l.qpos]);
             let (dver, dverg) = names::version_vergence(v[r.dof], v[l.dof]);
-            js.name
-                .extend(["eyes_version".to_string(), "eyes_vergence".to_string()]);
+            js.name.extend(["eyes_version".to_string(), "eyes_vergence".to_string()]);
             js.position.extend([ver, verg]);
             js.velocity.extend([dver, dverg]);
             js.effort.extend([0.0, 0.0]);
@@ -461,8 +411,7 @@ impl IcubSim {
                     Ok(rgb) => rgb,
                     Err(e) => {
                         tracing::warn!("{e}");
-                        black =
-                            vec![0; (self.intrinsics.width * self.intrinsics.height * 3) as usize];
+                        black = vec![0; (self.intrinsics.width * self.intrinsics.height * 3) as usize];
                         &black
                     }
                 };
@@ -508,16 +457,9 @@ impl IcubSim {
         SimGroundTruth {
             header,
             object_names: self.objects.iter().map(|o| o.name.clone()).collect(),
-            object_poses: self
-                .objects
-                .iter()
-                .map(|o| Pose::from(self.body_pose(o.body)))
-                .collect(),
+            object_poses: self.objects.iter().map(|o| Pose::from(self.body_pose(o.body))).collect(),
             palm_pose: Pose::from(self.palm_pose()),
-            contacts: contacts
-                .iter()
-                .map(|&(a, b)| format!("{}|{}", self.body_names[a], self.body_names[b]))
-                .collect(),
+            contacts: contacts.iter().map(|&(a, b)| format!("{}|{}", self.body_names[a], self.body_names[b])).collect(),
             target_grasped: grasp::grasped(&on_target, upright),
             target_upright: upright,
             obstacle_touched: self.obstacle_contact_steps > 0,

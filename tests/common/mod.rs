@@ -16,11 +16,7 @@ pub fn repo() -> PathBuf {
 
 pub fn venv_python() -> PathBuf {
     let p = repo().join(".venv/bin/python");
-    assert!(
-        p.exists(),
-        "{} missing: run launch_scripts/setup.sh",
-        p.display()
-    );
+    assert!(p.exists(), "{} missing: run launch_scripts/setup.sh", p.display());
     p
 }
 
@@ -58,10 +54,7 @@ impl Peer {
     /// Waits for the peer's `{"ready": true}`.
     pub fn wait_ready(&self, timeout: Duration) {
         loop {
-            let v = self
-                .lines
-                .recv_timeout(timeout)
-                .expect("the rclpy peer did not get ready");
+            let v = self.lines.recv_timeout(timeout).expect("the rclpy peer did not get ready");
             if v.get("ready").is_some() {
                 return;
             }
