@@ -112,7 +112,9 @@ fn icub_sim_publishes_obeys_and_survives_bad_input() {
         if let Some(g) = gt_in.latest() {
             if g.perturbations >= 1 {
                 perturbed = true;
-                assert!((g.object_poses[0].position.y - (target_y - 0.04)).abs() < 0.02, "{:?}", g.object_poses[0]);
+                // Each accepted request moves the target by 4 cm (more than one may be in flight).
+                let expected = target_y - 0.04 * g.perturbations as f64;
+                assert!((g.object_poses[0].position.y - expected).abs() < 0.02, "{:?}", g.object_poses[0]);
             }
         }
     }
@@ -125,4 +127,44 @@ fn icub_sim_publishes_obeys_and_survives_bad_input() {
     assert!(alive > 0, "icub_sim stopped publishing");
     let r = images_py.result(Duration::from_secs(30));
     assert!(r["count"].as_u64().unwrap_or(0) > 0, "rclpy received no image: {r}");
+}
+
+#[test]
+fn lock_step_waits_for_the_controller() {
+    let domain = 63;
+    let _sim = Node(
+        Command::new(env!("CARGO_BIN_EXE_icub_sim"))
+            .args(["--ros-args", "-p", "lock_step:=true", "-p", "lock_step_timeout:=3.0", "-p", "cameras:=false"])
+            .env("ROS_DOMAIN_ID", domain.to_string())
+            .spawn()
+            .expect("start icub_sim"),
+    );
+    let mut shell = NodeShell::start_on_domain(domain, "lock_step_test", vec![], Vec::<String>::new()).expect("node");
+    let mut js_in = shell.inbox::<JointState>("/icub/joint_states", QosPreset::SensorData).expect("sub");
+    let torso = shell.publisher::<JointState>("/icub/torso/command", QosPreset::Command).expect("pub");
+    // Without a controller: one joint state per timeout (3 s).
+    let mut stamps = Vec::new();
+    let start = Instant::now();
+    while start.elapsed() < Duration::from_secs(4) {
+        js_in.drain(|m, _| stamps.push(m.header.stamp.to_nanos()));
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    assert!(!stamps.is_empty() && stamps.len() <= 3, "{} joint states without a controller", stamps.len());
+    // A controller that answers every joint state: sim time runs, 10 ms per answer.
+    let mut answered = 0;
+    let t0 = *stamps.last().expect("stamp");
+    let mut last = t0;
+    let start = Instant::now();
+    while start.elapsed() < Duration::from_secs(4) && answered < 50 {
+        js_in.drain(|m, _| {
+            last = m.header.stamp.to_nanos();
+            let _ =
+                torso.publish(JointState { name: vec!["torso_yaw".into()], position: vec![0.1], ..Default::default() });
+            answered += 1;
+        });
+        std::thread::sleep(Duration::from_millis(1));
+    }
+    assert!(answered >= 50, "answered {answered}");
+    let advanced = (last - t0) as f64 * 1e-9;
+    assert!((0.3..=1.0).contains(&advanced), "sim advanced {advanced} s for {answered} answers");
 }

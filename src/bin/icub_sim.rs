@@ -44,6 +44,13 @@ fn specs() -> Vec<ParamSpec> {
             _ => Err("expected a string".into()),
         }),
         ParamSpec::f64("max_duration", 0.0, "stop after this much sim time [s]; 0 = run until stopped"),
+        ParamSpec::bool(
+            "lock_step",
+            false,
+            "after each joint state, wait for a command (or lock_step_timeout) before simulating on",
+        ),
+        ParamSpec::f64("lock_step_timeout", 0.5, "longest wait for a controller in lock-step [s, wall]")
+            .with_check(positive),
     ]
 }
 
@@ -76,6 +83,25 @@ impl Every {
             true
         } else {
             false
+        }
+    }
+}
+
+/// Applies one command message of `part`: joints of other parts, NaN and unknown names
+/// are refused and logged once each.
+fn apply_command(sim: &mut IcubSim, part: &str, allowed: &[&str], cmd: &JointState, warned: &mut BTreeSet<String>) {
+    for (i, name) in cmd.name.iter().enumerate() {
+        let Some(&q) = cmd.position.get(i) else { continue };
+        if !allowed.iter().any(|a| a == name) {
+            if warned.insert(format!("{part}/{name}")) {
+                tracing::warn!("/icub/{part}/command: `{name}` is not a joint of {part}; ignored");
+            }
+            continue;
+        }
+        if let Err(e) = sim.command(name, q) {
+            if warned.insert(format!("{part}/{name}/bad")) {
+                tracing::warn!("/icub/{part}/command: {e}; ignored");
+            }
         }
     }
 }
@@ -135,26 +161,27 @@ fn run() -> anyhow::Result<()> {
     let mut sim_start_ns = sim.time_ns();
     let mut steps: u64 = 0;
 
+    let lock_step = shell.param_bool("lock_step");
+    let lock_step_timeout = Duration::from_secs_f64(shell.param_f64("lock_step_timeout"));
+    let mut awaiting_controller = false;
     while !shell.shutdown.requested() {
-        for (part, allowed, inbox) in commands.iter_mut() {
-            inbox.drain(|cmd, _| {
-                for (i, name) in cmd.name.iter().enumerate() {
-                    let Some(&q) = cmd.position.get(i) else {
-                        continue;
-                    };
-                    if !allowed.iter().any(|a| a == name) {
-                        if warned.insert(format!("{part}/{name}")) {
-                            tracing::warn!("/icub/{part}/command: `{name}` is not a joint of {part}; ignored");
-                        }
-                        continue;
-                    }
-                    if let Err(e) = sim.command(name, q) {
-                        if warned.insert(format!("{part}/{name}/bad")) {
-                            tracing::warn!("/icub/{part}/command: {e}; ignored");
-                        }
-                    }
-                }
-            });
+        // Lock-step: after a joint state, the controller's answer comes before the next step.
+        let wait_since = Instant::now();
+        loop {
+            let mut received = 0;
+            for (part, allowed, inbox) in commands.iter_mut() {
+                received += inbox.drain(|cmd, _| apply_command(&mut sim, part, allowed, &cmd, &mut warned));
+            }
+            if !awaiting_controller || received > 0 || wait_since.elapsed() >= lock_step_timeout {
+                break;
+            }
+            std::thread::sleep(Duration::from_micros(200));
+        }
+        if awaiting_controller {
+            // Real time restarts from here: waiting is not lag.
+            awaiting_controller = false;
+            wall_start = Instant::now();
+            sim_start_ns = sim.time_ns();
         }
         perturb_inbox.drain(|p, _| {
             let d = Vector3::new(p.displacement.x, p.displacement.y, p.displacement.z);
@@ -172,6 +199,7 @@ fn run() -> anyhow::Result<()> {
         }
         if js_every.due(t) {
             let _ = js_pub.publish(sim.joint_state(header(t, "")));
+            awaiting_controller = lock_step;
         }
         if cameras && cam_every.due(t) {
             for (k, (eye, frame)) in
