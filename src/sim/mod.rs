@@ -7,6 +7,7 @@ pub mod grasp;
 pub mod model_builder;
 #[cfg(feature = "opengl")]
 pub mod opengl_camera;
+pub mod primitive_raycast;
 pub mod raycast_camera;
 pub mod scene;
 pub mod sim_core;

@@ -1,9 +1,12 @@
-//! Camera images from MuJoCo's own ray casting (`mj_multiRay`), no OpenGL needed.
+//! Camera images by ray casting MuJoCo's geoms on the CPU, no OpenGL needed.
 //!
-//! Each pixel casts one ray through its centre; the hit geom's colour is shaded by the
-//! surface normal (Lambert from a fixed key light plus a head-light term), so colours
-//! stay saturated for colour segmentation while shapes read as 3-D. Measured here:
-//! ~4 ms for a 320×240 image against ~40 ms for OSMesa OpenGL; see `benches/sim.rs`.
+//! Each pixel casts one ray through its centre against the geoms' primitives (exact
+//! shapes, [`super::primitive_raycast`]), each geom tested only over the pixels its
+//! bounding sphere can cover; the nearest hit's colour is shaded by the surface normal
+//! (Lambert from a fixed key light plus a head-light term), so colours stay saturated for
+//! colour segmentation while shapes read as 3-D. Agrees with MuJoCo's own `mj_multiRay`
+//! pixel for pixel (tests/sim_core.rs) at a fraction of its cost with this scene's 82
+//! geoms (`cargo bench --bench sim`); OSMesa OpenGL took ~40 ms a frame here.
 //!
 //! Pinhole model (ROS `CameraInfo` convention, pixel centres at integer coordinates):
 //! `u = fx·x/z + cx`, `v = fy·y/z + cy` in the optical frame (z forward, x right,
@@ -11,6 +14,9 @@
 
 use mujoco_rs::prelude::*;
 use mujoco_rs::wrappers::mj_model::traits::ModelType;
+use nalgebra::{Matrix3, Vector3};
+
+use super::primitive_raycast::{intersect, screen_bound, BOX, CAPSULE, CYLINDER, ELLIPSOID, PLANE, SPHERE};
 
 use crate::msgs::sensor_msgs::{CameraInfo, Image};
 use crate::msgs::std_msgs::Header;
@@ -51,13 +57,15 @@ impl PinholeIntrinsics {
     }
 }
 
-/// A ray-cast camera with its buffers (no allocation of its own per frame).
+/// A ray-cast camera with its buffers (no allocation per frame).
 pub struct RaycastCamera {
     pub intrinsics: PinholeIntrinsics,
     /// Unit ray directions in the MuJoCo camera frame (x right, y up, looking along −z).
-    rays_camera: Vec<[f64; 3]>,
-    rays_world: Vec<[f64; 3]>,
-    normals: Vec<[f64; 3]>,
+    rays_camera: Vec<Vector3<f64>>,
+    rays_world: Vec<Vector3<f64>>,
+    depth: Vec<f64>,
+    hit: Vec<i32>,
+    normals: Vec<Vector3<f64>>,
     geom_mask: [u8; 6],
     rgb: Vec<u8>,
 }
@@ -73,71 +81,105 @@ impl RaycastCamera {
             for u in 0..w {
                 let x = (u as f64 - intrinsics.cx) / intrinsics.fx;
                 let y = (v as f64 - intrinsics.cy) / intrinsics.fy;
-                let n = (x * x + y * y + 1.0).sqrt();
-                rays_camera.push([x / n, -y / n, -1.0 / n]);
+                rays_camera.push(Vector3::new(x, -y, -1.0).normalize());
             }
         }
         RaycastCamera {
             intrinsics,
-            rays_world: vec![[0.0; 3]; w * h],
-            normals: vec![[0.0; 3]; w * h],
+            rays_world: vec![Vector3::zeros(); w * h],
+            depth: vec![f64::INFINITY; w * h],
+            hit: vec![-1; w * h],
+            normals: vec![Vector3::zeros(); w * h],
             rays_camera,
             geom_mask,
             rgb: vec![0; w * h * 3],
         }
     }
 
-    /// Renders camera `cam_id` of `data` into the internal rgb8 buffer and returns it.
-    pub fn render<M: ModelType>(&mut self, data: &mut MjData<M>, cam_id: usize) -> &[u8] {
-        let pos = data.cam_xpos()[cam_id];
-        let r = data.cam_xmat()[cam_id];
+    /// Casts the rays of camera `cam_id` against the visible geoms (each only over the
+    /// pixels its bounding sphere can cover, see [`screen_bound`]) and returns rgb8.
+    pub fn render<M: ModelType>(&mut self, data: &MjData<M>, cam_id: usize) -> &[u8] {
+        let model = data.model();
+        let k = self.intrinsics;
+        let (w, h) = (k.width as usize, k.height as usize);
+        let cam_pos = Vector3::from(data.cam_xpos()[cam_id]);
+        let rc = row_major(&data.cam_xmat()[cam_id]);
         for (dw, dc) in self.rays_world.iter_mut().zip(&self.rays_camera) {
-            *dw = [
-                r[0] * dc[0] + r[1] * dc[1] + r[2] * dc[2],
-                r[3] * dc[0] + r[4] * dc[1] + r[5] * dc[2],
-                r[6] * dc[0] + r[7] * dc[1] + r[8] * dc[2],
-            ];
+            *dw = rc * dc;
         }
-        let (geoms, _dist) = match data.try_multi_ray(
-            &pos,
-            &self.rays_world,
-            Some(&self.geom_mask),
-            true,
-            None,
-            10.0,
-            Some(&mut self.normals),
-        ) {
-            Ok(x) => x,
-            Err(_) => {
-                self.rgb.fill(0);
-                return &self.rgb;
+        self.depth.fill(f64::INFINITY);
+        self.hit.fill(-1);
+        let (types, sizes, rbound, groups, rgba) =
+            (model.geom_type(), model.geom_size(), model.geom_rbound(), model.geom_group(), model.geom_rgba());
+        let (gpos, gmat) = (data.geom_xpos(), data.geom_xmat());
+        for g in 0..types.len() {
+            let ty = types[g] as i32;
+            let visible =
+                usize::try_from(groups[g]).ok().and_then(|grp| self.geom_mask.get(grp)).is_some_and(|m| *m != 0);
+            if !visible || rgba[g][3] <= 0.0 || !matches!(ty, PLANE | SPHERE | CAPSULE | ELLIPSOID | CYLINDER | BOX) {
+                continue;
             }
-        };
-        let rgba = data.model().geom_rgba();
-        let light = {
-            let l = [0.5f64, -0.2, 1.0];
-            let n = (l[0] * l[0] + l[1] * l[1] + l[2] * l[2]).sqrt();
-            [l[0] / n, l[1] / n, l[2] / n]
-        };
-        for (i, g) in geoms.iter().enumerate() {
-            let px = &mut self.rgb[3 * i..3 * i + 3];
-            let colour = match g {
-                None => BACKGROUND,
-                Some(id) => {
-                    let c = rgba[*id];
+            let gp = Vector3::from(gpos[g]);
+            let rect = if ty == PLANE {
+                Some([0, w, 0, h])
+            } else {
+                let pc = rc.transpose() * (gp - cam_pos);
+                screen_bound(&Vector3::new(pc.x, -pc.y, -pc.z), rbound[g], k.fx, k.fy, k.cx, k.cy, w, h)
+            };
+            let Some([u0, u1, v0, v1]) = rect else { continue };
+            let gr = row_major(&gmat[g]);
+            let grt = gr.transpose();
+            let o = grt * (cam_pos - gp);
+            let size = sizes[g];
+            for v in v0..v1 {
+                for u in u0..u1 {
+                    let i = v * w + u;
+                    let d = grt * self.rays_world[i];
+                    if let Some((t, n)) = intersect(ty, &size, &o, &d) {
+                        if t < self.depth[i] {
+                            self.depth[i] = t;
+                            self.hit[i] = g as i32;
+                            self.normals[i] = gr * n;
+                        }
+                    }
+                }
+            }
+        }
+        let light = Vector3::new(0.5f64, -0.2, 1.0).normalize();
+        for i in 0..w * h {
+            let colour = match usize::try_from(self.hit[i]) {
+                Err(_) => BACKGROUND,
+                Ok(g) => {
+                    let c = rgba[g];
                     let n = self.normals[i];
-                    let d = self.rays_world[i];
-                    let lambert = (n[0] * light[0] + n[1] * light[1] + n[2] * light[2]).max(0.0);
-                    let head = (n[0] * d[0] + n[1] * d[1] + n[2] * d[2]).abs();
+                    let lambert = n.dot(&light).max(0.0);
+                    let head = n.dot(&self.rays_world[i]).abs();
                     let s = 0.3 + 0.4 * lambert + 0.3 * head;
                     [c[0] as f64 * s, c[1] as f64 * s, c[2] as f64 * s]
                 }
             };
-            for k in 0..3 {
-                px[k] = (colour[k].clamp(0.0, 1.0) * 255.0).round() as u8;
+            for (k, ch) in colour.iter().enumerate() {
+                self.rgb[3 * i + k] = (ch.clamp(0.0, 1.0) * 255.0).round() as u8;
             }
         }
         &self.rgb
+    }
+
+    /// The geom hit by each pixel's ray in the last frame (−1: none).
+    pub fn geom_ids(&self) -> &[i32] {
+        &self.hit
+    }
+
+    /// The share of pixels of the last frame whose geom is the one MuJoCo's own
+    /// `mj_multiRay` finds for the same rays (a self-check against the reference).
+    pub fn agreement_with_mujoco<M: ModelType>(&self, data: &mut MjData<M>, cam_id: usize) -> f64 {
+        let pos = data.cam_xpos()[cam_id];
+        let rays: Vec<[f64; 3]> = self.rays_world.iter().map(|d| [d.x, d.y, d.z]).collect();
+        let Ok((geoms, _)) = data.try_multi_ray(&pos, &rays, Some(&self.geom_mask), true, None, 1e6, None) else {
+            return 0.0;
+        };
+        let same = geoms.iter().zip(&self.hit).filter(|(m, ours)| m.map_or(-1, |g| g as i32) == **ours).count();
+        same as f64 / self.hit.len().max(1) as f64
     }
 
     /// The last rendered frame as a ROS image.
@@ -157,4 +199,10 @@ pub fn rgb8_image(intrinsics: &PinholeIntrinsics, rgb: &[u8], header: Header) ->
         step: intrinsics.width * 3,
         data: rgb.to_vec(),
     }
+}
+
+/// A MuJoCo row-major 3×3 matrix.
+#[inline]
+fn row_major(m: &[f64; 9]) -> Matrix3<f64> {
+    Matrix3::new(m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8])
 }

@@ -401,7 +401,7 @@ impl IcubSim {
         let cam_id = self.cameras[k];
         match &mut self.cams[k] {
             CameraBackend::RayCast(c) => {
-                c.render(&mut self.data, cam_id);
+                c.render(&self.data, cam_id);
                 c.image(header)
             }
             #[cfg(feature = "opengl")]
@@ -417,6 +417,21 @@ impl IcubSim {
                 };
                 super::raycast_camera::rgb8_image(&self.intrinsics, rgb, header)
             }
+        }
+    }
+
+    /// After [`IcubSim::render`] of `eye` with the ray-cast renderer: the share of pixels
+    /// whose geom agrees with MuJoCo's `mj_multiRay` (None for other renderers).
+    pub fn raycast_agreement(&mut self, eye: Eye) -> Option<f64> {
+        let k = match eye {
+            Eye::Left => 0,
+            Eye::Right => 1,
+        };
+        let cam_id = self.cameras[k];
+        match &self.cams[k] {
+            CameraBackend::RayCast(c) => Some(c.agreement_with_mujoco(&mut self.data, cam_id)),
+            #[cfg(feature = "opengl")]
+            CameraBackend::OpenGl(_) => None,
         }
     }
 
