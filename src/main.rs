@@ -19,6 +19,14 @@ enum Command {
     /// rosbag2 bags: record, info, play.
     #[command(subcommand)]
     Bag(cli::bag::BagCommand),
+    /// Train dynamical systems (SEDS) and coupling models (EM).
+    #[command(subcommand)]
+    Train(cli::cds::TrainCmd),
+    /// Run, evaluate and plot learned dynamical systems.
+    #[command(subcommand)]
+    Ds(cli::cds::DsCmd),
+    /// The LASA handwriting benchmark of the SEDS learner.
+    Lasa(cli::lasa::LasaArgs),
     /// iCub kinematics: forward and inverse, JSON output.
     Kin(cli::kin::KinArgs),
     /// The main job: a smoke run of the suite against a real ROS 2 Jazzy peer.
@@ -33,6 +41,9 @@ fn main() {
     let result = match cli.command {
         Command::Bag(c) => cli::bag::run(c),
         Command::Demo(a) => cli::demo::run(a),
+        Command::Train(c) => cli::cds::run_train(&c),
+        Command::Ds(c) => cli::cds::run_ds(&c),
+        Command::Lasa(a) => cli::lasa::run(a),
         Command::Kin(a) => cli::kin::run(&a).map(|json| {
             // A closed pipe (`| head`) is not an error worth a panic.
             let _ = writeln!(std::io::stdout(), "{json}");

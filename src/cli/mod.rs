@@ -1,6 +1,8 @@
 //! The `cds_reach` multi-tool: user commands, one module each.
 
 pub mod bag;
+pub mod cds;
 pub mod demo;
 pub mod kin;
+pub mod lasa;
 pub mod probe;

@@ -1,0 +1,311 @@
+//! End-to-end tests of the `cds_reach` binary: training, simulation, evaluation
+//! (cross-checked against a plain-Python reader of the model file) and the
+//! error messages for bad input.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn bin() -> &'static str {
+    env!("CARGO_BIN_EXE_cds_reach")
+}
+
+fn python() -> String {
+    concat!(env!("CARGO_MANIFEST_DIR"), "/.venv/bin/python").to_string()
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("cds_cli_{}_{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn run(args: &[&str]) -> Output {
+    Command::new(bin()).args(args).output().expect("run cds_reach")
+}
+
+/// Demos of a stable spiral ξ̇ = Aξ from four starts, shifted so they end at `end`.
+fn write_demos(path: &Path, end: [f64; 2], extra_col: bool) {
+    let mut s = String::from("demo,t,x1,x2\n");
+    for (n, start) in [[10.0, 8.0], [12.0, -4.0], [-8.0, 10.0], [-11.0, -7.0]].iter().enumerate() {
+        let mut p = *start;
+        for i in 0..300 {
+            let extra = if extra_col { ",1" } else { "" };
+            s.push_str(&format!("{n},{},{},{}{extra}\n", i as f64 * 0.02, p[0] + end[0], p[1] + end[1]));
+            let v = [-p[0] - 1.5 * p[1], 1.5 * p[0] - p[1]];
+            p[0] += v[0] * 0.02;
+            p[1] += v[1] * 0.02;
+        }
+    }
+    std::fs::write(path, s).unwrap();
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn train_simulate_eval_and_python_reads_the_model() {
+    let d = tmp("ok");
+    let demos = d.join("demos.csv");
+    write_demos(&demos, [3.0, -2.0], false);
+    let model = d.join("m.yaml");
+    let o = run(&[
+        "train",
+        "ds",
+        "--demos",
+        demos.to_str().unwrap(),
+        "--out",
+        model.to_str().unwrap(),
+        "--k",
+        "2",
+        "--max-iter",
+        "150",
+        "--stride",
+        "3",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("| **2** | **mse**"));
+
+    let traj = d.join("traj.csv");
+    let o = run(&[
+        "ds",
+        "simulate",
+        "--model",
+        model.to_str().unwrap(),
+        "--start",
+        "13,6",
+        "--start",
+        "-5,-9",
+        "--dt",
+        "0.01",
+        "--max-steps",
+        "5000",
+        "--tolerance",
+        "0.05",
+        "--out",
+        traj.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(stderr(&o).matches("attractor reached").count(), 2, "{}", stderr(&o));
+    let text = std::fs::read_to_string(&traj).unwrap();
+    assert!(text.starts_with("start,t,x1,x2,v1,v2\n"));
+    let last: Vec<f64> = text.lines().last().unwrap().split(',').map(|v| v.parse().unwrap()).collect();
+    assert_eq!(last[0], 1.0);
+    assert!(((last[2] - 3.0).powi(2) + (last[3] + 2.0).powi(2)).sqrt() < 0.05, "{last:?}");
+
+    let points = d.join("p.csv");
+    let file: serde_json::Value = serde_yaml::from_str(&std::fs::read_to_string(&model).unwrap()).unwrap();
+    let att: Vec<f64> = file["attractor"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+    assert!(((att[0] - 3.0).powi(2) + (att[1] + 2.0).powi(2)).sqrt() < 0.05, "attractor {att:?}");
+    std::fs::write(&points, format!("x1,x2\n{:?},{:?}\n10,5\n-4,0.5\n200,-300\n", att[0], att[1])).unwrap();
+    let vel = d.join("v.csv");
+    let o = run(&[
+        "ds",
+        "eval",
+        "--model",
+        model.to_str().unwrap(),
+        "--points",
+        points.to_str().unwrap(),
+        "--out",
+        vel.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let ours: Vec<Vec<f64>> = std::fs::read_to_string(&vel)
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert!(ours[0][2].abs() < 1e-9 && ours[0][3].abs() < 1e-9, "velocity at the attractor {:?}", ours[0]);
+    let py = Command::new(python())
+        .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/peers/eval_model.py"))
+        .arg(&model)
+        .arg(&points)
+        .output()
+        .expect("python");
+    assert!(py.status.success(), "{}", stderr(&py));
+    let theirs: Vec<Vec<f64>> = String::from_utf8_lossy(&py.stdout)
+        .lines()
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(ours.len(), theirs.len());
+    for (a, b) in ours.iter().zip(&theirs).skip(1) {
+        let n = (b[2] * b[2] + b[3] * b[3]).sqrt();
+        let e = ((a[2] - b[2]).powi(2) + (a[3] - b[3]).powi(2)).sqrt();
+        assert!(e <= 1e-9 * n, "ours {a:?} vs python {b:?}");
+    }
+
+    let png = d.join("s.png");
+    let o = run(&[
+        "ds",
+        "plot",
+        "--model",
+        model.to_str().unwrap(),
+        "--demos",
+        demos.to_str().unwrap(),
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(std::fs::metadata(&png).unwrap().len() > 10_000);
+}
+
+#[test]
+fn coupling_training_from_side_by_side_columns() {
+    let d = tmp("coupling");
+    let path = d.join("ms.csv");
+    // Master: 2-D spiral; slave: 3-D, a function of the master's distance.
+    let mut s = String::from("demo,t,m1,m2,s1,s2,s3\n");
+    for (n, start) in [[10.0f64, 8.0], [12.0, -4.0], [-8.0, 10.0]].iter().enumerate() {
+        let mut p = *start;
+        for i in 0..200 {
+            let r = (p[0] * p[0] + p[1] * p[1]).sqrt();
+            s.push_str(&format!(
+                "{n},{},{},{},{},{},{}\n",
+                i as f64 * 0.02,
+                p[0],
+                p[1],
+                0.5 * r,
+                -0.2 * r,
+                (0.3 * r).sin()
+            ));
+            let v = [-p[0] - 1.5 * p[1], 1.5 * p[0] - p[1]];
+            p[0] += v[0] * 0.02;
+            p[1] += v[1] * 0.02;
+        }
+    }
+    std::fs::write(&path, s).unwrap();
+    let out = d.join("c.yaml");
+    let o = run(&[
+        "train",
+        "coupling",
+        "--demos",
+        path.to_str().unwrap(),
+        "--master",
+        "0,1",
+        "--slave",
+        "2,3,4",
+        "--cv",
+        "--cv-k",
+        "1,2,3",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(text.contains("kind: coupling") && text.contains("psi: norm") && text.contains("em_heldout_nll"));
+    let bad = run(&[
+        "train",
+        "coupling",
+        "--demos",
+        path.to_str().unwrap(),
+        "--master",
+        "0,1",
+        "--slave",
+        "2,9",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(!bad.status.success() && stderr(&bad).contains("column 9"), "{}", stderr(&bad));
+}
+
+#[test]
+fn bad_input_gives_clear_errors_naming_file_and_part() {
+    let d = tmp("bad");
+    let model = d.join("m.yaml");
+    let m = model.to_str().unwrap();
+
+    let nan = d.join("nan.csv");
+    std::fs::write(&nan, "demo,t,x1,x2\n0,0,1,2\n0,0.1,NaN,1\n0,0.2,0,0\n").unwrap();
+    let o = run(&["train", "ds", "--demos", nan.to_str().unwrap(), "--out", m]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("nan.csv") && stderr(&o).contains("point 1"), "{}", stderr(&o));
+
+    let a = d.join("a.csv");
+    let b = d.join("b3.csv");
+    write_demos(&a, [0.0, 0.0], false);
+    write_demos(&b, [0.0, 0.0], true);
+    let o = run(&["train", "ds", "--demos", a.to_str().unwrap(), b.to_str().unwrap(), "--out", m]);
+    assert!(!o.status.success() && stderr(&o).contains("b3.csv") && stderr(&o).contains("dimension"), "{}", stderr(&o));
+
+    let stray = d.join("stray.csv");
+    write_demos(&stray, [0.0, 0.0], false);
+    let mut text = std::fs::read_to_string(&stray).unwrap();
+    text.push_str("4,0,5,5\n4,0.1,5.5,5.5\n4,0.2,6,6\n"); // demo 4 ends elsewhere
+    std::fs::write(&stray, text).unwrap();
+    let o = run(&["train", "ds", "--demos", stray.to_str().unwrap(), "--out", m]);
+    assert!(!o.status.success() && stderr(&o).contains("common attractor"), "{}", stderr(&o));
+
+    let few = d.join("few.csv");
+    std::fs::write(&few, "demo,t,x1,x2\n0,0,1,2\n0,0.1,0.5,1\n0,0.2,0,0\n").unwrap();
+    let o = run(&["train", "ds", "--demos", few.to_str().unwrap(), "--out", m, "--k", "7"]);
+    assert!(!o.status.success() && stderr(&o).contains("at least"), "{}", stderr(&o));
+
+    // A model file with an unstable component: flip the sign of a Σ_ξ̇ξ block entry.
+    write_demos(&a, [0.0, 0.0], false);
+    let o = run(&[
+        "train",
+        "ds",
+        "--demos",
+        a.to_str().unwrap(),
+        "--out",
+        m,
+        "--k",
+        "2",
+        "--max-iter",
+        "50",
+        "--stride",
+        "5",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let mut f: serde_json::Value = serde_yaml::from_str(&std::fs::read_to_string(&model).unwrap()).unwrap();
+    for c in 0..2 {
+        for (r, q) in [(2, 0), (0, 2), (3, 1), (1, 3)] {
+            let v = f["gmm"]["covariances"][c][r][q].as_f64().unwrap();
+            f["gmm"]["covariances"][c][r][q] = serde_json::json!(-v);
+        }
+        // keep b = 0 so that the stability test, not the attractor test, is what fails
+        for j in 0..2 {
+            let v = f["gmm"]["means"][c][2 + j].as_f64().unwrap();
+            f["gmm"]["means"][c][2 + j] = serde_json::json!(-v);
+        }
+    }
+    let unstable = d.join("unstable.yaml");
+    std::fs::write(&unstable, serde_yaml::to_string(&f).unwrap()).unwrap();
+    let o = run(&[
+        "ds",
+        "eval",
+        "--model",
+        unstable.to_str().unwrap(),
+        "--points",
+        a.to_str().unwrap(),
+        "--out",
+        d.join("v.csv").to_str().unwrap(),
+    ]);
+    assert!(!o.status.success());
+    assert!(
+        stderr(&o).contains("unstable.yaml") && stderr(&o).contains("component") && stderr(&o).contains("unstable"),
+        "{}",
+        stderr(&o)
+    );
+
+    let mut g = f.clone();
+    g["gmm"]["means"][1] = serde_json::json!([1.0, 2.0]);
+    let shape = d.join("shape.yaml");
+    std::fs::write(&shape, serde_yaml::to_string(&g).unwrap()).unwrap();
+    let o = run(&[
+        "ds",
+        "simulate",
+        "--model",
+        shape.to_str().unwrap(),
+        "--start",
+        "1,1",
+        "--out",
+        d.join("t.csv").to_str().unwrap(),
+    ]);
+    assert!(
+        !o.status.success() && stderr(&o).contains("shape.yaml") && stderr(&o).contains("gmm.means[1]"),
+        "{}",
+        stderr(&o)
+    );
+}
