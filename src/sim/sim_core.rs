@@ -110,6 +110,7 @@ pub struct IcubSim {
     objects: Vec<ObjectIds>,
     body_names: Vec<String>,
     robot_body: Vec<bool>,
+    obstacle_body: Vec<bool>,
     palm_body: usize,
     cameras: [usize; 2],
     cams: [CameraBackend; 2],
@@ -157,6 +158,7 @@ impl IcubSim {
         let scene_body: Vec<bool> =
             body_names.iter().map(|n| n == "world" || n == "table" || scene.object(n).is_some()).collect();
         let robot_body = scene_body.iter().map(|s| !s).collect();
+        let obstacle_body = (0..nbody).map(|b| objects.iter().any(|o| o.body == b && o.role == Role::Obstacle)).collect();
         let palm_body =
             id(MjtObjBase::mjOBJ_BODY, names::RIGHT_PALM).ok_or_else(|| SimError::Model("no palm body".into()))?;
         let cameras = [
@@ -212,6 +214,7 @@ impl IcubSim {
             objects,
             body_names,
             robot_body,
+            obstacle_body,
             palm_body,
             cameras,
             cams,
@@ -341,31 +344,30 @@ impl IcubSim {
         self.body_pose(self.palm_body)
     }
 
-    /// Body-name pairs of the current contacts.
-    pub fn contacts(&self) -> Vec<(usize, usize)> {
-        let model = self.data.model();
-        let geom_body = model.geom_bodyid();
+    /// Body pairs of the current contacts, without allocating.
+    fn contact_bodies(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+        let geom_body = self.data.model().geom_bodyid();
         let n = self.data.ffi().ncon.max(0) as usize;
-        let mut out = Vec::with_capacity(n);
-        if n == 0 || self.data.ffi().contact.is_null() {
-            return out;
-        }
-        // SAFETY: MuJoCo keeps `ncon` valid contacts at `contact` after a step.
-        let contacts = unsafe { std::slice::from_raw_parts(self.data.ffi().contact, n) };
-        for c in contacts {
+        let contacts: &[_] = if n == 0 || self.data.ffi().contact.is_null() {
+            &[]
+        } else {
+            // SAFETY: MuJoCo keeps `ncon` valid contacts at `contact` after a step.
+            unsafe { std::slice::from_raw_parts(self.data.ffi().contact, n) }
+        };
+        contacts.iter().filter_map(move |c| {
             let (g1, g2) = (c.geom[0], c.geom[1]);
-            if g1 >= 0 && g2 >= 0 {
-                out.push((geom_body[g1 as usize] as usize, geom_body[g2 as usize] as usize));
-            }
-        }
-        out
+            (g1 >= 0 && g2 >= 0).then(|| (geom_body[g1 as usize] as usize, geom_body[g2 as usize] as usize))
+        })
+    }
+
+    /// Body pairs of the current contacts.
+    pub fn contacts(&self) -> Vec<(usize, usize)> {
+        self.contact_bodies().collect()
     }
 
     fn obstacle_contact(&self) -> bool {
-        self.contacts().iter().any(|&(a, b)| {
-            let is_obstacle = |x: usize| self.objects.iter().any(|o| o.body == x && o.role == Role::Obstacle);
-            (is_obstacle(a) && self.robot_body[b]) || (is_obstacle(b) && self.robot_body[a])
-        })
+        let is_obstacle = |x: usize| self.obstacle_body.get(x).copied().unwrap_or(false);
+        self.contact_bodies().any(|(a, b)| (is_obstacle(a) && self.robot_body[b]) || (is_obstacle(b) && self.robot_body[a]))
     }
 
     /// Joint states of the actuated joints plus the head port's version and vergence.
