@@ -9,6 +9,7 @@
 //! - [`cli`]: the `cds_reach` user commands.
 //! - [`kin`]: iCub kinematics from `urdf/icub.urdf`: chains, FK, Jacobians, palm IK, gaze.
 //! - [`sim`]: the MuJoCo iCub: scenes, model from the URDF, physics, ray-cast cameras, ground truth.
+//! - [`vision`]: log-polar stereo colour segmentation, blobs, retinal error, triangulation (seed 002 §3.4).
 //! - [`paths`]: where the checkout's config, models and venv are.
 
 pub mod bag;
@@ -19,3 +20,4 @@ pub mod msgs;
 pub mod paths;
 pub mod ros;
 pub mod sim;
+pub mod vision;

@@ -91,9 +91,9 @@ fn cameras_see_the_objects_where_the_kinematics_put_them() {
         );
         let red =
             img.data.chunks_exact(3).filter(|p| p[0] > 100 && p[0] as u32 > 2 * (p[1] as u32 + p[2] as u32)).count();
-        let blue =
-            img.data.chunks_exact(3).filter(|p| p[2] > 100 && p[2] as u32 > 2 * (p[0] as u32 + p[1] as u32)).count();
-        assert!(red > 100 && blue > 50, "{eye:?}: {red} red and {blue} blue pixels");
+        let green =
+            img.data.chunks_exact(3).filter(|p| p[1] > 100 && p[1] as u32 > 2 * (p[0] as u32 + p[2] as u32)).count();
+        assert!(red > 100 && green > 50, "{eye:?}: {red} red and {green} green pixels");
         let agree = s.raycast_agreement(eye).expect("ray-cast renderer");
         assert!(agree > 0.995, "{eye:?}: only {:.2} % of pixels agree with mj_multiRay", 100.0 * agree);
     }

@@ -158,7 +158,8 @@ impl IcubSim {
         let scene_body: Vec<bool> =
             body_names.iter().map(|n| n == "world" || n == "table" || scene.object(n).is_some()).collect();
         let robot_body = scene_body.iter().map(|s| !s).collect();
-        let obstacle_body = (0..nbody).map(|b| objects.iter().any(|o| o.body == b && o.role == Role::Obstacle)).collect();
+        let obstacle_body =
+            (0..nbody).map(|b| objects.iter().any(|o| o.body == b && o.role == Role::Obstacle)).collect();
         let palm_body =
             id(MjtObjBase::mjOBJ_BODY, names::RIGHT_PALM).ok_or_else(|| SimError::Model("no palm body".into()))?;
         let cameras = [
@@ -367,7 +368,8 @@ impl IcubSim {
 
     fn obstacle_contact(&self) -> bool {
         let is_obstacle = |x: usize| self.obstacle_body.get(x).copied().unwrap_or(false);
-        self.contact_bodies().any(|(a, b)| (is_obstacle(a) && self.robot_body[b]) || (is_obstacle(b) && self.robot_body[a]))
+        self.contact_bodies()
+            .any(|(a, b)| (is_obstacle(a) && self.robot_body[b]) || (is_obstacle(b) && self.robot_body[a]))
     }
 
     /// Joint states of the actuated joints plus the head port's version and vergence.

@@ -1,0 +1,257 @@
+//! Accuracy of the stereo pipeline on the MuJoCo-rendered set (tests/data/stereo):
+//! a fixated object's 3-D error ≤ 1 cm at 0.2–0.5 m, and how the error grows with the
+//! eccentricity (printed as markdown; plotted to target/vision/accuracy_vs_eccentricity.png).
+//!
+//! Two references: the object's volume centroid, and the "silhouette point" (exact
+//! silhouette centroids from MuJoCo's segmentation rendering, triangulated), which is what
+//! any blob-centroid method can at best report. Their difference is geometry, not vision:
+//! for the 16 cm tall obstacle seen from above the silhouette centroid lies 1–2 cm above
+//! the volume centroid (the near top looks bigger and its cap is visible).
+
+#[path = "common_vision/mod.rs"]
+mod common;
+
+use cds_reach::vision::{ObjectStatus, PositionEstimate};
+
+struct Row {
+    pair: String,
+    label: String,
+    fixated: bool,
+    distance_m: f64,
+    eccentricity_px: f64,
+    status: ObjectStatus,
+    /// vs the volume centroid
+    error_mm: Option<f64>,
+    /// vs the silhouette point
+    silhouette_error_mm: Option<f64>,
+    /// reference bias: silhouette point vs volume centroid
+    bias_mm: Option<f64>,
+    /// right blob centroid vs exact right silhouette centroid
+    centroid_error_px: Option<f64>,
+    cue: Option<(f64, f64)>,
+    ray_gap_mm: Option<f64>,
+    confidence: f64,
+}
+
+fn rows() -> Vec<Row> {
+    let (intrinsics, pairs) = common::load_pairs();
+    let mut rows = vec![];
+    for pair in &pairs {
+        let mut pipeline = common::pipeline();
+        let result = pipeline.step(pair.left_view(), pair.right_view(), &pair.left_pose, &pair.right_pose, &intrinsics);
+        for est in &result.classes {
+            let truth = pair.truth(&est.label);
+            if !truth.fully_visible {
+                continue;
+            }
+            let pp = intrinsics.right.principal_point();
+            let sil_right = truth.silhouette_right.expect("visible object has a silhouette");
+            let fresh = est.position.fresh();
+            rows.push(Row {
+                pair: pair.name.clone(),
+                label: est.label.clone(),
+                fixated: pair.fixated_object.as_deref() == Some(est.label.as_str()),
+                distance_m: truth.distance_right_m,
+                eccentricity_px: (sil_right - pp).norm(),
+                status: est.status,
+                error_mm: fresh.map(|p| 1000.0 * (p - truth.position).norm()),
+                silhouette_error_mm: fresh.zip(truth.silhouette_point).map(|(p, s)| 1000.0 * (p - s).norm()),
+                bias_mm: truth.silhouette_point.map(|s| 1000.0 * (s - truth.position).norm()),
+                centroid_error_px: est.right.map(|b| (b.centroid - sil_right).norm()),
+                cue: est.cue.map(|(l, r)| (l.fill.min(r.fill), l.concentration.min(r.concentration))),
+                ray_gap_mm: est.stereo.map(|s| 1000.0 * s.ray_gap_m),
+                confidence: est.confidence,
+            });
+            // never a fresh position without an Ok status
+            assert_eq!(est.status.is_ok(), matches!(est.position, PositionEstimate::Fresh(_)));
+        }
+    }
+    rows
+}
+
+fn fmt_opt(v: Option<f64>, digits: usize) -> String {
+    v.map_or("–".into(), |v| format!("{v:.digits$}"))
+}
+
+#[test]
+fn fixated_objects_within_one_centimetre_and_error_grows_with_eccentricity() {
+    let rows = rows();
+    println!("\n| pair | object | fixated | distance m | eccentricity px | status | error vs silhouette point mm | error vs volume centroid mm | (reference bias mm) | centroid error px | ray gap mm | cue fill / conc. | confidence |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    for r in &rows {
+        println!(
+            "| {} | {} | {} | {:.3} | {:.1} | {} | {} | {} | {} | {} | {} | {} | {:.2} |",
+            r.pair,
+            r.label,
+            if r.fixated { "yes" } else { "" },
+            r.distance_m,
+            r.eccentricity_px,
+            r.status,
+            fmt_opt(r.silhouette_error_mm, 1),
+            fmt_opt(r.error_mm, 1),
+            fmt_opt(r.bias_mm, 1),
+            fmt_opt(r.centroid_error_px, 2),
+            fmt_opt(r.ray_gap_mm, 2),
+            r.cue.map_or("–".into(), |(f, c)| format!("{f:.2} / {c:.2}")),
+            r.confidence
+        );
+    }
+    // every fully visible object is found and triangulated
+    for r in &rows {
+        assert!(r.status.is_ok(), "{} {}: {}", r.pair, r.label, r.status);
+    }
+    // fixated objects at 0.2-0.5 m: ≤ 1 cm
+    let fixated: Vec<_> = rows.iter().filter(|r| r.fixated).collect();
+    assert!(fixated.len() >= 4, "the set has fixated objects");
+    for r in &fixated {
+        assert!((0.19..=0.55).contains(&r.distance_m), "{} at {} m", r.pair, r.distance_m);
+        let e = r.silhouette_error_mm.expect("fresh");
+        assert!(e <= 10.0, "{} {}: fixated error {e:.1} mm > 10 mm (vs silhouette point)", r.pair, r.label);
+        if r.label == "target" {
+            let e = r.error_mm.expect("fresh");
+            assert!(e <= 10.0, "{} target: fixated error {e:.1} mm > 10 mm (vs volume centroid)", r.pair);
+        }
+    }
+    // binned by eccentricity
+    let bins = [(0.0, 10.0), (10.0, 40.0), (40.0, 70.0), (70.0, 100.0), (100.0, 200.0)];
+    println!("\nError vs the silhouette point, binned by the right-camera eccentricity:\n");
+    println!("| eccentricity px | n | mean error mm | max error mm | mean centroid error px |");
+    println!("|---|---|---|---|---|");
+    for (lo, hi) in bins {
+        let sel: Vec<_> = rows
+            .iter()
+            .filter(|r| r.eccentricity_px >= lo && r.eccentricity_px < hi && r.silhouette_error_mm.is_some())
+            .collect();
+        if sel.is_empty() {
+            continue;
+        }
+        let errs: Vec<f64> = sel.iter().filter_map(|r| r.silhouette_error_mm).collect();
+        let cerr: Vec<f64> = sel.iter().filter_map(|r| r.centroid_error_px).collect();
+        println!(
+            "| {lo:.0}–{hi:.0} | {} | {:.1} | {:.1} | {:.2} |",
+            sel.len(),
+            errs.iter().sum::<f64>() / errs.len() as f64,
+            errs.iter().cloned().fold(0.0, f64::max),
+            cerr.iter().sum::<f64>() / cerr.len() as f64
+        );
+    }
+    plot(&rows);
+}
+
+/// Registers a system sans-serif font for the plot's text, if one is installed.
+fn register_font() -> bool {
+    for path in ["/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf", "/usr/share/fonts/TTF/DejaVuSans.ttf"] {
+        if let Ok(bytes) = std::fs::read(path) {
+            let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
+            if plotters::style::register_font("sans-serif", plotters::style::FontStyle::Normal, bytes).is_ok() {
+                return true;
+            }
+        }
+    }
+    false
+}
+
+/// Scatter of 3-D error against eccentricity (with text if a system font is found).
+fn plot(rows: &[Row]) {
+    use plotters::prelude::*;
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/vision");
+    std::fs::create_dir_all(&dir).expect("target/vision");
+    let path = dir.join("accuracy_vs_eccentricity.png");
+    let text = register_font();
+    let root = BitMapBackend::new(&path, (720, 460)).into_drawing_area();
+    root.fill(&WHITE).expect("fill");
+    let max_e = rows.iter().map(|r| r.eccentricity_px).fold(10.0, f64::max) * 1.05;
+    let max_err = rows.iter().filter_map(|r| r.silhouette_error_mm).fold(1.0, f64::max).max(10.0) * 1.1;
+    let mut builder = ChartBuilder::on(&root);
+    builder.margin(20).x_label_area_size(if text { 45 } else { 10 }).y_label_area_size(if text { 55 } else { 10 });
+    if text {
+        builder.caption("3-D error vs eccentricity (rendered stereo pairs)", ("sans-serif", 20));
+    }
+    let mut chart = builder.build_cartesian_2d(0.0..max_e, 0.0..max_err).expect("chart");
+    if text {
+        chart
+            .configure_mesh()
+            .x_desc("eccentricity in the right camera (px)")
+            .y_desc("error vs silhouette point (mm)")
+            .label_style(("sans-serif", 14))
+            .draw()
+            .expect("mesh");
+    } else {
+        chart.configure_mesh().x_labels(0).y_labels(0).draw().expect("mesh");
+    }
+    let series = [("target", RGBColor(200, 30, 30)), ("obstacle", RGBColor(30, 150, 40))];
+    for (label, colour) in series {
+        let s =
+            chart
+                .draw_series(rows.iter().filter(|r| r.label == label).filter_map(|r| {
+                    r.silhouette_error_mm.map(|e| Circle::new((r.eccentricity_px, e), 4, colour.filled()))
+                }))
+                .expect("points");
+        if text {
+            s.label(label).legend(move |(x, y)| Circle::new((x, y), 4, colour.filled()));
+        }
+    }
+    // the 1 cm requirement
+    let line = chart.draw_series(LineSeries::new([(0.0, 10.0), (max_e, 10.0)], BLUE.stroke_width(1))).expect("line");
+    if text {
+        line.label("10 mm").legend(|(x, y)| PathElement::new([(x - 8, y), (x + 8, y)], BLUE));
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperLeft)
+            .background_style(WHITE)
+            .border_style(BLACK)
+            .label_font(("sans-serif", 14))
+            .draw()
+            .expect("legend");
+    }
+    root.present().expect("png");
+    println!(
+        "\nplot: {} ({})",
+        path.display(),
+        if text { "with text" } else { "no font found: x = eccentricity px, y = error mm, blue line 10 mm" }
+    );
+}
+
+/// Debug drawing: for one fixated and one eccentric pair, the right camera's log-polar
+/// image beside its cleaned target and obstacle masks, and the Cartesian image with the
+/// back-projected centroids (target ✕ yellow, obstacle ✕ cyan) — target/vision/*.png.
+#[test]
+fn writes_debug_drawings_of_the_log_polar_stage() {
+    use cds_reach::vision::Camera;
+    let (intr, pairs) = common::load_pairs();
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/vision");
+    std::fs::create_dir_all(&dir).expect("target/vision");
+    for name in ["p10", "p13"] {
+        let pair = pairs.iter().find(|p| p.name == name).expect("pair");
+        let mut p = common::pipeline();
+        p.step(pair.left_view(), pair.right_view(), &pair.left_pose, &pair.right_pose, &intr);
+        let (rings, wedges) = (p.log_polar_map().rings() as u32, p.log_polar_map().wedges() as u32);
+        let (r, g, b) = p.log_polar_planes(Camera::Right);
+        let mut strip = image::RgbImage::new(3 * rings, wedges);
+        for k in 0..(rings * wedges) as usize {
+            let (x, y) = ((k as u32) % rings, (k as u32) / rings);
+            strip.put_pixel(x, y, image::Rgb([r[k], g[k], b[k]]));
+            let t = p.mask(Camera::Right, 0)[k] * 255;
+            let o = p.mask(Camera::Right, 1)[k] * 255;
+            strip.put_pixel(rings + x, y, image::Rgb([t, 0, 0]));
+            strip.put_pixel(2 * rings + x, y, image::Rgb([0, o, 0]));
+        }
+        strip.save(dir.join(format!("{name}_right_log_polar_and_masks.png"))).expect("save");
+        let mut cart = image::RgbImage::from_raw(320, 240, pair.right.clone()).expect("image");
+        for (est, colour) in p.result().classes.iter().zip([[255u8, 255, 0], [0, 255, 255]]) {
+            if let Some(blob) = est.right {
+                let (cx, cy) = (blob.centroid.x.round() as i64, blob.centroid.y.round() as i64);
+                for d in -6i64..=6 {
+                    for (x, y) in [(cx + d, cy + d), (cx + d, cy - d)] {
+                        if (0..320).contains(&x) && (0..240).contains(&y) {
+                            cart.put_pixel(x as u32, y as u32, image::Rgb(colour));
+                        }
+                    }
+                }
+            }
+        }
+        let path = dir.join(format!("{name}_right_centroids.png"));
+        cart.save(&path).expect("save");
+        assert!(std::fs::metadata(&path).is_ok_and(|m| m.len() > 1000));
+    }
+}
