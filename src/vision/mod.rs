@@ -20,6 +20,7 @@ pub mod error;
 pub mod image_view;
 pub mod log_polar;
 pub mod morphology;
+pub mod node_core;
 pub mod pipeline;
 pub mod triangulation;
 pub mod verification;
