@@ -86,6 +86,7 @@ fn fixated_target_is_triangulated_within_a_centimetre() {
     let mut truth: Option<Point3<f64>> = None;
     let start = Instant::now();
     let mut fresh_fixated = 0;
+    let mut statuses = std::collections::BTreeMap::<String, u32>::new();
     while start.elapsed() < Duration::from_secs(40) && fresh_fixated < 10 {
         let _ = head.publish(cmd.clone());
         if let Some(g) = gt_in.latest() {
@@ -94,6 +95,9 @@ fn fixated_target_is_triangulated_within_a_centimetre() {
         }
         objects_in.drain(|m, _| {
             let Some(target) = m.objects.iter().find(|o| o.label == "target") else { return };
+            *statuses
+                .entry(format!("{} fixated={}", target.status_text.split(':').next().unwrap_or(""), target.fixated))
+                .or_insert(0) += 1;
             if target.status == ObjectEstimate::STATUS_OK && target.fixated {
                 if let Some(gt) = truth {
                     let p = Point3::new(target.position.x, target.position.y, target.position.z);
@@ -111,6 +115,7 @@ fn fixated_target_is_triangulated_within_a_centimetre() {
         std::thread::sleep(Duration::from_millis(50));
     }
     let (err, est) = best.expect("no fixated, fresh target estimate");
+    eprintln!("target statuses: {statuses:?}");
     eprintln!(
         "fixated target: best error {:.2} mm over {fresh_fixated} estimates, after {:.1} s",
         err * 1e3,
