@@ -1,12 +1,13 @@
 //! `cds_reach demo`: the README's main job.
 //!
-//! Until the closed CDS loop lands, a scripted smoke run of the suite's real parts:
-//! `icub_sim` runs the default scene in its own process; this node looks at the target
-//! (gaze kinematics) and moves the palm above it (IK, minimum-jerk in joint space) by
-//! publishing joint commands; an rclpy listener (ROS 2 Jazzy, its own process) counts
-//! the joint states and camera images; everything is recorded into a rosbag2 bag; the
-//! last right-eye image is saved as PNG. The target position comes from the scene file,
-//! never from the simulator's ground truth (which is only recorded for the report).
+//! Until the closed CDS loop lands, a scripted run of the suite's real parts: `icub_sim`
+//! and `vision_segmentation` run as their own processes; this node points the gaze at
+//! the target (gaze kinematics) and moves the palm above it (IK, minimum-jerk in joint
+//! space); the vision node's estimates are printed beside the simulator's truth as they
+//! converge; an rclpy listener (ROS 2 Jazzy, its own process) counts joint states and
+//! images; everything is recorded into a rosbag2 bag; both eye images are saved with the
+//! detected blobs drawn, with their log-polar views. The scripted motion uses the scene
+//! file's target position; the simulator's truth is only printed and recorded.
 
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
@@ -22,7 +23,7 @@ use crate::bag::BagReader;
 use crate::kin::gaze::{GazeKinematics, HeadJoints};
 use crate::kin::joint_names as names;
 use crate::kin::{Icub, IkSettings, IkSolver};
-use crate::msgs::cds_reach_msgs::SimGroundTruth;
+use crate::msgs::cds_reach_msgs::{ObjectEstimates, SimGroundTruth};
 use crate::msgs::sensor_msgs::{Image, JointState};
 use crate::ros::{NodeShell, QosPreset};
 use crate::sim::Scene;
@@ -88,6 +89,78 @@ fn save_png(path: &Path, img: &Image) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// Height of the wine glass's volume centroid above its foot [m].
+const TARGET_CENTROID_Z: f64 = 0.076;
+
+fn print_estimates(t: f64, objects: &ObjectEstimates, truth: &SimGroundTruth) {
+    for o in &objects.objects {
+        let Some(i) = truth.object_names.iter().position(|n| *n == o.label) else { continue };
+        let g = truth.object_poses[i].position;
+        let gz = g.z + if o.label == "target" { TARGET_CENTROID_Z } else { 0.06 };
+        let p = o.position;
+        let err = ((p.x - g.x).powi(2) + (p.y - g.y).powi(2) + (p.z - gz).powi(2)).sqrt() * 1e3;
+        println!(
+            "{t:7.1} | {:8} | ({:6.3}, {:6.3}, {:6.3})        | ({:6.3}, {:6.3}, {:6.3}) | {:10} | {}",
+            o.label,
+            p.x,
+            p.y,
+            p.z,
+            g.x,
+            g.y,
+            gz,
+            if err.is_finite() { format!("{err:.1}") } else { "-".into() },
+            o.status_text
+        );
+    }
+}
+
+/// Saves the eye image with the detected blob centroids and its log-polar view (with the
+/// same centroids mapped into it).
+fn save_views(dir: &Path, side: &str, img: &Image, objects: Option<&ObjectEstimates>) -> anyhow::Result<()> {
+    let text = std::fs::read_to_string(crate::paths::config_dir().join("vision_pipeline.yaml"))?;
+    let config = crate::vision::pipeline::StereoPipelineConfig::from_yaml(&text).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let mut map = crate::vision::log_polar::LogPolarMap::new(img.width, img.height, &config.log_polar)
+        .map_err(|e| anyhow::anyhow!("{e}"))?;
+    let view =
+        crate::vision::image_view::ImageView::rgb8(&img.encoding, img.width, img.height, img.step as usize, &img.data)
+            .map_err(|e| anyhow::anyhow!("{e}"))?;
+    let mut lp = vec![0u8; map.len() * 3];
+    map.sample_rgb(&view, &mut lp);
+    let (rings, wedges) = (map.rings(), map.wedges());
+    let mut cart = img.clone();
+    for o in objects.map(|o| o.objects.as_slice()).unwrap_or(&[]) {
+        let c = if side == "left" { o.centroid_left } else { o.centroid_right };
+        if !c[0].is_finite() {
+            continue;
+        }
+        draw_cross(&mut cart.data, img.width as usize, img.height as usize, c[0], c[1], 6);
+        let (ring, wedge) = map.from_cartesian(c[0], c[1]);
+        draw_cross(&mut lp, rings, wedges, ring, wedge, 4);
+    }
+    save_png(&dir.join(format!("{side}_eye.png")), &cart)?;
+    let lp_img = Image { width: rings as u32, height: wedges as u32, step: 3 * rings as u32, data: lp, ..img.clone() };
+    save_png(&dir.join(format!("{side}_log_polar.png")), &lp_img)
+}
+
+/// A white cross with a black outline at (x, y) in an rgb8 buffer.
+fn draw_cross(rgb: &mut [u8], w: usize, h: usize, x: f64, y: f64, arm: i64) {
+    let (cx, cy) = (x.round() as i64, y.round() as i64);
+    let mut put = |px: i64, py: i64, v: u8| {
+        if (0..w as i64).contains(&px) && (0..h as i64).contains(&py) {
+            let i = 3 * (py as usize * w + px as usize);
+            rgb[i..i + 3].fill(v);
+        }
+    };
+    for (offsets, v) in [(&[-1i64, 1][..], 0u8), (&[0i64][..], 255u8)] {
+        for d in -arm..=arm {
+            for &o in offsets {
+                put(cx + d, cy + o, v);
+                put(cx + o, cy + d, v);
+            }
+        }
+    }
+}
+
 fn joint_command(names: &[&str], q: &[f64]) -> JointState {
     JointState { name: names.iter().map(|s| s.to_string()).collect(), position: q.to_vec(), ..Default::default() }
 }
@@ -115,12 +188,22 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
             .spawn()
             .context("start icub_sim")?,
     );
+    let vision_params = crate::paths::config_dir().join("vision_segmentation.yaml");
+    let _vision = Process(
+        Command::new(sibling_binary("vision_segmentation")?)
+            .args(["--ros-args", "--params-file"])
+            .arg(&vision_params)
+            .spawn()
+            .context("start vision_segmentation")?,
+    );
     let js_listener = spawn_listener("/icub/joint_states", "sensor_msgs/msg/JointState", listen_secs)?;
     let img_listener = spawn_listener("/icub/cam/right/image_raw", "sensor_msgs/msg/Image", listen_secs)?;
 
     let mut shell = NodeShell::start_with_args("cds_reach_demo", vec![], Vec::<String>::new())?;
     let mut js_in = shell.inbox::<JointState>("/icub/joint_states", QosPreset::SensorData)?;
     let mut img_in = shell.inbox::<Image>("/icub/cam/right/image_raw", QosPreset::SensorData)?;
+    let mut left_img_in = shell.inbox::<Image>("/icub/cam/left/image_raw", QosPreset::SensorData)?;
+    let mut objects_in = shell.inbox::<ObjectEstimates>("/vision/objects", QosPreset::Command)?;
     let mut gt_in = shell.inbox::<SimGroundTruth>("/icub/sim/ground_truth", QosPreset::Command)?;
     let head_pub = shell.publisher::<JointState>("/icub/head/command", QosPreset::Command)?;
     let torso_pub = shell.publisher::<JointState>("/icub/torso/command", QosPreset::Command)?;
@@ -129,7 +212,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
     let recorder_ctx = crate::ros::domain::context_from_env()?;
     let shutdown = shell.shutdown.clone();
     let rec_opts = RecordOptions {
-        regex: Some(regex::Regex::new("^/icub/")?),
+        regex: Some(regex::Regex::new("^/(icub|vision)/")?),
         duration: Some(Duration::from_secs_f64(args.duration + 3.0)),
         ..Default::default()
     };
@@ -163,12 +246,19 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
     let solver = IkSolver::new(icub.right_reach_chain()?, IkSettings::default());
     let goal = Point3::new(bowl.x, bowl.y + 0.02, bowl.z + 0.06);
     let q1 = *solver.solve(&goal, &q0, &q0).q();
+    // Over the obstacle, not through it: a via point 12 cm above the table's objects.
+    let via = Point3::new((goal.x + bowl.x) / 2.0, (goal.y + 0.22) / 2.0, scene.table.top_z() + 0.22);
+    let q_via = *solver.solve(&via, &q0, &q0).q();
     // The head rides on the torso: fixate for the torso the reach ends in.
     let look = gaze.fixate(&[q1[0], q1[1], q1[2]], &bowl, &head0, 1e-3);
 
     let start = Instant::now();
     let move_secs = (args.duration * 0.6).max(1.0);
     let mut last_img: Option<Image> = None;
+    let mut last_left: Option<Image> = None;
+    let mut last_objects: Option<ObjectEstimates> = None;
+    let mut last_print = Instant::now();
+    println!("  t [s] | object   | vision estimate (x, y, z) [m] | simulator truth [m]     | error [mm] | status");
     let mut last_gt: Option<SimGroundTruth> = None;
     let mut sent = 0u64;
     while start.elapsed().as_secs_f64() < args.duration && !shell.shutdown.requested() {
@@ -185,15 +275,31 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
                 h(head0.eyes_vergence, look.head.eyes_vergence),
             ],
         ));
-        let q: Vec<f64> = (0..10).map(|k| h(q0[k], q1[k])).collect();
+        // Arm: start → via (first half of the move) → goal (second half).
+        let phase = start.elapsed().as_secs_f64() / move_secs;
+        let (qa, qb, sa) =
+            if phase < 0.5 { (&q0, &q_via, min_jerk(2.0 * phase)) } else { (&q_via, &q1, min_jerk(2.0 * phase - 1.0)) };
+        let q: Vec<f64> = (0..10).map(|k| qa[k] + sa * (qb[k] - qa[k])).collect();
         let _ = torso_pub.publish(joint_command(&reach_names[..3], &q[..3]));
         let _ = arm_pub.publish(joint_command(&reach_names[3..], &q[3..]));
         sent += 1;
         if let Some(i) = img_in.latest() {
             last_img = Some(i);
         }
+        if let Some(i) = left_img_in.latest() {
+            last_left = Some(i);
+        }
         if let Some(g) = gt_in.latest() {
             last_gt = Some(g);
+        }
+        if let Some(o) = objects_in.latest() {
+            last_objects = Some(o);
+        }
+        if last_print.elapsed() > Duration::from_millis(700) {
+            last_print = Instant::now();
+            if let (Some(o), Some(g)) = (&last_objects, &last_gt) {
+                print_estimates(start.elapsed().as_secs_f64(), o, g);
+            }
         }
         js_in.drain(|_, _| {});
         std::thread::sleep(Duration::from_millis(10));
@@ -201,8 +307,10 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
     let meta = recorder.join().map_err(|_| anyhow::anyhow!("recorder thread panicked"))??;
     let got_js = listener_count(js_listener)?;
     let got_img = listener_count(img_listener)?;
-    if let Some(img) = &last_img {
-        save_png(&args.out.join("right_eye.png"), img)?;
+    for (img, name) in [(&last_left, "left"), (&last_img, "right")] {
+        if let Some(img) = img {
+            save_views(&args.out, name, img, last_objects.as_ref())?;
+        }
     }
     let palm_report = match &last_gt {
         Some(g) => {
@@ -226,7 +334,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
          commands sent: {sent} per part\n\
          rclpy (Jazzy) received: {got_js} joint states, {got_img} right-eye images\n\
          bag: {} ({} messages on {} topics)\n\
-         image: {}\n",
+         images: {}/{{left,right}}_eye.png, {{left,right}}_log_polar.png\n",
         scene.name,
         args.duration,
         look.retinal_error,
@@ -234,7 +342,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         bag_dir.display(),
         meta.message_count,
         meta.topics_with_message_count.len(),
-        args.out.join("right_eye.png").display(),
+        args.out.display(),
     );
     print!("{report}");
     print!("{}", BagReader::open(&bag_dir)?.info());
