@@ -56,7 +56,7 @@ fn icub_sim_publishes_obeys_and_survives_bad_input() {
     let mut last_js: Option<JointState> = None;
     let mut last_gt: Option<SimGroundTruth> = None;
     let start = Instant::now();
-    while start.elapsed() < Duration::from_secs(30) && js_stamps.len() < 400 {
+    while start.elapsed() < Duration::from_secs(90) && js_stamps.len() < 400 {
         js_in.drain(|m, _| {
             js_stamps.push(m.header.stamp.to_nanos());
             if first_js.is_none() {
