@@ -16,3 +16,14 @@ pub fn config_dir() -> PathBuf {
 pub fn venv_python() -> PathBuf {
     repo_root().join(".venv").join("bin").join("python")
 }
+
+/// `path` as given if it is absolute or exists from here, else under the repository root
+/// (so `config/…` works from any working directory).
+pub fn resolve(path: &str) -> PathBuf {
+    let p = PathBuf::from(path);
+    if p.is_absolute() || p.exists() {
+        p
+    } else {
+        repo_root().join(p)
+    }
+}

@@ -5,22 +5,13 @@
 
 mod common;
 
-use std::process::{Child, Command};
 use std::time::{Duration, Instant};
 
 use cds_reach::msgs::cds_reach_msgs::{Perturbation, SimGroundTruth};
 use cds_reach::msgs::geometry_msgs::Vector3;
 use cds_reach::msgs::sensor_msgs::{Image, JointState};
 use cds_reach::ros::{NodeShell, QosPreset};
-use common::Peer;
-
-struct Node(Child);
-impl Drop for Node {
-    fn drop(&mut self) {
-        let _ = self.0.kill();
-        let _ = self.0.wait();
-    }
-}
+use common::{NodeProcess, Peer};
 
 fn position(js: &JointState, joint: &str) -> f64 {
     js.name.iter().position(|n| n == joint).map(|i| js.position[i]).unwrap_or(f64::NAN)
@@ -29,13 +20,7 @@ fn position(js: &JointState, joint: &str) -> f64 {
 #[test]
 fn icub_sim_publishes_obeys_and_survives_bad_input() {
     let domain = 62;
-    let _sim = Node(
-        Command::new(env!("CARGO_BIN_EXE_icub_sim"))
-            .args(["--ros-args", "-p", "max_duration:=60.0"])
-            .env("ROS_DOMAIN_ID", domain.to_string())
-            .spawn()
-            .expect("start icub_sim"),
-    );
+    let _sim = NodeProcess::spawn(env!("CARGO_BIN_EXE_icub_sim"), &["--ros-args", "-p", "max_duration:=60.0"], domain);
     let images_py = Peer::spawn(
         domain,
         &["listen", "/icub/cam/right/image_raw", "sensor_msgs/msg/Image", "--qos", "sensor", "--duration", "8"],
@@ -132,12 +117,10 @@ fn icub_sim_publishes_obeys_and_survives_bad_input() {
 #[test]
 fn lock_step_waits_for_the_controller() {
     let domain = 63;
-    let _sim = Node(
-        Command::new(env!("CARGO_BIN_EXE_icub_sim"))
-            .args(["--ros-args", "-p", "lock_step:=true", "-p", "lock_step_timeout:=3.0", "-p", "cameras:=false"])
-            .env("ROS_DOMAIN_ID", domain.to_string())
-            .spawn()
-            .expect("start icub_sim"),
+    let _sim = NodeProcess::spawn(
+        env!("CARGO_BIN_EXE_icub_sim"),
+        &["--ros-args", "-p", "lock_step:=true", "-p", "lock_step_timeout:=3.0", "-p", "cameras:=false"],
+        domain,
     );
     let mut shell = NodeShell::start_on_domain(domain, "lock_step_test", vec![], Vec::<String>::new()).expect("node");
     let mut js_in = shell.inbox::<JointState>("/icub/joint_states", QosPreset::SensorData).expect("sub");

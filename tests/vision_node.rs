@@ -5,7 +5,6 @@
 
 mod common;
 
-use std::process::{Child, Command};
 use std::time::{Duration, Instant};
 
 use cds_reach::kin::gaze::{GazeKinematics, HeadJoints};
@@ -14,19 +13,8 @@ use cds_reach::msgs::cds_reach_msgs::{ObjectEstimate, ObjectEstimates, SimGround
 use cds_reach::msgs::sensor_msgs::JointState;
 use cds_reach::ros::{NodeShell, QosPreset};
 use cds_reach::sim::Scene;
+use common::NodeProcess;
 use nalgebra::Point3;
-
-struct Node(Child);
-impl Drop for Node {
-    fn drop(&mut self) {
-        let _ = self.0.kill();
-        let _ = self.0.wait();
-    }
-}
-
-fn spawn(bin: &str, args: &[&str], domain: u16) -> Node {
-    Node(Command::new(bin).args(args).env("ROS_DOMAIN_ID", domain.to_string()).spawn().expect("spawn node"))
-}
 
 /// Height of the wine glass's volume centroid above its foot [m] (foot, stem and bowl cylinders).
 const WINE_GLASS_CENTROID_Z: f64 = 0.076;
@@ -35,9 +23,9 @@ const WINE_GLASS_CENTROID_Z: f64 = 0.076;
 fn fixated_target_is_triangulated_within_a_centimetre() {
     let domain = 71;
     let repo = common::repo();
-    let mut sim = Some(spawn(env!("CARGO_BIN_EXE_icub_sim"), &[], domain));
+    let mut sim = Some(NodeProcess::spawn(env!("CARGO_BIN_EXE_icub_sim"), &[], domain));
     let params = repo.join("config/vision_segmentation.yaml");
-    let _vision = spawn(
+    let _vision = NodeProcess::spawn(
         env!("CARGO_BIN_EXE_vision_segmentation"),
         &["--ros-args", "--params-file", params.to_str().expect("utf8")],
         domain,

@@ -7,7 +7,6 @@
 //! real time and, with no controller, holds its posture. Parameters: `config/icub_sim.yaml`.
 
 use std::collections::BTreeSet;
-use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use cds_reach::kin::joint_names as names;
@@ -106,22 +105,13 @@ fn apply_command(sim: &mut IcubSim, part: &str, allowed: &[&str], cmd: &JointSta
     }
 }
 
-fn resolve(path: &str) -> PathBuf {
-    let p = PathBuf::from(path);
-    if p.is_absolute() || p.exists() {
-        p
-    } else {
-        cds_reach::paths::repo_root().join(p)
-    }
-}
-
 fn header(t_ns: i64, frame: &str) -> Header {
     Header::new(cds_reach::msgs::builtin_interfaces::Time::from_nanos(t_ns), frame)
 }
 
 fn run() -> anyhow::Result<()> {
     let mut shell = NodeShell::start("icub_sim", specs())?;
-    let scene = Scene::load(&resolve(&shell.param_string("scene")))?;
+    let scene = Scene::load(&cds_reach::paths::resolve(&shell.param_string("scene")))?;
     let config = SimConfig {
         timestep: shell.param_f64("timestep"),
         image_width: shell.param_i64("image_width").clamp(8, 4096) as u32,
@@ -129,7 +119,7 @@ fn run() -> anyhow::Result<()> {
         fovy_deg: shell.param_f64("fovy_deg"),
         renderer: shell.param_string("renderer").parse().map_err(anyhow::Error::msg)?,
     };
-    let mut sim = IcubSim::new(&resolve(&shell.param_string("urdf")), &scene, &config)?;
+    let mut sim = IcubSim::new(&cds_reach::paths::resolve(&shell.param_string("urdf")), &scene, &config)?;
     tracing::info!("scene {} loaded: {} objects", scene.name, scene.objects.len());
 
     let clock_pub = shell.publisher::<Clock>("/clock", QosPreset::Clock)?;

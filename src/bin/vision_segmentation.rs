@@ -8,7 +8,6 @@
 //! sizes and thresholds are `config/vision_pipeline.yaml`. With no images for
 //! `image_timeout` seconds it publishes every class as not seen, never a stale position.
 
-use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use cds_reach::kin::gaze::GazeKinematics;
@@ -45,18 +44,9 @@ fn specs() -> Vec<ParamSpec> {
     ]
 }
 
-fn resolve(path: &str) -> PathBuf {
-    let p = PathBuf::from(path);
-    if p.is_absolute() || p.exists() {
-        p
-    } else {
-        cds_reach::paths::repo_root().join(p)
-    }
-}
-
 /// The pipeline file with the classes' colours and sizes taken from the ROS parameters.
 fn pipeline_config(shell: &NodeShell) -> anyhow::Result<StereoPipelineConfig> {
-    let file = resolve(&shell.param_string("pipeline_config"));
+    let file = cds_reach::paths::resolve(&shell.param_string("pipeline_config"));
     let text = std::fs::read_to_string(&file).map_err(|e| anyhow::anyhow!("{}: {e}", file.display()))?;
     let mut config = StereoPipelineConfig::from_yaml(&text).map_err(|e| anyhow::anyhow!("{}: {e}", file.display()))?;
     for key in CLASS_KEYS {

@@ -86,3 +86,20 @@ impl Drop for Peer {
         let _ = self.child.wait();
     }
 }
+
+/// A node process of ours, killed when the test ends.
+pub struct NodeProcess(pub Child);
+
+impl NodeProcess {
+    /// Starts `bin` with `args` on `domain`.
+    pub fn spawn(bin: &str, args: &[&str], domain: u16) -> NodeProcess {
+        NodeProcess(Command::new(bin).args(args).env("ROS_DOMAIN_ID", domain.to_string()).spawn().expect("spawn node"))
+    }
+}
+
+impl Drop for NodeProcess {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
