@@ -4,5 +4,5 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 bash launch_scripts/setup.sh
-cargo build --release --locked --bin cds_reach 2>&1 | tail -n 2
+cargo build --release --locked --bins 2>&1 | tail -n 2
 exec ./target/release/cds_reach demo "$@"
