@@ -91,7 +91,7 @@ struct ObjectIds {
     qpos: usize,
 }
 
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Copy)]
 struct ScenePerturbation {
     object: usize,
     trigger_distance: f64,
@@ -278,7 +278,7 @@ impl IcubSim {
         if self.obstacle_contact() {
             self.obstacle_contact_steps += 1;
         }
-        if let Some(p) = self.perturbation.clone() {
+        if let Some(p) = self.perturbation {
             if !p.fired {
                 let palm = self.body_position(self.palm_body);
                 let obj = self.body_position(self.objects[p.object].body);
@@ -457,16 +457,7 @@ impl IcubSim {
     pub fn ground_truth(&self, header: Header) -> SimGroundTruth {
         let contacts = self.contacts();
         let target = self.objects.iter().find(|o| o.role == Role::Target);
-        let mut on_target = Vec::new();
-        for &(a, b) in &contacts {
-            if let Some(t) = target {
-                if a == t.body && self.robot_body[b] {
-                    on_target.push(grasp::hand_part(&self.body_names[b]));
-                } else if b == t.body && self.robot_body[a] {
-                    on_target.push(grasp::hand_part(&self.body_names[a]));
-                }
-            }
-        }
+        let on_target = self.parts_on_target();
         let upright = target
             .map(|t| {
                 let r = self.body_pose(t.body).rotation;
