@@ -3,10 +3,11 @@
 
 use std::hint::black_box;
 
-use cds_reach::cds::chain::{Cds3State, CdsChain, SlaveLevel};
-use cds_reach::cds::coupling::{Coupling, CouplingFn};
-use cds_reach::cds::dynamics::DynamicsModel;
-use cds_reach::cds::synthetic::{random_gmm, random_stable_dynamics};
+use cds_reach::data::synthetic::{random_gmm, random_stable_dynamics};
+use cds_reach::ds::cascade::{CdsChain, CdsState, SlaveLevel};
+use cds_reach::ds::coupling::{Coupling, CouplingFn};
+use cds_reach::ds::dynamics::DynamicsModel;
+use cds_reach::types::{Gains, HandOffset, PalmOffset, RetinalError};
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::{DVector, SVector};
 
@@ -20,8 +21,7 @@ fn chain() -> CdsChain {
     let level = |m, s, seed| SlaveLevel {
         coupling: coupling(m, s, seed),
         ds: ds(s, seed + 1),
-        alpha: 1.0,
-        beta: 1.0,
+        gains: Gains::default(),
         tolerance: 1e-9,
     };
     CdsChain::new(ds(2, 1), 1e-9, vec![level(2, 3, 10), level(3, 9, 20)]).expect("chain")
@@ -29,11 +29,11 @@ fn chain() -> CdsChain {
 
 fn cds_step(c: &mut Criterion) {
     let chain = chain();
-    let fixed = chain.to_fixed3::<2, 3, 9, 1, 1>().expect("fixed");
-    let start = Cds3State {
-        eye: SVector::from([30.0, -40.0]),
-        arm: SVector::from([0.1, -0.05, 0.2]),
-        hand: SVector::from_element(0.3),
+    let fixed = chain.to_eye_arm_hand::<1, 1>().expect("fixed");
+    let start = CdsState {
+        eye: RetinalError::new(SVector::from([30.0, -40.0])),
+        arm: PalmOffset::new(SVector::from([0.1, -0.05, 0.2])),
+        hand: HandOffset::new(SVector::from_element(0.3)),
     };
     c.bench_function("cds_step_3level_fixed", |b| {
         b.iter(|| {
@@ -45,9 +45,9 @@ fn cds_step(c: &mut Criterion) {
     let mut state = chain.zero_state();
     c.bench_function("cds_step_3level_dynamic", |b| {
         b.iter(|| {
-            state[0].copy_from_slice(start.eye.as_slice());
-            state[1].copy_from_slice(start.arm.as_slice());
-            state[2].copy_from_slice(start.hand.as_slice());
+            state[0].copy_from_slice(start.eye.px.as_slice());
+            state[1].copy_from_slice(start.arm.m.as_slice());
+            state[2].copy_from_slice(start.hand.rad.as_slice());
             black_box(chain.step(black_box(&mut state), 0.01))
         })
     });

@@ -4,8 +4,8 @@
 use std::hint::black_box;
 use std::process::Command;
 
-use cds_reach::cds::gmr::{FixedGmr, Gmr};
-use cds_reach::cds::synthetic::random_stable_dynamics;
+use cds_reach::data::synthetic::random_stable_dynamics;
+use cds_reach::ds::gmr::{FixedGmr, Gmr};
 use criterion::{criterion_group, Criterion};
 use nalgebra::SVector;
 

@@ -1,15 +1,15 @@
 //! IK timing: palm position over torso + right arm (10 DoF) with the rest posture, on
 //! reachable targets (FK of random configurations), from the rest posture.
-use cds_reach::kin::{Icub, IkSettings, IkSolver};
+use cds_reach::robot::{Icub, IkSettings, IkSolver, NamedChain};
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::{Point3, SVector};
 use rand::{Rng, SeedableRng};
 
 fn bench_ik(c: &mut Criterion) {
     let icub = Icub::load_default().expect("urdf/icub.urdf");
-    let chain = icub.chain("right_arm").expect("right_arm");
+    let chain = icub.chain(NamedChain::RightArm).expect("right_arm");
     let solver = IkSolver::new(icub.right_reach_chain().expect("chain"), IkSettings::default());
-    let rest = cds_reach::cli::kin::default_rest();
+    let rest = cds_reach::robot::rest_posture::default_rest();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(42);
     // workspace of the reaching task: random postures near the rest (±0.5 rad)
     let targets: Vec<Point3<f64>> = (0..64)

@@ -3,10 +3,10 @@
 
 use std::path::Path;
 
-use cds_reach::cds::lasa::load_lasa_shape;
-use cds_reach::cds::seds::SedsConfig;
-use cds_reach::cds::seds_objective::Objective;
-use cds_reach::cds::train::{train_dynamics, DsTrainConfig};
+use cds_reach::data::lasa::load_lasa_shape;
+use cds_reach::learn::seds::fit::SedsConfig;
+use cds_reach::learn::seds::objective::Objective;
+use cds_reach::learn::train::{train_dynamics, DsTrainConfig};
 use criterion::{criterion_group, criterion_main, Criterion};
 
 fn seds_train(c: &mut Criterion) {

@@ -6,8 +6,9 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use cds_reach::msgs::std_msgs::Header;
-use cds_reach::sim::{Eye, IcubSim, Scene, SimConfig};
+use cds_reach::nodes::icub_sim::adapter;
+use cds_reach::sim::{IcubSim, Scene, SimConfig};
+use cds_reach::types::Side;
 
 fn main() {
     if std::env::args().any(|a| a == "--list") {
@@ -35,15 +36,16 @@ fn main() {
     for i in 0..steps {
         sim.step();
         if i % cam_every == 0 {
-            for eye in [Eye::Left, Eye::Right] {
+            for eye in Side::BOTH {
                 let r = Instant::now();
-                let img = sim.render(eye, Header::default());
+                let camera = sim.intrinsics();
+                let img = adapter::image(&camera, eye, sim.render(eye), 0);
                 render_ns.push(r.elapsed().as_nanos() as f64);
                 std::hint::black_box(img);
             }
         }
         if i % 10 == 0 {
-            std::hint::black_box(sim.joint_state(Header::default()));
+            std::hint::black_box(adapter::joint_state(sim.joint_readings(), 0));
         }
     }
     let wall = t.elapsed().as_secs_f64();

@@ -5,19 +5,29 @@
 //! - [`msgs`]: serde mirrors of the ROS 2 messages (standard and `cds_reach_msgs`), `.msg` parser.
 //! - [`ros`]: the thin node shell: `--ros-args`, parameters, QoS presets, sim time, rosout, watchdog.
 //! - [`bag`]: rosbag2 (MCAP) recording, reading and playback.
-//! - [`cds`]: the coupled dynamical systems of seed 002: GMM/EM, GMR, SEDS, couplings, model files.
+//! - [`types`]: one type per concept: sides, the camera model, frames, typed DS states.
+//! - [`ds`]: online dynamical systems: GMR, dynamics, couplings, the Algorithm 1 cascade, roll-out.
+//! - [`learn`]: offline learning: EM, SEDS, training, cross-validation, scores.
+//! - [`data`]: demonstrations, LASA, model files.
+//! - [`plot`]: PNG plots.
+//! - [`nodes`]: each node's pure core, parameters and message adapters.
 //! - [`cli`]: the `cds_reach` user commands.
-//! - [`kin`]: iCub kinematics from `urdf/icub.urdf`: chains, FK, Jacobians, palm IK, gaze.
+//! - [`robot`]: the iCub from `urdf/icub.urdf`: names, chains, FK, Jacobians, solvers (palm IK, gaze).
 //! - [`sim`]: the MuJoCo iCub: scenes, model from the URDF, physics, ray-cast cameras, ground truth.
 //! - [`vision`]: log-polar stereo colour segmentation, blobs, retinal error, triangulation (seed 002 §3.4).
 //! - [`paths`]: where the checkout's config, models and venv are.
 
 pub mod bag;
-pub mod cds;
 pub mod cli;
-pub mod kin;
+pub mod data;
+pub mod ds;
+pub mod learn;
 pub mod msgs;
+pub mod nodes;
 pub mod paths;
+pub mod plot;
+pub mod robot;
 pub mod ros;
 pub mod sim;
+pub mod types;
 pub mod vision;

@@ -5,8 +5,8 @@
 use std::io::Write;
 use std::process::{Command, Stdio};
 
-use cds_reach::cds::gmm::Gmm;
-use cds_reach::cds::gmr::Gmr;
+use cds_reach::ds::gmm::Gmm;
+use cds_reach::ds::gmr::Gmr;
 use nalgebra::{DMatrix, DVector};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;

@@ -1,8 +1,8 @@
 //! Jacobians against finite differences, IK (reach, rest posture, limits, unreachable), gaze.
 
-use cds_reach::kin::gaze::{Fixation, GazeKinematics, HeadJoints};
-use cds_reach::kin::icub::REACH_DOF;
-use cds_reach::kin::{joint_names as names, Chain, FixedChain, Icub, IkOutcome, IkSettings, IkSolver};
+use cds_reach::robot::icub::REACH_DOF;
+use cds_reach::robot::solve::gaze::{Fixation, GazeKinematics, HeadJoints};
+use cds_reach::robot::{names, Chain, FixedChain, Icub, IkOutcome, IkSettings, IkSolver, NamedChain};
 use nalgebra::{Point3, SVector, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -12,14 +12,14 @@ fn random_q(chain: &Chain, rng: &mut ChaCha8Rng) -> Vec<f64> {
 }
 
 fn rest() -> SVector<f64, REACH_DOF> {
-    cds_reach::cli::kin::default_rest()
+    cds_reach::robot::rest_posture::default_rest()
 }
 
 #[test]
 fn geometric_jacobian_matches_finite_differences_on_every_named_chain() {
     let icub = Icub::load_default().unwrap();
     let mut rng = ChaCha8Rng::seed_from_u64(1);
-    for name in ["right_arm", "left_arm", "head", "right_eye", "left_eye"] {
+    for name in NamedChain::ALL {
         let chain = icub.chain(name).unwrap();
         for _ in 0..10 {
             let q = random_q(&chain, &mut rng);
@@ -56,7 +56,7 @@ fn jacobian_of_a_chain_with_mimic_joints_sums_the_coupled_columns() {
 #[test]
 fn fixed_size_chain_agrees_with_dynamic_chain() {
     let icub = Icub::load_default().unwrap();
-    let chain = icub.chain("right_arm").unwrap();
+    let chain = icub.chain(NamedChain::RightArm).unwrap();
     let fixed: FixedChain<10> = icub.right_reach_chain().unwrap();
     let mut rng = ChaCha8Rng::seed_from_u64(2);
     for _ in 0..20 {
@@ -73,7 +73,7 @@ fn fixed_size_chain_agrees_with_dynamic_chain() {
 #[test]
 fn ik_reaches_random_reachable_palm_positions_within_a_millimetre_and_the_limits() {
     let icub = Icub::load_default().unwrap();
-    let chain = icub.chain("right_arm").unwrap();
+    let chain = icub.chain(NamedChain::RightArm).unwrap();
     let solver = IkSolver::new(icub.right_reach_chain().unwrap(), IkSettings::default());
     let mut rng = ChaCha8Rng::seed_from_u64(3);
     let (mut reached, mut worst, n) = (0, 0.0f64, 100);
@@ -145,7 +145,8 @@ fn fixation_point_of_converged_eyes_lies_in_front_and_its_inverse_fixates_it() {
     assert!(gap < 1e-6, "symmetric eyes intersect, gap {gap}");
     assert!(point.x < -0.1, "fixation in front of the face (−x): {point}");
     assert!(point.y.abs() < 1e-6);
-    let (cr, cl) = gaze.cameras(&torso, &head);
+    let cameras = gaze.cameras(&torso, &head);
+    let (cr, cl) = (cameras.right, cameras.left);
     assert!(cr.translation.y > cl.translation.y, "right camera on the robot's right (+y)");
     // zero vergence: parallel axes
     assert!(matches!(gaze.fixation(&torso, &HeadJoints::default()), Fixation::AtInfinity { .. }));
@@ -160,7 +161,8 @@ fn fixation_point_of_converged_eyes_lies_in_front_and_its_inverse_fixates_it() {
         assert!(sol.fixated, "target {target}: retinal error {}", sol.retinal_error);
         let Fixation::Point { point, .. } = gaze.fixation(&torso, &sol.head) else { panic!("no fixation") };
         assert!((point - target).norm() < 5e-3, "fixation {point} vs target {target}");
-        let (r, l) = names::eye_pans(sol.head.eyes_version, sol.head.eyes_vergence);
+        let pan = names::eye_pans(sol.head.eyes_version, sol.head.eyes_vergence);
+        let (r, l) = (pan.right, pan.left);
         assert!(r.abs() <= 50f64.to_radians() + 1e-9 && l.abs() <= 50f64.to_radians() + 1e-9);
         assert!(sol.head.eyes_vergence > 0.0);
     }
@@ -168,9 +170,10 @@ fn fixation_point_of_converged_eyes_lies_in_front_and_its_inverse_fixates_it() {
 
 #[test]
 fn version_vergence_mapping_round_trips() {
-    let (r, l) = names::eye_pans(0.1, 0.3);
+    let pan = names::eye_pans(0.1, 0.3);
+    let (r, l) = (pan.right, pan.left);
     assert!((r - (-0.05)).abs() < 1e-15 && (l - 0.25).abs() < 1e-15);
-    let (v, g) = names::version_vergence(r, l);
+    let (v, g) = names::version_vergence(pan);
     assert!((v - 0.1).abs() < 1e-15 && (g - 0.3).abs() < 1e-15);
     let motor = names::hand_motor_from_joint(&[0.1; 9]);
     assert!((motor[0] - 0.3).abs() < 1e-15 && (motor[3] - 0.2).abs() < 1e-15);

@@ -8,7 +8,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
-use cds_reach::kin::{joint_names as names, Chain, Icub};
+use cds_reach::robot::{names, Chain, Icub, NamedChain};
 use nalgebra::{Matrix3, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -71,7 +71,7 @@ fn axis_mismatch(p_a: &Vector3<f64>, d_a: &Vector3<f64>, p_b: &Vector3<f64>, d_b
 fn palm_pose_matches_official_model_over_random_torso_arm_configurations() {
     let icub = Icub::load_default().expect("our URDF");
     for (chain_name, official_frame, seed) in
-        [("right_arm", "r_hand_dh_frame", 11u64), ("left_arm", "l_hand_dh_frame", 12)]
+        [(NamedChain::RightArm, "r_hand_dh_frame", 11u64), (NamedChain::LeftArm, "l_hand_dh_frame", 12)]
     {
         let chain = icub.chain(chain_name).unwrap();
         assert_eq!(chain.dof(), 10, "torso 3 + arm 7");
@@ -105,7 +105,7 @@ fn palm_pose_matches_official_model_over_random_torso_arm_configurations() {
 fn joint_axes_of_torso_arms_and_neck_match_official_model() {
     let icub = Icub::load_default().unwrap();
     let model = &icub.model;
-    let chains = ["right_arm", "left_arm", "right_eye"].map(|n| icub.chain(n).unwrap());
+    let chains = [NamedChain::RightArm, NamedChain::LeftArm, NamedChain::RightEye].map(|n| icub.chain(n).unwrap());
     let mut rng = ChaCha8Rng::seed_from_u64(5);
     let mut worst_angle = 0.0f64;
     let mut worst_dist = 0.0f64;
@@ -179,7 +179,7 @@ fn ikin_eye(q: &[f64; 8], left: bool) -> nalgebra::Isometry3<f64> {
 fn camera_frames_match_published_ikin_eye_chain() {
     let icub = Icub::load_default().unwrap();
     let mut worst_root = 0.0f64;
-    for (name, left) in [("right_eye", false), ("left_eye", true)] {
+    for (name, left) in [(NamedChain::RightEye, false), (NamedChain::LeftEye, true)] {
         let chain = icub.chain(name).unwrap();
         assert_eq!(chain.tip, if left { names::LEFT_CAMERA } else { names::RIGHT_CAMERA });
         for q in random_configs(&chain, 50, 99) {
@@ -226,7 +226,7 @@ fn ikin_eye_tail_inverse(q: &[f64; 8], left: bool) -> nalgebra::Isometry3<f64> {
 #[test]
 fn mujoco_loads_our_urdf_with_the_expected_joints_and_the_same_kinematics() {
     let icub = Icub::load_default().unwrap();
-    let chain = icub.chain("right_arm").unwrap();
+    let chain = icub.chain(NamedChain::RightArm).unwrap();
     let configs = random_configs(&chain, 20, 3);
     let reply = run_peer(
         "mujoco_check.py",
@@ -244,7 +244,7 @@ fn mujoco_loads_our_urdf_with_the_expected_joints_and_the_same_kinematics() {
     }
     assert_eq!(reply["equalities"].as_u64(), Some(names::RIGHT_HAND_MIMIC.len() as u64), "mimic -> equality");
     assert_eq!(reply["contacts_at_zero"].as_array().map(|c| c.len()), Some(0), "self-contacts at zero posture");
-    let eye = icub.chain("right_eye").unwrap();
+    let eye = icub.chain(NamedChain::RightEye).unwrap();
     for ((q, bodies), cams) in
         configs.iter().zip(reply["poses"].as_array().unwrap()).zip(reply["cameras"].as_array().unwrap())
     {

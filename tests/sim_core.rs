@@ -5,10 +5,11 @@
 
 use std::path::PathBuf;
 
-use cds_reach::kin::joint_names as names;
-use cds_reach::kin::{Icub, IkSettings, IkSolver};
-use cds_reach::msgs::std_msgs::Header;
-use cds_reach::sim::{Eye, IcubSim, Scene, SimConfig, SimError};
+use cds_reach::nodes::icub_sim::adapter;
+use cds_reach::robot::names;
+use cds_reach::robot::{Icub, IkSettings, IkSolver};
+use cds_reach::sim::{IcubSim, Scene, SimConfig, SimError};
+use cds_reach::types::Side;
 use nalgebra::{Point3, SVector, Vector3};
 
 fn repo() -> PathBuf {
@@ -22,7 +23,7 @@ fn sim(scene: &str) -> (IcubSim, Scene) {
 }
 
 fn position(s: &IcubSim, joint: &str) -> f64 {
-    let js = s.joint_state(Header::default());
+    let js = adapter::joint_state(s.joint_readings(), 0);
     js.name.iter().position(|n| n == joint).map(|i| js.position[i]).expect("joint")
 }
 
@@ -39,7 +40,7 @@ fn holds_posture_without_a_controller() {
     let target = s.object_pose("target").expect("target").translation.vector;
     let spec = scene.object("target").expect("target");
     assert!((target.x - spec.xy[0]).abs() < 0.005 && (target.y - spec.xy[1]).abs() < 0.005, "target moved: {target}");
-    assert!(s.ground_truth(Header::default()).target_upright);
+    assert!(s.ground_truth().target_upright);
 }
 
 #[test]
@@ -72,8 +73,9 @@ fn cameras_see_the_objects_where_the_kinematics_put_them() {
     let (mut s, _) = sim("default.yaml");
     s.step();
     let k = s.intrinsics();
-    for eye in [Eye::Left, Eye::Right] {
-        let img = s.render(eye, Header::default());
+    for eye in Side::BOTH {
+        let camera = s.intrinsics();
+        let img = adapter::image(&camera, eye, s.render(eye), 0);
         assert_eq!((img.width, img.height, img.step, img.encoding.as_str()), (320, 240, 960, "rgb8"));
         assert_eq!(img.data.len(), 320 * 240 * 3);
         // Project the target's bowl centre with the camera pose and look at that pixel.
@@ -107,7 +109,7 @@ fn perturbations_by_request_and_by_trigger() {
     let after = s.object_pose("target").expect("target").translation.vector;
     assert!((after - before - Vector3::new(0.0, -0.04, 0.0)).norm() < 1e-9);
     assert!(matches!(s.perturb("teapot", Vector3::zeros()), Err(SimError::UnknownObject { .. })));
-    assert_eq!(s.ground_truth(Header::default()).perturbations, 1);
+    assert_eq!(s.ground_truth().perturbations, 1);
 
     // The scene's trigger: drive the palm towards the target (IK) and it jumps once,
     // at a palm distance within the scene's [0.09, 0.15] m.
@@ -134,7 +136,7 @@ fn perturbations_by_request_and_by_trigger() {
             break;
         }
     }
-    let gt = s.ground_truth(Header::default());
+    let gt = s.ground_truth();
     assert!(moved, "no jump; palm ended at {}", s.palm_pose().translation.vector);
     assert_eq!(gt.perturbations, 1);
     assert!((0.085..=0.155).contains(&palm_at_jump), "jumped at palm distance {palm_at_jump}");

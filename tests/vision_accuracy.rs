@@ -217,7 +217,7 @@ fn plot(rows: &[Row]) {
 /// back-projected centroids (target ✕ yellow, obstacle ✕ cyan) — target/vision/*.png.
 #[test]
 fn writes_debug_drawings_of_the_log_polar_stage() {
-    use cds_reach::vision::Camera;
+    use cds_reach::types::Side;
     let (intr, pairs) = common::load_pairs();
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("target/vision");
     std::fs::create_dir_all(&dir).expect("target/vision");
@@ -226,13 +226,13 @@ fn writes_debug_drawings_of_the_log_polar_stage() {
         let mut p = common::pipeline();
         p.step(pair.left_view(), pair.right_view(), &pair.left_pose, &pair.right_pose, &intr);
         let (rings, wedges) = (p.log_polar_map().rings() as u32, p.log_polar_map().wedges() as u32);
-        let (r, g, b) = p.log_polar_planes(Camera::Right);
+        let (r, g, b) = p.log_polar_planes(Side::Right);
         let mut strip = image::RgbImage::new(3 * rings, wedges);
         for k in 0..(rings * wedges) as usize {
             let (x, y) = ((k as u32) % rings, (k as u32) / rings);
             strip.put_pixel(x, y, image::Rgb([r[k], g[k], b[k]]));
-            let t = p.mask(Camera::Right, 0)[k] * 255;
-            let o = p.mask(Camera::Right, 1)[k] * 255;
+            let t = p.mask(Side::Right, 0)[k] * 255;
+            let o = p.mask(Side::Right, 1)[k] * 255;
             strip.put_pixel(rings + x, y, image::Rgb([t, 0, 0]));
             strip.put_pixel(2 * rings + x, y, image::Rgb([0, o, 0]));
         }

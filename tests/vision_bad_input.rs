@@ -5,9 +5,10 @@
 #[path = "common_vision/mod.rs"]
 mod common;
 
+use cds_reach::types::Side;
 use cds_reach::vision::error::ImageError;
 use cds_reach::vision::error::TriangulationError;
-use cds_reach::vision::{Camera, ImageView, ObjectStatus, PositionEstimate, StereoResult};
+use cds_reach::vision::{ImageView, ObjectStatus, PositionEstimate, StereoResult};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
 
@@ -64,7 +65,7 @@ fn wrong_encoding_size_step_and_truncation_are_bad_images_holding_the_last_posit
             assert_consistent(r);
             assert!(r.left_image.as_ref().is_err_and(is_expected), "case {k}: {:?}", r.left_image);
             for (c, agreed) in r.classes.iter().zip(&agreed) {
-                assert!(matches!(c.status, ObjectStatus::BadImage { camera: Camera::Left, .. }), "{}", c.status);
+                assert!(matches!(c.status, ObjectStatus::BadImage { camera: Side::Left, .. }), "{}", c.status);
                 assert_eq!(c.status.code(), 6);
                 assert!(c.status.to_string().starts_with("bad left image"), "{}", c.status);
                 match c.position {
@@ -86,7 +87,7 @@ fn wrong_encoding_size_step_and_truncation_are_bad_images_holding_the_last_posit
             &pair.right_pose,
             intr,
         );
-        assert!(r.classes.iter().all(|c| matches!(c.status, ObjectStatus::BadImage { camera: Camera::Right, .. })));
+        assert!(r.classes.iter().all(|c| matches!(c.status, ObjectStatus::BadImage { camera: Side::Right, .. })));
         assert!(r.classes.iter().all(|c| c.retinal_error_px.is_none()));
         assert_consistent(r);
         // and a good frame afterwards is fresh again
@@ -137,7 +138,7 @@ fn no_blob_in_one_camera_is_seen_one_camera_only() {
         let r = p.step(g, pair.right_view(), &pair.left_pose, &pair.right_pose, intr);
         assert_consistent(r);
         for c in &r.classes {
-            assert_eq!(c.status, ObjectStatus::SeenOneCamera(Camera::Right));
+            assert_eq!(c.status, ObjectStatus::SeenOneCamera(Side::Right));
             assert_eq!(c.status.code(), 2);
             assert!(c.retinal_error_px.is_some());
         }
@@ -145,7 +146,7 @@ fn no_blob_in_one_camera_is_seen_one_camera_only() {
         assert!(r
             .classes
             .iter()
-            .all(|c| c.status == ObjectStatus::SeenOneCamera(Camera::Left) && c.retinal_error_px.is_none()));
+            .all(|c| c.status == ObjectStatus::SeenOneCamera(Side::Left) && c.retinal_error_px.is_none()));
         assert_consistent(r);
     });
 }

@@ -7,10 +7,10 @@ mod common;
 
 use std::time::{Duration, Instant};
 
-use cds_reach::kin::gaze::{GazeKinematics, HeadJoints};
-use cds_reach::kin::Icub;
 use cds_reach::msgs::cds_reach_msgs::{ObjectEstimate, ObjectEstimates, SimGroundTruth};
 use cds_reach::msgs::sensor_msgs::JointState;
+use cds_reach::robot::solve::gaze::{GazeKinematics, HeadJoints};
+use cds_reach::robot::Icub;
 use cds_reach::ros::{NodeShell, QosPreset};
 use cds_reach::sim::Scene;
 use common::NodeProcess;

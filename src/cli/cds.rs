@@ -9,21 +9,21 @@ use anyhow::{bail, Context};
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 
-use crate::cds::coupling::CouplingFn;
-use crate::cds::cv::{folds, grid_search};
-use crate::cds::demo_csv::read_demo_files;
-use crate::cds::demos::{Demo, DemoSet};
-use crate::cds::em::{fit_em, EmConfig};
-use crate::cds::evaluate::score_reproduction;
-use crate::cds::model_file::{
-    dynamics_state, load_dynamics, load_model, CouplingSpec, CvScore, GmmData, LoadedModel, ModelFile, ModelKind,
-    StateDefinition, StatePart, TrainingMetadata, FORMAT, VERSION,
+use crate::data::demo_csv::read_demo_files;
+use crate::data::demos::{Demo, DemoSet};
+use crate::data::model_file::{
+    dynamics_state, load_dynamics, load_model, CouplingSpec, CvScore, FitObjective, GmmData, LoadedModel, ModelFile,
+    ModelKind, StateDefinition, StatePart, TrainingMetadata, FORMAT, VERSION,
 };
-use crate::cds::plot::{plot_regression, plot_streamlines, RegressionSource};
-use crate::cds::seds::SedsConfig;
-use crate::cds::seds_objective::Objective;
-use crate::cds::simulate::{simulate, SimConfig};
-use crate::cds::train::{coupling_data, train_dynamics, DsTrainConfig};
+use crate::ds::coupling::CouplingFn;
+use crate::ds::rollout::{rollout, RolloutConfig};
+use crate::learn::cv::{coupling_grid_search, folds, grid_search, CouplingData};
+use crate::learn::evaluate::score_reproduction;
+use crate::learn::gmm::em::{fit_em, EmConfig};
+use crate::learn::seds::fit::SedsConfig;
+use crate::learn::seds::objective::Objective;
+use crate::learn::train::{coupling_data, train_dynamics, DsTrainConfig};
+use crate::plot::dynamics::{plot_regression, plot_streamlines, RegressionSource};
 
 const TOOL: &str = concat!("cds_reach ", env!("CARGO_PKG_VERSION"));
 
@@ -190,7 +190,7 @@ pub fn run_train(cmd: &TrainCmd) -> anyhow::Result<()> {
 /// Runs `ds …`.
 pub fn run_ds(cmd: &DsCmd) -> anyhow::Result<()> {
     match cmd {
-        DsCmd::Simulate(a) => ds_simulate(a),
+        DsCmd::Simulate(a) => ds_rollout(a),
         DsCmd::Eval(a) => ds_eval(a),
         DsCmd::Plot(a) => ds_plot(a),
     }
@@ -226,7 +226,7 @@ fn train_ds(a: &TrainDsArgs) -> anyhow::Result<()> {
         pb.finish_and_clear();
         let best = cv_scores.first().context("empty cross-validation grid")?;
         cfg.seds.k = best.k;
-        cfg.seds.objective = best.objective.parse().map_err(anyhow::Error::msg)?;
+        cfg.seds.objective = best.objective.seds().context("SEDS cross-validation returned a non-SEDS score")?;
     }
     let pb = progress(1, "training");
     let t = train_dynamics(&demos, &cfg)?;
@@ -247,7 +247,7 @@ fn train_ds(a: &TrainDsArgs) -> anyhow::Result<()> {
             n_demos: demos.demos.len(),
             n_points: t.n_train_points,
             k: cfg.seds.k,
-            objective: cfg.seds.objective.to_string(),
+            objective: cfg.seds.objective.into(),
             cv_scores: cv_scores.clone(),
             stability_margin: Some(t.model.margin().0),
             train_seconds: t.seconds,
@@ -324,25 +324,11 @@ fn train_coupling_cmd(a: &TrainCouplingArgs) -> anyhow::Result<()> {
     let mut k = a.k;
     let mut cv_scores = Vec::new();
     if a.cv {
-        let fs = folds(all.demos.len(), a.folds);
-        if fs.len() < 2 {
-            bail!("cross-validation needs at least two demonstrations in {}", all.source);
-        }
-        let pb = progress((a.cv_k.len() * fs.len()) as u64, "cross-validation");
-        for &kk in &a.cv_k {
-            let mut total = 0.0;
-            for held in &fs {
-                let tr: Vec<usize> = (0..all.demos.len()).filter(|i| !held.contains(i)).collect();
-                let train = coupling_data(&master.subset(&tr), &slave.subset(&tr), &a.psi, a.stride)?;
-                let test = coupling_data(&master.subset(held), &slave.subset(held), &a.psi, a.stride)?;
-                let fit = fit_em(&train, &em(kk))?;
-                total += fit.gmm.log_likelihood(&test)? / test.ncols() as f64;
-                pb.inc(1);
-            }
-            cv_scores.push(CvScore { k: kk, objective: "em_heldout_nll".into(), score: -total / fs.len() as f64 });
-        }
+        let pairs = CouplingData { master: &master, slave: &slave, psi: a.psi, stride: a.stride };
+        let n_folds = folds(all.demos.len(), a.folds).len();
+        let pb = progress((a.cv_k.len() * n_folds) as u64, "cross-validation");
+        cv_scores = coupling_grid_search(&pairs, &a.cv_k, a.folds, &em(a.k), || pb.inc(1))?;
         pb.finish_and_clear();
-        cv_scores.sort_by(|x, y| x.score.total_cmp(&y.score));
         k = cv_scores.first().context("empty grid")?.k;
     }
     let data = coupling_data(&master, &slave, &a.psi, a.stride)?;
@@ -362,7 +348,7 @@ fn train_coupling_cmd(a: &TrainCouplingArgs) -> anyhow::Result<()> {
             },
         },
         attractor: None,
-        coupling: Some(CouplingSpec { psi: a.psi.to_string(), master_dim: master.dim }),
+        coupling: Some(CouplingSpec { psi: a.psi, master_dim: master.dim }),
         gmm: GmmData::from_gmm(&fit.gmm),
         training: TrainingMetadata {
             data_hash: all.data_hash(),
@@ -370,7 +356,7 @@ fn train_coupling_cmd(a: &TrainCouplingArgs) -> anyhow::Result<()> {
             n_demos: all.demos.len(),
             n_points: data.ncols(),
             k,
-            objective: "em".into(),
+            objective: FitObjective::Em,
             cv_scores: cv_scores.clone(),
             stability_margin: None,
             train_seconds: start.elapsed().as_secs_f64(),
@@ -410,19 +396,19 @@ fn create(path: &Path) -> anyhow::Result<std::io::BufWriter<std::fs::File>> {
     ))
 }
 
-fn ds_simulate(a: &SimulateArgs) -> anyhow::Result<()> {
+fn ds_rollout(a: &SimulateArgs) -> anyhow::Result<()> {
     let (_, model) = load_dynamics(&a.model)?;
     let d = model.dim();
     let mut out = create(&a.out)?;
     let header: Vec<String> = (1..=d).map(|i| format!("x{i}")).chain((1..=d).map(|i| format!("v{i}"))).collect();
     writeln!(out, "start,t,{}", header.join(","))?;
-    let cfg = SimConfig { dt: a.dt, max_steps: a.max_steps, tolerance: a.tolerance };
+    let cfg = RolloutConfig { dt: a.dt, max_steps: a.max_steps, tolerance: a.tolerance };
     for (si, s) in a.starts.iter().enumerate() {
         let start = parse_vector(s, "--start")?;
         if start.len() != d {
             bail!("--start '{s}' has {} values, the model {} has dimension {d}", start.len(), a.model.display());
         }
-        let tr = simulate(&model, &start, &cfg)?;
+        let tr = rollout(&model, &start, &cfg)?;
         for i in 0..tr.len() {
             let row: Vec<String> =
                 tr.x[i * d..(i + 1) * d].iter().chain(&tr.v[i * d..(i + 1) * d]).map(|v| format!("{v}")).collect();

@@ -20,11 +20,11 @@ use nalgebra::{Point3, SVector};
 
 use crate::bag::record::{record, RecordOptions};
 use crate::bag::BagReader;
-use crate::kin::gaze::{GazeKinematics, HeadJoints};
-use crate::kin::joint_names as names;
-use crate::kin::{Icub, IkSettings, IkSolver};
 use crate::msgs::cds_reach_msgs::{ObjectEstimates, SimGroundTruth};
 use crate::msgs::sensor_msgs::{Image, JointState};
+use crate::robot::names;
+use crate::robot::solve::gaze::{GazeKinematics, HeadJoints};
+use crate::robot::{Icub, IkSettings, IkSolver};
 use crate::ros::{NodeShell, QosPreset};
 use crate::sim::Scene;
 

@@ -13,9 +13,10 @@ use anyhow::{bail, Context};
 use nalgebra::{Isometry3, Point3, SVector};
 use serde::Serialize;
 
-use crate::kin::error::{ensure_finite, KinError};
-use crate::kin::icub::{Icub, REACH_DOF};
-use crate::kin::{Chain, IkOutcome, IkSettings, IkSolver};
+use crate::robot::error::{ensure_finite, KinError};
+use crate::robot::icub::Icub;
+use crate::robot::rest_posture::default_rest;
+use crate::robot::{Chain, IkOutcome, IkSettings, IkSolver, NamedChain};
 
 /// `kin` arguments.
 #[derive(Debug, clap::Parser)]
@@ -90,12 +91,6 @@ impl PoseJson {
     }
 }
 
-/// The iCub home posture of the right arm with an upright torso (radians): a natural rest.
-pub fn default_rest() -> SVector<f64, REACH_DOF> {
-    let deg = std::f64::consts::PI / 180.0;
-    SVector::<f64, REACH_DOF>::from([0.0, 0.0, 0.0, -30.0 * deg, 30.0 * deg, 0.0, 45.0 * deg, 0.0, 0.0, 0.0])
-}
-
 /// Parses a configuration for `chain`: comma-separated values in chain order, or a JSON
 /// object by joint name (joints not named keep `defaults`). Unknown names and NaN are errors.
 pub fn parse_configuration(text: &str, chain: &Chain, defaults: &[f64]) -> Result<Vec<f64>, KinError> {
@@ -154,7 +149,7 @@ fn by_name(chain: &Chain, q: &[f64]) -> BTreeMap<String, f64> {
 /// `kin fk`: prints the tip pose and the joints used.
 pub fn run_fk(urdf: &Option<PathBuf>, args: &FkArgs) -> anyhow::Result<String> {
     let icub = load(urdf)?;
-    let chain = icub.chain(&args.chain)?;
+    let chain = icub.chain(args.chain.parse::<NamedChain>()?)?;
     let q = parse_configuration(&args.q, &chain, &vec![0.0; chain.dof()])?;
     let pose = chain.fk(&q)?;
     #[derive(Serialize)]
@@ -174,7 +169,7 @@ pub fn run_fk(urdf: &Option<PathBuf>, args: &FkArgs) -> anyhow::Result<String> {
 /// `kin ik`: prints the outcome (reached / unreachable with the nearest point) and joints.
 pub fn run_ik(urdf: &Option<PathBuf>, args: &IkArgs) -> anyhow::Result<String> {
     let icub = load(urdf)?;
-    let chain = icub.chain("right_arm")?;
+    let chain = icub.chain(NamedChain::RightArm)?;
     let target_values = parse_numbers(&args.target, "--target")?;
     if target_values.len() != 3 {
         bail!("--target takes x,y,z (3 values), got {}", target_values.len());

@@ -1,5 +1,5 @@
 //! The thin ROS 2 shell every node shares: `--ros-args`, parameters, QoS presets,
-//! sim time, rosout logging, shutdown and watchdogs. Node cores never see it.
+//! sim time, rosout logging, shutdown, and the spin loop. Node cores never see it.
 
 pub mod domain;
 pub mod inbox;
@@ -11,11 +11,10 @@ pub mod ros_args;
 pub mod rosout_layer;
 pub mod shell;
 pub mod shutdown;
-pub mod watchdog;
+pub mod spin;
 
 pub use inbox::Inbox;
 pub use params::{ParamSpec, ParamType};
 pub use qos::QosPreset;
 pub use ros_args::RosArgs;
 pub use shell::{NodeShell, ShellError};
-pub use watchdog::Watchdog;

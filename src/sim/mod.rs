@@ -14,4 +14,4 @@ pub mod sim_core;
 
 pub use error::SimError;
 pub use scene::Scene;
-pub use sim_core::{Eye, IcubSim, RendererKind, SimConfig};
+pub use sim_core::{BodyContact, GroundTruth, IcubSim, JointReadings, RendererKind, SimConfig};

@@ -8,7 +8,7 @@ use mujoco_rs::prelude::*;
 
 use super::error::SimError;
 use super::scene::{Role, Scene, SceneObject, Shape};
-use crate::kin::joint_names as names;
+use crate::robot::names;
 
 /// Position-servo gains of one joint: kp [N·m/rad], kv [N·m·s/rad].
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -8,17 +8,17 @@ use mujoco_rs::wrappers::mj_model::traits::ModelType;
 use mujoco_rs::wrappers::mj_visualization::MjvCamera;
 
 use super::error::SimError;
-use super::raycast_camera::PinholeIntrinsics;
+use crate::types::PinholeCamera;
 
 /// One offscreen OpenGL renderer for a fixed model camera.
 pub struct OpenGlCamera {
-    pub intrinsics: PinholeIntrinsics,
+    pub intrinsics: PinholeCamera,
     renderer: MjRenderer,
     rgb: Vec<u8>,
 }
 
 impl OpenGlCamera {
-    pub fn new(model: &MjModel, intrinsics: PinholeIntrinsics) -> Result<Self, SimError> {
+    pub fn new(model: &MjModel, intrinsics: PinholeCamera) -> Result<Self, SimError> {
         let renderer = MjRenderer::builder()
             .width(intrinsics.width)
             .height(intrinsics.height)
@@ -26,6 +26,17 @@ impl OpenGlCamera {
             .map_err(|e| SimError::Model(format!("OpenGL renderer: {e}")))?;
         let n = (intrinsics.width * intrinsics.height * 3) as usize;
         Ok(OpenGlCamera { intrinsics, renderer, rgb: vec![0; n] })
+    }
+
+    /// The last frame (rgb8; black after a failure).
+    pub fn frame(&self) -> &[u8] {
+        &self.rgb
+    }
+
+    /// A black frame (after a renderer failure).
+    pub fn black_frame(&mut self) -> &[u8] {
+        self.rgb.fill(0);
+        &self.rgb
     }
 
     /// Renders model camera `cam_id`; on a GL failure the frame is black and the error returned.

@@ -18,48 +18,11 @@ use nalgebra::{Matrix3, Vector3};
 
 use super::primitive_raycast::{intersect, screen_bound, BOX, CAPSULE, CYLINDER, ELLIPSOID, PLANE, SPHERE};
 
-use crate::msgs::sensor_msgs::{CameraInfo, Image};
-use crate::msgs::std_msgs::Header;
-
-/// Intrinsics of an ideal pinhole camera.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PinholeIntrinsics {
-    pub width: u32,
-    pub height: u32,
-    pub fx: f64,
-    pub fy: f64,
-    pub cx: f64,
-    pub cy: f64,
-}
-
-impl PinholeIntrinsics {
-    /// The intrinsics of a MuJoCo camera of vertical field of view `fovy_deg`.
-    pub fn from_fovy(width: u32, height: u32, fovy_deg: f64) -> Self {
-        let fy = (height as f64 / 2.0) / (fovy_deg.to_radians() / 2.0).tan();
-        PinholeIntrinsics { width, height, fx: fy, fy, cx: (width as f64 - 1.0) / 2.0, cy: (height as f64 - 1.0) / 2.0 }
-    }
-
-    /// `sensor_msgs/CameraInfo` of this camera (no distortion).
-    pub fn camera_info(&self, header: Header) -> CameraInfo {
-        CameraInfo {
-            header,
-            height: self.height,
-            width: self.width,
-            distortion_model: "plumb_bob".into(),
-            d: vec![0.0; 5],
-            k: [self.fx, 0.0, self.cx, 0.0, self.fy, self.cy, 0.0, 0.0, 1.0],
-            r: [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
-            p: [self.fx, 0.0, self.cx, 0.0, 0.0, self.fy, self.cy, 0.0, 0.0, 0.0, 1.0, 0.0],
-            binning_x: 0,
-            binning_y: 0,
-            roi: Default::default(),
-        }
-    }
-}
+use crate::types::PinholeCamera;
 
 /// A ray-cast camera with its buffers (no allocation per frame).
 pub struct RaycastCamera {
-    pub intrinsics: PinholeIntrinsics,
+    pub intrinsics: PinholeCamera,
     /// Unit ray directions in the MuJoCo camera frame (x right, y up, looking along −z).
     rays_camera: Vec<Vector3<f64>>,
     rays_world: Vec<Vector3<f64>>,
@@ -74,7 +37,7 @@ const BACKGROUND: [f64; 3] = [0.62, 0.70, 0.80];
 
 impl RaycastCamera {
     /// A camera that sees the geom groups flagged in `geom_mask`.
-    pub fn new(intrinsics: PinholeIntrinsics, geom_mask: [u8; 6]) -> Self {
+    pub fn new(intrinsics: PinholeCamera, geom_mask: [u8; 6]) -> Self {
         let (w, h) = (intrinsics.width as usize, intrinsics.height as usize);
         let mut rays_camera = Vec::with_capacity(w * h);
         for v in 0..h {
@@ -180,24 +143,6 @@ impl RaycastCamera {
         };
         let same = geoms.iter().zip(&self.hit).filter(|(m, ours)| m.map_or(-1, |g| g as i32) == **ours).count();
         same as f64 / self.hit.len().max(1) as f64
-    }
-
-    /// The last rendered frame as a ROS image.
-    pub fn image(&self, header: Header) -> Image {
-        rgb8_image(&self.intrinsics, &self.rgb, header)
-    }
-}
-
-/// An rgb8 `sensor_msgs/Image` of a camera's frame.
-pub fn rgb8_image(intrinsics: &PinholeIntrinsics, rgb: &[u8], header: Header) -> Image {
-    Image {
-        header,
-        height: intrinsics.height,
-        width: intrinsics.width,
-        encoding: "rgb8".into(),
-        is_bigendian: 0,
-        step: intrinsics.width * 3,
-        data: rgb.to_vec(),
     }
 }
 

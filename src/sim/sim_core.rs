@@ -12,13 +12,11 @@ use rand::{Rng, SeedableRng};
 use super::error::SimError;
 use super::grasp::{self, HandPart};
 use super::model_builder::{self, SCENE_GROUP};
-use super::raycast_camera::{PinholeIntrinsics, RaycastCamera};
+use super::raycast_camera::RaycastCamera;
 use super::scene::{Role, Scene};
-use crate::kin::joint_names as names;
-use crate::msgs::cds_reach_msgs::SimGroundTruth;
-use crate::msgs::geometry_msgs::Pose;
-use crate::msgs::sensor_msgs::JointState;
-use crate::msgs::std_msgs::Header;
+use crate::robot::names;
+use crate::types::PinholeCamera;
+use crate::types::{Side, Stereo};
 
 /// How camera images are made.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -68,10 +66,35 @@ enum CameraBackend {
     OpenGl(super::opengl_camera::OpenGlCamera),
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Eye {
-    Left,
-    Right,
+/// Positions, velocities and efforts of the actuated joints, by name, plus the head
+/// port's virtual `eyes_version` / `eyes_vergence` joints.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct JointReadings {
+    pub names: Vec<&'static str>,
+    pub position: Vec<f64>,
+    pub velocity: Vec<f64>,
+    pub effort: Vec<f64>,
+}
+
+/// A contact between two bodies, by name.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct BodyContact {
+    pub a: String,
+    pub b: String,
+}
+
+/// Everything the simulator knows (for tests and reports), in the root frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GroundTruth {
+    pub object_names: Vec<String>,
+    pub object_poses: Vec<Isometry3<f64>>,
+    pub palm_pose: Isometry3<f64>,
+    pub contacts: Vec<BodyContact>,
+    pub target_grasped: bool,
+    pub target_upright: bool,
+    pub obstacle_touched: bool,
+    pub obstacle_contact_steps: u32,
+    pub perturbations: u32,
 }
 
 #[derive(Debug, Clone)]
@@ -114,7 +137,7 @@ pub struct IcubSim {
     palm_body: usize,
     cameras: [usize; 2],
     cams: [CameraBackend; 2],
-    intrinsics: PinholeIntrinsics,
+    intrinsics: PinholeCamera,
     perturbation: Option<ScenePerturbation>,
     perturbations: u32,
     obstacle_contact_steps: u32,
@@ -168,7 +191,8 @@ impl IcubSim {
             id(MjtObjBase::mjOBJ_CAMERA, model_builder::RIGHT_CAMERA)
                 .ok_or_else(|| SimError::Model("no right camera".into()))?,
         ];
-        let intrinsics = PinholeIntrinsics::from_fovy(config.image_width, config.image_height, config.fovy_deg);
+        let intrinsics =
+            PinholeCamera::from_fovy(config.image_width, config.image_height, config.fovy_deg.to_radians());
         let mut mask = [0u8; 6];
         mask[0] = 1;
         mask[SCENE_GROUP as usize] = 1;
@@ -252,14 +276,14 @@ impl IcubSim {
         }
         match name {
             "eyes_version" | "eyes_vergence" => {
-                if name == "eyes_version" {
+                if name == names::EYES_VERSION {
                     self.eyes_version = position;
                 } else {
                     self.eyes_vergence = position;
                 }
-                let (r, l) = names::eye_pans(self.eyes_version, self.eyes_vergence);
-                self.command(names::RIGHT_EYE_PAN, r)?;
-                self.command(names::LEFT_EYE_PAN, l)?;
+                let pan = names::eye_pans(self.eyes_version, self.eyes_vergence);
+                self.command(names::RIGHT_EYE_PAN, pan.right)?;
+                self.command(names::LEFT_EYE_PAN, pan.left)?;
                 Ok(position)
             }
             _ => {
@@ -373,22 +397,22 @@ impl IcubSim {
     }
 
     /// Joint states of the actuated joints plus the head port's version and vergence.
-    pub fn joint_state(&self, header: Header) -> JointState {
+    pub fn joint_readings(&self) -> JointReadings {
         let q = self.data.qpos();
         let v = self.data.qvel();
         let f = self.data.actuator_force();
-        let mut js = JointState { header, ..Default::default() };
+        let mut js = JointReadings::default();
         for j in &self.joints {
-            js.name.push(j.name.to_string());
+            js.names.push(j.name);
             js.position.push(q[j.qpos]);
             js.velocity.push(v[j.dof]);
             js.effort.push(f[j.actuator]);
         }
         let get = |n: &str| self.joint_index.get(n).map(|&i| &self.joints[i]);
         if let (Some(r), Some(l)) = (get(names::RIGHT_EYE_PAN), get(names::LEFT_EYE_PAN)) {
-            let (ver, verg) = names::version_vergence(q[r.qpos], q[l.qpos]);
-            let (dver, dverg) = names::version_vergence(v[r.dof], v[l.dof]);
-            js.name.extend(["eyes_version".to_string(), "eyes_vergence".to_string()]);
+            let (ver, verg) = names::version_vergence(Stereo { left: q[l.qpos], right: q[r.qpos] });
+            let (dver, dverg) = names::version_vergence(Stereo { left: v[l.dof], right: v[r.dof] });
+            js.names.extend([names::EYES_VERSION, names::EYES_VERGENCE]);
             js.position.extend([ver, verg]);
             js.velocity.extend([dver, dverg]);
             js.effort.extend([0.0, 0.0]);
@@ -396,41 +420,31 @@ impl IcubSim {
         js
     }
 
-    /// Renders one eye's camera (rgb8) and returns it as an image message.
-    pub fn render(&mut self, eye: Eye, header: Header) -> crate::msgs::sensor_msgs::Image {
-        let k = match eye {
-            Eye::Left => 0,
-            Eye::Right => 1,
-        };
+    /// Renders one eye's camera; the frame is rgb8, row major, `width × height` of
+    /// [`IcubSim::intrinsics`]. On a renderer failure the frame is black and the error logged.
+    pub fn render(&mut self, eye: Side) -> &[u8] {
+        let k = eye.index();
         let cam_id = self.cameras[k];
         match &mut self.cams[k] {
-            CameraBackend::RayCast(c) => {
-                c.render(&self.data, cam_id);
-                c.image(header)
-            }
+            CameraBackend::RayCast(c) => c.render(&self.data, cam_id),
             #[cfg(feature = "opengl")]
             CameraBackend::OpenGl(c) => {
-                let black;
-                let rgb = match c.render(&mut self.data, cam_id) {
-                    Ok(rgb) => rgb,
-                    Err(e) => {
+                let failure = c.render(&mut self.data, cam_id).err();
+                match failure {
+                    None => c.frame(),
+                    Some(e) => {
                         tracing::warn!("{e}");
-                        black = vec![0; (self.intrinsics.width * self.intrinsics.height * 3) as usize];
-                        &black
+                        c.black_frame()
                     }
-                };
-                super::raycast_camera::rgb8_image(&self.intrinsics, rgb, header)
+                }
             }
         }
     }
 
     /// After [`IcubSim::render`] of `eye` with the ray-cast renderer: the share of pixels
     /// whose geom agrees with MuJoCo's `mj_multiRay` (None for other renderers).
-    pub fn raycast_agreement(&mut self, eye: Eye) -> Option<f64> {
-        let k = match eye {
-            Eye::Left => 0,
-            Eye::Right => 1,
-        };
+    pub fn raycast_agreement(&mut self, eye: Side) -> Option<f64> {
+        let k = eye.index();
         let cam_id = self.cameras[k];
         match &self.cams[k] {
             CameraBackend::RayCast(c) => Some(c.agreement_with_mujoco(&mut self.data, cam_id)),
@@ -439,22 +453,19 @@ impl IcubSim {
         }
     }
 
-    pub fn intrinsics(&self) -> PinholeIntrinsics {
+    pub fn intrinsics(&self) -> PinholeCamera {
         self.intrinsics
     }
 
     /// Pose of an eye camera in the root frame (optical frame: z forward, x right, y down).
-    pub fn camera_pose(&self, eye: Eye) -> Isometry3<f64> {
-        let body = match eye {
-            Eye::Left => names::LEFT_CAMERA,
-            Eye::Right => names::RIGHT_CAMERA,
-        };
+    pub fn camera_pose(&self, eye: Side) -> Isometry3<f64> {
+        let body = names::camera_link(eye);
         let id = self.body_names.iter().position(|n| n == body).unwrap_or(0);
         self.body_pose(id)
     }
 
     /// Everything the simulator knows, for tests and reports.
-    pub fn ground_truth(&self, header: Header) -> SimGroundTruth {
+    pub fn ground_truth(&self) -> GroundTruth {
         let contacts = self.contacts();
         let target = self.objects.iter().find(|o| o.role == Role::Target);
         let on_target = self.parts_on_target();
@@ -464,12 +475,14 @@ impl IcubSim {
                 grasp::upright((r * Vector3::z()).z)
             })
             .unwrap_or(false);
-        SimGroundTruth {
-            header,
+        GroundTruth {
             object_names: self.objects.iter().map(|o| o.name.clone()).collect(),
-            object_poses: self.objects.iter().map(|o| Pose::from(self.body_pose(o.body))).collect(),
-            palm_pose: Pose::from(self.palm_pose()),
-            contacts: contacts.iter().map(|&(a, b)| format!("{}|{}", self.body_names[a], self.body_names[b])).collect(),
+            object_poses: self.objects.iter().map(|o| self.body_pose(o.body)).collect(),
+            palm_pose: self.palm_pose(),
+            contacts: contacts
+                .iter()
+                .map(|&(a, b)| BodyContact { a: self.body_names[a].clone(), b: self.body_names[b].clone() })
+                .collect(),
             target_grasped: grasp::grasped(&on_target, upright),
             target_upright: upright,
             obstacle_touched: self.obstacle_contact_steps > 0,

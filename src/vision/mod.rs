@@ -20,7 +20,6 @@ pub mod error;
 pub mod image_view;
 pub mod log_polar;
 pub mod morphology;
-pub mod node_core;
 pub mod pipeline;
 pub mod triangulation;
 pub mod verification;
@@ -29,7 +28,5 @@ pub use colour_class::{ChromaBox, ColourClassConfig};
 pub use error::{ConfigError, ImageError, TriangulationError};
 pub use image_view::ImageView;
 pub use log_polar::{LogPolarConfig, LogPolarMap};
-pub use pipeline::{
-    Camera, ClassEstimate, ObjectStatus, PositionEstimate, StereoPipeline, StereoPipelineConfig, StereoResult,
-};
-pub use triangulation::{PinholeIntrinsics, StereoPoint};
+pub use pipeline::{ClassEstimate, ObjectStatus, PositionEstimate, StereoPipeline, StereoPipelineConfig, StereoResult};
+pub use triangulation::{StereoIntrinsics, StereoPoint};

@@ -34,7 +34,7 @@ use std::fmt;
 use nalgebra::{Isometry3, Point3, Vector2};
 use serde::{Deserialize, Serialize};
 
-use super::colour_class::{ColourClassConfig, ColourClassifier};
+use super::colour_class::{ColourClassConfig, ColourClassifier, KnownSize};
 use super::components::{Blob, BlobWeights, Components};
 use super::error::{ConfigError, ImageError, TriangulationError};
 use super::image_view::ImageView;
@@ -42,6 +42,7 @@ use super::log_polar::{LogPolarConfig, LogPolarMap};
 use super::morphology::{Morphology, MorphologyConfig};
 use super::triangulation::{triangulate, StereoIntrinsics, StereoPoint};
 use super::verification::{check_blob_size, SizeCheck, VerificationConfig};
+use crate::types::{PinholeCamera, Side, Stereo};
 
 /// The node's parameters (one YAML document, see `config/vision_pipeline.yaml`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -88,38 +89,15 @@ impl StereoPipelineConfig {
     }
 }
 
-/// Which camera.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Camera {
-    Left,
-    Right,
-}
-
-impl Camera {
-    const BOTH: [Camera; 2] = [Camera::Left, Camera::Right];
-    fn index(self) -> usize {
-        self as usize
-    }
-}
-
-impl fmt::Display for Camera {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            Camera::Left => "left",
-            Camera::Right => "right",
-        })
-    }
-}
-
 /// What became of one class in one stereo step (module doc for the precedence).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ObjectStatus {
     Ok,
     NotSeen,
-    SeenOneCamera(Camera),
+    SeenOneCamera(Side),
     NoTriangulation(TriangulationError),
     CamerasDisagree { ray_gap_m: f64 },
-    BadImage { camera: Camera, error: ImageError },
+    BadImage { camera: Side, error: ImageError },
     CueDisagreement { fill: f64, concentration: f64 },
 }
 
@@ -334,13 +312,13 @@ impl StereoPipeline {
     }
     /// The last log-polar image of a camera as planes `(r, g, b)`, each `wedges × rings`
     /// bytes, row = angle.
-    pub fn log_polar_planes(&self, camera: Camera) -> (&[u8], &[u8], &[u8]) {
+    pub fn log_polar_planes(&self, camera: Side) -> (&[u8], &[u8], &[u8]) {
         let n = self.map.len();
         let p = &self.log_polar_planes[camera.index()];
         (&p[..n], &p[n..2 * n], &p[2 * n..])
     }
     /// The last cleaned mask of class `class` in a camera (`wedges × rings`, 0/1).
-    pub fn mask(&self, camera: Camera, class: usize) -> &[u8] {
+    pub fn mask(&self, camera: Side, class: usize) -> &[u8] {
         let n = self.map.len();
         &self.masks[camera.index()][class * n..(class + 1) * n]
     }
@@ -372,7 +350,7 @@ impl StereoPipeline {
     ) -> &StereoResult {
         let (w, h) = (self.config.image_width, self.config.image_height);
         let views = [checked_size(left, w, h), checked_size(right, w, h)];
-        for cam in Camera::BOTH {
+        for cam in Side::BOTH {
             match &views[cam.index()] {
                 Ok(view) => self.segment_camera(cam, view),
                 Err(_) => self.blobs[cam.index()].iter_mut().for_each(|b| *b = None),
@@ -388,7 +366,7 @@ impl StereoPipeline {
     }
 
     /// Log-polar, colour masks, open/close and biggest blob of every class in one camera.
-    fn segment_camera(&mut self, cam: Camera, view: &ImageView<'_>) {
+    fn segment_camera(&mut self, cam: Side, view: &ImageView<'_>) {
         let ci = cam.index();
         let n = self.map.len();
         let (r, rest) = self.log_polar_planes[ci].split_at_mut(n);
@@ -410,121 +388,131 @@ impl StereoPipeline {
         right_pose: &Isometry3<f64>,
         intrinsics: &StereoIntrinsics,
     ) {
-        let cycle = self.result.cycle;
         let (left, right) = (self.blobs[0][c], self.blobs[1][c]);
-        let est = &mut self.result.classes[c];
-        est.left = left;
-        est.right = right;
-        est.retinal_error_px = right.map(|b| b.centroid - intrinsics.right.principal_point());
-        est.fixated = est.retinal_error_px.is_some_and(|e| e.norm() < self.config.fixation_threshold_px);
-        est.stereo = None;
-        est.cue = None;
-        est.confidence = 0.0;
-
+        let mut stereo = None;
+        let mut cue = None;
         let status = match (views, left, right) {
-            ([Err(error), _], _, _) => ObjectStatus::BadImage { camera: Camera::Left, error: *error },
-            ([_, Err(error)], _, _) => ObjectStatus::BadImage { camera: Camera::Right, error: *error },
+            ([Err(error), _], _, _) => ObjectStatus::BadImage { camera: Side::Left, error: *error },
+            ([_, Err(error)], _, _) => ObjectStatus::BadImage { camera: Side::Right, error: *error },
             (_, None, None) => ObjectStatus::NotSeen,
-            (_, Some(_), None) => ObjectStatus::SeenOneCamera(Camera::Left),
-            (_, None, Some(_)) => ObjectStatus::SeenOneCamera(Camera::Right),
+            (_, Some(_), None) => ObjectStatus::SeenOneCamera(Side::Left),
+            (_, None, Some(_)) => ObjectStatus::SeenOneCamera(Side::Right),
             ([Ok(lv), Ok(rv)], Some(l), Some(r)) => {
                 match triangulate(left_pose, &l.centroid, right_pose, &r.centroid, intrinsics) {
                     Err(e) => ObjectStatus::NoTriangulation(e),
                     Ok(sp) => {
-                        est.stereo = Some(sp);
-                        if sp.ray_gap_m > self.config.max_ray_gap_m {
-                            ObjectStatus::CamerasDisagree { ray_gap_m: sp.ray_gap_m }
-                        } else {
-                            let memory = &mut self.memory[c];
-                            // cheap per-cycle plausibility: blob areas vs the known size at the
-                            // triangulated depth; an implausible frame is cue-checked at once
-                            let plausible = self.config.classes[c].known_size.is_none_or(|size| {
-                                let cfg = &self.config.verification;
-                                [
-                                    (l.area_px2, sp.depth_left_m, &intrinsics.left),
-                                    (r.area_px2, sp.depth_right_m, &intrinsics.right),
-                                ]
-                                .iter()
-                                .all(|&(area, z, i)| {
-                                    let ratio = area * z * z / (i.fx * i.fy * size.width_m * size.height_m);
-                                    ratio >= cfg.min_fill && ratio <= cfg.max_fill
-                                })
-                            });
-                            let due = !memory.verified
-                                || !plausible
-                                || memory.cycles_since_check + 1 >= self.config.verification.every_n_cycles;
-                            match (self.config.classes[c].known_size, due) {
-                                (Some(size), true) => {
-                                    let cfg = &self.config.verification;
-                                    let class = &self.classifiers[c];
-                                    let lc = check_blob_size(
-                                        lv,
-                                        class,
-                                        &size,
-                                        &l.centroid,
-                                        sp.depth_left_m,
-                                        &intrinsics.left,
-                                        cfg,
-                                    );
-                                    let rc = check_blob_size(
-                                        rv,
-                                        class,
-                                        &size,
-                                        &r.centroid,
-                                        sp.depth_right_m,
-                                        &intrinsics.right,
-                                        cfg,
-                                    );
-                                    est.cue = Some((lc, rc));
-                                    memory.cycles_since_check = 0;
-                                    memory.verified = lc.agrees && rc.agrees;
-                                    if memory.verified {
-                                        ObjectStatus::Ok
-                                    } else {
-                                        ObjectStatus::CueDisagreement {
-                                            fill: lc.fill.min(rc.fill),
-                                            concentration: lc.concentration.min(rc.concentration),
-                                        }
-                                    }
-                                }
-                                (Some(_), false) => {
-                                    memory.cycles_since_check += 1;
-                                    ObjectStatus::Ok
-                                }
-                                (None, _) => {
-                                    memory.verified = true;
-                                    ObjectStatus::Ok
-                                }
-                            }
-                        }
+                        stereo = Some(sp);
+                        let (status, check) =
+                            self.check_triangulation(c, Stereo::new(lv, rv), Stereo::new(l, r), &sp, intrinsics);
+                        cue = check;
+                        status
                     }
                 }
             }
         };
-        let memory = &mut self.memory[c];
         if !matches!(status, ObjectStatus::Ok | ObjectStatus::CueDisagreement { .. }) {
             // lost or unusable: the next triangulated frame is checked again
-            memory.verified = false;
+            self.memory[c].verified = false;
         }
-        est.status = status;
-        match (status, est.stereo) {
+        let position = match (status, stereo) {
             (ObjectStatus::Ok, Some(sp)) => {
-                memory.last_agreed = Some((sp.position, cycle));
-                est.position = PositionEstimate::Fresh(sp.position);
-                let ecc = |b: &Option<Blob>, i: &super::triangulation::PinholeIntrinsics| {
-                    b.map_or(0.0, |b| (b.centroid - i.principal_point()).norm())
-                };
-                let e = ecc(&left, &intrinsics.left).max(ecc(&right, &intrinsics.right));
-                let gap_term = (1.0 - sp.ray_gap_m / self.config.max_ray_gap_m).clamp(0.0, 1.0);
-                let acuity_term = 1.0 / (1.0 + (e / self.config.confidence_eccentricity_px).powi(2));
-                est.confidence = gap_term * acuity_term;
+                self.memory[c].last_agreed = Some((sp.position, self.result.cycle));
+                PositionEstimate::Fresh(sp.position)
             }
-            _ => {
-                est.position = match memory.last_agreed {
-                    Some((position, at)) => PositionEstimate::Held { position, age_cycles: cycle - at },
-                    None => PositionEstimate::Unknown,
-                };
-            }
+            _ => match self.memory[c].last_agreed {
+                Some((position, at)) => PositionEstimate::Held { position, age_cycles: self.result.cycle - at },
+                None => PositionEstimate::Unknown,
+            },
+        };
+        let confidence = match (position, stereo) {
+            (PositionEstimate::Fresh(_), Some(sp)) => self.confidence(&sp, Stereo::new(left, right), intrinsics),
+            _ => 0.0,
+        };
+        let retinal_error_px = right.map(|b| b.centroid - intrinsics.right.principal_point());
+        let est = &mut self.result.classes[c];
+        est.left = left;
+        est.right = right;
+        est.fixated = retinal_error_px.is_some_and(|e| e.norm() < self.config.fixation_threshold_px);
+        est.retinal_error_px = retinal_error_px;
+        est.stereo = stereo;
+        est.cue = cue;
+        est.status = status;
+        est.position = position;
+        est.confidence = confidence;
+    }
+
+    /// A triangulated class: refused when the rays pass far apart; otherwise checked by
+    /// the size cue when a check is due (never verified, implausible blob areas, or every
+    /// `every_n_cycles`).
+    fn check_triangulation(
+        &mut self,
+        c: usize,
+        views: Stereo<&ImageView<'_>>,
+        blobs: Stereo<Blob>,
+        sp: &StereoPoint,
+        intrinsics: &StereoIntrinsics,
+    ) -> (ObjectStatus, Option<(SizeCheck, SizeCheck)>) {
+        if sp.ray_gap_m > self.config.max_ray_gap_m {
+            return (ObjectStatus::CamerasDisagree { ray_gap_m: sp.ray_gap_m }, None);
         }
+        let Some(size) = self.config.classes[c].known_size else {
+            self.memory[c].verified = true;
+            return (ObjectStatus::Ok, None);
+        };
+        let plausible = self.size_plausible(&size, blobs, sp, intrinsics);
+        let memory = &mut self.memory[c];
+        let due =
+            !memory.verified || !plausible || memory.cycles_since_check + 1 >= self.config.verification.every_n_cycles;
+        if !due {
+            memory.cycles_since_check += 1;
+            return (ObjectStatus::Ok, None);
+        }
+        let cfg = &self.config.verification;
+        let class = &self.classifiers[c];
+        let lc =
+            check_blob_size(views.left, class, &size, &blobs.left.centroid, sp.depth_left_m, &intrinsics.left, cfg);
+        let rc =
+            check_blob_size(views.right, class, &size, &blobs.right.centroid, sp.depth_right_m, &intrinsics.right, cfg);
+        memory.cycles_since_check = 0;
+        memory.verified = lc.agrees && rc.agrees;
+        let status = if memory.verified {
+            ObjectStatus::Ok
+        } else {
+            ObjectStatus::CueDisagreement {
+                fill: lc.fill.min(rc.fill),
+                concentration: lc.concentration.min(rc.concentration),
+            }
+        };
+        (status, Some((lc, rc)))
+    }
+
+    /// Cheap per-cycle plausibility: blob areas against the known size at the triangulated
+    /// depth, `area · z² / (f_x f_y w h)` within the verification's fill range.
+    fn size_plausible(
+        &self,
+        size: &KnownSize,
+        blobs: Stereo<Blob>,
+        sp: &StereoPoint,
+        intrinsics: &StereoIntrinsics,
+    ) -> bool {
+        let cfg = &self.config.verification;
+        [
+            (blobs.left.area_px2, sp.depth_left_m, &intrinsics.left),
+            (blobs.right.area_px2, sp.depth_right_m, &intrinsics.right),
+        ]
+        .iter()
+        .all(|&(area, z, i)| {
+            let ratio = area * z * z / (i.fx * i.fy * size.width_m * size.height_m);
+            ratio >= cfg.min_fill && ratio <= cfg.max_fill
+        })
+    }
+
+    /// Confidence of a fresh position: small ray gap, blobs near the image centres (acuity).
+    fn confidence(&self, sp: &StereoPoint, blobs: Stereo<Option<Blob>>, intrinsics: &StereoIntrinsics) -> f64 {
+        let ecc = |b: &Option<Blob>, i: &PinholeCamera| b.map_or(0.0, |b| (b.centroid - i.principal_point()).norm());
+        let e = ecc(&blobs.left, &intrinsics.left).max(ecc(&blobs.right, &intrinsics.right));
+        let gap_term = (1.0 - sp.ray_gap_m / self.config.max_ray_gap_m).clamp(0.0, 1.0);
+        let acuity_term = 1.0 / (1.0 + (e / self.config.confidence_eccentricity_px).powi(2));
+        gap_term * acuity_term
     }
 }

@@ -23,67 +23,13 @@
 //! `gap` is the quality measure: for a correct match it is the vertical-disparity residual,
 //! a few mm at arm's length; for blobs of different objects it is large.
 
-use nalgebra::{Isometry3, Point2, Point3, Unit, Vector3};
-use serde::{Deserialize, Serialize};
+use nalgebra::{Isometry3, Point2, Point3};
 
 use super::error::TriangulationError;
-
-/// Pinhole intrinsics in pixels, pixel centres at integer coordinates (OpenCV's
-/// convention; a MuJoCo camera of `W × H` has `c = ((W − 1)/2, (H − 1)/2)` and
-/// `f_x = f_y = (H/2) / tan(fovy/2)`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct PinholeIntrinsics {
-    pub fx: f64,
-    pub fy: f64,
-    pub cx: f64,
-    pub cy: f64,
-}
-
-impl PinholeIntrinsics {
-    /// A symmetric camera of `width × height` pixels and vertical field of view `fovy`.
-    pub fn from_fovy(width: u32, height: u32, fovy_rad: f64) -> Self {
-        let f = 0.5 * height as f64 / (0.5 * fovy_rad).tan();
-        Self { fx: f, fy: f, cx: (width as f64 - 1.0) / 2.0, cy: (height as f64 - 1.0) / 2.0 }
-    }
-
-    /// Valid when the focal lengths are positive and everything is finite.
-    pub fn is_valid(&self) -> bool {
-        [self.fx, self.fy, self.cx, self.cy].iter().all(|v| v.is_finite()) && self.fx > 0.0 && self.fy > 0.0
-    }
-
-    /// The principal point `(c_x, c_y)`.
-    pub fn principal_point(&self) -> Point2<f64> {
-        Point2::new(self.cx, self.cy)
-    }
-
-    /// Unit viewing direction of pixel `(u, v)` in the camera frame.
-    #[inline]
-    pub fn ray(&self, pixel: &Point2<f64>) -> Unit<Vector3<f64>> {
-        Unit::new_normalize(Vector3::new((pixel.x - self.cx) / self.fx, (pixel.y - self.cy) / self.fy, 1.0))
-    }
-
-    /// Pixel of a camera-frame point in front of the camera (`z > 0`).
-    #[inline]
-    pub fn project(&self, p: &Point3<f64>) -> Option<Point2<f64>> {
-        (p.z > 0.0).then(|| Point2::new(self.cx + self.fx * p.x / p.z, self.cy + self.fy * p.y / p.z))
-    }
-}
+use crate::types::{PinholeCamera, Stereo};
 
 /// Intrinsics of the two cameras.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct StereoIntrinsics {
-    pub left: PinholeIntrinsics,
-    pub right: PinholeIntrinsics,
-}
-
-impl StereoIntrinsics {
-    /// Both cameras alike (the simulated iCub).
-    pub fn same(i: PinholeIntrinsics) -> Self {
-        Self { left: i, right: i }
-    }
-}
+pub type StereoIntrinsics = Stereo<PinholeCamera>;
 
 /// A triangulated point and its quality.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -159,10 +105,10 @@ pub fn triangulate(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::{Translation3, UnitQuaternion};
+    use nalgebra::{Translation3, UnitQuaternion, Vector3};
 
     fn intr() -> StereoIntrinsics {
-        StereoIntrinsics::same(PinholeIntrinsics::from_fovy(320, 240, 50f64.to_radians()))
+        StereoIntrinsics::same(PinholeCamera::from_fovy(320, 240, 50f64.to_radians()))
     }
 
     /// Camera at `origin` looking at `target` (z toward it, y roughly down = −world z).

@@ -27,7 +27,7 @@ use serde::{Deserialize, Serialize};
 
 use super::colour_class::{ColourClassifier, KnownSize};
 use super::image_view::ImageView;
-use super::triangulation::PinholeIntrinsics;
+use crate::types::PinholeCamera;
 
 /// When and how strictly the cue runs; from the parameter YAML.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -102,7 +102,7 @@ pub fn check_blob_size(
     size: &KnownSize,
     centroid: &Point2<f64>,
     depth_m: f64,
-    intrinsics: &PinholeIntrinsics,
+    intrinsics: &PinholeCamera,
     config: &VerificationConfig,
 ) -> SizeCheck {
     let disagree = |w: f64, h: f64| SizeCheck { agrees: false, fill: 0.0, concentration: 0.0, expected_box_px: (w, h) };
@@ -174,7 +174,7 @@ mod tests {
 
     #[test]
     fn agrees_with_the_expected_size_and_refuses_others() {
-        let intr = PinholeIntrinsics::from_fovy(320, 240, 50f64.to_radians());
+        let intr = PinholeCamera::from_fovy(320, 240, 50f64.to_radians());
         let size = KnownSize { width_m: 0.06, height_m: 0.09 };
         let z = 0.4; // expected box ≈ 38.6 × 57.9 px
         let cfg = VerificationConfig::default();

@@ -4,7 +4,8 @@
 
 use std::path::{Path, PathBuf};
 
-use cds_reach::vision::triangulation::{PinholeIntrinsics, StereoIntrinsics};
+use cds_reach::types::PinholeCamera;
+use cds_reach::vision::triangulation::StereoIntrinsics;
 use cds_reach::vision::{ImageView, StereoPipeline, StereoPipelineConfig};
 use nalgebra::{Isometry3, Matrix3, Point2, Point3, Rotation3, Translation3, UnitQuaternion};
 
@@ -87,7 +88,9 @@ pub fn load_pairs() -> (StereoIntrinsics, Vec<Pair>) {
     let text = std::fs::read_to_string(dir.join("pairs.json")).expect("tests/data/stereo/pairs.json");
     let json: serde_json::Value = serde_json::from_str(&text).expect("pairs.json");
     let i = &json["intrinsics"];
-    let intrinsics = StereoIntrinsics::same(PinholeIntrinsics {
+    let intrinsics = StereoIntrinsics::same(PinholeCamera {
+        width: 320,
+        height: 240,
         fx: f(&i["fx"]),
         fy: f(&i["fy"]),
         cx: f(&i["cx"]),

@@ -1,0 +1,442 @@
+//! Versioned model files (YAML or JSON) for `config/models/`; format described
+//! in `docs/model_format.md`. Loading repeats every check a fitted model passed,
+//! including the SEDS stability check for dynamics models.
+
+use std::path::Path;
+
+use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
+
+use crate::ds::coupling::{Coupling, CouplingFn};
+use crate::ds::dynamics::DynamicsModel;
+use crate::ds::error::{CdsError, Result};
+use crate::ds::gmm::Gmm;
+use crate::ds::posture::PostureModel;
+use crate::learn::seds::objective::Objective;
+
+pub const FORMAT: &str = "cds_reach.gmm_model";
+pub const VERSION: u32 = 1;
+
+/// What the GMM encodes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ModelKind {
+    /// `P(ξ, ξ̇)` learned by SEDS; inputs ξ (relative to `attractor`), outputs ξ̇.
+    Dynamics,
+    /// `P(Ψ(ξ_master), ξ_slave)` learned by EM.
+    Coupling,
+    /// `P(x, q)` rest posture (seed 002 §3.3).
+    Posture,
+}
+
+/// Names and unit of one side (input or output) of the regression.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StatePart {
+    pub names: Vec<String>,
+    pub unit: String,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StateDefinition {
+    pub description: String,
+    pub input: StatePart,
+    pub output: StatePart,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CouplingSpec {
+    /// Ψ as written in the file (`norm`, `identity`, `component:<i>`), parsed on read.
+    #[serde(with = "psi_text")]
+    pub psi: CouplingFn,
+    pub master_dim: usize,
+}
+
+/// Ψ written as its text form (`norm`, `component:1`) rather than serde's tagged form.
+mod psi_text {
+    use serde::{de::Error, Deserialize, Deserializer, Serializer};
+
+    use crate::ds::coupling::CouplingFn;
+
+    pub fn serialize<S: Serializer>(psi: &CouplingFn, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_str(psi)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<CouplingFn, D::Error> {
+        String::deserialize(d)?.parse().map_err(D::Error::custom)
+    }
+}
+
+/// How a model was fitted; for a [`CvScore`] also what its score measures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum FitObjective {
+    /// SEDS, likelihood objective; CV score: held-out reproduction RMSE.
+    Likelihood,
+    /// SEDS, MSE objective; CV score: held-out reproduction RMSE.
+    #[default]
+    Mse,
+    /// EM (couplings, posture).
+    Em,
+    /// The CV score of an EM fit: negative mean held-out log-likelihood per point.
+    EmHeldoutNll,
+}
+
+impl From<Objective> for FitObjective {
+    fn from(o: Objective) -> Self {
+        match o {
+            Objective::Likelihood => FitObjective::Likelihood,
+            Objective::Mse => FitObjective::Mse,
+        }
+    }
+}
+
+impl FitObjective {
+    /// The SEDS objective, if this was a SEDS fit.
+    pub fn seds(self) -> Option<Objective> {
+        match self {
+            FitObjective::Likelihood => Some(Objective::Likelihood),
+            FitObjective::Mse => Some(Objective::Mse),
+            FitObjective::Em | FitObjective::EmHeldoutNll => None,
+        }
+    }
+}
+
+impl std::fmt::Display for FitObjective {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            FitObjective::Likelihood => f.write_str("likelihood"),
+            FitObjective::Mse => f.write_str("mse"),
+            FitObjective::Em => f.write_str("em"),
+            FitObjective::EmHeldoutNll => f.write_str("em_heldout_nll"),
+        }
+    }
+}
+
+/// Priors (K), means (K × D) and covariances (K × D × D, row-major), inputs first.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GmmData {
+    pub priors: Vec<f64>,
+    pub means: Vec<Vec<f64>>,
+    pub covariances: Vec<Vec<Vec<f64>>>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CvScore {
+    pub k: usize,
+    pub objective: FitObjective,
+    /// Lower is better. SEDS (`objective` mse/likelihood): mean reproduction RMSE
+    /// over held-out demonstrations (state units); EM (`em_heldout_nll`): negative
+    /// mean held-out log-likelihood per point.
+    pub score: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+pub struct TrainingMetadata {
+    pub data_hash: String,
+    pub data_source: String,
+    pub n_demos: usize,
+    pub n_points: usize,
+    pub k: usize,
+    /// `likelihood`, `mse` (SEDS) or `em`.
+    pub objective: FitObjective,
+    #[serde(default)]
+    pub cv_scores: Vec<CvScore>,
+    /// `min_k −λ_max(Aᵏ + Aᵏᵀ)` (dynamics only).
+    #[serde(default)]
+    pub stability_margin: Option<f64>,
+    pub train_seconds: f64,
+    pub tool: String,
+}
+
+/// The whole file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ModelFile {
+    pub format: String,
+    pub version: u32,
+    pub kind: ModelKind,
+    pub name: String,
+    pub state: StateDefinition,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub attractor: Option<Vec<f64>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub coupling: Option<CouplingSpec>,
+    pub gmm: GmmData,
+    pub training: TrainingMetadata,
+}
+
+/// A loaded and checked model.
+#[derive(Debug, Clone)]
+pub enum LoadedModel {
+    Dynamics(DynamicsModel),
+    Coupling(Coupling),
+    Posture(PostureModel),
+}
+
+impl GmmData {
+    pub fn from_gmm(g: &Gmm) -> Self {
+        Self {
+            priors: g.priors.clone(),
+            means: g.means.iter().map(|m| m.iter().copied().collect()).collect(),
+            covariances: g
+                .covariances
+                .iter()
+                .map(|c| (0..c.nrows()).map(|r| (0..c.ncols()).map(|q| c[(r, q)]).collect()).collect())
+                .collect(),
+        }
+    }
+
+    /// Shape-checked conversion (errors name the part).
+    pub fn to_gmm(&self) -> Result<Gmm> {
+        let k = self.priors.len();
+        let d = self.means.first().map_or(0, |m| m.len());
+        for (c, m) in self.means.iter().enumerate() {
+            if m.len() != d {
+                return Err(CdsError::Dimension { what: format!("gmm.means[{c}]"), expected: d, got: m.len() });
+            }
+        }
+        if self.covariances.len() != k {
+            return Err(CdsError::Dimension {
+                what: "gmm.covariances (number of components)".into(),
+                expected: k,
+                got: self.covariances.len(),
+            });
+        }
+        let mut covs = Vec::with_capacity(k);
+        for (c, s) in self.covariances.iter().enumerate() {
+            if s.len() != d {
+                return Err(CdsError::Dimension {
+                    what: format!("gmm.covariances[{c}] rows"),
+                    expected: d,
+                    got: s.len(),
+                });
+            }
+            for (r, row) in s.iter().enumerate() {
+                if row.len() != d {
+                    return Err(CdsError::Dimension {
+                        what: format!("gmm.covariances[{c}][{r}]"),
+                        expected: d,
+                        got: row.len(),
+                    });
+                }
+            }
+            covs.push(DMatrix::from_fn(d, d, |r, q| s[r][q]));
+        }
+        Gmm::new(self.priors.clone(), self.means.iter().map(|m| DVector::from_column_slice(m)).collect(), covs, "gmm")
+    }
+}
+
+impl ModelFile {
+    /// Checks the header, shapes and semantics, and builds the runtime model.
+    pub fn to_model(&self) -> Result<LoadedModel> {
+        if self.format != FORMAT {
+            return Err(CdsError::InvalidArgument {
+                name: "format".into(),
+                reason: format!("'{}' is not '{FORMAT}'", self.format),
+            });
+        }
+        if self.version != VERSION {
+            return Err(CdsError::InvalidArgument {
+                name: "version".into(),
+                reason: format!("{} is not supported (expected {VERSION})", self.version),
+            });
+        }
+        let gmm = self.gmm.to_gmm()?;
+        let (ni, no) = (self.state.input.names.len(), self.state.output.names.len());
+        if ni + no != gmm.dim() {
+            return Err(CdsError::Dimension {
+                what: "state.input.names + state.output.names".into(),
+                expected: gmm.dim(),
+                got: ni + no,
+            });
+        }
+        match self.kind {
+            ModelKind::Dynamics => {
+                let a = self.attractor.as_ref().ok_or_else(|| CdsError::InvalidArgument {
+                    name: "attractor".into(),
+                    reason: "missing for a dynamics model".into(),
+                })?;
+                if ni != no || a.len() != ni {
+                    return Err(CdsError::Dimension {
+                        what: "attractor / state of a dynamics model".into(),
+                        expected: ni,
+                        got: a.len(),
+                    });
+                }
+                Ok(LoadedModel::Dynamics(DynamicsModel::new(gmm, DVector::from_column_slice(a), "gmm")?))
+            }
+            ModelKind::Coupling => {
+                let spec = self.coupling.as_ref().ok_or_else(|| CdsError::InvalidArgument {
+                    name: "coupling".into(),
+                    reason: "missing for a coupling model".into(),
+                })?;
+                let psi = spec.psi;
+                let p = psi.output_dim(spec.master_dim)?;
+                if p != ni {
+                    return Err(CdsError::Dimension {
+                        what: "state.input.names (Ψ dimension)".into(),
+                        expected: p,
+                        got: ni,
+                    });
+                }
+                Ok(LoadedModel::Coupling(Coupling::new(gmm, psi, spec.master_dim, "gmm")?))
+            }
+            ModelKind::Posture => Ok(LoadedModel::Posture(PostureModel::new(&gmm, ni)?)),
+        }
+    }
+
+    pub fn to_yaml(&self) -> Result<String> {
+        serde_yaml::to_string(self).map_err(|e| CdsError::Parse { path: "<model>".into(), message: e.to_string() })
+    }
+
+    /// Writes YAML, or JSON when the extension is `.json`.
+    pub fn save(&self, path: &Path) -> Result<()> {
+        let text = if is_json(path) {
+            serde_json::to_string_pretty(self)
+                .map_err(|e| CdsError::Parse { path: path.into(), message: e.to_string() })?
+        } else {
+            self.to_yaml()?
+        };
+        std::fs::write(path, text).map_err(|source| CdsError::Io { path: path.into(), source })
+    }
+
+    /// Parses a file without building the model.
+    pub fn read(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|source| CdsError::Io { path: path.into(), source })?;
+        Self::parse(&text, is_json(path)).map_err(|e| match e {
+            CdsError::Parse { message, .. } => CdsError::Parse { path: path.into(), message },
+            other => other.in_file(path),
+        })
+    }
+
+    pub fn parse(text: &str, json: bool) -> Result<Self> {
+        if json {
+            serde_json::from_str(text).map_err(|e| CdsError::Parse { path: "<model>".into(), message: e.to_string() })
+        } else {
+            serde_yaml::from_str(text).map_err(|e| CdsError::Parse { path: "<model>".into(), message: e.to_string() })
+        }
+    }
+}
+
+fn is_json(path: &Path) -> bool {
+    path.extension().and_then(|e| e.to_str()).map(|e| e.eq_ignore_ascii_case("json")).unwrap_or(false)
+}
+
+/// Reads, checks and builds a model; every error names the file.
+pub fn load_model(path: &Path) -> Result<(ModelFile, LoadedModel)> {
+    let file = ModelFile::read(path)?;
+    let model = file.to_model().map_err(|e| e.in_file(path))?;
+    Ok((file, model))
+}
+
+/// Loads a file that must hold a dynamics model.
+pub fn load_dynamics(path: &Path) -> Result<(ModelFile, DynamicsModel)> {
+    match load_model(path)? {
+        (f, LoadedModel::Dynamics(m)) => Ok((f, m)),
+        (f, _) => Err(CdsError::InvalidArgument {
+            name: "kind".into(),
+            reason: format!("{:?} model, a dynamics model is needed", f.kind),
+        }
+        .in_file(path)),
+    }
+}
+
+/// Loads a file that must hold a coupling model.
+pub fn load_coupling(path: &Path) -> Result<(ModelFile, Coupling)> {
+    match load_model(path)? {
+        (f, LoadedModel::Coupling(m)) => Ok((f, m)),
+        (f, _) => Err(CdsError::InvalidArgument {
+            name: "kind".into(),
+            reason: format!("{:?} model, a coupling model is needed", f.kind),
+        }
+        .in_file(path)),
+    }
+}
+
+/// Default state definition for a d-dimensional dynamics model.
+pub fn dynamics_state(d: usize, unit: &str, description: &str) -> StateDefinition {
+    StateDefinition {
+        description: description.into(),
+        input: StatePart { names: (1..=d).map(|i| format!("xi{i}")).collect(), unit: unit.into() },
+        output: StatePart { names: (1..=d).map(|i| format!("dxi{i}")).collect(), unit: format!("{unit}/s") },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ds::stability::tests_support::stable_linear_gmm;
+
+    fn dynamics_file() -> ModelFile {
+        let gmm = stable_linear_gmm();
+        ModelFile {
+            format: FORMAT.into(),
+            version: VERSION,
+            kind: ModelKind::Dynamics,
+            name: "test".into(),
+            state: dynamics_state(2, "mm", "test state"),
+            attractor: Some(vec![0.5, -1.0]),
+            coupling: None,
+            gmm: GmmData::from_gmm(&gmm),
+            training: TrainingMetadata {
+                data_hash: "fnv1a64:0".into(),
+                k: 1,
+                objective: FitObjective::Mse,
+                stability_margin: Some(2.0),
+                ..Default::default()
+            },
+        }
+    }
+
+    #[test]
+    fn yaml_and_json_round_trip_exactly() {
+        let f = dynamics_file();
+        let dir = std::env::temp_dir().join(format!("cds_model_rt_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        for name in ["m.yaml", "m.json"] {
+            let p = dir.join(name);
+            f.save(&p).unwrap();
+            let (back, model) = load_model(&p).unwrap();
+            assert_eq!(back, f, "{name}");
+            let LoadedModel::Dynamics(m) = model else { panic!("kind") };
+            let v = m.velocity(&[1.5, 0.0]).unwrap();
+            let orig = DynamicsModel::new(f.gmm.to_gmm().unwrap(), DVector::from_vec(vec![0.5, -1.0]), "x").unwrap();
+            assert_eq!(v, orig.velocity(&[1.5, 0.0]).unwrap());
+        }
+    }
+
+    #[test]
+    fn unstable_model_file_is_refused_naming_file_and_component() {
+        let mut f = dynamics_file();
+        let mut gmm = f.gmm.to_gmm().unwrap();
+        // Make A = [[-1, 5], [0, -1]]-like: Σ_ξ̇ξ = A Σ_ξξ for a non-dissipative A.
+        let sxx = gmm.covariances[0].view((0, 0), (2, 2)).into_owned();
+        let a = DMatrix::from_row_slice(2, 2, &[-1.0, 5.0, 0.0, -1.0]);
+        let svx = &a * &sxx;
+        gmm.covariances[0].view_mut((2, 0), (2, 2)).copy_from(&svx);
+        gmm.covariances[0].view_mut((0, 2), (2, 2)).copy_from(&svx.transpose());
+        let svv = &a * &sxx * a.transpose() + DMatrix::identity(2, 2) * 0.1;
+        gmm.covariances[0].view_mut((2, 2), (2, 2)).copy_from(&svv);
+        let mx = gmm.means[0].rows(0, 2).into_owned();
+        gmm.means[0].rows_mut(2, 2).copy_from(&(&a * mx));
+        f.gmm = GmmData::from_gmm(&gmm);
+        let p = std::env::temp_dir().join(format!("cds_unstable_{}.yaml", std::process::id()));
+        f.save(&p).unwrap();
+        let err = load_model(&p).unwrap_err().to_string();
+        assert!(err.contains("cds_unstable") && err.contains("component 0") && err.contains("unstable"), "{err}");
+    }
+
+    #[test]
+    fn wrong_shapes_are_refused_with_the_part_named() {
+        let mut f = dynamics_file();
+        f.gmm.covariances[0][2].pop();
+        let err = f.to_model().unwrap_err().to_string();
+        assert!(err.contains("gmm.covariances[0][2]"), "{err}");
+        let mut f = dynamics_file();
+        f.attractor = Some(vec![0.0]);
+        assert!(f.to_model().unwrap_err().to_string().contains("attractor"));
+        let mut f = dynamics_file();
+        f.version = 7;
+        assert!(f.to_model().unwrap_err().to_string().contains("version"));
+        assert!(ModelFile::parse("format: [", false).is_err());
+    }
+}

@@ -1,0 +1,121 @@
+//! Grid search with k-fold cross-validation (seed 002 §4.1), folds formed over whole
+//! demonstrations: SEDS over the number of components × the objective, EM couplings over
+//! the number of components.
+
+use crate::data::demos::DemoSet;
+use crate::data::model_file::{CvScore, FitObjective};
+use crate::ds::coupling::CouplingFn;
+use crate::ds::error::{CdsError, Result};
+use crate::learn::evaluate::score_reproduction;
+use crate::learn::gmm::em::{fit_em, EmConfig};
+use crate::learn::seds::objective::Objective;
+use crate::learn::train::{coupling_data, train_dynamics, DsTrainConfig};
+
+/// Demo indices held out in each fold (round-robin). With fewer demos than
+/// folds, every fold holds out one demo (leave-one-out).
+pub fn folds(n_demos: usize, n_folds: usize) -> Vec<Vec<usize>> {
+    let f = n_folds.min(n_demos).max(1);
+    (0..f).map(|i| (0..n_demos).filter(|d| d % f == i).collect()).collect()
+}
+
+/// Mean held-out reproduction RMSE for every (K, objective) in the grid, sorted
+/// ascending (best first). `progress` is called after each training.
+pub fn grid_search(
+    demos: &DemoSet,
+    ks: &[usize],
+    objectives: &[Objective],
+    n_folds: usize,
+    base: &DsTrainConfig,
+    mut progress: impl FnMut(),
+) -> Result<Vec<CvScore>> {
+    if demos.demos.len() < 2 {
+        return Err(CdsError::TooFewPoints {
+            what: demos.source.clone(),
+            got: demos.demos.len(),
+            needed: 2,
+            reason: "cross-validation needs two demos".into(),
+        });
+    }
+    let fs = folds(demos.demos.len(), n_folds);
+    let mut scores = Vec::new();
+    for &k in ks {
+        for &objective in objectives {
+            let mut total = 0.0;
+            for held in &fs {
+                let train_idx: Vec<usize> = (0..demos.demos.len()).filter(|i| !held.contains(i)).collect();
+                let mut cfg = base.clone();
+                cfg.seds.k = k;
+                cfg.seds.objective = objective;
+                let trained = train_dynamics(&demos.subset(&train_idx), &cfg)?;
+                total += score_reproduction(&trained.model, &demos.subset(held), 10)?.rmse;
+                progress();
+            }
+            scores.push(CvScore { k, objective: objective.into(), score: total / fs.len() as f64 });
+        }
+    }
+    scores.sort_by(|a, b| a.score.total_cmp(&b.score));
+    Ok(scores)
+}
+
+/// The data of one coupling fit: `[Ψ(master); slave]` pairs, one stride.
+pub struct CouplingData<'a> {
+    pub master: &'a DemoSet,
+    pub slave: &'a DemoSet,
+    pub psi: CouplingFn,
+    pub stride: usize,
+}
+
+/// Negative mean held-out log-likelihood per point of an EM-fitted coupling for every K,
+/// sorted ascending (best first). `em` gives everything but K. `progress` is called after
+/// each fit.
+pub fn coupling_grid_search(
+    data: &CouplingData<'_>,
+    ks: &[usize],
+    n_folds: usize,
+    em: &EmConfig,
+    mut progress: impl FnMut(),
+) -> Result<Vec<CvScore>> {
+    let n = data.master.demos.len();
+    let fs = folds(n, n_folds);
+    if fs.len() < 2 {
+        return Err(CdsError::TooFewPoints {
+            what: data.master.source.clone(),
+            got: n,
+            needed: 2,
+            reason: "cross-validation needs two demos".into(),
+        });
+    }
+    let mut scores = Vec::new();
+    for &k in ks {
+        let mut total = 0.0;
+        for held in &fs {
+            let train_idx: Vec<usize> = (0..n).filter(|i| !held.contains(i)).collect();
+            let pairs = |idx: &[usize]| {
+                coupling_data(&data.master.subset(idx), &data.slave.subset(idx), &data.psi, data.stride)
+            };
+            let (train, test) = (pairs(&train_idx)?, pairs(held)?);
+            let fit = fit_em(&train, &EmConfig { k, ..em.clone() })?;
+            total += fit.gmm.log_likelihood(&test)? / test.ncols() as f64;
+            progress();
+        }
+        scores.push(CvScore { k, objective: FitObjective::EmHeldoutNll, score: -total / fs.len() as f64 });
+    }
+    scores.sort_by(|a, b| a.score.total_cmp(&b.score));
+    Ok(scores)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn folds_partition_the_demos() {
+        let f = folds(7, 10);
+        assert_eq!(f.len(), 7);
+        let f = folds(25, 10);
+        assert_eq!(f.len(), 10);
+        let mut all: Vec<usize> = f.concat();
+        all.sort();
+        assert_eq!(all, (0..25).collect::<Vec<_>>());
+    }
+}

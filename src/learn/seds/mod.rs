@@ -1,0 +1,5 @@
+//! SEDS (Khansari-Zadeh & Billard): GMM dynamics made globally stable by construction.
+
+pub mod fit;
+pub mod objective;
+pub mod params;

@@ -1,0 +1,194 @@
+//! Training pipelines: demonstrations → checked SEDS dynamics model, and
+//! demonstrations of master and slave → EM coupling model (seed 002 §3.2.1).
+
+use std::time::Instant;
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::data::demos::DemoSet;
+use crate::ds::coupling::CouplingFn;
+use crate::ds::dynamics::DynamicsModel;
+use crate::ds::error::{CdsError, Result};
+use crate::ds::gmm::Gmm;
+use crate::learn::gmm::em::{fit_em, EmConfig};
+use crate::learn::seds::fit::{fit_seds, SedsConfig, SedsFit};
+
+/// Settings for [`train_dynamics`].
+#[derive(Debug, Clone)]
+pub struct DsTrainConfig {
+    pub seds: SedsConfig,
+    /// Keep every `stride`-th sample of each demo (SEDS users subsample; LASA: 10 → 100 points per demo).
+    pub stride: usize,
+    /// End points must lie within this fraction of the bounding-box diagonal of their mean.
+    pub attractor_tolerance: f64,
+}
+
+impl Default for DsTrainConfig {
+    fn default() -> Self {
+        Self { seds: SedsConfig::default(), stride: 10, attractor_tolerance: 0.05 }
+    }
+}
+
+/// A trained dynamics model with what is needed to describe it.
+#[derive(Debug, Clone)]
+pub struct TrainedDynamics {
+    pub model: DynamicsModel,
+    pub fit: SedsFit,
+    pub seconds: f64,
+    pub n_train_points: usize,
+}
+
+/// Checks the demonstrations, shifts them to their common attractor and fits SEDS.
+pub fn train_dynamics(demos: &DemoSet, cfg: &DsTrainConfig) -> Result<TrainedDynamics> {
+    let start = Instant::now();
+    let attractor = demos.common_attractor(cfg.attractor_tolerance)?;
+    let (x, v) = demos.training_data(&attractor, cfg.stride);
+    let needed = cfg.seds.k * (2 * demos.dim + 1);
+    if x.ncols() < needed {
+        return Err(CdsError::TooFewPoints {
+            what: demos.source.clone(),
+            got: x.ncols(),
+            needed,
+            reason: format!("K·(2d+1) training points for K = {} after stride {}", cfg.seds.k, cfg.stride),
+        });
+    }
+    let fit = fit_seds(&x, &v, &cfg.seds).map_err(|e| e.in_file(&demos.source))?;
+    let model = DynamicsModel::new(fit.gmm.clone(), attractor, "trained model")?;
+    Ok(TrainedDynamics { model, fit, seconds: start.elapsed().as_secs_f64(), n_train_points: x.ncols() })
+}
+
+/// Joint samples `[Ψ(ξ_master); ξ_slave]` from time-aligned master and slave demos
+/// (same number of demos and samples per demo).
+pub fn coupling_data(master: &DemoSet, slave: &DemoSet, psi: &CouplingFn, stride: usize) -> Result<DMatrix<f64>> {
+    if master.demos.len() != slave.demos.len() {
+        return Err(CdsError::Dimension {
+            what: format!("{}: number of slave demos (master {})", slave.source, master.source),
+            expected: master.demos.len(),
+            got: slave.demos.len(),
+        });
+    }
+    let p = psi.output_dim(master.dim)?;
+    let rows = p + slave.dim;
+    let mut cols = Vec::new();
+    let mut buf = vec![0.0; p];
+    for (n, (dm, ds)) in master.demos.iter().zip(&slave.demos).enumerate() {
+        if dm.len() != ds.len() {
+            return Err(CdsError::Dimension {
+                what: format!("{}: samples of slave demo {n} (must match master {})", slave.source, master.source),
+                expected: dm.len(),
+                got: ds.len(),
+            });
+        }
+        for i in (0..dm.len()).step_by(stride.max(1)) {
+            psi.apply(dm.point(i, master.dim), &mut buf);
+            cols.extend_from_slice(&buf);
+            cols.extend_from_slice(ds.point(i, slave.dim));
+        }
+    }
+    Ok(DMatrix::from_column_slice(rows, cols.len() / rows, &cols))
+}
+
+/// EM fit of a coupling model `P(Ψ(ξ_master), ξ_slave)`.
+pub fn train_coupling(
+    master: &DemoSet,
+    slave: &DemoSet,
+    psi: &CouplingFn,
+    em: &EmConfig,
+    stride: usize,
+) -> Result<(Gmm, f64)> {
+    let data = coupling_data(master, slave, psi, stride)?;
+    let fit = fit_em(&data, em).map_err(|e| e.in_file(&slave.source))?;
+    Ok((fit.gmm, fit.log_likelihood))
+}
+
+/// Slave state relative to its attractor (end point), as the CDS expects.
+pub fn relative_to_end(demos: &DemoSet, tol: f64) -> Result<DemoSet> {
+    let a: DVector<f64> = demos.common_attractor(tol)?;
+    let mut out = demos.clone();
+    for d in &mut out.demos {
+        for p in d.x.chunks_mut(demos.dim) {
+            for j in 0..demos.dim {
+                p[j] -= a[j];
+            }
+        }
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+    use crate::data::demos::Demo;
+    use crate::ds::cascade::test_models::stable_ds;
+    use crate::ds::rollout::{rollout, RolloutConfig};
+    use crate::learn::cv::grid_search;
+    use crate::learn::evaluate::score_reproduction;
+    use crate::learn::seds::objective::Objective;
+
+    /// Demos integrated from a known stable DS, shifted to end at `offset`.
+    pub(crate) fn synthetic_demos(offset: [f64; 2]) -> DemoSet {
+        let truth = stable_ds(2, 1.0);
+        let demos = [[10.0, 8.0], [12.0, 4.0], [8.0, 10.0], [11.0, 7.0]]
+            .iter()
+            .map(|s| {
+                let tr = rollout(&truth, s, &RolloutConfig { dt: 0.02, max_steps: 400, tolerance: 0.0 }).unwrap();
+                let x = tr.x.chunks(2).flat_map(|p| [p[0] + offset[0], p[1] + offset[1]]).collect();
+                Demo { t: tr.t, x }
+            })
+            .collect();
+        DemoSet::new(2, demos, "synthetic").unwrap()
+    }
+
+    #[test]
+    fn trained_dynamics_reproduces_demos_around_a_shifted_attractor() {
+        let demos = synthetic_demos([100.0, -50.0]);
+        let cfg = DsTrainConfig {
+            seds: SedsConfig { k: 3, max_iter: 200, ..Default::default() },
+            stride: 4,
+            ..Default::default()
+        };
+        let t = train_dynamics(&demos, &cfg).unwrap();
+        assert!((t.model.attractor() - DVector::from_vec(vec![100.0, -50.0])).norm() < 0.05);
+        let s = score_reproduction(&t.model, &demos, 5).unwrap();
+        assert!(s.rmse < 1.0, "rmse {} (demo extent ~13)", s.rmse);
+        assert!(s.dtw <= s.rmse * 1.5 + 1e-9);
+    }
+
+    #[test]
+    fn grid_search_scores_every_combination_best_first() {
+        let demos = synthetic_demos([0.0, 0.0]);
+        let cfg =
+            DsTrainConfig { seds: SedsConfig { max_iter: 50, ..Default::default() }, stride: 8, ..Default::default() };
+        let mut calls = 0;
+        let scores =
+            grid_search(&demos, &[1, 2], &[Objective::Mse, Objective::Likelihood], 10, &cfg, || calls += 1).unwrap();
+        assert_eq!(scores.len(), 4);
+        assert_eq!(calls, 4 * 4);
+        assert!(scores.windows(2).all(|w| w[0].score <= w[1].score));
+    }
+
+    #[test]
+    fn too_few_points_for_k_is_refused() {
+        let demos = synthetic_demos([0.0, 0.0]);
+        let cfg = DsTrainConfig { seds: SedsConfig { k: 50, ..Default::default() }, stride: 100, ..Default::default() };
+        assert!(matches!(train_dynamics(&demos, &cfg), Err(CdsError::TooFewPoints { .. })));
+    }
+
+    #[test]
+    fn coupling_data_pairs_psi_of_master_with_slave_and_checks_lengths() {
+        let master = synthetic_demos([0.0, 0.0]);
+        let slave = synthetic_demos([1.0, 1.0]);
+        let data = coupling_data(&master, &slave, &CouplingFn::Norm, 1).unwrap();
+        assert_eq!(data.nrows(), 3);
+        let p = master.demos[0].point(5, 2);
+        assert!((data[(0, 5)] - (p[0] * p[0] + p[1] * p[1]).sqrt()).abs() < 1e-12);
+        assert!((data[(1, 5)] - (p[0] + 1.0)).abs() < 1e-12);
+        let mut short = slave.clone();
+        short.demos.pop();
+        assert!(coupling_data(&master, &short, &CouplingFn::Norm, 1).is_err());
+        let (gmm, ll) =
+            train_coupling(&master, &slave, &CouplingFn::Norm, &EmConfig { k: 2, ..Default::default() }, 2).unwrap();
+        assert_eq!(gmm.dim(), 3);
+        assert!(ll.is_finite());
+    }
+}

@@ -1,0 +1,94 @@
+//! The simulator's readings as messages, and command messages as commands. The only file
+//! of this node that knows `msgs`.
+
+use nalgebra::Vector3;
+
+use super::commands::JointCommand;
+use crate::msgs::builtin_interfaces::Time;
+use crate::msgs::cds_reach_msgs::{Perturbation, SimGroundTruth};
+use crate::msgs::geometry_msgs::Pose;
+use crate::msgs::rosgraph_msgs::Clock;
+use crate::msgs::sensor_msgs::{CameraInfo, Image, JointState};
+use crate::msgs::std_msgs::Header;
+use crate::robot::names;
+use crate::sim::{GroundTruth, JointReadings};
+use crate::types::{PinholeCamera, Side};
+
+fn header(t_ns: i64, frame: &str) -> Header {
+    Header::new(Time::from_nanos(t_ns), frame)
+}
+
+pub fn clock(t_ns: i64) -> Clock {
+    Clock { clock: Time::from_nanos(t_ns) }
+}
+
+pub fn joint_state(r: JointReadings, t_ns: i64) -> JointState {
+    JointState {
+        header: header(t_ns, ""),
+        name: r.names.into_iter().map(str::to_string).collect(),
+        position: r.position,
+        velocity: r.velocity,
+        effort: r.effort,
+    }
+}
+
+/// An rgb8 image of an eye's frame.
+pub fn image(camera: &PinholeCamera, eye: Side, rgb: &[u8], t_ns: i64) -> Image {
+    Image {
+        header: header(t_ns, names::camera_link(eye)),
+        height: camera.height,
+        width: camera.width,
+        encoding: "rgb8".into(),
+        is_bigendian: 0,
+        step: camera.width * 3,
+        data: rgb.to_vec(),
+    }
+}
+
+/// `CameraInfo` of an eye camera (no distortion).
+pub fn camera_info(camera: &PinholeCamera, eye: Side, t_ns: i64) -> CameraInfo {
+    let (fx, fy, cx, cy) = (camera.fx, camera.fy, camera.cx, camera.cy);
+    CameraInfo {
+        header: header(t_ns, names::camera_link(eye)),
+        height: camera.height,
+        width: camera.width,
+        distortion_model: "plumb_bob".into(),
+        d: vec![0.0; 5],
+        k: camera.k(),
+        r: [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
+        p: [fx, 0.0, cx, 0.0, 0.0, fy, cy, 0.0, 0.0, 0.0, 1.0, 0.0],
+        binning_x: 0,
+        binning_y: 0,
+        roi: Default::default(),
+    }
+}
+
+pub fn ground_truth(g: GroundTruth, t_ns: i64) -> SimGroundTruth {
+    SimGroundTruth {
+        header: header(t_ns, names::ROOT),
+        object_names: g.object_names,
+        object_poses: g.object_poses.into_iter().map(Pose::from).collect(),
+        palm_pose: Pose::from(g.palm_pose),
+        contacts: g.contacts.into_iter().map(|c| format!("{}|{}", c.a, c.b)).collect(),
+        target_grasped: g.target_grasped,
+        target_upright: g.target_upright,
+        obstacle_touched: g.obstacle_touched,
+        obstacle_contact_steps: g.obstacle_contact_steps,
+        perturbations: g.perturbations,
+    }
+}
+
+/// A command message; names without a position are dropped.
+pub fn command(js: JointState) -> JointCommand {
+    let n = js.name.len().min(js.position.len());
+    let mut names = js.name;
+    names.truncate(n);
+    let mut positions = js.position;
+    positions.truncate(n);
+    JointCommand { names, positions }
+}
+
+/// The object and displacement of a perturbation request.
+pub fn perturbation(p: &Perturbation) -> (&str, Vector3<f64>) {
+    (&p.object, Vector3::new(p.displacement.x, p.displacement.y, p.displacement.z))
+}

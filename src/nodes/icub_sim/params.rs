@@ -1,0 +1,62 @@
+//! The simulator node's ROS parameters (`config/icub_sim.yaml`).
+
+use crate::ros::params::positive;
+use crate::ros::{NodeShell, ParamSpec};
+use crate::sim::{RendererKind, SimConfig};
+
+use super::schedule::Rates;
+
+pub fn specs() -> Vec<ParamSpec> {
+    vec![
+        ParamSpec::string("scene", "config/scenes/default.yaml", "scene file (relative to the repository or absolute)"),
+        ParamSpec::string("urdf", "urdf/icub.urdf", "robot URDF (the single truth)"),
+        ParamSpec::f64("real_time_factor", 1.0, "sim seconds per wall second; <= 0 runs as fast as possible"),
+        ParamSpec::f64("timestep", 0.001, "physics step [s]").with_check(positive),
+        ParamSpec::f64("joint_state_rate_hz", 100.0, "joint state rate [Hz, sim time]").with_check(positive),
+        ParamSpec::f64("camera_rate_hz", 30.0, "camera rate [Hz, sim time]").with_check(positive),
+        ParamSpec::f64("clock_rate_hz", 200.0, "/clock rate [Hz, sim time]").with_check(positive),
+        ParamSpec::f64("ground_truth_rate_hz", 30.0, "ground truth rate [Hz, sim time]").with_check(positive),
+        ParamSpec::bool("cameras", true, "render and publish the eye cameras"),
+        ParamSpec::i64("image_width", 320, "camera width [px]"),
+        ParamSpec::i64("image_height", 240, "camera height [px]"),
+        ParamSpec::f64("fovy_deg", 50.0, "camera vertical field of view [deg]").with_check(positive),
+        ParamSpec::string(
+            "renderer",
+            "raycast",
+            "camera images: raycast (CPU) or opengl (feature `opengl`, EGL device)",
+        )
+        .with_check(|v| match v {
+            ros2_client::ParameterValue::String(s) => s.parse::<RendererKind>().map(|_| ()),
+            _ => Err("expected a string".into()),
+        }),
+        ParamSpec::f64("max_duration", 0.0, "stop after this much sim time [s]; 0 = run until stopped"),
+        ParamSpec::bool(
+            "lock_step",
+            false,
+            "after each joint state, wait for a command (or lock_step_timeout) before simulating on",
+        ),
+        ParamSpec::f64("lock_step_timeout", 0.5, "longest wait for a controller in lock-step [s, wall]")
+            .with_check(positive),
+    ]
+}
+
+/// The physics and camera settings.
+pub fn sim_config(shell: &NodeShell) -> anyhow::Result<SimConfig> {
+    Ok(SimConfig {
+        timestep: shell.param_f64("timestep"),
+        image_width: shell.param_i64("image_width").clamp(8, 4096) as u32,
+        image_height: shell.param_i64("image_height").clamp(8, 4096) as u32,
+        fovy_deg: shell.param_f64("fovy_deg"),
+        renderer: shell.param_string("renderer").parse().map_err(anyhow::Error::msg)?,
+    })
+}
+
+/// The publication rates.
+pub fn rates(shell: &NodeShell) -> Rates {
+    Rates {
+        clock: shell.param_f64("clock_rate_hz"),
+        joint_states: shell.param_f64("joint_state_rate_hz"),
+        cameras: shell.param_f64("camera_rate_hz"),
+        ground_truth: shell.param_f64("ground_truth_rate_hz"),
+    }
+}

@@ -1,0 +1,7 @@
+//! One folder per node: its pure core (`step(inputs, now) -> outputs`, no ROS), its
+//! parameters, and the adapter between messages and the core (the only file of a node that
+//! imports `msgs`). The binaries in `src/bin/` wire these to the ROS shell.
+
+pub mod icub_sim;
+pub mod vision_segmentation;
+pub mod watchdog;

@@ -1,0 +1,117 @@
+//! The `vision_segmentation` node's pure core: stereo pairs matched by stamp, camera poses
+//! from the head kinematics at the images' stamp, and the stereo pipeline (seed 002 §3.4).
+//! No ROS here: [`super::adapter`] turns messages into these inputs and the report into
+//! `cds_reach_msgs/ObjectEstimates`.
+
+use nalgebra::Isometry3;
+
+use super::pairing::{Stamped, StereoPairing};
+use super::pose_history::{HeadReading, PoseHistory};
+use crate::robot::solve::gaze::GazeKinematics;
+use crate::types::{PinholeCamera, Side, Stereo};
+use crate::vision::image_view::ImageView;
+use crate::vision::pipeline::{ClassEstimate, StereoPipeline};
+use crate::vision::triangulation::StereoIntrinsics;
+
+/// Head readings older than this (before the newest) are dropped [ns].
+const HISTORY_NS: i64 = 2_000_000_000;
+
+/// One camera image as it arrived (any encoding; the pipeline checks it).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Frame {
+    pub stamp_ns: i64,
+    pub encoding: String,
+    pub width: u32,
+    pub height: u32,
+    /// Bytes per row.
+    pub step: usize,
+    pub data: Vec<u8>,
+}
+
+impl Stamped for Frame {
+    fn stamp_ns(&self) -> i64 {
+        self.stamp_ns
+    }
+}
+
+impl Frame {
+    fn view(&self) -> Result<ImageView<'_>, crate::vision::error::ImageError> {
+        ImageView::rgb8(&self.encoding, self.width, self.height, self.step, &self.data)
+    }
+}
+
+/// What one completed stereo pair gave.
+#[derive(Debug, Clone, PartialEq)]
+pub enum VisionReport {
+    /// Every configured class, in order.
+    Estimates { stamp_ns: i64, classes: Vec<ClassEstimate> },
+    /// No head reading near the pair's stamp: no camera poses, nothing triangulated.
+    NoCameraPose { stamp_ns: i64 },
+}
+
+/// The node's state between messages.
+pub struct VisionCore {
+    pipeline: StereoPipeline,
+    gaze: GazeKinematics,
+    intrinsics: StereoIntrinsics,
+    /// Largest stamp difference between an image and the head reading used for its pose [ns].
+    pub pose_tolerance_ns: i64,
+    history: PoseHistory,
+    pairing: StereoPairing<Frame>,
+}
+
+impl VisionCore {
+    pub fn new(pipeline: StereoPipeline, gaze: GazeKinematics, camera: PinholeCamera) -> Self {
+        VisionCore {
+            pipeline,
+            gaze,
+            intrinsics: StereoIntrinsics::same(camera),
+            pose_tolerance_ns: 50_000_000,
+            history: PoseHistory::new(HISTORY_NS),
+            pairing: StereoPairing::new(),
+        }
+    }
+
+    /// Keeps the head and torso joints for camera poses; non-finite readings are ignored.
+    pub fn on_head_reading(&mut self, reading: HeadReading) {
+        if reading.head.check_finite().is_ok() && reading.torso.iter().all(|v| v.is_finite()) {
+            self.history.push(reading);
+        }
+    }
+
+    /// Uses the calibration of a camera when it is valid.
+    pub fn on_camera(&mut self, side: Side, camera: PinholeCamera) {
+        if camera.is_valid() {
+            self.intrinsics[side] = camera;
+        }
+    }
+
+    /// Camera poses (camera → root) at `stamp_ns`, from the head reading nearest in time;
+    /// None if none is within the tolerance.
+    pub fn camera_poses(&self, stamp_ns: i64) -> Option<Stereo<Isometry3<f64>>> {
+        let s = self.history.nearest(stamp_ns, self.pose_tolerance_ns)?;
+        Some(self.gaze.cameras(&s.torso, &s.head))
+    }
+
+    /// Takes one image; when it completes a pair, runs the pipeline on it.
+    pub fn on_frame(&mut self, side: Side, frame: Frame) -> Option<VisionReport> {
+        let pair = self.pairing.push(side, frame)?;
+        let stamp_ns = pair.left.stamp_ns;
+        let Some(poses) = self.camera_poses(stamp_ns) else {
+            return Some(VisionReport::NoCameraPose { stamp_ns });
+        };
+        let result =
+            self.pipeline.step_frames(pair.left.view(), pair.right.view(), &poses.left, &poses.right, &self.intrinsics);
+        Some(VisionReport::Estimates { stamp_ns, classes: result.classes.clone() })
+    }
+
+    /// The configured class labels, in order.
+    pub fn labels(&self) -> impl Iterator<Item = &str> {
+        self.pipeline.config().classes.iter().map(|c| c.label.as_str())
+    }
+
+    /// Images dropped because their partner never came.
+    pub fn unmatched(&self) -> u64 {
+        self.pairing.unmatched
+    }
+}

@@ -1,0 +1,53 @@
+//! The node's ROS parameters (`config/vision_segmentation.yaml`) and the pipeline settings
+//! they make, with the object classes' colours and sizes taken from them.
+
+use crate::ros::params::positive;
+use crate::ros::{NodeShell, ParamSpec};
+use crate::vision::pipeline::StereoPipelineConfig;
+
+/// Classes whose colours and sizes are parameters.
+const CLASS_KEYS: [&str; 2] = ["target", "obstacle"];
+
+pub fn specs() -> Vec<ParamSpec> {
+    vec![
+        ParamSpec::string("pipeline_config", "config/vision_pipeline.yaml", "log-polar, morphology, thresholds"),
+        ParamSpec::f64("fovy_deg", 50.0, "camera field of view until camera_info arrives [deg]").with_check(positive),
+        ParamSpec::f64("pose_tolerance", 0.05, "largest image–joint-state stamp gap [s]").with_check(positive),
+        ParamSpec::f64("image_timeout", 1.0, "silence after which every class is reported not seen [s]")
+            .with_check(positive),
+        ParamSpec::f64_array("target.chroma_r", &[0.55, 1.0], "target: normalised r range"),
+        ParamSpec::f64_array("target.chroma_g", &[0.0, 0.3], "target: normalised g range"),
+        ParamSpec::f64("target.min_brightness", 12.0, "target: least R+G+B/3"),
+        ParamSpec::f64("target.width_m", 0.06, "target: width for the size cue [m]"),
+        ParamSpec::f64("target.height_m", 0.11, "target: height for the size cue [m]"),
+        ParamSpec::f64_array("obstacle.chroma_r", &[0.0, 0.3], "obstacle: normalised r range"),
+        ParamSpec::f64_array("obstacle.chroma_g", &[0.5, 1.0], "obstacle: normalised g range"),
+        ParamSpec::f64("obstacle.min_brightness", 12.0, "obstacle: least R+G+B/3"),
+        ParamSpec::f64("obstacle.width_m", 0.04, "obstacle: width for the size cue [m]"),
+        ParamSpec::f64("obstacle.height_m", 0.12, "obstacle: height for the size cue [m]"),
+    ]
+}
+
+/// The pipeline file with the classes' colours and sizes taken from the ROS parameters.
+pub fn pipeline_config(shell: &NodeShell) -> anyhow::Result<StereoPipelineConfig> {
+    let file = crate::paths::resolve(&shell.param_string("pipeline_config"));
+    let text = std::fs::read_to_string(&file).map_err(|e| anyhow::anyhow!("{}: {e}", file.display()))?;
+    let mut config = StereoPipelineConfig::from_yaml(&text).map_err(|e| anyhow::anyhow!("{}: {e}", file.display()))?;
+    for key in CLASS_KEYS {
+        let range = |name: &str| -> anyhow::Result<[f64; 2]> {
+            match shell.param_f64_array(&format!("{key}.{name}")).as_slice() {
+                [lo, hi] if lo <= hi => Ok([*lo, *hi]),
+                other => anyhow::bail!("parameter {key}.{name}: expected [min, max], got {other:?}"),
+            }
+        };
+        let Some(class) = config.classes.iter_mut().find(|c| c.label == key) else { continue };
+        class.chroma.r = range("chroma_r")?;
+        class.chroma.g = range("chroma_g")?;
+        class.min_brightness = shell.param_f64(&format!("{key}.min_brightness"));
+        if let Some(size) = class.known_size.as_mut() {
+            size.width_m = shell.param_f64(&format!("{key}.width_m"));
+            size.height_m = shell.param_f64(&format!("{key}.height_m"));
+        }
+    }
+    Ok(config)
+}

@@ -1,0 +1,3 @@
+//! PNG plots of learned models and of runs (plotters, no GUI).
+
+pub mod dynamics;
