@@ -4,4 +4,5 @@ pub mod demo_csv;
 pub mod demos;
 pub mod lasa;
 pub mod model_file;
+pub mod starter_models;
 pub mod synthetic;

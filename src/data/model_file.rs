@@ -17,6 +17,9 @@ use crate::learn::seds::objective::Objective;
 pub const FORMAT: &str = "cds_reach.gmm_model";
 pub const VERSION: u32 = 1;
 
+/// Largest `‖E[ξ_slave | Ψ = 0]‖` of a coupling, in slave standard deviations.
+pub const MAX_COUPLING_OFFSET: f64 = 0.1;
+
 /// What the GMM encodes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -278,7 +281,19 @@ impl ModelFile {
                         got: ni,
                     });
                 }
-                Ok(LoadedModel::Coupling(Coupling::new(gmm, psi, spec.master_dim, "gmm")?))
+                let coupling = Coupling::new(gmm, psi, spec.master_dim, "gmm")?;
+                // Algorithm 1: the slave reaches its attractor only if ξ̃ = 0 when the master is there
+                let offset = coupling.relative_offset_at_origin();
+                if !(offset <= MAX_COUPLING_OFFSET) {
+                    return Err(CdsError::InvalidArgument {
+                        name: "coupling".into(),
+                        reason: format!(
+                            "E[slave | Psi = 0] is {offset:.3} slave standard deviations from 0 (at most \
+                             {MAX_COUPLING_OFFSET}): the slave would never reach its attractor"
+                        ),
+                    });
+                }
+                Ok(LoadedModel::Coupling(coupling))
             }
             ModelKind::Posture => Ok(LoadedModel::Posture(PostureModel::new(&gmm, ni)?)),
         }

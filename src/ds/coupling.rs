@@ -128,6 +128,20 @@ impl Coupling {
         self.gmr.predict_into(&psi[..p], out);
     }
 
+    /// `‖E[ξ_slave | Ψ = 0]‖` relative to the slave's spread in the model (RMS of the
+    /// slave standard deviations over the components): 0 for a coupling through the origin.
+    pub fn relative_offset_at_origin(&self) -> f64 {
+        let p = self.gmr.n_in();
+        let mut out = [0.0; MAX_STATE_DIM];
+        self.gmr.predict_into(&[0.0; MAX_STATE_DIM][..p], &mut out[..self.slave_dim]);
+        let offset = out[..self.slave_dim].iter().map(|v| v * v).sum::<f64>().sqrt();
+        let mut variance = 0.0;
+        for (w, cov) in self.gmm.priors.iter().zip(&self.gmm.covariances) {
+            variance += w * (p..p + self.slave_dim).map(|r| cov[(r, r)]).sum::<f64>() / self.slave_dim as f64;
+        }
+        offset / variance.sqrt().max(1e-300)
+    }
+
     /// Fixed-size copy: master M, Ψ dimension P, slave S.
     pub fn to_fixed<const M: usize, const P: usize, const S: usize>(&self) -> Result<FixedCoupling<M, P, S>> {
         if self.master_dim != M {

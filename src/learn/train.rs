@@ -79,7 +79,11 @@ pub fn coupling_data(master: &DemoSet, slave: &DemoSet, psi: &CouplingFn, stride
                 got: ds.len(),
             });
         }
-        for i in (0..dm.len()).step_by(stride.max(1)) {
+        // every stride-th sample and always the last one: the pair (Ψ = 0, ξ = 0) at the
+        // target is what makes the coupling pass through the origin
+        let last = dm.len().saturating_sub(1);
+        let keep_last = (last % stride.max(1) != 0).then_some(last);
+        for i in (0..dm.len()).step_by(stride.max(1)).chain(keep_last) {
             psi.apply(dm.point(i, master.dim), &mut buf);
             cols.extend_from_slice(&buf);
             cols.extend_from_slice(ds.point(i, slave.dim));

@@ -1,0 +1,456 @@
+//! The forward planner's pure core (seed 002 §3.2 end, §3.3): predict the reach toward the
+//! grasp target, tag the objects in its way, make each tagged obstacle an intermediary
+//! target (via point), and hand the CDS nodes one task segment at a time.
+//!
+//! - Prediction: [`super::prediction`], always toward the grasp target (line 383), never
+//!   toward the current via point, so that a via point cannot remove the collision that
+//!   created it.
+//! - Tags: [`super::geometry`]. A tagged obstacle keeps its tag for the rest of the reach;
+//!   when it moves, its via point moves with it (same side). Untagged objects are checked
+//!   again at every re-plan (one may jump onto the path). The target is never tagged.
+//! - Segments: one per tagged obstacle not yet passed (gaze on the obstacle, palm to the
+//!   via point, hand to the passing preshape), then the target (gaze on it, palm to the
+//!   grasp pose, hand to the grasp), then the lift. A stable DS never passes its attractor,
+//!   so a via segment ends on distance: when the palm is within `switch_distance` of the via
+//!   point, or when it leaves the via point again after its closest approach (line 211).
+//! - Re-plan: whenever an object estimate moved by more than `replan_distance` since the
+//!   last plan.
+
+use nalgebra::{Point3, Vector3};
+
+use super::geometry::{tag_objects, CollisionKind, ObjectCylinder, PassSide, TaggingError, TaggingParams};
+use super::prediction::ReachPredictor;
+use crate::types::RetinalError;
+
+/// One object as the planner sees it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SeenObject {
+    pub label: String,
+    /// The volume centre of the object, root frame (m).
+    pub centre: Point3<f64>,
+    pub radius: f64,
+    pub height: f64,
+}
+
+/// What a segment asks of the CDS nodes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SegmentKind {
+    /// Pass an obstacle: gaze on it, palm to its via point, hand to the preshape.
+    Via,
+    /// Reach the target: gaze on it, palm to the grasp pose, hand to the grasp.
+    Grasp,
+    /// Hold: the palm lifts by `lift_height` with the hand closed.
+    Lift,
+}
+
+/// The current visuomotor target and hand goal.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Segment {
+    /// Counts every change of segment in this reach.
+    pub index: u32,
+    pub kind: SegmentKind,
+    /// The object the gaze fixates.
+    pub visual_target: String,
+    pub visual_target_position: Point3<f64>,
+    /// The palm's goal (root frame, m).
+    pub palm_goal: Point3<f64>,
+    /// The hand's goal, nine joints (rad).
+    pub hand_configuration: [f64; 9],
+}
+
+/// The tag of one object (for `/planner/obstacles`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tag {
+    pub label: String,
+    pub kind: CollisionKind,
+    pub side: Option<PassSide>,
+    pub position: Point3<f64>,
+    pub via_point: Option<Point3<f64>>,
+    pub clearance: f64,
+    pub passed: bool,
+}
+
+/// The planner's view after a (re-)plan.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plan {
+    pub tags: Vec<Tag>,
+    pub predicted_path: Vec<Point3<f64>>,
+    pub grasp_pose: Point3<f64>,
+}
+
+/// Settings (ROS parameters of `forward_planner`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlannerSettings {
+    pub tagging: TaggingParams,
+    pub target_label: String,
+    /// Palm goal for the grasp, relative to the target's volume centre (m).
+    pub grasp_offset: Vector3<f64>,
+    pub lift_height: f64,
+    pub switch_distance: f64,
+    pub replan_distance: f64,
+    pub hand_preshape: [f64; 9],
+    pub hand_grasp: [f64; 9],
+}
+
+/// What the planner needs each cycle.
+#[derive(Debug, Clone, Default)]
+pub struct PlannerInputs<'a> {
+    /// The latest estimate of every seen object (unseen ones left out).
+    pub objects: &'a [SeenObject],
+    /// The measured palm position.
+    pub palm: Option<Point3<f64>>,
+    /// The gaze state ξe of the target, for the prediction (0 when unknown).
+    pub eye: Option<RetinalError>,
+    /// The hand has reached its goal configuration (hand DS at its attractor).
+    pub hand_at_goal: bool,
+}
+
+/// What changed this cycle.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PlannerOutputs {
+    pub plan: Option<Plan>,
+    pub segment: Option<Segment>,
+}
+
+/// Why there is no plan.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PlanError {
+    #[error("no estimate of the target `{0}` yet")]
+    NoTarget(String),
+    #[error("the target is out of reach by {distance:.3} m")]
+    Unreachable { distance: f64 },
+    #[error("tagging: {0}")]
+    Tagging(#[from] TaggingError),
+}
+
+/// Checks whether the arm can reach a palm goal; `Err(distance)` when it cannot.
+pub trait Reachability {
+    fn check(&self, palm_goal: &Point3<f64>) -> Result<(), f64>;
+}
+
+#[derive(Debug, Clone)]
+struct Memory {
+    label: String,
+    kind: CollisionKind,
+    side: Option<PassSide>,
+    /// Where the obstacle was when it was tagged (or last moved).
+    position: Point3<f64>,
+    clearance: f64,
+    order: usize,
+    passed: bool,
+}
+
+/// The planner between cycles.
+pub struct PlannerCore<R: Reachability> {
+    pub settings: PlannerSettings,
+    predictor: ReachPredictor,
+    reach: R,
+    memory: Vec<Memory>,
+    planned_positions: Vec<(String, Point3<f64>)>,
+    current: Option<Segment>,
+    closest_to_via: f64,
+    segment_counter: u32,
+    predicted_path: Vec<Point3<f64>>,
+}
+
+impl<R: Reachability> PlannerCore<R> {
+    pub fn new(settings: PlannerSettings, predictor: ReachPredictor, reach: R) -> Self {
+        PlannerCore {
+            settings,
+            predictor,
+            reach,
+            memory: Vec::new(),
+            planned_positions: Vec::new(),
+            current: None,
+            closest_to_via: f64::INFINITY,
+            segment_counter: 0,
+            predicted_path: Vec::new(),
+        }
+    }
+
+    /// The current segment, if any.
+    pub fn segment(&self) -> Option<&Segment> {
+        self.current.as_ref()
+    }
+
+    /// One cycle: re-plan if the objects moved, advance the segment if it is done.
+    pub fn step(&mut self, inputs: &PlannerInputs<'_>) -> Result<PlannerOutputs, PlanError> {
+        let mut out = PlannerOutputs::default();
+        let target = inputs
+            .objects
+            .iter()
+            .find(|o| o.label == self.settings.target_label)
+            .ok_or_else(|| PlanError::NoTarget(self.settings.target_label.clone()))?;
+        let grasp_pose = target.centre + self.settings.grasp_offset;
+        if self.needs_plan(inputs.objects) {
+            let Some(palm) = inputs.palm else { return Ok(out) };
+            self.reach.check(&grasp_pose).map_err(|distance| PlanError::Unreachable { distance })?;
+            let eye = inputs.eye.unwrap_or_default();
+            self.predicted_path = self.predictor.predict(eye, palm, grasp_pose);
+            self.update_tags(inputs.objects)?;
+            self.planned_positions = inputs.objects.iter().map(|o| (o.label.clone(), o.centre)).collect();
+            out.plan = Some(self.plan(grasp_pose));
+        }
+        let mut seg = self.next_segment(inputs, target, grasp_pose);
+        if Some(strip_index(&seg)) != self.current.as_ref().map(strip_index) {
+            if self.current.as_ref().is_none_or(|c| c.kind != seg.kind || c.visual_target != seg.visual_target) {
+                self.segment_counter += 1;
+                self.closest_to_via = f64::INFINITY;
+            }
+            seg.index = self.segment_counter;
+            self.current = Some(seg.clone());
+            out.segment = Some(seg);
+        }
+        Ok(out)
+    }
+
+    fn needs_plan(&self, objects: &[SeenObject]) -> bool {
+        if self.planned_positions.is_empty() || objects.len() != self.planned_positions.len() {
+            return true;
+        }
+        objects.iter().any(|o| {
+            self.planned_positions
+                .iter()
+                .find(|(l, _)| *l == o.label)
+                .is_none_or(|(_, p)| (p - o.centre).norm() > self.settings.replan_distance)
+        })
+    }
+
+    /// Tagged obstacles keep their tag (and move their via point); the others are checked
+    /// against the new prediction.
+    fn update_tags(&mut self, objects: &[SeenObject]) -> Result<(), TaggingError> {
+        let target = objects.iter().position(|o| o.label == self.settings.target_label);
+        let cylinders: Vec<ObjectCylinder> =
+            objects.iter().map(|o| ObjectCylinder { centre: o.centre, radius: o.radius, height: o.height }).collect();
+        let tags = tag_objects(&self.predicted_path, &cylinders, target, &self.settings.tagging)?;
+        for tag in tags {
+            let o = &objects[tag.object];
+            match self.memory.iter_mut().find(|m| m.label == o.label) {
+                Some(m) if m.kind != CollisionKind::None => {
+                    m.position = o.centre;
+                }
+                Some(m) => {
+                    m.kind = tag.kind;
+                    m.side = tag.side;
+                    m.position = o.centre;
+                    m.clearance = tag.clearance;
+                    m.order = tag.closest_path_index;
+                }
+                None => self.memory.push(Memory {
+                    label: o.label.clone(),
+                    kind: tag.kind,
+                    side: tag.side,
+                    position: o.centre,
+                    clearance: tag.clearance,
+                    order: tag.closest_path_index,
+                    passed: false,
+                }),
+            }
+        }
+        Ok(())
+    }
+
+    fn via_point(&self, m: &Memory) -> Option<Point3<f64>> {
+        let d = self.settings.tagging.safety_distance;
+        m.side.map(|side| match side {
+            PassSide::Anterior => m.position - Vector3::x() * d,
+            PassSide::Ventral => m.position + Vector3::x() * d,
+        })
+    }
+
+    fn plan(&self, grasp_pose: Point3<f64>) -> Plan {
+        let tags = self
+            .memory
+            .iter()
+            .map(|m| Tag {
+                label: m.label.clone(),
+                kind: m.kind,
+                side: m.side,
+                position: m.position,
+                via_point: self.via_point(m),
+                clearance: m.clearance,
+                passed: m.passed,
+            })
+            .collect();
+        Plan { tags, predicted_path: self.predicted_path.clone(), grasp_pose }
+    }
+
+    /// The segment the reach is in: the first tagged obstacle not yet passed, else the
+    /// target, else (hand closed at the grasp) the lift.
+    fn next_segment(&mut self, inputs: &PlannerInputs<'_>, target: &SeenObject, grasp: Point3<f64>) -> Segment {
+        if let (Some(cur), Some(palm)) = (&self.current, inputs.palm) {
+            if cur.kind == SegmentKind::Via {
+                let d = (palm - cur.palm_goal).norm();
+                self.closest_to_via = self.closest_to_via.min(d);
+                let leaving =
+                    self.closest_to_via < 2.0 * self.settings.switch_distance && d > self.closest_to_via + 0.005;
+                if d < self.settings.switch_distance || leaving {
+                    let label = cur.visual_target.clone();
+                    if let Some(m) = self.memory.iter_mut().find(|m| m.label == label) {
+                        m.passed = true;
+                    }
+                }
+            }
+        }
+        let lifting = self.current.as_ref().is_some_and(|c| c.kind == SegmentKind::Lift);
+        let at_grasp = self.current.as_ref().is_some_and(|c| c.kind == SegmentKind::Grasp)
+            && inputs.palm.is_some_and(|p| (p - grasp).norm() < self.settings.switch_distance)
+            && inputs.hand_at_goal;
+        if lifting || at_grasp {
+            return Segment {
+                index: 0,
+                kind: SegmentKind::Lift,
+                visual_target: target.label.clone(),
+                visual_target_position: target.centre,
+                palm_goal: self
+                    .current
+                    .as_ref()
+                    .filter(|c| c.kind == SegmentKind::Lift)
+                    .map(|c| c.palm_goal)
+                    .unwrap_or(grasp + Vector3::z() * self.settings.lift_height),
+                hand_configuration: self.settings.hand_grasp,
+            };
+        }
+        let via = self
+            .memory
+            .iter()
+            .filter(|m| m.kind != CollisionKind::None && !m.passed)
+            .min_by_key(|m| m.order)
+            .and_then(|m| Some((m, self.via_point(m)?)));
+        match via {
+            Some((m, via)) => Segment {
+                index: 0,
+                kind: SegmentKind::Via,
+                visual_target: m.label.clone(),
+                visual_target_position: m.position,
+                palm_goal: via,
+                hand_configuration: self.settings.hand_preshape,
+            },
+            None => Segment {
+                index: 0,
+                kind: SegmentKind::Grasp,
+                visual_target: target.label.clone(),
+                visual_target_position: target.centre,
+                palm_goal: grasp,
+                hand_configuration: self.settings.hand_grasp,
+            },
+        }
+    }
+}
+
+/// A segment without its index, to tell a change of goal from a repeat.
+fn strip_index(s: &Segment) -> Segment {
+    Segment { index: 0, ..s.clone() }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::data::starter_models::{HAND_GRASP, HAND_OPEN};
+
+    struct AlwaysReachable;
+    impl Reachability for AlwaysReachable {
+        fn check(&self, _: &Point3<f64>) -> Result<(), f64> {
+            Ok(())
+        }
+    }
+    struct ReachOf(f64);
+    impl Reachability for ReachOf {
+        fn check(&self, p: &Point3<f64>) -> Result<(), f64> {
+            let d = p.coords.norm() - self.0;
+            if d > 0.0 {
+                Err(d)
+            } else {
+                Ok(())
+            }
+        }
+    }
+
+    fn settings() -> PlannerSettings {
+        PlannerSettings {
+            tagging: TaggingParams { margin: 0.025, ..Default::default() },
+            target_label: "target".into(),
+            grasp_offset: Vector3::zeros(),
+            lift_height: 0.05,
+            switch_distance: 0.02,
+            replan_distance: 0.01,
+            hand_preshape: HAND_OPEN,
+            hand_grasp: HAND_GRASP,
+        }
+    }
+
+    fn planner() -> PlannerCore<AlwaysReachable> {
+        PlannerCore::new(settings(), super::super::prediction::tests::starter_predictor(), AlwaysReachable)
+    }
+
+    fn object(label: &str, x: f64, y: f64) -> SeenObject {
+        SeenObject { label: label.into(), centre: Point3::new(x, y, 0.0), radius: 0.0125, height: 0.1 }
+    }
+
+    #[test]
+    fn an_obstacle_on_the_line_becomes_a_via_segment_then_the_target_then_the_lift() {
+        let mut p = planner();
+        let objects = [object("target", -0.25, -0.10), object("obstacle", -0.25, 0.0)];
+        let mut inputs =
+            PlannerInputs { objects: &objects, palm: Some(Point3::new(-0.25, 0.125, 0.0)), ..Default::default() };
+        let out = p.step(&inputs).unwrap();
+        let plan = out.plan.expect("planned");
+        let tag = plan.tags.iter().find(|t| t.label == "obstacle").unwrap();
+        assert_eq!((tag.kind, tag.side), (CollisionKind::Certain, Some(PassSide::Anterior)));
+        let seg = out.segment.expect("segment");
+        assert_eq!((seg.kind, seg.visual_target.as_str(), seg.index), (SegmentKind::Via, "obstacle", 1));
+        assert!((seg.palm_goal - Point3::new(-0.321, 0.0, 0.0)).norm() < 1e-9);
+        // nothing moved: no new plan, no new segment
+        assert_eq!(p.step(&inputs).unwrap(), PlannerOutputs::default());
+        // the palm arrives at the via point: on to the target
+        inputs.palm = Some(Point3::new(-0.31, 0.0, 0.0));
+        let seg = p.step(&inputs).unwrap().segment.expect("target segment");
+        assert_eq!((seg.kind, seg.visual_target.as_str(), seg.index), (SegmentKind::Grasp, "target", 2));
+        assert!(p.memory[0].kind == CollisionKind::Certain, "a passed obstacle keeps its tag");
+        // at the grasp with the hand closed: lift 5 cm
+        inputs.palm = Some(Point3::new(-0.25, -0.10, 0.0));
+        inputs.hand_at_goal = true;
+        let seg = p.step(&inputs).unwrap().segment.expect("lift");
+        assert_eq!(seg.kind, SegmentKind::Lift);
+        assert!((seg.palm_goal.z - 0.05).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_tagged_obstacle_that_moves_takes_its_via_point_along_and_the_target_is_never_tagged() {
+        let mut p = planner();
+        let palm = Some(Point3::new(-0.25, 0.125, 0.0));
+        let objects = [object("target", -0.25, -0.10), object("obstacle", -0.25, 0.0)];
+        p.step(&PlannerInputs { objects: &objects, palm, ..Default::default() }).unwrap();
+        let moved = [object("target", -0.25, -0.10), object("obstacle", -0.25, 0.03)];
+        let out = p.step(&PlannerInputs { objects: &moved, palm, ..Default::default() }).unwrap();
+        assert!(out.plan.unwrap().tags.iter().all(|t| t.label != "target"));
+        assert!((out.segment.unwrap().palm_goal - Point3::new(-0.321, 0.03, 0.0)).norm() < 1e-9);
+    }
+
+    #[test]
+    fn an_obstacle_far_away_is_ignored_and_one_jumping_onto_the_path_is_tagged() {
+        let mut p = planner();
+        let palm = Some(Point3::new(-0.25, 0.125, 0.0));
+        let far = [object("target", -0.25, -0.10), object("obstacle", -0.40, 0.0)];
+        let out = p.step(&PlannerInputs { objects: &far, palm, ..Default::default() }).unwrap();
+        assert_eq!(out.plan.unwrap().tags[0].kind, CollisionKind::None);
+        assert_eq!(out.segment.unwrap().kind, SegmentKind::Grasp);
+        let onto = [object("target", -0.25, -0.10), object("obstacle", -0.26, 0.0)];
+        let out = p.step(&PlannerInputs { objects: &onto, palm, ..Default::default() }).unwrap();
+        assert_ne!(out.plan.unwrap().tags[0].kind, CollisionKind::None);
+        assert_eq!(out.segment.unwrap().kind, SegmentKind::Via);
+    }
+
+    #[test]
+    fn an_unreachable_target_is_refused_with_the_distance() {
+        let mut p = PlannerCore::new(settings(), super::super::prediction::tests::starter_predictor(), ReachOf(0.2));
+        let objects = [object("target", -0.25, -0.10)];
+        let err = p.step(&PlannerInputs { objects: &objects, palm: Some(Point3::origin()), ..Default::default() });
+        match err {
+            Err(PlanError::Unreachable { distance }) => assert!((distance - (0.0725f64.sqrt() - 0.2)).abs() < 1e-9),
+            other => panic!("{other:?}"),
+        }
+        let none: [SeenObject; 0] = [];
+        assert!(matches!(p.step(&PlannerInputs { objects: &none, ..Default::default() }), Err(PlanError::NoTarget(_))));
+    }
+}

@@ -1,0 +1,6 @@
+//! `forward_planner`: the predicted reach, its obstacles and via points (seed 002 §3.2 end,
+//! §3.3).
+
+pub mod core;
+pub mod geometry;
+pub mod prediction;
