@@ -3,7 +3,6 @@
 //! DejaVu Sans when it is installed; without it the plots carry no text.
 
 use std::path::Path;
-use std::sync::OnceLock;
 
 use nalgebra::{DMatrix, DVector};
 use plotters::prelude::*;
@@ -14,24 +13,7 @@ use crate::ds::dynamics::DynamicsModel;
 use crate::ds::error::{CdsError, Result};
 use crate::ds::gmm::Gmm;
 
-const FONT_PATHS: [&str; 2] =
-    ["/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf", "/usr/share/fonts/TTF/DejaVuSans.ttf"];
-
-/// Registers a font for plotters once; false when none is available.
-fn font_available() -> bool {
-    static OK: OnceLock<bool> = OnceLock::new();
-    *OK.get_or_init(|| {
-        for p in FONT_PATHS {
-            if let Ok(bytes) = std::fs::read(p) {
-                let leaked: &'static [u8] = Box::leak(bytes.into_boxed_slice());
-                if plotters::style::register_font("sans-serif", FontStyle::Normal, leaked).is_ok() {
-                    return true;
-                }
-            }
-        }
-        false
-    })
-}
+use super::font_available;
 
 fn plot_err(path: &Path, e: impl std::fmt::Display) -> CdsError {
     CdsError::Parse { path: path.into(), message: format!("plotting failed: {e}") }

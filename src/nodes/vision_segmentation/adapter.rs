@@ -2,14 +2,13 @@
 //! in; `cds_reach_msgs/ObjectEstimates` out. The only file of this node that knows `msgs`.
 
 use super::core::{Frame, VisionReport};
-use super::pose_history::HeadReading;
 use crate::msgs::builtin_interfaces::Time;
 use crate::msgs::cds_reach_msgs::{ObjectEstimate, ObjectEstimates};
 use crate::msgs::geometry_msgs::Point;
 use crate::msgs::sensor_msgs::{CameraInfo, Image, JointState};
 use crate::msgs::std_msgs::Header;
 use crate::robot::names;
-use crate::robot::solve::gaze::HeadJoints;
+use crate::robot::solve::gaze::{HeadJoints, HeadReading};
 use crate::types::PinholeCamera;
 use crate::vision::pipeline::{ClassEstimate, PositionEstimate};
 

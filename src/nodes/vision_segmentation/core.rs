@@ -6,7 +6,8 @@
 use nalgebra::Isometry3;
 
 use super::pairing::{Stamped, StereoPairing};
-use super::pose_history::{HeadReading, PoseHistory};
+use super::pose_history::PoseHistory;
+use crate::robot::solve::gaze::HeadReading;
 use crate::robot::solve::gaze::GazeKinematics;
 use crate::types::{PinholeCamera, Side, Stereo};
 use crate::vision::image_view::ImageView;

@@ -3,16 +3,7 @@
 
 use std::collections::VecDeque;
 
-use crate::robot::solve::gaze::HeadJoints;
-
-/// Torso and head joints at one instant.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct HeadReading {
-    pub stamp_ns: i64,
-    /// Torso pitch, roll, yaw (rad).
-    pub torso: [f64; 3],
-    pub head: HeadJoints,
-}
+use crate::robot::solve::gaze::HeadReading;
 
 /// Readings within `span_ns` of the newest, oldest first.
 #[derive(Debug, Clone)]
@@ -53,6 +44,7 @@ impl PoseHistory {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::robot::solve::gaze::HeadJoints;
 
     fn at(stamp_ns: i64) -> HeadReading {
         HeadReading { stamp_ns, torso: [0.0; 3], head: HeadJoints::default() }

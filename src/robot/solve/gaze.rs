@@ -98,6 +98,15 @@ impl HeadJoints {
     }
 }
 
+/// Torso and head joints at one instant (what the cameras' poses depend on).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HeadReading {
+    pub stamp_ns: i64,
+    /// Torso pitch, roll, yaw (rad).
+    pub torso: [f64; 3],
+    pub head: HeadJoints,
+}
+
 /// Where the optical axes meet.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Fixation {

@@ -1,0 +1,113 @@
+//! Messages in and out of the CDS nodes (DS nodes, coupling nodes, planner): joint states,
+//! DS states, task segments, object estimates, joint commands. The only file of these nodes
+//! that knows `msgs`.
+
+use nalgebra::{Point3, SVector};
+
+use super::gaze::VisualTarget;
+use crate::msgs::builtin_interfaces::Time;
+use crate::msgs::cds_reach_msgs::{DsState, ObjectEstimate, ObjectEstimates, TaskSegment};
+use crate::msgs::geometry_msgs::Point;
+use crate::msgs::sensor_msgs::JointState;
+use crate::msgs::std_msgs::Header;
+use crate::robot::names;
+use crate::robot::solve::gaze::HeadJoints;
+
+/// The named joints' positions, in the order of `wanted`; None if one is missing or NaN.
+pub fn joints<const N: usize>(js: &JointState, wanted: &[&str]) -> Option<SVector<f64, N>> {
+    if wanted.len() != N {
+        return None;
+    }
+    let mut q = SVector::<f64, N>::zeros();
+    for (k, name) in wanted.iter().enumerate() {
+        let i = js.name.iter().position(|n| n == name)?;
+        q[k] = *js.position.get(i).filter(|v| v.is_finite())?;
+    }
+    Some(q)
+}
+
+/// A position command for the named joints.
+pub fn joint_command(wanted: &[&str], q: &[f64], stamp: Time) -> JointState {
+    JointState {
+        header: Header::new(stamp, ""),
+        name: wanted.iter().map(|n| n.to_string()).collect(),
+        position: q.to_vec(),
+        ..Default::default()
+    }
+}
+
+/// The head port command: neck, then the eyes' tilt, version, vergence.
+pub fn head_command(h: &HeadJoints, stamp: Time) -> JointState {
+    let q = [h.neck_pitch, h.neck_roll, h.neck_yaw, h.eyes_tilt, h.eyes_version, h.eyes_vergence];
+    let wanted = [names::NECK[0], names::NECK[1], names::NECK[2], names::EYES[0], names::EYES[1], names::EYES[2]];
+    joint_command(&wanted, &q, stamp)
+}
+
+/// What a DS node publishes about its level.
+pub struct DsStateView<'a> {
+    pub name: &'a str,
+    pub state: &'a [f64],
+    pub velocity: &'a [f64],
+    pub desired: &'a [f64],
+    pub attractor: &'a [f64],
+    pub phase: f64,
+    pub reached: bool,
+    pub segment_index: u32,
+}
+
+pub fn ds_state(v: &DsStateView<'_>, stamp: Time) -> DsState {
+    DsState {
+        header: Header::new(stamp, names::ROOT),
+        ds_name: v.name.into(),
+        state: v.state.to_vec(),
+        velocity: v.velocity.to_vec(),
+        desired: v.desired.to_vec(),
+        attractor: v.attractor.to_vec(),
+        phase: v.phase,
+        attractor_reached: v.reached,
+        segment_index: v.segment_index,
+    }
+}
+
+/// A DS state's `state` as a fixed vector; None on a wrong length or NaN.
+pub fn state_vector<const N: usize>(s: &DsState) -> Option<SVector<f64, N>> {
+    (s.state.len() == N && s.state.iter().all(|v| v.is_finite())).then(|| SVector::from_column_slice(&s.state))
+}
+
+/// A DS state's `desired` as a fixed vector; None on a wrong length or NaN.
+pub fn desired_vector<const N: usize>(s: &DsState) -> Option<SVector<f64, N>> {
+    (s.desired.len() == N && s.desired.iter().all(|v| v.is_finite())).then(|| SVector::from_column_slice(&s.desired))
+}
+
+/// The goals of a task segment; None if malformed (NaN, wrong hand length).
+pub struct SegmentGoals {
+    pub index: u32,
+    pub visual_target_label: String,
+    pub palm_goal: Point3<f64>,
+    pub hand_configuration: SVector<f64, 9>,
+}
+
+pub fn segment_goals(s: &TaskSegment) -> Option<SegmentGoals> {
+    let palm_goal = Point3::from(s.hand_goal.clone());
+    let finite = palm_goal.coords.iter().all(|v| v.is_finite());
+    let hand = (s.hand_configuration.len() == 9 && s.hand_configuration.iter().all(|v| v.is_finite()))
+        .then(|| SVector::from_column_slice(&s.hand_configuration))?;
+    finite.then(|| SegmentGoals {
+        index: s.index,
+        visual_target_label: s.visual_target_label.clone(),
+        palm_goal,
+        hand_configuration: hand,
+    })
+}
+
+/// The object `label` if vision has a fresh position of it.
+pub fn visual_target(objects: &ObjectEstimates, label: &str) -> Option<VisualTarget> {
+    let o = objects.objects.iter().find(|o| o.label == label && o.status == ObjectEstimate::STATUS_OK)?;
+    let p = Point3::from(o.position.clone());
+    p.coords.iter().all(|v| v.is_finite()).then(|| VisualTarget { label: o.label.clone(), position: p })
+}
+
+/// A root-frame point message.
+pub fn point(p: &Point3<f64>) -> Point {
+    Point::from(*p)
+}

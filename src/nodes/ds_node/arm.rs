@@ -1,0 +1,115 @@
+//! `arm_ds`'s core: `ξa` = palm − current arm goal (the via point of segment 1, the grasp
+//! pose of segment 2, the lift), one DS level, then palm IK for `goal + ξa` with a rest
+//! posture, warm-started from the last command (seed 002 §3.3).
+//!
+//! The rest posture is the iCub home posture, or, with a posture model `P(q | x)` (q: torso
+//! pitch, torso yaw, shoulder abduction, shoulder flexion), `E[q | x]` at the new palm
+//! position for those four joints, held with a higher weight.
+
+use nalgebra::{Point3, SVector, Vector3};
+
+use super::level::DsLevel;
+use crate::ds::posture::PostureModel;
+use crate::robot::icub::REACH_DOF;
+use crate::robot::{IkOutcome, IkSolver};
+
+/// Reach-chain indices of the posture model's joints: torso pitch, torso yaw, shoulder
+/// abduction (`r_shoulder_roll`), shoulder flexion (`r_shoulder_pitch`).
+pub const POSTURE_JOINTS: [usize; 4] = [0, 2, 4, 3];
+/// Rest weight of the joints a posture model sets (the others keep 1).
+const POSTURE_WEIGHT: f64 = 4.0;
+
+/// What the arm core takes each cycle.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct ArmInputs {
+    /// The palm goal of the current segment.
+    pub goal: Option<Point3<f64>>,
+    /// ξ̃a from the eye→arm coupling.
+    pub desired: Option<Vector3<f64>>,
+    /// Measured torso + right arm joints (reach-chain order).
+    pub joints: Option<SVector<f64, REACH_DOF>>,
+}
+
+/// What it gives back.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ArmCommand {
+    /// Torso + arm joints for `goal + ξa`.
+    Move { q: SVector<f64, REACH_DOF>, palm_target: Point3<f64> },
+    /// `goal + ξa` is out of reach: the nearest posture, and by how much it misses (m).
+    OutOfReach { q: SVector<f64, REACH_DOF>, palm_target: Point3<f64>, distance: f64 },
+}
+
+/// The arm DS node between cycles.
+pub struct ArmCore {
+    pub level: DsLevel<3>,
+    solver: IkSolver<REACH_DOF>,
+    rest: SVector<f64, REACH_DOF>,
+    posture: Option<PostureModel>,
+    goal: Option<Point3<f64>>,
+    last_q: Option<SVector<f64, REACH_DOF>>,
+}
+
+impl ArmCore {
+    pub fn new(
+        level: DsLevel<3>,
+        solver: IkSolver<REACH_DOF>,
+        rest: SVector<f64, REACH_DOF>,
+        posture: Option<PostureModel>,
+    ) -> Self {
+        let mut solver = solver;
+        if posture.is_some() {
+            for &j in &POSTURE_JOINTS {
+                solver.rest_weights[j] = POSTURE_WEIGHT;
+            }
+        }
+        ArmCore { level, solver, rest, posture, goal: None, last_q: None }
+    }
+
+    /// The current goal.
+    pub fn goal(&self) -> Option<Point3<f64>> {
+        self.goal
+    }
+
+    /// One control cycle of `dt` seconds.
+    pub fn step(&mut self, inputs: &ArmInputs, dt: f64) -> Option<ArmCommand> {
+        if let Some(d) = inputs.desired {
+            self.level.set_desired(d);
+        }
+        let goal = inputs.goal?;
+        match (self.goal, self.level.state()) {
+            (Some(old), Some(_)) if old != goal => self.level.shift_goal(&(goal - old)),
+            (_, None) => {
+                let q = inputs.joints?;
+                let palm = self.solver.chain.fk(&q).translation.vector;
+                self.level.reset(palm - goal.coords);
+                self.last_q = Some(q);
+            }
+            _ => {}
+        }
+        self.goal = Some(goal);
+        let xi = *self.level.step(dt)?;
+        let palm_target = goal + xi;
+        let start = self.last_q.or(inputs.joints)?;
+        let rest = self.rest_for(&palm_target);
+        let outcome = self.solver.solve(&palm_target, &start, &rest);
+        self.last_q = Some(*outcome.q());
+        Some(match outcome {
+            IkOutcome::Reached { q, .. } => ArmCommand::Move { q, palm_target },
+            IkOutcome::Unreachable { q, distance, .. } => ArmCommand::OutOfReach { q, palm_target, distance },
+        })
+    }
+
+    fn rest_for(&self, palm: &Point3<f64>) -> SVector<f64, REACH_DOF> {
+        let mut rest = self.rest;
+        if let Some(model) = &self.posture {
+            let mut q = [0.0; 4];
+            model.rest_posture_into(palm.coords.as_slice(), &mut q);
+            if q.iter().all(|v| v.is_finite()) {
+                for (k, &j) in POSTURE_JOINTS.iter().enumerate() {
+                    rest[j] = q[k];
+                }
+            }
+        }
+        rest
+    }
+}

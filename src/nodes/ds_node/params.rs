@@ -1,0 +1,38 @@
+//! ROS parameters shared by the three DS nodes (`config/<node>.yaml`).
+
+use std::time::Duration;
+
+use crate::data::model_file::load_dynamics;
+use crate::ds::dynamics::FixedDynamics;
+use crate::ros::params::positive;
+use crate::ros::{NodeShell, ParamSpec};
+use crate::types::Gains;
+
+use super::level::DsLevel;
+
+/// `model`, `alpha`, `beta`, `tolerance`, `control_rate_hz`, `input_timeout`.
+pub fn specs(default_model: &str, default_tolerance: f64) -> Vec<ParamSpec> {
+    vec![
+        ParamSpec::string("model", default_model, "the DS model file (config/models/, docs/model_format.md)"),
+        ParamSpec::f64("alpha", 1.0, "speed gain α of Algorithm 1").with_check(positive),
+        ParamSpec::f64("beta", 1.0, "coupling gain β of Algorithm 1").with_check(positive),
+        ParamSpec::f64("tolerance", default_tolerance, "|ξ| below which the DS is at its attractor").with_check(positive),
+        ParamSpec::f64("control_rate_hz", 100.0, "control rate on the node's clock [Hz]").with_check(positive),
+        ParamSpec::f64("input_timeout", 0.5, "silence of an input after which the node holds [s, wall]")
+            .with_check(positive),
+    ]
+}
+
+/// The DS level the parameters describe (model loaded and checked).
+pub fn level<const D: usize>(shell: &NodeShell) -> anyhow::Result<DsLevel<D>> {
+    let path = crate::paths::resolve(&shell.param_string("model"));
+    let (_, model) = load_dynamics(&path)?;
+    let fixed: FixedDynamics<D> = model.to_fixed().map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+    let gains = Gains { alpha: shell.param_f64("alpha"), beta: shell.param_f64("beta") };
+    Ok(DsLevel::new(fixed, gains, shell.param_f64("tolerance")))
+}
+
+/// The input deadline.
+pub fn input_timeout(shell: &NodeShell) -> Duration {
+    Duration::from_secs_f64(shell.param_f64("input_timeout"))
+}
