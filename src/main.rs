@@ -29,6 +29,11 @@ enum Command {
     Lasa(cli::lasa::LasaArgs),
     /// iCub kinematics: forward and inverse, JSON output.
     Kin(cli::kin::KinArgs),
+    /// The forward planner on a scene file: tags, sides, via points, predicted path.
+    Plan(cli::plan::PlanArgs),
+    /// Model files: `models starter` writes the hand-written starter set.
+    #[command(subcommand)]
+    Models(cli::models::ModelsCommand),
     /// The main job: a smoke run of the suite against a real ROS 2 Jazzy peer.
     Demo(cli::demo::DemoArgs),
     /// Transport probes for `cargo bench --bench transport`.
@@ -49,6 +54,8 @@ fn main() {
             let _ = writeln!(std::io::stdout(), "{json}");
         }),
         Command::Probe(c) => cli::probe::run(c),
+        Command::Models(c) => cli::models::run(c),
+        Command::Plan(a) => cli::plan::run(&a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

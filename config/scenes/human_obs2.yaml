@@ -19,3 +19,5 @@ posture:
   r_wrist_yaw: 0.0001
   neck_pitch: -0.55
   eyes_tilt: -0.35
+# Half the robot hand's 5 cm: the people's table at 0.5 scale (forward_planner margin).
+planner_margin: 0.025

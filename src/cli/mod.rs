@@ -5,4 +5,6 @@ pub mod cds;
 pub mod demo;
 pub mod kin;
 pub mod lasa;
+pub mod models;
+pub mod plan;
 pub mod probe;

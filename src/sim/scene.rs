@@ -140,6 +140,11 @@ pub struct Scene {
     pub perturbation: Option<PerturbationSpec>,
     #[serde(default)]
     pub random_target: Option<RandomTarget>,
+    /// The forward planner's cylinder margin for this scene (m); the planner's parameter
+    /// when absent. The human-study scenes are the people's table at 0.5 scale and use
+    /// half the robot's 5 cm.
+    #[serde(default)]
+    pub planner_margin: Option<f64>,
     /// The file it was read from (for errors).
     #[serde(skip)]
     pub file: PathBuf,
@@ -157,6 +162,11 @@ impl Scene {
         let bad = |reason: String| SimError::Scene { file: file.to_path_buf(), reason };
         let mut scene: Scene = serde_yaml::from_str(text).map_err(|e| bad(e.to_string()))?;
         scene.file = file.to_path_buf();
+        if let Some(m) = scene.planner_margin {
+            if !(m.is_finite() && m >= 0.0) {
+                return Err(bad(format!("planner_margin must be a distance >= 0, got {m}")));
+            }
+        }
         if scene.name.is_empty() {
             scene.name = file.file_stem().and_then(|s| s.to_str()).unwrap_or("scene").to_string();
         }

@@ -2,3 +2,4 @@
 //! `ξ̃_slave = E[ξ_slave | Ψ(ξ_master)]` for every master state (seed 002 §3.2, Algorithm 1).
 
 pub mod core;
+pub mod shell;

@@ -75,9 +75,10 @@ impl GazeCore {
         let target = inputs.target.as_ref()?;
         let head = inputs.head.as_ref()?;
         let measured = self.measured_error(head, &target.position)?;
-        let new_target = self.target.as_ref().is_none_or(|t| {
-            t.label != target.label || (t.position - target.position).norm() > JUMP_DISTANCE
-        });
+        let new_target = self
+            .target
+            .as_ref()
+            .is_none_or(|t| t.label != target.label || (t.position - target.position).norm() > JUMP_DISTANCE);
         if new_target || self.level.state().is_none() {
             self.level.reset(measured.px);
         }
@@ -86,7 +87,8 @@ impl GazeCore {
         let pose = self.gaze.cameras(&head.torso, &head.head).right;
         let pixel: Point2<f64> = self.camera.principal_point() + measured.px - xi;
         let distance = (target.position - Point3::from(pose.translation.vector)).norm();
-        let fixation = Point3::from(pose.translation.vector) + pose.rotation * self.camera.ray(&pixel).into_inner() * distance;
+        let fixation =
+            Point3::from(pose.translation.vector) + pose.rotation * self.camera.ray(&pixel).into_inner() * distance;
         let start = self.last_head.unwrap_or(head.head);
         let solution = self.gaze.fixate(&head.torso, &fixation, &start, FIXATION_TOLERANCE);
         self.last_head = Some(solution.head);

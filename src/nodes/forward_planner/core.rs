@@ -192,7 +192,13 @@ impl<R: Reachability> PlannerCore<R> {
             out.plan = Some(self.plan(grasp_pose));
         }
         let mut seg = self.next_segment(inputs, target, grasp_pose);
-        if Some(strip_index(&seg)) != self.current.as_ref().map(strip_index) {
+        let changed = self.current.as_ref().is_none_or(|c| {
+            c.kind != seg.kind
+                || c.visual_target != seg.visual_target
+                || (c.palm_goal - seg.palm_goal).norm() > GOAL_RESOLUTION
+                || c.hand_configuration != seg.hand_configuration
+        });
+        if changed {
             if self.current.as_ref().is_none_or(|c| c.kind != seg.kind || c.visual_target != seg.visual_target) {
                 self.segment_counter += 1;
                 self.closest_to_via = f64::INFINITY;
@@ -338,10 +344,9 @@ impl<R: Reachability> PlannerCore<R> {
     }
 }
 
-/// A segment without its index, to tell a change of goal from a repeat.
-fn strip_index(s: &Segment) -> Segment {
-    Segment { index: 0, ..s.clone() }
-}
+/// A segment's palm goal that moves less than this is not published again (m): vision's
+/// estimates jitter by a few millimetres.
+const GOAL_RESOLUTION: f64 = 0.005;
 
 #[cfg(test)]
 mod tests {

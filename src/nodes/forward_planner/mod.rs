@@ -1,6 +1,9 @@
 //! `forward_planner`: the predicted reach, its obstacles and via points (seed 002 §3.2 end,
 //! §3.3).
 
+pub mod adapter;
 pub mod core;
 pub mod geometry;
+pub mod params;
 pub mod prediction;
+pub mod setup;

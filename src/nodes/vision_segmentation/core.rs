@@ -7,8 +7,8 @@ use nalgebra::Isometry3;
 
 use super::pairing::{Stamped, StereoPairing};
 use super::pose_history::PoseHistory;
-use crate::robot::solve::gaze::HeadReading;
 use crate::robot::solve::gaze::GazeKinematics;
+use crate::robot::solve::gaze::HeadReading;
 use crate::types::{PinholeCamera, Side, Stereo};
 use crate::vision::image_view::ImageView;
 use crate::vision::pipeline::{ClassEstimate, StereoPipeline};

@@ -1,0 +1,92 @@
+//! `forward_planner`: predicts the reach toward the target with the eye–arm CDS, tags the
+//! objects in its way, makes them via points, and hands the CDS nodes one task segment at
+//! a time (seed 002 §3.2 end, §3.3). Takes `/vision/objects`, `/icub/joint_states` (palm),
+//! `/cds/hand_state`; publishes `/planner/obstacles` and `/planner/segment` (latched).
+
+use cds_reach::msgs::cds_reach_msgs::{DsState, ObjectEstimates, ObstacleTags, TaskSegment};
+use cds_reach::msgs::sensor_msgs::JointState;
+use cds_reach::nodes::ds_node::adapter::joints;
+use cds_reach::nodes::forward_planner::core::{PlanError, PlannerCore, PlannerInputs};
+use cds_reach::nodes::forward_planner::{adapter, params, setup};
+use cds_reach::robot::{names, Icub};
+use cds_reach::ros::{spin::spin_every, NodeShell, QosPreset};
+use cds_reach::types::Gains;
+use nalgebra::{Point3, SVector};
+
+fn run() -> anyhow::Result<()> {
+    let mut shell = NodeShell::start("forward_planner", params::specs())?;
+    let path = |name: &str| cds_reach::paths::resolve(&shell.param_string(name));
+    let predictor =
+        setup::predictor(&path("gaze_model"), &path("eye_arm_model"), &path("arm_model"), Gains::default())?;
+    let icub = Icub::load_default()?;
+    let chain = icub.right_reach_chain()?;
+    let mut core = PlannerCore::new(params::settings(&shell)?, predictor, setup::IkReachability::new(&icub)?);
+    let sizes = [("target", params::object_size(&shell, "target")?), ("", params::object_size(&shell, "obstacle")?)];
+    let target_label = shell.param_string("target_label");
+    let silhouette = shell.param_f64("silhouette_offset");
+    let mut objects_in = shell.inbox::<ObjectEstimates>("/vision/objects", QosPreset::Command)?;
+    let mut joints_in = shell.inbox::<JointState>("/icub/joint_states", QosPreset::SensorData)?;
+    let mut hand_in = shell.inbox::<DsState>("/cds/hand_state", QosPreset::Command)?;
+    let tags_pub = shell.publisher::<ObstacleTags>("/planner/obstacles", QosPreset::LatchedState)?;
+    let segment_pub = shell.publisher::<TaskSegment>("/planner/segment", QosPreset::LatchedState)?;
+    let reach_joints: Vec<&str> = names::TORSO.iter().chain(names::RIGHT_ARM.iter()).copied().collect();
+    let (mut estimates, mut palm, mut hand_at_goal) = (None::<ObjectEstimates>, None::<Point3<f64>>, false);
+    let mut last_error = String::new();
+    let period = std::time::Duration::from_secs_f64(1.0 / shell.param_f64("rate_hz"));
+
+    spin_every(&mut shell, period, |shell| {
+        if let Some(o) = objects_in.latest() {
+            estimates = Some(o);
+        }
+        joints_in.drain(|js, _| {
+            if let Some(q) = joints::<10>(&js, &reach_joints) {
+                palm = Some(Point3::from(chain.fk(&SVector::from(q)).translation.vector));
+            }
+        });
+        if let Some(h) = hand_in.latest() {
+            hand_at_goal = h.attractor_reached;
+        }
+        let Some(e) = &estimates else { return Ok(true) };
+        let size = |label: &str| if label == target_label { sizes[0].1 } else { sizes[1].1 };
+        let objects = adapter::seen_objects(e, silhouette, size);
+        let inputs =
+            PlannerInputs { objects: &objects, palm, eye: adapter::retinal_error(e, &target_label), hand_at_goal };
+        match core.step(&inputs) {
+            Ok(out) => {
+                let now = shell.now();
+                if let Some(plan) = &out.plan {
+                    let _ = tags_pub.publish(adapter::obstacles(plan, now));
+                }
+                if let Some(seg) = &out.segment {
+                    tracing::info!(
+                        "segment {}: {:?} {} → palm {}",
+                        seg.index,
+                        seg.kind,
+                        seg.visual_target,
+                        seg.palm_goal
+                    );
+                    let _ = segment_pub.publish(adapter::segment(seg, now));
+                }
+                last_error.clear();
+            }
+            Err(err) => {
+                let text = err.to_string();
+                if text != last_error {
+                    match err {
+                        PlanError::NoTarget(_) => tracing::info!("{text}"),
+                        _ => tracing::warn!("{text}"),
+                    }
+                    last_error = text;
+                }
+            }
+        }
+        Ok(true)
+    })
+}
+
+fn main() {
+    if let Err(e) = run() {
+        eprintln!("forward_planner: {e:#}");
+        std::process::exit(1);
+    }
+}

@@ -1,0 +1,81 @@
+//! `gaze_ds`: the gaze DS of the CDS (seed 002 §3.2): the right camera's retinal error of
+//! the visual target (`/planner/segment`, seen in `/vision/objects`) driven to zero, turned
+//! into neck + eye commands. Publishes `/cds/eye_state` and `/icub/head/command`.
+
+use cds_reach::msgs::cds_reach_msgs::{DsState, ObjectEstimates, TaskSegment};
+use cds_reach::msgs::sensor_msgs::JointState;
+use cds_reach::nodes::control_clock::ControlClock;
+use cds_reach::nodes::ds_node::{adapter, gaze::GazeCore, gaze::GazeInputs, params};
+use cds_reach::nodes::vision_segmentation::adapter::head_reading;
+use cds_reach::nodes::watchdog::{Watchdog, WatchdogEvent};
+use cds_reach::robot::{solve::gaze::GazeKinematics, Icub};
+use cds_reach::ros::{spin::spin_every, NodeShell, ParamSpec, QosPreset};
+use cds_reach::types::PinholeCamera;
+
+fn run() -> anyhow::Result<()> {
+    let mut specs = params::specs("config/models/gaze_ds.yaml", 2.0);
+    specs.push(ParamSpec::string("initial_target", "target", "object fixated before the first segment"));
+    specs.push(ParamSpec::f64("fovy_deg", 50.0, "right camera field of view [deg]"));
+    let mut shell = NodeShell::start("gaze_ds", specs)?;
+    let camera = PinholeCamera::from_fovy(320, 240, shell.param_f64("fovy_deg").to_radians());
+    let mut core = GazeCore::new(params::level(&shell)?, GazeKinematics::new(&Icub::load_default()?)?, camera);
+    let mut objects_in = shell.inbox::<ObjectEstimates>("/vision/objects", QosPreset::Command)?;
+    let mut segment_in = shell.inbox::<TaskSegment>("/planner/segment", QosPreset::LatchedState)?;
+    let mut joints_in = shell.inbox::<JointState>("/icub/joint_states", QosPreset::SensorData)?;
+    let state_pub = shell.publisher::<DsState>("/cds/eye_state", QosPreset::Command)?;
+    let head_pub = shell.publisher::<JointState>("/icub/head/command", QosPreset::Command)?;
+    let mut clock = ControlClock::hz(shell.param_f64("control_rate_hz"));
+    let mut vision = Watchdog::new("/vision/objects", params::input_timeout(&shell));
+    let wall = std::time::Instant::now();
+    let (mut label, mut segment_index) = (shell.param_string("initial_target"), 0u32);
+    let (mut objects, mut inputs) = (None::<ObjectEstimates>, GazeInputs::default());
+
+    spin_every(&mut shell, std::time::Duration::from_millis(2), |shell| {
+        let wall_ns = wall.elapsed().as_nanos() as i64;
+        if let Some(s) = segment_in.latest().as_ref().and_then(adapter::segment_goals) {
+            (label, segment_index) = (s.visual_target_label, s.index);
+        }
+        if let Some(o) = objects_in.latest() {
+            objects = Some(o);
+            if vision.feed(wall_ns) == Some(WatchdogEvent::Recovered) {
+                tracing::info!("object estimates are back");
+            }
+        }
+        joints_in.drain(|js, _| inputs.head = head_reading(&js).or(inputs.head));
+        if let (_, Some(WatchdogEvent::Expired { .. })) = vision.check(wall_ns) {
+            tracing::warn!("no object estimates: the gaze holds");
+        }
+        let Some(dt) = clock.tick(shell.now_ns()) else { return Ok(true) };
+        if vision.must_hold(wall_ns) {
+            return Ok(true);
+        }
+        inputs.target = objects.as_ref().and_then(|o| adapter::visual_target(o, &label));
+        let Some(command) = core.step(&inputs, dt) else { return Ok(true) };
+        let now = shell.now();
+        let _ = head_pub.publish(adapter::head_command(&command.head, now));
+        if let Some(xi) = core.eye_state() {
+            let attractor = core.target().map(|t| t.position.coords).unwrap_or_default();
+            let _ = state_pub.publish(adapter::ds_state(
+                &adapter::DsStateView {
+                    name: "eye",
+                    state: xi.px.as_slice(),
+                    velocity: core.level.velocity().as_slice(),
+                    desired: &[],
+                    attractor: attractor.as_slice(),
+                    phase: core.level.phase(),
+                    reached: core.level.at_attractor(),
+                    segment_index,
+                },
+                now,
+            ));
+        }
+        Ok(true)
+    })
+}
+
+fn main() {
+    if let Err(e) = run() {
+        eprintln!("gaze_ds: {e:#}");
+        std::process::exit(1);
+    }
+}

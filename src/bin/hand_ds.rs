@@ -1,0 +1,83 @@
+//! `hand_ds`: the hand DS of the CDS (seed 002 §3.2): the nine hand joints − the hand goal
+//! (`/planner/segment`), pulled to the arm→hand coupling's `/cds/hand_desired`. Publishes
+//! `/cds/hand_state` and `/icub/right_hand/command`.
+
+use cds_reach::msgs::cds_reach_msgs::{DsState, TaskSegment};
+use cds_reach::msgs::sensor_msgs::JointState;
+use cds_reach::nodes::control_clock::ControlClock;
+use cds_reach::nodes::ds_node::hand::{HandCore, HandInputs};
+use cds_reach::nodes::ds_node::{adapter, params};
+use cds_reach::nodes::watchdog::Watchdog;
+use cds_reach::robot::{names, Icub, Part};
+use cds_reach::ros::{spin::spin_every, NodeShell, QosPreset};
+use nalgebra::SVector;
+
+fn run() -> anyhow::Result<()> {
+    let mut shell = NodeShell::start("hand_ds", params::specs("config/models/hand_ds.yaml", 0.02))?;
+    let icub = Icub::load_default()?;
+    let limit = |upper: bool| -> anyhow::Result<SVector<f64, 9>> {
+        let mut v = SVector::zeros();
+        for (k, n) in names::RIGHT_HAND.iter().enumerate() {
+            let (lo, hi) = icub
+                .model
+                .joint(n)
+                .and_then(|j| j.limits)
+                .ok_or_else(|| anyhow::anyhow!("{n}: no limits in the URDF"))?;
+            v[k] = if upper { hi } else { lo };
+        }
+        Ok(v)
+    };
+    let mut core = HandCore::new(params::level(&shell)?, limit(false)?, limit(true)?);
+    let mut desired_in = shell.inbox::<DsState>("/cds/hand_desired", QosPreset::Command)?;
+    let mut segment_in = shell.inbox::<TaskSegment>("/planner/segment", QosPreset::LatchedState)?;
+    let mut joints_in = shell.inbox::<JointState>("/icub/joint_states", QosPreset::SensorData)?;
+    let state_pub = shell.publisher::<DsState>("/cds/hand_state", QosPreset::Command)?;
+    let hand_pub = shell.publisher::<JointState>(&Part::RightHand.command_topic(), QosPreset::Command)?;
+    let mut clock = ControlClock::hz(shell.param_f64("control_rate_hz"));
+    let mut coupling = Watchdog::new("/cds/hand_desired", params::input_timeout(&shell));
+    let wall = std::time::Instant::now();
+    let mut inputs = HandInputs::default();
+    let mut segment_index = 0u32;
+
+    spin_every(&mut shell, std::time::Duration::from_millis(2), |shell| {
+        let wall_ns = wall.elapsed().as_nanos() as i64;
+        if let Some(s) = segment_in.latest().as_ref().and_then(adapter::segment_goals) {
+            (inputs.goal, segment_index) = (Some(s.hand_configuration), s.index);
+        }
+        if let Some(d) = desired_in.latest().as_ref().and_then(adapter::desired_vector::<9>) {
+            inputs.desired = Some(d);
+            coupling.feed(wall_ns);
+        }
+        joints_in.drain(|js, _| inputs.joints = adapter::joints(&js, &names::RIGHT_HAND).or(inputs.joints));
+        let Some(dt) = clock.tick(shell.now_ns()) else { return Ok(true) };
+        if coupling.must_hold(wall_ns) {
+            return Ok(true);
+        }
+        let Some(q) = core.step(&inputs, dt) else { return Ok(true) };
+        let now = shell.now();
+        let _ = hand_pub.publish(adapter::joint_command(&names::RIGHT_HAND, q.as_slice(), now));
+        if let (Some(xi), Some(goal)) = (core.level.state(), core.goal()) {
+            let _ = state_pub.publish(adapter::ds_state(
+                &adapter::DsStateView {
+                    name: "hand",
+                    state: xi.as_slice(),
+                    velocity: core.level.velocity().as_slice(),
+                    desired: core.level.desired().as_slice(),
+                    attractor: goal.as_slice(),
+                    phase: core.level.phase(),
+                    reached: core.level.at_attractor(),
+                    segment_index,
+                },
+                now,
+            ));
+        }
+        Ok(true)
+    })
+}
+
+fn main() {
+    if let Err(e) = run() {
+        eprintln!("hand_ds: {e:#}");
+        std::process::exit(1);
+    }
+}

@@ -1,0 +1,121 @@
+//! `cds_reach plan --scene <file>`: the forward planner on a scene file without the
+//! simulator: objects from the scene, the robot at the scene's start posture, the gaze on
+//! the target. Prints the tags, sides, via points and the predicted palm path.
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+use clap::Args;
+use nalgebra::{Point3, SVector};
+
+use crate::data::starter_models::{HAND_GRASP, HAND_OPEN};
+use crate::nodes::forward_planner::core::{PlannerCore, PlannerInputs, PlannerSettings, SeenObject};
+use crate::nodes::forward_planner::geometry::TaggingParams;
+use crate::nodes::forward_planner::setup;
+use crate::robot::{names, Icub};
+use crate::sim::scene::Role;
+use crate::sim::Scene;
+use crate::types::Gains;
+
+#[derive(Debug, Args)]
+pub struct PlanArgs {
+    /// The scene file.
+    #[arg(long)]
+    pub scene: PathBuf,
+    /// Cylinder margin (m); default: the scene's `planner_margin`, else 0.05.
+    #[arg(long)]
+    pub margin: Option<f64>,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+    #[arg(long, default_value = "config/models")]
+    pub models: PathBuf,
+}
+
+/// The plan of a scene as JSON.
+pub fn plan_scene(args: &PlanArgs) -> anyhow::Result<serde_json::Value> {
+    let scene = Scene::load(&args.scene)?;
+    let margin = args.margin.or(scene.planner_margin).unwrap_or(0.05);
+    anyhow::ensure!(margin.is_finite() && margin >= 0.0, "--margin must be a distance >= 0, got {margin}");
+    let icub = Icub::load_default()?;
+    let chain = icub.right_reach_chain()?;
+    let reach_joints: Vec<&str> = names::TORSO.iter().chain(names::RIGHT_ARM.iter()).copied().collect();
+    let q =
+        SVector::<f64, 10>::from_iterator(reach_joints.iter().map(|n| scene.posture.get(*n).copied().unwrap_or(0.0)));
+    let palm = Point3::from(chain.fk(&q).translation.vector);
+    let top = scene.table.top_z();
+    let objects: Vec<SeenObject> = scene
+        .objects
+        .iter()
+        .map(|o| SeenObject {
+            label: o.name.clone(),
+            centre: Point3::new(o.xy[0], o.xy[1], top + 0.5 * o.shape.height()),
+            radius: o.shape.radius(),
+            height: o.shape.height(),
+        })
+        .collect();
+    let target = scene.objects.iter().find(|o| o.role == Role::Target).context("the scene has no target")?;
+    let m = |f: &str| crate::paths::resolve(&args.models.join(f).display().to_string());
+    let predictor =
+        setup::predictor(&m("gaze_ds.yaml"), &m("eye_arm_coupling.yaml"), &m("arm_ds.yaml"), Gains::default())?;
+    let settings = PlannerSettings {
+        tagging: TaggingParams { margin, ..Default::default() },
+        target_label: target.name.clone(),
+        grasp_offset: nalgebra::Vector3::new(0.0, 0.045, 0.01),
+        lift_height: 0.05,
+        switch_distance: 0.03,
+        replan_distance: 0.01,
+        hand_preshape: HAND_OPEN,
+        hand_grasp: HAND_GRASP,
+    };
+    let mut planner = PlannerCore::new(settings, predictor, setup::IkReachability::new(&icub)?);
+    let out = planner.step(&PlannerInputs { objects: &objects, palm: Some(palm), ..Default::default() })?;
+    let plan = out.plan.context("no plan")?;
+    let p3 = |p: &Point3<f64>| [p.x, p.y, p.z];
+    Ok(serde_json::json!({
+        "scene": scene.name,
+        "margin": margin,
+        "palm": p3(&palm),
+        "grasp_pose": p3(&plan.grasp_pose),
+        "tags": plan.tags.iter().map(|t| serde_json::json!({
+            "label": t.label,
+            "tag": format!("{:?}", t.kind).to_lowercase(),
+            "side": t.side.map(|s| format!("{s:?}").to_lowercase()),
+            "position": p3(&t.position),
+            "via_point": t.via_point.as_ref().map(p3),
+            "clearance": t.clearance,
+        })).collect::<Vec<_>>(),
+        "first_segment": out.segment.map(|s| serde_json::json!({
+            "kind": format!("{:?}", s.kind).to_lowercase(),
+            "visual_target": s.visual_target,
+            "palm_goal": p3(&s.palm_goal),
+        })),
+        "predicted_path": plan.predicted_path.iter().map(p3).collect::<Vec<_>>(),
+    }))
+}
+
+pub fn run(args: &PlanArgs) -> anyhow::Result<()> {
+    let v = plan_scene(args)?;
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&v)?);
+        return Ok(());
+    }
+    println!("scene {} (margin {} m), palm at {:?}", v["scene"], v["margin"], v["palm"]);
+    println!("| object | tag | side | via point [m] | clearance [m] |\n|---|---|---|---|---|");
+    for t in v["tags"].as_array().into_iter().flatten() {
+        println!(
+            "| {} | {} | {} | {} | {:.3} |",
+            t["label"],
+            t["tag"],
+            t["side"],
+            t["via_point"],
+            t["clearance"].as_f64().unwrap_or(f64::NAN)
+        );
+    }
+    println!(
+        "predicted path: {} points to {:?}",
+        v["predicted_path"].as_array().map_or(0, |a| a.len()),
+        v["grasp_pose"]
+    );
+    Ok(())
+}

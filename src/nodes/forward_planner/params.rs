@@ -1,0 +1,72 @@
+//! The planner's ROS parameters (`config/forward_planner.yaml`).
+
+use nalgebra::Vector3;
+
+use super::core::PlannerSettings;
+use super::geometry::TaggingParams;
+use crate::data::starter_models::{HAND_GRASP, HAND_OPEN};
+use crate::ros::params::positive;
+use crate::ros::{NodeShell, ParamSpec};
+
+pub fn specs() -> Vec<ParamSpec> {
+    vec![
+        ParamSpec::f64("margin", 0.05, "cylinder expansion in radius and height (the hand around the palm point) [m]"),
+        ParamSpec::f64("safety_distance", 0.071, "via point: palm centre to obstacle centre along x [m]")
+            .with_check(positive),
+        ParamSpec::f64("tie_band", 0.005, "|obstacle x − path x| counted as on the line (passed anterior) [m]"),
+        ParamSpec::string("target_label", "target", "the object to grasp (never tagged)"),
+        ParamSpec::f64_array("grasp_offset", &[0.0, 0.045, 0.01], "palm goal minus the target's volume centre [m]"),
+        ParamSpec::f64("lift_height", 0.05, "how far the palm lifts after the grasp [m]").with_check(positive),
+        ParamSpec::f64("switch_distance", 0.03, "a via segment ends within this distance of the via point [m]")
+            .with_check(positive),
+        ParamSpec::f64("replan_distance", 0.01, "an object estimate that moves this far re-plans [m]")
+            .with_check(positive),
+        ParamSpec::f64_array("hand_preshape", &HAND_OPEN, "hand configuration to pass an obstacle [rad]"),
+        ParamSpec::f64_array("hand_grasp", &HAND_GRASP, "hand configuration of the grasp [rad]"),
+        ParamSpec::f64("silhouette_offset", 0.015, "vision's point lies this far above the volume centre [m]"),
+        ParamSpec::f64_array("target_size", &[0.03, 0.11], "target cylinder radius, height [m]"),
+        ParamSpec::f64_array("obstacle_size", &[0.02, 0.12], "obstacle cylinder radius, height [m]"),
+        ParamSpec::string("gaze_model", "config/models/gaze_ds.yaml", "gaze DS of the forward model"),
+        ParamSpec::string(
+            "eye_arm_model",
+            "config/models/eye_arm_coupling.yaml",
+            "eye→arm coupling of the forward model",
+        ),
+        ParamSpec::string("arm_model", "config/models/arm_ds.yaml", "arm DS of the forward model"),
+        ParamSpec::f64("rate_hz", 50.0, "planning rate [Hz]").with_check(positive),
+    ]
+}
+
+fn array<const N: usize>(shell: &NodeShell, name: &str) -> anyhow::Result<[f64; N]> {
+    let v = shell.param_f64_array(name);
+    <[f64; N]>::try_from(v.as_slice())
+        .map_err(|_| anyhow::anyhow!("parameter {name}: expected {N} numbers, got {}", v.len()))
+}
+
+pub fn settings(shell: &NodeShell) -> anyhow::Result<PlannerSettings> {
+    let margin = shell.param_f64("margin");
+    anyhow::ensure!(margin.is_finite() && margin >= 0.0, "parameter margin: must be >= 0, got {margin}");
+    Ok(PlannerSettings {
+        tagging: TaggingParams {
+            margin,
+            safety_distance: shell.param_f64("safety_distance"),
+            tie_band: shell.param_f64("tie_band"),
+        },
+        target_label: shell.param_string("target_label"),
+        grasp_offset: Vector3::from(array::<3>(shell, "grasp_offset")?),
+        lift_height: shell.param_f64("lift_height"),
+        switch_distance: shell.param_f64("switch_distance"),
+        replan_distance: shell.param_f64("replan_distance"),
+        hand_preshape: array::<9>(shell, "hand_preshape")?,
+        hand_grasp: array::<9>(shell, "hand_grasp")?,
+    })
+}
+
+/// `(radius, height)` of an object by label.
+pub fn object_size(shell: &NodeShell, label: &str) -> anyhow::Result<[f64; 2]> {
+    if label == shell.param_string("target_label") {
+        array::<2>(shell, "target_size")
+    } else {
+        array::<2>(shell, "obstacle_size")
+    }
+}
