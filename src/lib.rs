@@ -15,12 +15,15 @@
 //! - [`robot`]: the iCub from `urdf/icub.urdf`: names, chains, FK, Jacobians, solvers (palm IK, gaze).
 //! - [`sim`]: the MuJoCo iCub: scenes, model from the URDF, physics, ray-cast cameras, ground truth.
 //! - [`vision`]: log-polar stereo colour segmentation, blobs, retinal error, triangulation (seed 002 §3.4).
+//! - [`launch`]: the suite's processes, started and stopped together.
+//! - [`run_report`]: what a run did, read back from its bag (report.json, plot series).
 //! - [`paths`]: where the checkout's config, models and venv are.
 
 pub mod bag;
 pub mod cli;
 pub mod data;
 pub mod ds;
+pub mod launch;
 pub mod learn;
 pub mod msgs;
 pub mod nodes;
@@ -28,6 +31,7 @@ pub mod paths;
 pub mod plot;
 pub mod robot;
 pub mod ros;
+pub mod run_report;
 pub mod sim;
 pub mod types;
 pub mod vision;

@@ -63,7 +63,7 @@ pub fn plan_scene(args: &PlanArgs) -> anyhow::Result<serde_json::Value> {
         target_label: target.name.clone(),
         grasp_offset: nalgebra::Vector3::new(0.0, 0.045, 0.01),
         lift_height: 0.05,
-        switch_distance: 0.03,
+        switch_distance: 0.012,
         replan_distance: 0.01,
         hand_preshape: HAND_OPEN,
         hand_grasp: HAND_GRASP,

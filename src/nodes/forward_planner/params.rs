@@ -17,7 +17,7 @@ pub fn specs() -> Vec<ParamSpec> {
         ParamSpec::string("target_label", "target", "the object to grasp (never tagged)"),
         ParamSpec::f64_array("grasp_offset", &[0.0, 0.045, 0.01], "palm goal minus the target's volume centre [m]"),
         ParamSpec::f64("lift_height", 0.05, "how far the palm lifts after the grasp [m]").with_check(positive),
-        ParamSpec::f64("switch_distance", 0.03, "a via segment ends within this distance of the via point [m]")
+        ParamSpec::f64("switch_distance", 0.012, "a via segment ends within this distance of the via point [m]")
             .with_check(positive),
         ParamSpec::f64("replan_distance", 0.01, "an object estimate that moves this far re-plans [m]")
             .with_check(positive),

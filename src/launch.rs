@@ -1,0 +1,147 @@
+//! The suite's processes: the simulator, vision, the planner and the five CDS nodes, each
+//! its own process on one ROS domain, started and stopped together (for `cds_reach demo`,
+//! `launch_scripts/run_suite.sh`'s users and the integration tests).
+
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+use anyhow::Context;
+
+/// How to start the suite.
+#[derive(Debug, Clone)]
+pub struct SuiteOptions {
+    /// Folder of the node binaries.
+    pub bin_dir: PathBuf,
+    pub scene: PathBuf,
+    /// `ROS_DOMAIN_ID` of every process (None: inherited).
+    pub domain: Option<u16>,
+    /// The planner's margin (None: its parameter default).
+    pub margin: Option<f64>,
+    /// Each node's stdout and stderr go to `<log_dir>/<node>.log` (None: inherited).
+    pub log_dir: Option<PathBuf>,
+    /// Simulator real-time factor.
+    pub real_time_factor: f64,
+}
+
+/// The running processes; stopped (SIGINT, then kill) on [`Suite::stop`] or drop.
+pub struct Suite {
+    children: Vec<(&'static str, Child)>,
+}
+
+/// The nodes in start order, with their `--ros-args`.
+fn nodes(opts: &SuiteOptions) -> Vec<(&'static str, Vec<String>)> {
+    let config = crate::paths::config_dir();
+    let sim_time = || vec!["--ros-args".to_string(), "-p".into(), "use_sim_time:=true".into()];
+    let mut planner = sim_time();
+    if let Some(m) = opts.margin {
+        planner.extend(["-p".into(), format!("margin:={m}")]);
+    }
+    let mut vision = sim_time();
+    vision.extend(["--params-file".into(), config.join("vision_segmentation.yaml").display().to_string()]);
+    vec![
+        (
+            "icub_sim",
+            vec![
+                "--ros-args".into(),
+                "-p".into(),
+                format!("scene:={}", opts.scene.display()),
+                "-p".into(),
+                format!("real_time_factor:={}", opts.real_time_factor),
+            ],
+        ),
+        ("vision_segmentation", vision),
+        ("forward_planner", planner),
+        ("gaze_ds", sim_time()),
+        ("eye_arm_coupling", vec![]),
+        ("arm_ds", sim_time()),
+        ("arm_hand_coupling", vec![]),
+        ("hand_ds", sim_time()),
+    ]
+}
+
+impl Suite {
+    /// Starts every node.
+    pub fn start(opts: &SuiteOptions) -> anyhow::Result<Suite> {
+        let mut suite = Suite { children: Vec::new() };
+        if let Some(d) = &opts.log_dir {
+            std::fs::create_dir_all(d).with_context(|| format!("creating {}", d.display()))?;
+        }
+        for (name, args) in nodes(opts) {
+            let bin = opts.bin_dir.join(name);
+            anyhow::ensure!(bin.exists(), "{} not found (cargo build --bins)", bin.display());
+            let mut cmd = Command::new(&bin);
+            cmd.args(&args).stdin(Stdio::null());
+            if let Some(d) = opts.domain {
+                cmd.env("ROS_DOMAIN_ID", d.to_string());
+            }
+            if let Some(dir) = &opts.log_dir {
+                let log = std::fs::File::create(dir.join(format!("{name}.log")))?;
+                cmd.stdout(log.try_clone()?).stderr(log);
+            }
+            let child = cmd.spawn().with_context(|| format!("starting {}", bin.display()))?;
+            suite.children.push((name, child));
+        }
+        Ok(suite)
+    }
+
+    /// The nodes that have exited, with their status.
+    pub fn exited(&mut self) -> Vec<(&'static str, std::process::ExitStatus)> {
+        self.children.iter_mut().filter_map(|(n, c)| c.try_wait().ok().flatten().map(|s| (*n, s))).collect()
+    }
+
+    /// SIGINT to every node, up to `grace` for them to end, then kill. Returns the nodes
+    /// that had to be killed.
+    pub fn stop(mut self, grace: Duration) -> Vec<&'static str> {
+        for (_, c) in &self.children {
+            let _ = Command::new("kill").args(["-INT", &c.id().to_string()]).status();
+        }
+        let until = Instant::now() + grace;
+        let mut killed = Vec::new();
+        for (name, c) in self.children.iter_mut() {
+            while c.try_wait().ok().flatten().is_none() && Instant::now() < until {
+                std::thread::sleep(Duration::from_millis(20));
+            }
+            if c.try_wait().ok().flatten().is_none() {
+                let _ = c.kill();
+                killed.push(*name);
+            }
+            let _ = c.wait();
+        }
+        self.children.clear();
+        killed
+    }
+}
+
+impl Drop for Suite {
+    fn drop(&mut self) {
+        for (_, c) in self.children.iter_mut() {
+            let _ = c.kill();
+            let _ = c.wait();
+        }
+    }
+}
+
+/// The folder of the running executable's sibling binaries (`target/<profile>/`), also
+/// from a test binary in `target/<profile>/deps/`.
+pub fn sibling_bin_dir() -> anyhow::Result<PathBuf> {
+    let exe = std::env::current_exe()?;
+    let dir = exe.parent().context("no folder of the executable")?;
+    Ok(if dir.ends_with("deps") { dir.parent().unwrap_or(dir).to_path_buf() } else { dir.to_path_buf() })
+}
+
+/// Whether `dir` holds every node binary.
+pub fn has_all_nodes(dir: &Path) -> bool {
+    [
+        "icub_sim",
+        "vision_segmentation",
+        "forward_planner",
+        "gaze_ds",
+        "eye_arm_coupling",
+        "arm_ds",
+        "arm_hand_coupling",
+        "hand_ds",
+    ]
+    .iter()
+    .all(|n| dir.join(n).exists())
+}

@@ -1,0 +1,251 @@
+//! What a run of the suite did, read back from its bag: success of the grasp (a hold: the
+//! target rose with the palm and stayed upright), time to grasp, clearances, obstacle
+//! contacts, the planner's tags and via points, re-plans, segments, the arm's speed near
+//! the via point; and the time series the run's plots show.
+
+use nalgebra::Point3;
+use serde::Serialize;
+
+use crate::bag::reader::BagMessage;
+use crate::msgs::cds_reach_msgs::{DsState, ObstacleTag, ObstacleTags, SimGroundTruth, TaskSegment};
+use crate::ros::raw::{from_raw, RawCdr};
+
+/// A lift counts when the target rose at least this much (m) ...
+pub const LIFT_RISE: f64 = 0.04;
+/// ... and within this distance of the palm's rise (m).
+pub const LIFT_TOLERANCE: f64 = 0.01;
+/// The arm's speed minimum is sought within this distance of a via point (m).
+const NEAR_VIA: f64 = 0.05;
+
+/// A tag as the planner last published it.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct TagReport {
+    pub label: String,
+    pub tag: &'static str,
+    pub side: Option<&'static str>,
+    pub position: [f64; 3],
+    pub via_point: Option<[f64; 3]>,
+    pub predicted_clearance: f64,
+}
+
+/// A task segment and when it began.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct SegmentReport {
+    pub index: u32,
+    pub kind: &'static str,
+    pub visual_target: String,
+    pub start_s: f64,
+    pub palm_goal: [f64; 3],
+}
+
+/// `report.json`.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct RunReport {
+    pub success: bool,
+    pub reason: String,
+    pub duration_s: f64,
+    pub time_to_grasp_s: Option<f64>,
+    pub target_rise_m: f64,
+    pub palm_rise_m: f64,
+    pub target_upright: bool,
+    /// Smallest horizontal distance palm centre – obstacle centre (as the paper's d_safety).
+    pub min_palm_obstacle_m: Option<f64>,
+    pub obstacle_contact: bool,
+    pub obstacle_contact_steps: u32,
+    pub tags: Vec<TagReport>,
+    pub replans: usize,
+    pub segments: Vec<SegmentReport>,
+    /// Lowest palm speed within 5 cm of a via point (m/s).
+    pub arm_speed_min_near_via: Option<f64>,
+    /// Peak palm speed (m/s).
+    pub arm_speed_max: f64,
+}
+
+/// The series behind the plots.
+#[derive(Debug, Clone, Default)]
+pub struct RunSeries {
+    pub palm: Vec<(f64, Point3<f64>)>,
+    pub objects: Vec<(String, Point3<f64>)>,
+    pub predicted_paths: Vec<Vec<Point3<f64>>>,
+    pub via_points: Vec<Point3<f64>>,
+    pub eye: Vec<(f64, f64)>,
+    pub arm: Vec<(f64, f64)>,
+    pub hand: Vec<(f64, f64)>,
+    pub speed: Vec<(f64, f64)>,
+    pub events: Vec<(f64, String)>,
+}
+
+fn decode<M: serde::de::DeserializeOwned>(m: &BagMessage) -> Option<M> {
+    from_raw(&RawCdr(m.data.clone())).ok()
+}
+
+fn p3(p: &Point3<f64>) -> [f64; 3] {
+    [p.x, p.y, p.z]
+}
+
+fn norm(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+/// Reads a run from its bag's messages (any order; sorted by log time here).
+pub fn analyse(messages: &[BagMessage]) -> (RunReport, RunSeries) {
+    let mut msgs: Vec<&BagMessage> = messages.iter().collect();
+    msgs.sort_by_key(|m| m.log_time_ns);
+    let t0 = msgs.first().map_or(0, |m| m.log_time_ns);
+    let t = |m: &BagMessage| (m.log_time_ns - t0) as f64 * 1e-9;
+    let mut s = RunSeries::default();
+    let mut truth: Vec<(f64, SimGroundTruth)> = Vec::new();
+    let mut tags: Option<ObstacleTags> = None;
+    let mut replans = 0;
+    let mut segments: Vec<SegmentReport> = Vec::new();
+    for m in &msgs {
+        match m.topic.as_str() {
+            "/icub/sim/ground_truth" => {
+                if let Some(g) = decode::<SimGroundTruth>(m) {
+                    truth.push((t(m), g));
+                }
+            }
+            "/planner/obstacles" => {
+                if let Some(o) = decode::<ObstacleTags>(m) {
+                    replans += 1;
+                    s.predicted_paths.push(o.predicted_path.iter().map(|p| Point3::from(p.clone())).collect());
+                    tags = Some(o);
+                }
+            }
+            "/planner/segment" => {
+                if let Some(seg) = decode::<TaskSegment>(m) {
+                    if segments.last().is_none_or(|l| l.index != seg.index) {
+                        let kind = match (seg.kind, seg.final_segment) {
+                            (TaskSegment::KIND_VIA_POINT, _) => "via",
+                            (_, true) => "lift",
+                            _ => "grasp",
+                        };
+                        s.events.push((t(m), format!("{kind} ({})", seg.visual_target_label)));
+                        segments.push(SegmentReport {
+                            index: seg.index,
+                            kind,
+                            visual_target: seg.visual_target_label.clone(),
+                            start_s: t(m),
+                            palm_goal: [seg.hand_goal.x, seg.hand_goal.y, seg.hand_goal.z],
+                        });
+                    }
+                    if seg.kind == TaskSegment::KIND_VIA_POINT {
+                        let v = Point3::from(seg.hand_goal.clone());
+                        if s.via_points.last().is_none_or(|l| (l - v).norm() > 0.005) {
+                            s.via_points.push(v);
+                        }
+                    }
+                }
+            }
+            topic @ ("/cds/eye_state" | "/cds/arm_state" | "/cds/hand_state") => {
+                if let Some(d) = decode::<DsState>(m) {
+                    let series = match topic {
+                        "/cds/eye_state" => &mut s.eye,
+                        "/cds/arm_state" => &mut s.arm,
+                        _ => &mut s.hand,
+                    };
+                    series.push((t(m), norm(&d.state)));
+                }
+            }
+            _ => {}
+        }
+    }
+    for (time, g) in &truth {
+        s.palm.push((*time, Point3::from(g.palm_pose.position.clone())));
+    }
+    for w in s.palm.windows(2) {
+        let dt = w[1].0 - w[0].0;
+        if dt > 1e-6 {
+            s.speed.push((w[1].0, (w[1].1 - w[0].1).norm() / dt));
+        }
+    }
+    let obstacle_index = truth.first().and_then(|(_, g)| g.object_names.iter().position(|n| n != "target"));
+    let target_index = truth.first().and_then(|(_, g)| g.object_names.iter().position(|n| n == "target"));
+    if let Some((_, g)) = truth.first() {
+        s.objects = g
+            .object_names
+            .iter()
+            .zip(&g.object_poses)
+            .map(|(n, p)| (n.clone(), Point3::from(p.position.clone())))
+            .collect();
+    }
+    let min_palm_obstacle = obstacle_index.and_then(|k| {
+        truth
+            .iter()
+            .map(|(_, g)| {
+                let (o, p) = (&g.object_poses[k].position, &g.palm_pose.position);
+                ((o.x - p.x).powi(2) + (o.y - p.y).powi(2)).sqrt()
+            })
+            .reduce(f64::min)
+    });
+    let time_to_grasp = truth.iter().find(|(_, g)| g.target_grasped).map(|(t, _)| *t);
+    // The hold: from the grasp to the end, the target rose with the palm.
+    let (mut target_rise, mut palm_rise, mut upright) = (0.0, 0.0, false);
+    if let (Some(k), Some(tg)) = (target_index, time_to_grasp) {
+        let at_grasp = truth.iter().find(|(t, _)| *t >= tg);
+        if let (Some((_, a)), Some((_, b))) = (at_grasp, truth.last()) {
+            target_rise = b.object_poses[k].position.z - a.object_poses[k].position.z;
+            palm_rise = b.palm_pose.position.z - a.palm_pose.position.z;
+            upright = b.target_upright;
+        }
+    }
+    let lifted = target_rise >= LIFT_RISE && (target_rise - palm_rise).abs() <= LIFT_TOLERANCE && upright;
+    let last = truth.last().map(|(_, g)| g);
+    let contact = last.is_some_and(|g| g.obstacle_touched);
+    let speed_near_via = s
+        .speed
+        .iter()
+        .zip(s.palm.iter().skip(1))
+        .filter(|(_, (_, p))| s.via_points.iter().any(|v| (v - p).norm() < NEAR_VIA))
+        .map(|((_, v), _)| *v)
+        .reduce(f64::min);
+    let reason = if truth.is_empty() {
+        "no ground truth recorded".to_string()
+    } else if time_to_grasp.is_none() {
+        "the target was never grasped".to_string()
+    } else if !lifted {
+        format!("no hold: target rose {target_rise:.3} m with the palm {palm_rise:.3} m (upright {upright})")
+    } else if contact {
+        "grasped and lifted, but the obstacle was touched".to_string()
+    } else {
+        "grasped and lifted".to_string()
+    };
+    let report = RunReport {
+        success: lifted && !contact,
+        reason,
+        duration_s: msgs.last().map_or(0.0, |m| t(m)),
+        time_to_grasp_s: time_to_grasp,
+        target_rise_m: target_rise,
+        palm_rise_m: palm_rise,
+        target_upright: upright,
+        min_palm_obstacle_m: min_palm_obstacle,
+        obstacle_contact: contact,
+        obstacle_contact_steps: last.map_or(0, |g| g.obstacle_contact_steps),
+        tags: tags.map(|o| o.obstacles.iter().map(tag_report).collect()).unwrap_or_default(),
+        replans,
+        segments,
+        arm_speed_min_near_via: speed_near_via,
+        arm_speed_max: s.speed.iter().map(|(_, v)| *v).fold(0.0, f64::max),
+    };
+    (report, s)
+}
+
+fn tag_report(o: &ObstacleTag) -> TagReport {
+    let via = Point3::from(o.via_point.clone());
+    TagReport {
+        label: o.label.clone(),
+        tag: match o.tag {
+            ObstacleTag::TAG_CERTAIN => "certain",
+            ObstacleTag::TAG_LIKELY => "likely",
+            _ => "none",
+        },
+        side: (o.tag != ObstacleTag::TAG_NONE).then_some(if o.side == ObstacleTag::SIDE_VENTRAL {
+            "ventral"
+        } else {
+            "anterior"
+        }),
+        position: p3(&Point3::from(o.obstacle_position.clone())),
+        via_point: via.coords.iter().all(|v| v.is_finite()).then(|| p3(&via)),
+        predicted_clearance: o.clearance,
+    }
+}
