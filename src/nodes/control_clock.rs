@@ -33,7 +33,7 @@ impl ControlClock {
             }
             Some(last) if now_ns - last >= self.period_ns => {
                 self.last_ns = Some(now_ns);
-                Some(((now_ns - last).min(MAX_PERIODS * self.period_ns)) as f64 * 1e-9)
+                Some(((now_ns - last).min(MAX_PERIODS * self.period_ns)) as f64 / 1e9)
             }
             Some(_) => None,
         }

@@ -1,0 +1,115 @@
+//! The forward planner's plan (eye–arm prediction + tagging) for 1 and 10 objects, and one
+//! control cycle of a DS node core (arm: DS level + palm IK; hand: DS level), with the
+//! starter models. Goals (issue 9): plan ≤ 0.5 ms, one CDS node cycle ≤ 10 µs of compute
+//! (the arm's IK is reported beside it).
+
+use std::hint::black_box;
+
+use cds_reach::data::model_file::LoadedModel;
+use cds_reach::data::starter_models::{starter_set, HAND_GRASP, HAND_OPEN};
+use cds_reach::ds::coupling::Coupling;
+use cds_reach::ds::dynamics::DynamicsModel;
+use cds_reach::nodes::ds_node::hand::{HandCore, HandInputs};
+use cds_reach::nodes::ds_node::level::DsLevel;
+use cds_reach::nodes::forward_planner::core::{PlannerCore, PlannerInputs, PlannerSettings, Reachability, SeenObject};
+use cds_reach::nodes::forward_planner::geometry::TaggingParams;
+use cds_reach::nodes::forward_planner::prediction::{PredictionSettings, ReachPredictor};
+use cds_reach::types::Gains;
+use criterion::{criterion_group, criterion_main, Criterion};
+use nalgebra::{Point3, SVector, Vector3};
+
+struct Reachable;
+impl Reachability for Reachable {
+    fn check(&self, _: &Point3<f64>) -> Result<(), f64> {
+        Ok(())
+    }
+}
+
+fn models() -> (DynamicsModel, Coupling, DynamicsModel, DynamicsModel) {
+    let mut m = std::collections::HashMap::new();
+    for (name, file) in starter_set().expect("starter") {
+        m.insert(name, file.to_model().expect("model"));
+    }
+    let dynamics = |n: &str| match m.get(n) {
+        Some(LoadedModel::Dynamics(d)) => d.clone(),
+        _ => panic!("{n}"),
+    };
+    let Some(LoadedModel::Coupling(c)) = m.get("eye_arm_coupling.yaml") else { panic!("coupling") };
+    (dynamics("gaze_ds.yaml"), c.clone(), dynamics("arm_ds.yaml"), dynamics("hand_ds.yaml"))
+}
+
+fn planner() -> PlannerCore<Reachable> {
+    let (gaze, coupling, arm, _) = models();
+    let predictor =
+        ReachPredictor::new(gaze, coupling, arm, Gains::default(), PredictionSettings::default()).expect("predictor");
+    let settings = PlannerSettings {
+        tagging: TaggingParams::default(),
+        target_label: "target".into(),
+        grasp_offset: Vector3::zeros(),
+        lift_height: 0.05,
+        switch_distance: 0.012,
+        replan_distance: 0.01,
+        hand_preshape: HAND_OPEN,
+        hand_grasp: HAND_GRASP,
+    };
+    PlannerCore::new(settings, predictor, Reachable)
+}
+
+fn scene(n_obstacles: usize) -> Vec<SeenObject> {
+    let mut objects = vec![SeenObject {
+        label: "target".into(),
+        centre: Point3::new(-0.25, -0.1, -0.045),
+        radius: 0.03,
+        height: 0.11,
+    }];
+    for k in 0..n_obstacles {
+        objects.push(SeenObject {
+            label: format!("obstacle{k}"),
+            centre: Point3::new(-0.2 - 0.02 * k as f64, 0.1 - 0.02 * k as f64, -0.04),
+            radius: 0.02,
+            height: 0.12,
+        });
+    }
+    objects
+}
+
+fn bench(c: &mut Criterion) {
+    for n in [0usize, 9] {
+        let objects = scene(n);
+        let mut moved = objects.clone();
+        c.bench_function(&format!("plan_{}_objects", n + 1), |b| {
+            let mut p = planner();
+            let mut k = 0u64;
+            b.iter(|| {
+                // every iteration re-plans: the target moves by more than the re-plan distance
+                k += 1;
+                moved[0].centre.y = -0.1 + 0.02 * (k % 2) as f64;
+                let inputs = PlannerInputs {
+                    objects: &moved,
+                    palm: Some(Point3::new(-0.25, 0.22, -0.01)),
+                    ..Default::default()
+                };
+                black_box(p.step(black_box(&inputs)).expect("plan"))
+            })
+        });
+    }
+    let (_, _, _, hand) = models();
+    let mut core = HandCore::new(
+        DsLevel::new(hand.to_fixed().expect("fixed"), Gains::default(), 1e-9),
+        SVector::zeros(),
+        SVector::repeat(1.6),
+    );
+    let inputs = HandInputs {
+        goal: Some(SVector::from(HAND_GRASP)),
+        desired: Some(SVector::repeat(0.1)),
+        joints: Some(SVector::from(HAND_OPEN)),
+    };
+    c.bench_function("hand_ds_cycle", |b| b.iter(|| black_box(core.step(black_box(&inputs), 0.01))));
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().without_plots();
+    targets = bench
+}
+criterion_main!(benches);

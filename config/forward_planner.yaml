@@ -1,0 +1,20 @@
+# ROS 2 parameters of forward_planner (--ros-args --params-file config/forward_planner.yaml);
+# see src/nodes/forward_planner/params.rs. Seed 002 §3.2 end, §3.3.
+forward_planner:
+  ros__parameters:
+    margin: 0.05             # [m] cylinder expansion (the robot hand); human-study scenes: 0.025
+    safety_distance: 0.071   # [m] palm centre to obstacle centre along x (0.142 m human x 0.5)
+    tie_band: 0.005          # [m] obstacle on the line: passed anterior
+    target_label: target
+    grasp_offset: [0.0, 0.045, 0.01]
+    lift_height: 0.05
+    switch_distance: 0.012
+    replan_distance: 0.01
+    silhouette_offset: 0.015 # [m] vision's point above the volume centre
+    target_size: [0.03, 0.11]
+    obstacle_size: [0.02, 0.12]
+    gaze_model: config/models/gaze_ds.yaml
+    eye_arm_model: config/models/eye_arm_coupling.yaml
+    arm_model: config/models/arm_ds.yaml
+    rate_hz: 50.0
+    use_sim_time: true
