@@ -51,6 +51,8 @@ fn planner() -> PlannerCore<Reachable> {
         replan_distance: 0.01,
         hand_preshape: HAND_OPEN,
         hand_grasp: HAND_GRASP,
+        hold_distance: 0.12,
+        jump_distance: 0.035,
     };
     PlannerCore::new(settings, predictor, Reachable)
 }

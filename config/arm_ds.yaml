@@ -7,4 +7,5 @@ arm_ds:
     tolerance: 0.003        # |xi| below which the DS is at its attractor
     control_rate_hz: 100.0
     input_timeout: 0.5    # [s] silence of an input after which the node holds
+    rest_posture: start   # IK rest posture: start (the reach's first posture) or home
     use_sim_time: true

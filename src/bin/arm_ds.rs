@@ -9,12 +9,23 @@ use cds_reach::nodes::ds_node::arm::{ArmCommand, ArmCore, ArmInputs};
 use cds_reach::nodes::ds_node::{adapter, params};
 use cds_reach::nodes::watchdog::Watchdog;
 use cds_reach::robot::{names, rest_posture::default_rest, Icub, IkSettings, IkSolver};
-use cds_reach::ros::{spin::spin_every, NodeShell, QosPreset};
+use cds_reach::ros::{spin::spin_every, NodeShell, ParamSpec, QosPreset};
 
 fn run() -> anyhow::Result<()> {
-    let mut shell = NodeShell::start("arm_ds", params::specs("config/models/arm_ds.yaml", 0.003))?;
+    let mut specs = params::specs("config/models/arm_ds.yaml", 0.003);
+    specs.push(ParamSpec::string(
+        "rest_posture",
+        "start",
+        "IK rest posture: `start` (the reach's first posture) or `home`",
+    ));
+    let mut shell = NodeShell::start("arm_ds", specs)?;
     let solver = IkSolver::new(Icub::load_default()?.right_reach_chain()?, IkSettings::default());
-    let mut core = ArmCore::new(params::level(&shell)?, solver, default_rest(), None);
+    let rest = match shell.param_string("rest_posture").as_str() {
+        "start" => None,
+        "home" => Some(default_rest()),
+        other => anyhow::bail!("parameter rest_posture: `{other}` is neither `start` nor `home`"),
+    };
+    let mut core = ArmCore::new(params::level(&shell)?, solver, rest, None);
     let mut desired_in = shell.inbox::<DsState>("/cds/arm_desired", QosPreset::Command)?;
     let mut segment_in = shell.inbox::<TaskSegment>("/planner/segment", QosPreset::LatchedState)?;
     let mut joints_in = shell.inbox::<JointState>("/icub/joint_states", QosPreset::SensorData)?;

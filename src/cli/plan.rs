@@ -61,12 +61,14 @@ pub fn plan_scene(args: &PlanArgs) -> anyhow::Result<serde_json::Value> {
     let settings = PlannerSettings {
         tagging: TaggingParams { margin, ..Default::default() },
         target_label: target.name.clone(),
-        grasp_offset: nalgebra::Vector3::new(0.0, 0.045, 0.01),
+        grasp_offset: nalgebra::Vector3::new(0.044, 0.036, 0.02),
         lift_height: 0.05,
         switch_distance: 0.012,
         replan_distance: 0.01,
         hand_preshape: HAND_OPEN,
         hand_grasp: HAND_GRASP,
+        hold_distance: 0.12,
+        jump_distance: 0.035,
     };
     let mut planner = PlannerCore::new(settings, predictor, setup::IkReachability::new(&icub)?);
     let out = planner.step(&PlannerInputs { objects: &objects, palm: Some(palm), ..Default::default() })?;

@@ -2,7 +2,8 @@
 //! pose of segment 2, the lift), one DS level, then palm IK for `goal + ξa` with a rest
 //! posture, warm-started from the last command (seed 002 §3.3).
 //!
-//! The rest posture is the iCub home posture, or, with a posture model `P(q | x)` (q: torso
+//! The rest posture is the posture the reach started from (so the hand keeps the orientation
+//! it had: palm-position IK leaves it free), or, with a posture model `P(q | x)` (q: torso
 //! pitch, torso yaw, shoulder abduction, shoulder flexion), `E[q | x]` at the new palm
 //! position for those four joints, held with a higher weight.
 
@@ -43,17 +44,18 @@ pub enum ArmCommand {
 pub struct ArmCore {
     pub level: DsLevel<3>,
     solver: IkSolver<REACH_DOF>,
-    rest: SVector<f64, REACH_DOF>,
+    rest: Option<SVector<f64, REACH_DOF>>,
     posture: Option<PostureModel>,
     goal: Option<Point3<f64>>,
     last_q: Option<SVector<f64, REACH_DOF>>,
 }
 
 impl ArmCore {
+    /// `rest`: a fixed rest posture, or None for the posture the reach starts from.
     pub fn new(
         level: DsLevel<3>,
         solver: IkSolver<REACH_DOF>,
-        rest: SVector<f64, REACH_DOF>,
+        rest: Option<SVector<f64, REACH_DOF>>,
         posture: Option<PostureModel>,
     ) -> Self {
         let mut solver = solver;
@@ -83,6 +85,7 @@ impl ArmCore {
                 let palm = self.solver.chain.fk(&q).translation.vector;
                 self.level.reset(palm - goal.coords);
                 self.last_q = Some(q);
+                self.rest.get_or_insert(q);
             }
             _ => {}
         }
@@ -90,7 +93,7 @@ impl ArmCore {
         let xi = *self.level.step(dt)?;
         let palm_target = goal + xi;
         let start = self.last_q.or(inputs.joints)?;
-        let rest = self.rest_for(&palm_target);
+        let rest = self.rest_for(&palm_target, &start);
         let outcome = self.solver.solve(&palm_target, &start, &rest);
         self.last_q = Some(*outcome.q());
         Some(match outcome {
@@ -99,8 +102,8 @@ impl ArmCore {
         })
     }
 
-    fn rest_for(&self, palm: &Point3<f64>) -> SVector<f64, REACH_DOF> {
-        let mut rest = self.rest;
+    fn rest_for(&self, palm: &Point3<f64>, start: &SVector<f64, REACH_DOF>) -> SVector<f64, REACH_DOF> {
+        let mut rest = self.rest.unwrap_or(*start);
         if let Some(model) = &self.posture {
             let mut q = [0.0; 4];
             model.rest_posture_into(palm.coords.as_slice(), &mut q);

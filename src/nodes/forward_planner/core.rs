@@ -15,6 +15,12 @@
 //!   point, or when it leaves the via point again after its closest approach (line 211).
 //! - Re-plan: whenever an object estimate moved by more than `replan_distance` since the
 //!   last plan.
+//! - Near the hand, vision's estimates drift and jump by centimetres (the hand occludes part
+//!   of the object's silhouette and its centroid slides): within `hold_distance` of the palm
+//!   an object keeps the position it had when the palm came that near, so that the palm does
+//!   not chase, and push, the object it is about to grasp, unless one estimate differs from
+//!   the one before by more than `jump_distance` (a perturbation: the object jumps between
+//!   two frames, an occlusion slides over several).
 
 use nalgebra::{Point3, Vector3};
 
@@ -90,6 +96,10 @@ pub struct PlannerSettings {
     pub replan_distance: f64,
     pub hand_preshape: [f64; 9],
     pub hand_grasp: [f64; 9],
+    /// Objects closer than this to the palm keep their position (m) ...
+    pub hold_distance: f64,
+    /// ... unless the estimate jumps by more than this from one cycle to the next (m).
+    pub jump_distance: f64,
 }
 
 /// What the planner needs each cycle.
@@ -151,6 +161,8 @@ pub struct PlannerCore<R: Reachability> {
     closest_to_via: f64,
     segment_counter: u32,
     predicted_path: Vec<Point3<f64>>,
+    tracked: Vec<SeenObject>,
+    last_raw: Vec<SeenObject>,
 }
 
 impl<R: Reachability> PlannerCore<R> {
@@ -165,7 +177,28 @@ impl<R: Reachability> PlannerCore<R> {
             closest_to_via: f64::INFINITY,
             segment_counter: 0,
             predicted_path: Vec::new(),
+            tracked: Vec::new(),
+            last_raw: Vec::new(),
         }
+    }
+
+    /// The estimates, with objects near the palm held where they were unless they jumped.
+    fn track(&mut self, objects: &[SeenObject], palm: Option<Point3<f64>>) -> Vec<SeenObject> {
+        let (hold, jump) = (self.settings.hold_distance, self.settings.jump_distance);
+        let mut out = Vec::with_capacity(objects.len());
+        for o in objects {
+            let jumped =
+                self.last_raw.iter().find(|r| r.label == o.label).is_some_and(|r| (r.centre - o.centre).norm() > jump);
+            let kept = self
+                .tracked
+                .iter()
+                .find(|t| t.label == o.label)
+                .filter(|t| !jumped && palm.is_some_and(|p| (p - t.centre).norm() < hold));
+            out.push(kept.cloned().unwrap_or_else(|| o.clone()));
+        }
+        self.last_raw = objects.to_vec();
+        self.tracked = out.clone();
+        out
     }
 
     /// The current segment, if any.
@@ -175,6 +208,8 @@ impl<R: Reachability> PlannerCore<R> {
 
     /// One cycle: re-plan if the objects moved, advance the segment if it is done.
     pub fn step(&mut self, inputs: &PlannerInputs<'_>) -> Result<PlannerOutputs, PlanError> {
+        let tracked = self.track(inputs.objects, inputs.palm);
+        let inputs = &PlannerInputs { objects: &tracked, ..inputs.clone() };
         let mut out = PlannerOutputs::default();
         let target = inputs
             .objects
@@ -381,6 +416,8 @@ mod tests {
             replan_distance: 0.01,
             hand_preshape: HAND_OPEN,
             hand_grasp: HAND_GRASP,
+            hold_distance: 0.12,
+            jump_distance: 0.035,
         }
     }
 
@@ -444,6 +481,23 @@ mod tests {
         let out = p.step(&PlannerInputs { objects: &onto, palm, ..Default::default() }).unwrap();
         assert_ne!(out.plan.unwrap().tags[0].kind, CollisionKind::None);
         assert_eq!(out.segment.unwrap().kind, SegmentKind::Via);
+    }
+
+    #[test]
+    fn near_the_palm_a_sliding_estimate_is_held_and_a_jump_is_followed() {
+        let mut p = planner();
+        let palm = Some(Point3::new(-0.25, -0.04, 0.0));
+        let mut y = -0.10;
+        p.step(&PlannerInputs { objects: &[object("target", -0.25, y)], palm, ..Default::default() }).unwrap();
+        for _ in 0..4 {
+            // the hand occludes the glass: its estimate slides 1.5 cm per frame
+            y -= 0.015;
+            let out = p.step(&PlannerInputs { objects: &[object("target", -0.25, y)], palm, ..Default::default() });
+            assert_eq!(out.unwrap(), PlannerOutputs::default(), "held at -0.10 while the estimate is at {y}");
+        }
+        // a perturbation: 5 cm between two frames
+        let out = p.step(&PlannerInputs { objects: &[object("target", -0.25, y - 0.05)], palm, ..Default::default() });
+        assert!((out.unwrap().segment.expect("follows the jump").palm_goal.y - (y - 0.05)).abs() < 1e-9);
     }
 
     #[test]

@@ -15,7 +15,11 @@ pub fn specs() -> Vec<ParamSpec> {
             .with_check(positive),
         ParamSpec::f64("tie_band", 0.005, "|obstacle x − path x| counted as on the line (passed anterior) [m]"),
         ParamSpec::string("target_label", "target", "the object to grasp (never tagged)"),
-        ParamSpec::f64_array("grasp_offset", &[0.0, 0.045, 0.01], "palm goal minus the target's volume centre [m]"),
+        ParamSpec::f64_array(
+            "grasp_offset",
+            &[0.044, 0.036, 0.02],
+            "palm goal minus the target's volume centre, for the start posture's hand (palm to -y, fingers to -x) [m]",
+        ),
         ParamSpec::f64("lift_height", 0.05, "how far the palm lifts after the grasp [m]").with_check(positive),
         ParamSpec::f64("switch_distance", 0.012, "a via segment ends within this distance of the via point [m]")
             .with_check(positive),
@@ -23,6 +27,8 @@ pub fn specs() -> Vec<ParamSpec> {
             .with_check(positive),
         ParamSpec::f64_array("hand_preshape", &HAND_OPEN, "hand configuration to pass an obstacle [rad]"),
         ParamSpec::f64_array("hand_grasp", &HAND_GRASP, "hand configuration of the grasp [rad]"),
+        ParamSpec::f64("hold_distance", 0.12, "objects this near the palm keep their position ... [m]"),
+        ParamSpec::f64("jump_distance", 0.035, "... unless their estimate jumps this far in one cycle [m]"),
         ParamSpec::f64("silhouette_offset", 0.015, "vision's point lies this far above the volume centre [m]"),
         ParamSpec::f64_array("target_size", &[0.03, 0.11], "target cylinder radius, height [m]"),
         ParamSpec::f64_array("obstacle_size", &[0.02, 0.12], "obstacle cylinder radius, height [m]"),
@@ -59,6 +65,8 @@ pub fn settings(shell: &NodeShell) -> anyhow::Result<PlannerSettings> {
         replan_distance: shell.param_f64("replan_distance"),
         hand_preshape: array::<9>(shell, "hand_preshape")?,
         hand_grasp: array::<9>(shell, "hand_grasp")?,
+        hold_distance: shell.param_f64("hold_distance"),
+        jump_distance: shell.param_f64("jump_distance"),
     })
 }
 
