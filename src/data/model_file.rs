@@ -18,7 +18,7 @@ pub const FORMAT: &str = "cds_reach.gmm_model";
 pub const VERSION: u32 = 1;
 
 /// Largest `‖E[ξ_slave | Ψ = 0]‖` of a coupling, in slave standard deviations.
-pub const MAX_COUPLING_OFFSET: f64 = 0.1;
+pub const MAX_COUPLING_OFFSET: f64 = 0.25;
 
 /// What the GMM encodes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

@@ -2,9 +2,9 @@
 //! grasp target, tag the objects in its way, make each tagged obstacle an intermediary
 //! target (via point), and hand the CDS nodes one task segment at a time.
 //!
-//! - Prediction: [`super::prediction`], always toward the grasp target (line 383), never
-//!   toward the current via point, so that a via point cannot remove the collision that
-//!   created it.
+//! - Prediction: [`super::prediction`], always toward the grasp target's centre (line 383),
+//!   never toward the current via point, so that a via point cannot remove the collision
+//!   that created it.
 //! - Tags: [`super::geometry`]. A tagged obstacle keeps its tag for the rest of the reach;
 //!   when it moves, its via point moves with it (same side). Untagged objects are checked
 //!   again at every re-plan (one may jump onto the path). The target is never tagged.
@@ -12,7 +12,8 @@
 //!   via point, hand to the passing preshape), then the target (gaze on it, palm to the
 //!   grasp pose, hand to the grasp), then the lift. A stable DS never passes its attractor,
 //!   so a via segment ends on distance: when the palm is within `switch_distance` of the via
-//!   point, or when it leaves the via point again after its closest approach (line 211).
+//!   point and abreast of it on the way on to the target, or when it leaves the via point
+//!   again after its closest approach (line 211).
 //! - Re-plan: whenever an object estimate moved by more than `replan_distance` since the
 //!   last plan.
 //! - Near the hand, vision's estimates drift and jump by centimetres (the hand occludes part
@@ -221,7 +222,8 @@ impl<R: Reachability> PlannerCore<R> {
             let Some(palm) = inputs.palm else { return Ok(out) };
             self.reach.check(&grasp_pose).map_err(|distance| PlanError::Unreachable { distance })?;
             let eye = inputs.eye.unwrap_or_default();
-            self.predicted_path = self.predictor.predict(eye, palm, grasp_pose);
+            // the path ends in the target (line 383); the grasp pose beside it is the arm's goal
+            self.predicted_path = self.predictor.predict(eye, palm, target.centre);
             self.update_tags(inputs.objects)?;
             self.planned_positions = inputs.objects.iter().map(|o| (o.label.clone(), o.centre)).collect();
             out.plan = Some(self.plan(grasp_pose));
@@ -325,7 +327,12 @@ impl<R: Reachability> PlannerCore<R> {
                 self.closest_to_via = self.closest_to_via.min(d);
                 let leaving =
                     self.closest_to_via < 2.0 * self.settings.switch_distance && d > self.closest_to_via + 0.005;
-                if d < self.settings.switch_distance || leaving {
+                // abreast of the via point along the way on to the target (horizontal), so that
+                // the next segment does not cut the corner back past the obstacle
+                let onward = Vector3::new(grasp.x - cur.palm_goal.x, grasp.y - cur.palm_goal.y, 0.0);
+                let ahead = onward.try_normalize(1e-9).map_or(0.0, |u| (palm - cur.palm_goal).dot(&u));
+                let arrived = d < self.settings.switch_distance && ahead >= -ABREAST_TOLERANCE;
+                if arrived || leaving {
                     let label = cur.visual_target.clone();
                     if let Some(m) = self.memory.iter_mut().find(|m| m.label == label) {
                         m.passed = true;
@@ -378,6 +385,9 @@ impl<R: Reachability> PlannerCore<R> {
         }
     }
 }
+
+/// The palm counts as abreast of a via point within this distance behind it (m).
+const ABREAST_TOLERANCE: f64 = 0.003;
 
 /// A segment's palm goal that moves less than this is not published again (m): vision's
 /// estimates jitter by a few millimetres.
