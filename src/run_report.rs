@@ -59,6 +59,8 @@ pub struct RunReport {
     pub arm_speed_min_near_via: Option<f64>,
     /// Peak palm speed (m/s).
     pub arm_speed_max: f64,
+    /// Reactions to the perturbations (ground truth at 30 Hz: ±33 ms).
+    pub reactions: Vec<Reaction>,
 }
 
 /// The series behind the plots.
@@ -73,6 +75,31 @@ pub struct RunSeries {
     pub hand: Vec<(f64, f64)>,
     pub speed: Vec<(f64, f64)>,
     pub events: Vec<(f64, String)>,
+    /// Every palm goal the planner published, with its time and segment kind.
+    pub palm_goals: Vec<(f64, &'static str, Point3<f64>)>,
+    /// When the simulator moved an object (its perturbation counter went up).
+    pub perturbations: Vec<f64>,
+    /// Per perturbation: how long until the planner's palm goal, and until the arm's goal (the
+    /// cycle of its first changed command), moved by more than 2 cm (s).
+    pub reactions: Vec<Reaction>,
+}
+
+/// Latencies of the reaction to one perturbation.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Reaction {
+    pub at_s: f64,
+    pub planner_s: Option<f64>,
+    pub arm_s: Option<f64>,
+}
+
+/// A goal that moved by more than this counts as a reaction (m).
+const REACTION_MOVE: f64 = 0.02;
+
+/// How long after `at` the goal series first differs by more than [`REACTION_MOVE`] from its
+/// value at `at`.
+fn reaction(goals: &[(f64, Point3<f64>)], at: f64) -> Option<f64> {
+    let before = goals.iter().rev().find(|(t, _)| *t <= at)?.1;
+    goals.iter().find(|(t, g)| *t > at && (g - before).norm() > REACTION_MOVE).map(|(t, _)| t - at)
 }
 
 fn decode<M: serde::de::DeserializeOwned>(m: &BagMessage) -> Option<M> {
@@ -98,6 +125,7 @@ pub fn analyse(messages: &[BagMessage]) -> (RunReport, RunSeries) {
     let mut tags: Option<ObstacleTags> = None;
     let mut replans = 0;
     let mut segments: Vec<SegmentReport> = Vec::new();
+    let mut arm_goals: Vec<(f64, Point3<f64>)> = Vec::new();
     for m in &msgs {
         match m.topic.as_str() {
             "/icub/sim/ground_truth" => {
@@ -114,12 +142,13 @@ pub fn analyse(messages: &[BagMessage]) -> (RunReport, RunSeries) {
             }
             "/planner/segment" => {
                 if let Some(seg) = decode::<TaskSegment>(m) {
+                    let kind = match (seg.kind, seg.final_segment) {
+                        (TaskSegment::KIND_VIA_POINT, _) => "via",
+                        (_, true) => "lift",
+                        _ => "grasp",
+                    };
+                    s.palm_goals.push((t(m), kind, Point3::from(seg.hand_goal.clone())));
                     if segments.last().is_none_or(|l| l.index != seg.index) {
-                        let kind = match (seg.kind, seg.final_segment) {
-                            (TaskSegment::KIND_VIA_POINT, _) => "via",
-                            (_, true) => "lift",
-                            _ => "grasp",
-                        };
                         s.events.push((t(m), format!("{kind} ({})", seg.visual_target_label)));
                         segments.push(SegmentReport {
                             index: seg.index,
@@ -145,14 +174,29 @@ pub fn analyse(messages: &[BagMessage]) -> (RunReport, RunSeries) {
                         _ => &mut s.hand,
                     };
                     series.push((t(m), norm(&d.state)));
+                    if topic == "/cds/arm_state" && d.attractor.len() == 3 {
+                        arm_goals.push((t(m), Point3::new(d.attractor[0], d.attractor[1], d.attractor[2])));
+                    }
                 }
             }
             _ => {}
         }
     }
+    let mut perturbations_seen = 0;
     for (time, g) in &truth {
         s.palm.push((*time, Point3::from(g.palm_pose.position.clone())));
+        if g.perturbations > perturbations_seen {
+            perturbations_seen = g.perturbations;
+            s.perturbations.push(*time);
+            s.events.push((*time, "perturbation".into()));
+        }
     }
+    let planner_goals: Vec<(f64, Point3<f64>)> = s.palm_goals.iter().map(|(t, _, g)| (*t, *g)).collect();
+    s.reactions = s
+        .perturbations
+        .iter()
+        .map(|&at| Reaction { at_s: at, planner_s: reaction(&planner_goals, at), arm_s: reaction(&arm_goals, at) })
+        .collect();
     for w in s.palm.windows(2) {
         let dt = w[1].0 - w[0].0;
         if dt > 1e-6 {
@@ -226,6 +270,7 @@ pub fn analyse(messages: &[BagMessage]) -> (RunReport, RunSeries) {
         segments,
         arm_speed_min_near_via: speed_near_via,
         arm_speed_max: s.speed.iter().map(|(_, v)| *v).fold(0.0, f64::max),
+        reactions: s.reactions.clone(),
     };
     (report, s)
 }

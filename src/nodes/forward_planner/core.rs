@@ -15,7 +15,8 @@
 //!   point and abreast of it on the way on to the target, or when it leaves the via point
 //!   again after its closest approach (line 211).
 //! - Re-plan: whenever an object estimate moved by more than `replan_distance` since the
-//!   last plan.
+//!   last plan. Once the palm is within `hold_distance` of the target (the grasp is under
+//!   way) no new tag is made.
 //! - Near the hand, vision's estimates drift and jump by centimetres (the hand occludes part
 //!   of the object's silhouette and its centroid slides): within `hold_distance` of the palm
 //!   an object keeps the position it had when the palm came that near, so that the palm does
@@ -160,6 +161,7 @@ pub struct PlannerCore<R: Reachability> {
     planned_positions: Vec<(String, Point3<f64>)>,
     current: Option<Segment>,
     closest_to_via: f64,
+    stalled_cycles: u32,
     segment_counter: u32,
     predicted_path: Vec<Point3<f64>>,
     tracked: Vec<SeenObject>,
@@ -176,6 +178,7 @@ impl<R: Reachability> PlannerCore<R> {
             planned_positions: Vec::new(),
             current: None,
             closest_to_via: f64::INFINITY,
+            stalled_cycles: 0,
             segment_counter: 0,
             predicted_path: Vec::new(),
             tracked: Vec::new(),
@@ -224,7 +227,10 @@ impl<R: Reachability> PlannerCore<R> {
             let eye = inputs.eye.unwrap_or_default();
             // the path ends in the target (line 383); the grasp pose beside it is the arm's goal
             self.predicted_path = self.predictor.predict(eye, palm, target.centre);
-            self.update_tags(inputs.objects)?;
+            // the grasp is under way: nothing is left to pass (late estimates of objects
+            // behind the moving arm are unreliable, and they must not add a via point now)
+            let grasping = (palm - target.centre).norm() < self.settings.hold_distance;
+            self.update_tags(inputs.objects, !grasping)?;
             self.planned_positions = inputs.objects.iter().map(|o| (o.label.clone(), o.centre)).collect();
             out.plan = Some(self.plan(grasp_pose));
         }
@@ -239,6 +245,7 @@ impl<R: Reachability> PlannerCore<R> {
             if self.current.as_ref().is_none_or(|c| c.kind != seg.kind || c.visual_target != seg.visual_target) {
                 self.segment_counter += 1;
                 self.closest_to_via = f64::INFINITY;
+                self.stalled_cycles = 0;
             }
             seg.index = self.segment_counter;
             self.current = Some(seg.clone());
@@ -261,7 +268,7 @@ impl<R: Reachability> PlannerCore<R> {
 
     /// Tagged obstacles keep their tag (and move their via point); the others are checked
     /// against the new prediction.
-    fn update_tags(&mut self, objects: &[SeenObject]) -> Result<(), TaggingError> {
+    fn update_tags(&mut self, objects: &[SeenObject], may_tag: bool) -> Result<(), TaggingError> {
         let target = objects.iter().position(|o| o.label == self.settings.target_label);
         let cylinders: Vec<ObjectCylinder> =
             objects.iter().map(|o| ObjectCylinder { centre: o.centre, radius: o.radius, height: o.height }).collect();
@@ -272,13 +279,14 @@ impl<R: Reachability> PlannerCore<R> {
                 Some(m) if m.kind != CollisionKind::None => {
                     m.position = o.centre;
                 }
-                Some(m) => {
+                Some(m) if may_tag || tag.kind == CollisionKind::None => {
                     m.kind = tag.kind;
                     m.side = tag.side;
                     m.position = o.centre;
                     m.clearance = tag.clearance;
                     m.order = tag.closest_path_index;
                 }
+                Some(m) => m.position = o.centre,
                 None => self.memory.push(Memory {
                     label: o.label.clone(),
                     kind: tag.kind,
@@ -324,7 +332,16 @@ impl<R: Reachability> PlannerCore<R> {
         if let (Some(cur), Some(palm)) = (&self.current, inputs.palm) {
             if cur.kind == SegmentKind::Via {
                 let d = (palm - cur.palm_goal).norm();
-                self.closest_to_via = self.closest_to_via.min(d);
+                if d < self.closest_to_via - STALL_PROGRESS {
+                    self.closest_to_via = d;
+                    self.stalled_cycles = 0;
+                } else {
+                    self.stalled_cycles += 1;
+                }
+                // a stable DS closes in on its attractor ever more slowly, and the servos leave
+                // a few millimetres: near the via point and no longer getting closer is there
+                let stalled =
+                    self.closest_to_via < 2.0 * self.settings.switch_distance && self.stalled_cycles >= STALL_CYCLES;
                 let leaving =
                     self.closest_to_via < 2.0 * self.settings.switch_distance && d > self.closest_to_via + 0.005;
                 // abreast of the via point along the way on to the target (horizontal), so that
@@ -332,7 +349,7 @@ impl<R: Reachability> PlannerCore<R> {
                 let onward = Vector3::new(grasp.x - cur.palm_goal.x, grasp.y - cur.palm_goal.y, 0.0);
                 let ahead = onward.try_normalize(1e-9).map_or(0.0, |u| (palm - cur.palm_goal).dot(&u));
                 let arrived = d < self.settings.switch_distance && ahead >= -ABREAST_TOLERANCE;
-                if arrived || leaving {
+                if arrived || leaving || stalled {
                     let label = cur.visual_target.clone();
                     if let Some(m) = self.memory.iter_mut().find(|m| m.label == label) {
                         m.passed = true;
@@ -385,6 +402,11 @@ impl<R: Reachability> PlannerCore<R> {
         }
     }
 }
+
+/// Progress toward a via point smaller than this does not count (m) ...
+const STALL_PROGRESS: f64 = 0.001;
+/// ... for this many planner cycles (0.5 s at 50 Hz): the palm has arrived.
+const STALL_CYCLES: u32 = 25;
 
 /// The palm counts as abreast of a via point within this distance behind it (m).
 const ABREAST_TOLERANCE: f64 = 0.003;
