@@ -340,8 +340,7 @@ impl<R: Reachability> PlannerCore<R> {
                 }
                 // a stable DS closes in on its attractor ever more slowly, and the servos leave
                 // a few millimetres: near the via point and no longer getting closer is there
-                let stalled =
-                    self.closest_to_via < 2.0 * self.settings.switch_distance && self.stalled_cycles >= STALL_CYCLES;
+                let stalled = self.closest_to_via < STALL_RADIUS && self.stalled_cycles >= STALL_CYCLES;
                 let leaving =
                     self.closest_to_via < 2.0 * self.settings.switch_distance && d > self.closest_to_via + 0.005;
                 // abreast of the via point along the way on to the target (horizontal), so that
@@ -405,8 +404,10 @@ impl<R: Reachability> PlannerCore<R> {
 
 /// Progress toward a via point smaller than this does not count (m) ...
 const STALL_PROGRESS: f64 = 0.001;
-/// ... for this many planner cycles (0.5 s at 50 Hz): the palm has arrived.
+/// ... for this many planner cycles (0.5 s at 50 Hz), within this distance of the via point
+/// (the forearm may hold the palm there against the obstacle): the palm has arrived.
 const STALL_CYCLES: u32 = 25;
+const STALL_RADIUS: f64 = 0.05;
 
 /// The palm counts as abreast of a via point within this distance behind it (m).
 const ABREAST_TOLERANCE: f64 = 0.003;
