@@ -12,7 +12,6 @@ use cds_reach::ds::dynamics::DynamicsModel;
 use cds_reach::nodes::ds_node::hand::{HandCore, HandInputs};
 use cds_reach::nodes::ds_node::level::DsLevel;
 use cds_reach::nodes::forward_planner::core::{PlannerCore, PlannerInputs, PlannerSettings, Reachability, SeenObject};
-use cds_reach::nodes::forward_planner::geometry::TaggingParams;
 use cds_reach::nodes::forward_planner::prediction::{PredictionSettings, ReachPredictor};
 use cds_reach::types::Gains;
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -42,18 +41,7 @@ fn planner() -> PlannerCore<Reachable> {
     let (gaze, coupling, arm, _) = models();
     let predictor =
         ReachPredictor::new(gaze, coupling, arm, Gains::default(), PredictionSettings::default()).expect("predictor");
-    let settings = PlannerSettings {
-        tagging: TaggingParams::default(),
-        target_label: "target".into(),
-        grasp_offset: Vector3::zeros(),
-        lift_height: 0.05,
-        switch_distance: 0.012,
-        replan_distance: 0.01,
-        hand_preshape: HAND_OPEN,
-        hand_grasp: HAND_GRASP,
-        hold_distance: 0.12,
-        jump_distance: 0.035,
-    };
+    let settings = PlannerSettings { grasp_offset: Vector3::zeros(), ..Default::default() };
     PlannerCore::new(settings, predictor, Reachable)
 }
 

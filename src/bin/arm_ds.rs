@@ -69,20 +69,9 @@ fn run() -> anyhow::Result<()> {
         let now = shell.now();
         let _ = torso_pub.publish(adapter::joint_command(&reach_joints[..3], &q.as_slice()[..3], now));
         let _ = arm_pub.publish(adapter::joint_command(&reach_joints[3..], &q.as_slice()[3..], now));
-        if let (Some(xi), Some(goal)) = (core.level.state(), core.goal()) {
-            let _ = state_pub.publish(adapter::ds_state(
-                &adapter::DsStateView {
-                    name: "arm",
-                    state: xi.as_slice(),
-                    velocity: core.level.velocity().as_slice(),
-                    desired: core.level.desired().as_slice(),
-                    attractor: goal.coords.as_slice(),
-                    phase: core.level.phase(),
-                    reached: core.level.at_attractor(),
-                    segment_index,
-                },
-                now,
-            ));
+        let goal = core.goal().map(|g| g.coords).unwrap_or_default();
+        if let Some(state) = adapter::level_state("arm", &core.level, true, goal.as_slice(), segment_index, now) {
+            let _ = state_pub.publish(state);
         }
         Ok(true)
     })

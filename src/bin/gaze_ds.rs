@@ -53,21 +53,9 @@ fn run() -> anyhow::Result<()> {
         let Some(command) = core.step(&inputs, dt) else { return Ok(true) };
         let now = shell.now();
         let _ = head_pub.publish(adapter::head_command(&command.head, now));
-        if let Some(xi) = core.eye_state() {
-            let attractor = core.target().map(|t| t.position.coords).unwrap_or_default();
-            let _ = state_pub.publish(adapter::ds_state(
-                &adapter::DsStateView {
-                    name: "eye",
-                    state: xi.px.as_slice(),
-                    velocity: core.level.velocity().as_slice(),
-                    desired: &[],
-                    attractor: attractor.as_slice(),
-                    phase: core.level.phase(),
-                    reached: core.level.at_attractor(),
-                    segment_index,
-                },
-                now,
-            ));
+        let attractor = core.target().map(|t| t.position.coords).unwrap_or_default();
+        if let Some(state) = adapter::level_state("eye", &core.level, false, attractor.as_slice(), segment_index, now) {
+            let _ = state_pub.publish(state);
         }
         Ok(true)
     })

@@ -56,20 +56,9 @@ fn run() -> anyhow::Result<()> {
         let Some(q) = core.step(&inputs, dt) else { return Ok(true) };
         let now = shell.now();
         let _ = hand_pub.publish(adapter::joint_command(&names::RIGHT_HAND, q.as_slice(), now));
-        if let (Some(xi), Some(goal)) = (core.level.state(), core.goal()) {
-            let _ = state_pub.publish(adapter::ds_state(
-                &adapter::DsStateView {
-                    name: "hand",
-                    state: xi.as_slice(),
-                    velocity: core.level.velocity().as_slice(),
-                    desired: core.level.desired().as_slice(),
-                    attractor: goal.as_slice(),
-                    phase: core.level.phase(),
-                    reached: core.level.at_attractor(),
-                    segment_index,
-                },
-                now,
-            ));
+        let goal = core.goal().copied().unwrap_or_default();
+        if let Some(state) = adapter::level_state("hand", &core.level, true, goal.as_slice(), segment_index, now) {
+            let _ = state_pub.publish(state);
         }
         Ok(true)
     })

@@ -8,7 +8,6 @@ use anyhow::Context;
 use clap::Args;
 use nalgebra::{Point3, SVector};
 
-use crate::data::starter_models::{HAND_GRASP, HAND_OPEN};
 use crate::nodes::forward_planner::core::{PlannerCore, PlannerInputs, PlannerSettings, SeenObject};
 use crate::nodes::forward_planner::geometry::TaggingParams;
 use crate::nodes::forward_planner::setup;
@@ -61,14 +60,7 @@ pub fn plan_scene(args: &PlanArgs) -> anyhow::Result<serde_json::Value> {
     let settings = PlannerSettings {
         tagging: TaggingParams { margin, ..Default::default() },
         target_label: target.name.clone(),
-        grasp_offset: nalgebra::Vector3::new(0.044, 0.036, 0.02),
-        lift_height: 0.05,
-        switch_distance: 0.012,
-        replan_distance: 0.01,
-        hand_preshape: HAND_OPEN,
-        hand_grasp: HAND_GRASP,
-        hold_distance: 0.12,
-        jump_distance: 0.035,
+        ..Default::default()
     };
     let mut planner = PlannerCore::new(settings, predictor, setup::IkReachability::new(&icub)?);
     let out = planner.step(&PlannerInputs { objects: &objects, palm: Some(palm), ..Default::default() })?;

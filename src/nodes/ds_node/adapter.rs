@@ -5,6 +5,7 @@
 use nalgebra::{Point3, SVector};
 
 use super::gaze::VisualTarget;
+use super::level::DsLevel;
 use crate::msgs::builtin_interfaces::Time;
 use crate::msgs::cds_reach_msgs::{DsState, ObjectEstimate, ObjectEstimates, TaskSegment};
 use crate::msgs::geometry_msgs::Point;
@@ -67,6 +68,32 @@ pub fn ds_state(v: &DsStateView<'_>, stamp: Time) -> DsState {
         attractor_reached: v.reached,
         segment_index: v.segment_index,
     }
+}
+
+/// The DS state message of a level, once its state is set. `with_desired`: false for the
+/// master (the gaze), which has no coupling input.
+pub fn level_state<const D: usize>(
+    name: &str,
+    level: &DsLevel<D>,
+    with_desired: bool,
+    attractor: &[f64],
+    segment_index: u32,
+    stamp: Time,
+) -> Option<DsState> {
+    let desired: &[f64] = if with_desired { level.desired().as_slice() } else { &[] };
+    Some(ds_state(
+        &DsStateView {
+            name,
+            state: level.state()?.as_slice(),
+            velocity: level.velocity().as_slice(),
+            desired,
+            attractor,
+            phase: level.phase(),
+            reached: level.at_attractor(),
+            segment_index,
+        },
+        stamp,
+    ))
 }
 
 /// A DS state's `state` as a fixed vector; None on a wrong length or NaN.

@@ -12,7 +12,7 @@
 //! ξe is measured when a new visual target comes (a new segment) or the target jumps, and
 //! integrated otherwise.
 
-use nalgebra::{Point2, Point3, Vector2};
+use nalgebra::{Isometry3, Point2, Point3};
 
 use super::level::DsLevel;
 use crate::robot::solve::gaze::{GazeKinematics, HeadJoints, HeadReading};
@@ -65,8 +65,11 @@ impl GazeCore {
 
     /// The retinal error of `target` in the right camera at the head reading `head` (px).
     pub fn measured_error(&self, head: &HeadReading, target: &Point3<f64>) -> Option<RetinalError> {
-        let pose = self.gaze.cameras(&head.torso, &head.head).right;
-        let p = self.camera.project(&pose.inverse_transform_point(target))?;
+        self.error_seen_from(&self.gaze.cameras(&head.torso, &head.head).right, target)
+    }
+
+    fn error_seen_from(&self, right_camera: &Isometry3<f64>, target: &Point3<f64>) -> Option<RetinalError> {
+        let p = self.camera.project(&right_camera.inverse_transform_point(target))?;
         Some(RetinalError::new(p - self.camera.principal_point()))
     }
 
@@ -74,7 +77,8 @@ impl GazeCore {
     pub fn step(&mut self, inputs: &GazeInputs, dt: f64) -> Option<GazeCommand> {
         let target = inputs.target.as_ref()?;
         let head = inputs.head.as_ref()?;
-        let measured = self.measured_error(head, &target.position)?;
+        let pose = self.gaze.cameras(&head.torso, &head.head).right;
+        let measured = self.error_seen_from(&pose, &target.position)?;
         let new_target = self
             .target
             .as_ref()
@@ -84,7 +88,6 @@ impl GazeCore {
         }
         self.target = Some(target.clone());
         let xi = *self.level.step(dt)?;
-        let pose = self.gaze.cameras(&head.torso, &head.head).right;
         let pixel: Point2<f64> = self.camera.principal_point() + measured.px - xi;
         let distance = (target.position - Point3::from(pose.translation.vector)).norm();
         let fixation =
@@ -93,10 +96,5 @@ impl GazeCore {
         let solution = self.gaze.fixate(&head.torso, &fixation, &start, FIXATION_TOLERANCE);
         self.last_head = Some(solution.head);
         Some(GazeCommand { head: solution.head, fixation })
-    }
-
-    /// ξe as a typed state.
-    pub fn eye_state(&self) -> Option<RetinalError> {
-        self.level.state().map(|s| RetinalError::new(Vector2::new(s[0], s[1])))
     }
 }

@@ -28,6 +28,7 @@ use nalgebra::{Point3, Vector3};
 
 use super::geometry::{tag_objects, CollisionKind, ObjectCylinder, PassSide, TaggingError, TaggingParams};
 use super::prediction::ReachPredictor;
+use crate::data::starter_models::{HAND_GRASP, HAND_OPEN};
 use crate::types::RetinalError;
 
 /// One object as the planner sees it.
@@ -102,6 +103,24 @@ pub struct PlannerSettings {
     pub hold_distance: f64,
     /// ... unless the estimate jumps by more than this from one cycle to the next (m).
     pub jump_distance: f64,
+}
+
+impl Default for PlannerSettings {
+    /// The values of `config/forward_planner.yaml`.
+    fn default() -> Self {
+        PlannerSettings {
+            tagging: TaggingParams::default(),
+            target_label: "target".into(),
+            grasp_offset: Vector3::new(0.044, 0.036, 0.02),
+            lift_height: 0.05,
+            switch_distance: 0.012,
+            replan_distance: 0.01,
+            hand_preshape: HAND_OPEN,
+            hand_grasp: HAND_GRASP,
+            hold_distance: 0.12,
+            jump_distance: 0.035,
+        }
+    }
 }
 
 /// What the planner needs each cycle.
@@ -419,7 +438,6 @@ const GOAL_RESOLUTION: f64 = 0.005;
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::data::starter_models::{HAND_GRASP, HAND_OPEN};
 
     struct AlwaysReachable;
     impl Reachability for AlwaysReachable {
@@ -442,15 +460,9 @@ mod tests {
     fn settings() -> PlannerSettings {
         PlannerSettings {
             tagging: TaggingParams { margin: 0.025, ..Default::default() },
-            target_label: "target".into(),
             grasp_offset: Vector3::zeros(),
-            lift_height: 0.05,
             switch_distance: 0.02,
-            replan_distance: 0.01,
-            hand_preshape: HAND_OPEN,
-            hand_grasp: HAND_GRASP,
-            hold_distance: 0.12,
-            jump_distance: 0.035,
+            ..Default::default()
         }
     }
 
