@@ -38,14 +38,16 @@ fn run() -> anyhow::Result<()> {
     let wall = std::time::Instant::now();
     let mut inputs = HandInputs::default();
     let mut segment_index = 0u32;
+    let mut holding = false;
 
     spin_every(&mut shell, std::time::Duration::from_millis(2), |shell| {
         let wall_ns = wall.elapsed().as_nanos() as i64;
         if let Some(s) = segment_in.latest().as_ref().and_then(adapter::segment_goals) {
-            (inputs.goal, segment_index) = (Some(s.hand_configuration), s.index);
+            (inputs.goal, segment_index, holding) = (Some(s.hand_configuration), s.index, s.final_segment);
         }
         if let Some(d) = desired_in.latest().as_ref().and_then(adapter::desired_vector::<9>) {
-            inputs.desired = Some(d);
+            // during the lift the hand holds the grasp: the arm's new offset must not re-open it
+            inputs.desired = Some(if holding { SVector::zeros() } else { d });
             coupling.feed(wall_ns);
         }
         joints_in.drain(|js, _| inputs.joints = adapter::joints(&js, &names::RIGHT_HAND).or(inputs.joints));

@@ -112,6 +112,8 @@ pub struct SegmentGoals {
     pub visual_target_label: String,
     pub palm_goal: Point3<f64>,
     pub hand_configuration: SVector<f64, 9>,
+    /// The lift after the grasp.
+    pub final_segment: bool,
 }
 
 pub fn segment_goals(s: &TaskSegment) -> Option<SegmentGoals> {
@@ -124,6 +126,7 @@ pub fn segment_goals(s: &TaskSegment) -> Option<SegmentGoals> {
         visual_target_label: s.visual_target_label.clone(),
         palm_goal,
         hand_configuration: hand,
+        final_segment: s.final_segment,
     })
 }
 
