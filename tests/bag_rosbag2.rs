@@ -131,6 +131,53 @@ fn recorded_bag_reads_back_identically_with_third_party_readers() {
     }
 }
 
+/// A topic that streams faster than every 10 ms must not keep the recorder from finding a topic
+/// that appears later (the closed-loop bags: /clock and joint states at 100 Hz each, the
+/// ground truth joining a moment after).
+#[test]
+fn a_busy_topic_does_not_hide_a_later_one_from_the_recorder() {
+    let domain = 33;
+    let dir = tempfile::tempdir().expect("tempdir");
+    let bag = dir.path().join("busy_bag");
+    let mut recorder = Command::new(env!("CARGO_BIN_EXE_cds_reach"))
+        .args(["bag", "record", "--regex", "^/busytest/", "-o"])
+        .arg(&bag)
+        .args(["--duration", "7"])
+        .env("ROS_DOMAIN_ID", domain.to_string())
+        .spawn()
+        .expect("start recorder");
+    let mut shell = NodeShell::start_on_domain(domain, "busy_source", vec![], Vec::<String>::new()).expect("node");
+    let busy = shell.publisher::<DsState>("/busytest/busy", QosPreset::Command).expect("pub");
+    let start = Instant::now();
+    let mut late = None;
+    let mut late_sent = 0u32;
+    let mut i = 0u32;
+    while start.elapsed() < Duration::from_secs(5) {
+        busy.publish(ds(i)).expect("publish busy");
+        if start.elapsed() > Duration::from_secs(2) {
+            let late = match &late {
+                Some(p) => p,
+                None => late.insert(shell.publisher::<DsState>("/busytest/late", QosPreset::Command).expect("pub")),
+            };
+            if i % 10 == 0 {
+                late.publish(ds(i)).expect("publish late");
+                late_sent += 1;
+            }
+        }
+        i += 1;
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    assert!(recorder.wait().expect("recorder exit").success(), "recorder failed");
+    let ours = BagReader::open(&bag).expect("bag");
+    let count = |name: &str| {
+        ours.metadata.topics_with_message_count.iter().find(|t| t.topic_metadata.name == name).map(|t| t.message_count)
+    };
+    assert!(count("/busytest/busy").is_some_and(|n| n > 500), "busy: {:?}", count("/busytest/busy"));
+    // discovery takes a moment: most of the late topic, not all of it
+    let late = count("/busytest/late").expect("the late topic is in the bag");
+    assert!(late as f64 >= 0.5 * late_sent as f64, "{late} of {late_sent} late messages");
+}
+
 #[test]
 fn play_reaches_an_rclpy_subscriber() {
     let domain = 32;

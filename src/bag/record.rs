@@ -71,6 +71,9 @@ enum Event {
     Message { topic: String, time_ns: u64, raw: RawCdr },
 }
 
+/// How often the recorder looks for new topics.
+const DISCOVERY_PERIOD: Duration = Duration::from_millis(100);
+
 /// Records until the duration, the message budget or a shutdown signal; returns the
 /// bag's metadata. `progress` is called with the message count about once a second.
 pub fn record(
@@ -107,7 +110,7 @@ pub fn record(
         if options.max_messages.is_some_and(|m| writer.message_count() >= m) {
             break;
         }
-        if last_discovery.is_none_or(|t| t.elapsed() > Duration::from_millis(100)) {
+        if last_discovery.is_none_or(|t| t.elapsed() > DISCOVERY_PERIOD) {
             last_discovery = Some(Instant::now());
             for t in context.discovered_topics() {
                 let Some((topic, ros_type)) = ros_topic_of(&t.name, &t.type_name) else {
@@ -140,7 +143,10 @@ pub fn record(
                 });
             }
         }
-        while let Ok(ev) = rx.recv_timeout(Duration::from_millis(10)) {
+        // Drain for at most one discovery period: a busy topic (100 Hz /clock beside 100 Hz joint
+        // states) never leaves a 10 ms gap, and an unbounded drain would starve discovery.
+        let drain_until = Instant::now() + DISCOVERY_PERIOD;
+        while let Ok(ev) = rx.recv_deadline(drain_until) {
             match ev {
                 Event::NewTopic { topic, ros_type } => {
                     tracing::info!("recording {topic} [{ros_type}]");
