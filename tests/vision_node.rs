@@ -16,9 +16,6 @@ use cds_reach::sim::Scene;
 use common::NodeProcess;
 use nalgebra::Point3;
 
-/// Height of the wine glass's volume centroid above its foot [m] (foot, stem and bowl cylinders).
-const WINE_GLASS_CENTROID_Z: f64 = 0.076;
-
 #[test]
 fn fixated_target_is_triangulated_within_a_centimetre() {
     let domain = 71;
@@ -39,7 +36,7 @@ fn fixated_target_is_triangulated_within_a_centimetre() {
     // Point the gaze at the target as the scene file places it.
     let scene = Scene::load(&Scene::default_file()).expect("scene");
     let t = scene.object("target").expect("target");
-    let aim = Point3::new(t.xy[0], t.xy[1], scene.table.top_z() + WINE_GLASS_CENTROID_Z);
+    let aim = Point3::new(t.xy[0], t.xy[1], scene.table.top_z() + t.shape.volume_centroid_height());
     let deadline = Instant::now() + Duration::from_secs(30);
     let first = loop {
         if let Some(js) = js_in.latest() {
@@ -79,7 +76,7 @@ fn fixated_target_is_triangulated_within_a_centimetre() {
         let _ = head.publish(cmd.clone());
         if let Some(g) = gt_in.latest() {
             let p = g.object_poses[0].position;
-            truth = Some(Point3::new(p.x, p.y, p.z + WINE_GLASS_CENTROID_Z));
+            truth = Some(Point3::new(p.x, p.y, p.z + t.shape.volume_centroid_height()));
         }
         objects_in.drain(|m, _| {
             let Some(target) = m.objects.iter().find(|o| o.label == "target") else { return };

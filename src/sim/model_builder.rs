@@ -7,7 +7,7 @@ use std::path::Path;
 use mujoco_rs::prelude::*;
 
 use super::error::SimError;
-use super::scene::{Role, Scene, SceneObject, Shape};
+use super::scene::{Role, Scene, SceneObject};
 use crate::robot::names;
 
 /// Position-servo gains of one joint: kp [N·m/rad], kv [N·m·s/rad].
@@ -62,30 +62,22 @@ fn rgba(c: &[f64; 4]) -> String {
 
 /// The geoms of one object, in its body frame (origin on the table, z up).
 fn object_geoms(o: &SceneObject) -> String {
-    let c = rgba(&o.rgba);
-    let g = SCENE_GROUP;
-    let geom = |name: &str, ty: &str, size: String, z: f64, mass: f64| {
-        format!(
-            r#"<geom name="{}_{name}" type="{ty}" size="{size}" pos="0 0 {z}" rgba="{c}" group="{g}" mass="{mass}" friction="1.2 0.01 0.001" condim="4"/>"#,
-            o.name
-        )
-    };
-    let m = o.mass;
-    match o.shape {
-        Shape::WineGlass => [
-            geom("foot", "cylinder", "0.025 0.003".into(), 0.003, 0.35 * m),
-            geom("stem", "cylinder", "0.005 0.025".into(), 0.031, 0.15 * m),
-            geom("bowl", "cylinder", "0.03 0.027".into(), 0.083, 0.5 * m),
-        ]
-        .join(""),
-        Shape::ChampagneGlass => [
-            geom("foot", "cylinder", "0.02 0.003".into(), 0.003, 0.35 * m),
-            geom("stem", "cylinder", "0.004 0.025".into(), 0.031, 0.15 * m),
-            geom("flute", "cylinder", "0.02 0.032".into(), 0.088, 0.5 * m),
-        ]
-        .join(""),
-        Shape::Cylinder => geom("body", "cylinder", "0.025 0.05".into(), 0.05, m),
-    }
+    let (c, g) = (rgba(&o.rgba), SCENE_GROUP);
+    o.shape
+        .parts()
+        .iter()
+        .map(|p| {
+            format!(
+                r#"<geom name="{}_{}" type="cylinder" size="{} {}" pos="0 0 {}" rgba="{c}" group="{g}" mass="{}" friction="1.2 0.01 0.001" condim="4"/>"#,
+                o.name,
+                p.name,
+                p.radius,
+                p.half_height,
+                p.z,
+                p.mass_share * o.mass
+            )
+        })
+        .collect()
 }
 
 fn scene_bodies(scene: &Scene) -> String {

@@ -40,22 +40,58 @@ pub enum Shape {
     Cylinder,
 }
 
+/// One upright cylinder of a shape, in the object's frame (origin on the table, z up).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShapePart {
+    pub name: &'static str,
+    pub radius: f64,
+    pub half_height: f64,
+    /// Height of the part's centre above the table [m].
+    pub z: f64,
+    /// Share of the object's mass.
+    pub mass_share: f64,
+}
+
+const fn part(name: &'static str, radius: f64, half_height: f64, z: f64, mass_share: f64) -> ShapePart {
+    ShapePart { name, radius, half_height, z, mass_share }
+}
+
+const WINE_GLASS: [ShapePart; 3] = [
+    part("foot", 0.025, 0.003, 0.003, 0.35),
+    part("stem", 0.005, 0.025, 0.031, 0.15),
+    part("bowl", 0.03, 0.027, 0.083, 0.5),
+];
+const CHAMPAGNE_GLASS: [ShapePart; 3] = [
+    part("foot", 0.02, 0.003, 0.003, 0.35),
+    part("stem", 0.004, 0.025, 0.031, 0.15),
+    part("flute", 0.02, 0.032, 0.088, 0.5),
+];
+const CYLINDER: [ShapePart; 1] = [part("body", 0.025, 0.05, 0.05, 1.0)];
+
 impl Shape {
+    /// The cylinders the shape is made of: the one geometry of the simulator, and of the
+    /// numbers below.
+    pub fn parts(self) -> &'static [ShapePart] {
+        match self {
+            Shape::WineGlass => &WINE_GLASS,
+            Shape::ChampagneGlass => &CHAMPAGNE_GLASS,
+            Shape::Cylinder => &CYLINDER,
+        }
+    }
     /// Height of the object above the table [m].
     pub fn height(self) -> f64 {
-        match self {
-            Shape::WineGlass => 0.11,
-            Shape::ChampagneGlass => 0.12,
-            Shape::Cylinder => 0.10,
-        }
+        self.parts().iter().map(|p| p.z + p.half_height).fold(0.0, f64::max)
     }
     /// Largest radius [m] (for the planner's cylinder and vision's size cue).
     pub fn radius(self) -> f64 {
-        match self {
-            Shape::WineGlass => 0.03,
-            Shape::ChampagneGlass => 0.02,
-            Shape::Cylinder => 0.025,
-        }
+        self.parts().iter().map(|p| p.radius).fold(0.0, f64::max)
+    }
+    /// Height of the volume centroid above the table [m] (what a camera's silhouette centre
+    /// approximates).
+    pub fn volume_centroid_height(self) -> f64 {
+        let volume = |p: &ShapePart| p.radius * p.radius * p.half_height;
+        let total: f64 = self.parts().iter().map(volume).sum();
+        self.parts().iter().map(|p| volume(p) * p.z).sum::<f64>() / total
     }
 }
 
@@ -224,6 +260,20 @@ mod tests {
     use super::*;
 
     const OK: &str = "table: { center: [-0.3, 0, -0.16], half_size: [0.2, 0.35, 0.01] }\nobjects:\n  - { name: target, role: target, shape: wine_glass, xy: [-0.28, 0.05], rgba: [1, 0, 0, 1] }\n";
+
+    #[test]
+    fn shape_numbers_follow_from_its_parts() {
+        assert!((Shape::WineGlass.height() - 0.11).abs() < 1e-12 && Shape::WineGlass.radius() == 0.03);
+        assert!((Shape::ChampagneGlass.height() - 0.12).abs() < 1e-12 && Shape::ChampagneGlass.radius() == 0.02);
+        // the bowl or flute holds most of the volume: the centroid sits in its lower half
+        assert!((Shape::WineGlass.volume_centroid_height() - 0.0762).abs() < 5e-4);
+        assert!((Shape::ChampagneGlass.volume_centroid_height() - 0.0793).abs() < 5e-4);
+        assert!((Shape::Cylinder.volume_centroid_height() - 0.05).abs() < 1e-12);
+        for shape in [Shape::WineGlass, Shape::ChampagneGlass, Shape::Cylinder] {
+            let shares: f64 = shape.parts().iter().map(|p| p.mass_share).sum();
+            assert!((shares - 1.0).abs() < 1e-12, "{shape:?}");
+        }
+    }
 
     #[test]
     fn parses_and_names_errors() {
