@@ -7,12 +7,14 @@ mod common;
 
 use std::time::{Duration, Instant};
 
+use cds_reach::msgs::builtin_interfaces::Duration as RosDuration;
 use cds_reach::msgs::builtin_interfaces::Time;
 use cds_reach::msgs::cds_reach_msgs::*;
-use cds_reach::msgs::geometry_msgs::{Point, Pose, PoseStamped, Quaternion};
+use cds_reach::msgs::geometry_msgs::{Point, Pose, PoseStamped, Quaternion, Vector3};
 use cds_reach::msgs::rosgraph_msgs::Clock;
-use cds_reach::msgs::sensor_msgs::{CameraInfo, Image, JointState, RegionOfInterest};
-use cds_reach::msgs::std_msgs::{Header, StringMsg};
+use cds_reach::msgs::sensor_msgs::{CameraInfo, CompressedImage, Image, JointState, RegionOfInterest};
+use cds_reach::msgs::std_msgs::{ColorRGBA, Header, StringMsg};
+use cds_reach::msgs::visualization_msgs::{Marker, MarkerArray, MeshFile, UVCoordinate};
 use cds_reach::msgs::RosMessage;
 use cds_reach::ros::{NodeShell, ParamSpec, QosPreset};
 use common::Peer;
@@ -66,6 +68,72 @@ fn probe<T: RosMessage + PartialEq + serde::Serialize + std::fmt::Debug>(
 
 fn header(frame: &str) -> Header {
     Header { stamp: Time { sec: 1_700_000_123, nanosec: 456_789_012 }, frame_id: frame.to_string() }
+}
+
+/// `/planner/markers` as the planner sends it (DELETEALL, a cylinder, a sphere, a line
+/// strip), and one marker with every other field set. float32 values are exact in binary
+/// so that the JSON comparison on the Python side is exact too.
+fn marker_array() -> MarkerArray {
+    let base = |id: i32, kind: i32, ns: &str| Marker {
+        header: header("root_link"),
+        ns: ns.into(),
+        id,
+        r#type: kind,
+        action: Marker::ADD,
+        ..Default::default()
+    };
+    MarkerArray {
+        markers: vec![
+            Marker { action: Marker::DELETEALL, ..base(0, Marker::ARROW, "") },
+            Marker {
+                pose: Pose { position: Point::new(-0.25, 0.0, 0.06), orientation: Quaternion::default() },
+                scale: Vector3 { x: 0.09, y: 0.09, z: 0.17 },
+                color: ColorRGBA::new(0.875, 0.125, 0.0625, 0.5),
+                text: "obstacle".into(),
+                ..base(1, Marker::CYLINDER, "objects")
+            },
+            Marker {
+                pose: Pose { position: Point::new(-0.321, 0.0, 0.06), orientation: Quaternion::default() },
+                scale: Vector3 { x: 0.02, y: 0.02, z: 0.02 },
+                color: ColorRGBA::new(1.0, 0.625, 0.0, 0.875),
+                ..base(0, Marker::SPHERE, "via_points")
+            },
+            Marker {
+                scale: Vector3 { x: 0.004, y: 0.0, z: 0.0 },
+                color: ColorRGBA::new(0.25, 0.375, 1.0, 1.0),
+                points: (0..40).map(|i| Point::new(-0.25 - 0.001 * i as f64, 0.12 - 0.0055 * i as f64, 0.05)).collect(),
+                ..base(0, Marker::LINE_STRIP, "predicted_path")
+            },
+            Marker {
+                pose: Pose {
+                    position: Point::new(0.1, -0.2, 0.3),
+                    orientation: Quaternion { x: 0.0, y: 0.6, z: 0.0, w: 0.8 },
+                },
+                scale: Vector3 { x: 1.0, y: 2.0, z: 3.0 },
+                color: ColorRGBA::new(0.5, 0.25, 0.75, 1.0),
+                lifetime: RosDuration { sec: 2, nanosec: 500_000_000 },
+                frame_locked: true,
+                points: vec![Point::new(0.0, 0.0, 0.0), Point::new(1.0, 0.0, 0.0), Point::new(0.0, 1.0, 0.0)],
+                colors: vec![ColorRGBA::new(1.0, 0.0, 0.0, 1.0); 3],
+                texture_resource: "embedded://texture".into(),
+                texture: CompressedImage {
+                    header: header("tex"),
+                    format: "png".into(),
+                    data: vec![137, 80, 78, 71, 0, 255],
+                },
+                uv_coordinates: vec![
+                    UVCoordinate { u: 0.0, v: 0.0 },
+                    UVCoordinate { u: 1.0, v: 0.0 },
+                    UVCoordinate { u: 0.5, v: 1.0 },
+                ],
+                text: "every field ✓".into(),
+                mesh_resource: "package://cds_reach/mesh.stl".into(),
+                mesh_file: MeshFile { filename: "mesh.stl".into(), data: (0..=255).collect() },
+                mesh_use_embedded_materials: true,
+                ..base(7, Marker::TRIANGLE_LIST, "all_fields")
+            },
+        ],
+    }
 }
 
 #[test]
@@ -202,6 +270,8 @@ fn every_type_crosses_both_ways_field_by_field() {
             },
             &mut spec,
         ),
+        probe(&mut shell, "marker_array", marker_array(), &mut spec),
+        probe(&mut shell, "marker_array_empty", MarkerArray::default(), &mut spec),
         probe(
             &mut shell,
             "task_segment",

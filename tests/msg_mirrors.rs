@@ -91,6 +91,7 @@ fn mirrors_match_msg_definitions() {
     check::<msgs::builtin_interfaces::Duration>(&mut errors);
     check::<msgs::std_msgs::Header>(&mut errors);
     check::<msgs::std_msgs::StringMsg>(&mut errors);
+    check::<msgs::std_msgs::ColorRGBA>(&mut errors);
     check::<msgs::rosgraph_msgs::Clock>(&mut errors);
     check::<msgs::rcl_interfaces::Log>(&mut errors);
     check::<msgs::geometry_msgs::Point>(&mut errors);
@@ -101,8 +102,13 @@ fn mirrors_match_msg_definitions() {
     check::<msgs::geometry_msgs::PointStamped>(&mut errors);
     check::<msgs::sensor_msgs::JointState>(&mut errors);
     check::<msgs::sensor_msgs::Image>(&mut errors);
+    check::<msgs::sensor_msgs::CompressedImage>(&mut errors);
     check::<msgs::sensor_msgs::RegionOfInterest>(&mut errors);
     check::<msgs::sensor_msgs::CameraInfo>(&mut errors);
+    check::<msgs::visualization_msgs::UVCoordinate>(&mut errors);
+    check::<msgs::visualization_msgs::MeshFile>(&mut errors);
+    check::<msgs::visualization_msgs::Marker>(&mut errors);
+    check::<msgs::visualization_msgs::MarkerArray>(&mut errors);
     check::<msgs::cds_reach_msgs::DsState>(&mut errors);
     check::<msgs::cds_reach_msgs::ObjectEstimate>(&mut errors);
     check::<msgs::cds_reach_msgs::ObjectEstimates>(&mut errors);
@@ -112,6 +118,35 @@ fn mirrors_match_msg_definitions() {
     check::<msgs::cds_reach_msgs::SimGroundTruth>(&mut errors);
     check::<msgs::cds_reach_msgs::Perturbation>(&mut errors);
     assert!(errors.is_empty(), "mirrors drifted:\n{}", errors.join("\n"));
+}
+
+#[test]
+fn marker_constants_match_the_msg_definition() {
+    use msgs::visualization_msgs::Marker;
+    let def = MsgResolver::from_env().definition("visualization_msgs", "Marker").expect("Marker.msg");
+    let mirrored = [
+        ("ARROW", Marker::ARROW),
+        ("CUBE", Marker::CUBE),
+        ("SPHERE", Marker::SPHERE),
+        ("CYLINDER", Marker::CYLINDER),
+        ("LINE_STRIP", Marker::LINE_STRIP),
+        ("LINE_LIST", Marker::LINE_LIST),
+        ("CUBE_LIST", Marker::CUBE_LIST),
+        ("SPHERE_LIST", Marker::SPHERE_LIST),
+        ("POINTS", Marker::POINTS),
+        ("TEXT_VIEW_FACING", Marker::TEXT_VIEW_FACING),
+        ("MESH_RESOURCE", Marker::MESH_RESOURCE),
+        ("TRIANGLE_LIST", Marker::TRIANGLE_LIST),
+        ("ARROW_STRIP", Marker::ARROW_STRIP),
+        ("ADD", Marker::ADD),
+        ("MODIFY", Marker::MODIFY),
+        ("DELETE", Marker::DELETE),
+        ("DELETEALL", Marker::DELETEALL),
+    ];
+    let defined: Vec<(String, String)> = def.constants.iter().map(|c| (c.name.clone(), c.value.clone())).collect();
+    let ours: Vec<(String, String)> = mirrored.iter().map(|(n, v)| (n.to_string(), v.to_string())).collect();
+    assert_eq!(ours, defined);
+    assert!(def.constants.iter().all(|c| c.ty == "int32"), "{:?}", def.constants);
 }
 
 #[test]

@@ -1,13 +1,15 @@
 //! `forward_planner`: predicts the reach toward the target with the eye–arm CDS, tags the
 //! objects in its way, makes them via points, and hands the CDS nodes one task segment at
 //! a time (seed 002 §3.2 end, §3.3). Takes `/vision/objects`, `/icub/joint_states` (palm),
-//! `/cds/hand_state`; publishes `/planner/obstacles` and `/planner/segment` (latched).
+//! `/cds/hand_state`; publishes `/planner/obstacles`, `/planner/segment` and, for RViz /
+//! Foxglove, `/planner/markers` (visualization_msgs/MarkerArray) (latched).
 
 use cds_reach::msgs::cds_reach_msgs::{DsState, ObjectEstimates, ObstacleTags, TaskSegment};
 use cds_reach::msgs::sensor_msgs::JointState;
+use cds_reach::msgs::visualization_msgs::MarkerArray;
 use cds_reach::nodes::ds_node::adapter::joints;
 use cds_reach::nodes::forward_planner::core::{PlanError, PlannerCore, PlannerInputs};
-use cds_reach::nodes::forward_planner::{adapter, params, setup};
+use cds_reach::nodes::forward_planner::{adapter, markers, params, setup};
 use cds_reach::robot::{names, Icub};
 use cds_reach::ros::{spin::spin_every, NodeShell, QosPreset};
 use cds_reach::types::Gains;
@@ -28,6 +30,7 @@ fn run() -> anyhow::Result<()> {
     let mut joints_in = shell.inbox::<JointState>("/icub/joint_states", QosPreset::SensorData)?;
     let mut hand_in = shell.inbox::<DsState>("/cds/hand_state", QosPreset::Command)?;
     let tags_pub = shell.publisher::<ObstacleTags>("/planner/obstacles", QosPreset::LatchedState)?;
+    let markers_pub = shell.publisher::<MarkerArray>("/planner/markers", QosPreset::LatchedState)?;
     let segment_pub = shell.publisher::<TaskSegment>("/planner/segment", QosPreset::LatchedState)?;
     let reach_joints: Vec<&str> = names::TORSO.iter().chain(names::RIGHT_ARM.iter()).copied().collect();
     let (mut estimates, mut palm, mut hand_at_goal) = (None::<ObjectEstimates>, None::<Point3<f64>>, false);
@@ -56,6 +59,7 @@ fn run() -> anyhow::Result<()> {
                 let now = shell.now();
                 if let Some(plan) = &out.plan {
                     let _ = tags_pub.publish(adapter::obstacles(plan, now));
+                    let _ = markers_pub.publish(markers::markers(plan, now));
                 }
                 if let Some(seg) = &out.segment {
                     tracing::info!(

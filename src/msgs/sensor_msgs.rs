@@ -28,6 +28,15 @@ pub struct Image {
     pub data: Vec<u8>,
 }
 
+/// `sensor_msgs/msg/CompressedImage`. `data` is carried as one byte block.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct CompressedImage {
+    pub header: Header,
+    pub format: String,
+    #[serde(with = "serde_bytes")]
+    pub data: Vec<u8>,
+}
+
 /// `sensor_msgs/msg/RegionOfInterest`.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct RegionOfInterest {
@@ -56,5 +65,6 @@ pub struct CameraInfo {
 
 super::ros_message!(JointState, "sensor_msgs", "JointState");
 super::ros_message!(Image, "sensor_msgs", "Image");
+super::ros_message!(CompressedImage, "sensor_msgs", "CompressedImage");
 super::ros_message!(RegionOfInterest, "sensor_msgs", "RegionOfInterest");
 super::ros_message!(CameraInfo, "sensor_msgs", "CameraInfo");

@@ -1,4 +1,4 @@
-//! `std_msgs`: Header and the plain String used by smoke tests.
+//! `std_msgs`: Header, ColorRGBA and the plain String used by smoke tests.
 
 use serde::{Deserialize, Serialize};
 
@@ -17,6 +17,21 @@ impl Header {
     }
 }
 
+/// `std_msgs/msg/ColorRGBA`: red, green, blue, alpha in [0, 1].
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct ColorRGBA {
+    pub r: f32,
+    pub g: f32,
+    pub b: f32,
+    pub a: f32,
+}
+
+impl ColorRGBA {
+    pub const fn new(r: f32, g: f32, b: f32, a: f32) -> Self {
+        ColorRGBA { r, g, b, a }
+    }
+}
+
 /// `std_msgs/msg/String`.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 pub struct StringMsg {
@@ -24,4 +39,5 @@ pub struct StringMsg {
 }
 
 super::ros_message!(Header, "std_msgs", "Header");
+super::ros_message!(ColorRGBA, "std_msgs", "ColorRGBA");
 super::ros_message!(StringMsg, "std_msgs", "String");

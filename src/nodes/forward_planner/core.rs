@@ -41,6 +41,13 @@ pub struct SeenObject {
     pub height: f64,
 }
 
+impl SeenObject {
+    /// The cylinder enclosing the object.
+    pub fn cylinder(&self) -> ObjectCylinder {
+        ObjectCylinder { centre: self.centre, radius: self.radius, height: self.height }
+    }
+}
+
 /// What a segment asks of the CDS nodes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SegmentKind {
@@ -79,12 +86,25 @@ pub struct Tag {
     pub passed: bool,
 }
 
+/// One object a (re-)plan was made with, as the planner saw it (for `/planner/markers`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlannedObject {
+    pub label: String,
+    /// The grasp target (never tagged).
+    pub target: bool,
+    /// The cylinder the tagging checks: the object's grown by the margin (radius + m,
+    /// height + 2m, same centre); the target's own cylinder, since it is not checked.
+    pub cylinder: ObjectCylinder,
+}
+
 /// The planner's view after a (re-)plan.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Plan {
     pub tags: Vec<Tag>,
     pub predicted_path: Vec<Point3<f64>>,
     pub grasp_pose: Point3<f64>,
+    /// The objects of this plan (tracked estimates), in input order.
+    pub objects: Vec<PlannedObject>,
 }
 
 /// Settings (ROS parameters of `forward_planner`).
@@ -105,13 +125,20 @@ pub struct PlannerSettings {
     pub jump_distance: f64,
 }
 
+/// Palm goal minus the target's volume centre for the hand the arm IK brings beside a
+/// champagne glass (palm to −y, fingers to −x, thumb up): the palm beside the flute's lower
+/// half, 4 cm from its axis and 3.5 cm behind it, where [`HAND_GRASP`] closes around it (the centre of the patch
+/// of places where the MuJoCo hand held the glass through a lift; the wider wine-glass bowl
+/// does not fit this hand, and lower, round the stem, the little finger drags on the table) [m].
+pub const GRASP_OFFSET: [f64; 3] = [0.035, 0.040, -0.005];
+
 impl Default for PlannerSettings {
     /// The values of `config/forward_planner.yaml`.
     fn default() -> Self {
         PlannerSettings {
             tagging: TaggingParams::default(),
             target_label: "target".into(),
-            grasp_offset: Vector3::new(0.044, 0.036, 0.02),
+            grasp_offset: Vector3::from(GRASP_OFFSET),
             lift_height: 0.05,
             switch_distance: 0.012,
             replan_distance: 0.01,
@@ -251,7 +278,7 @@ impl<R: Reachability> PlannerCore<R> {
             let grasping = (palm - target.centre).norm() < self.settings.hold_distance;
             self.update_tags(inputs.objects, !grasping)?;
             self.planned_positions = inputs.objects.iter().map(|o| (o.label.clone(), o.centre)).collect();
-            out.plan = Some(self.plan(grasp_pose));
+            out.plan = Some(self.plan(grasp_pose, inputs.objects));
         }
         let mut seg = self.next_segment(inputs, target, grasp_pose);
         let changed = self.current.as_ref().is_none_or(|c| {
@@ -290,7 +317,7 @@ impl<R: Reachability> PlannerCore<R> {
     fn update_tags(&mut self, objects: &[SeenObject], may_tag: bool) -> Result<(), TaggingError> {
         let target = objects.iter().position(|o| o.label == self.settings.target_label);
         let cylinders: Vec<ObjectCylinder> =
-            objects.iter().map(|o| ObjectCylinder { centre: o.centre, radius: o.radius, height: o.height }).collect();
+            objects.iter().map(SeenObject::cylinder).collect();
         let tags = tag_objects(&self.predicted_path, &cylinders, target, &self.settings.tagging)?;
         for tag in tags {
             let o = &objects[tag.object];
@@ -328,7 +355,7 @@ impl<R: Reachability> PlannerCore<R> {
         })
     }
 
-    fn plan(&self, grasp_pose: Point3<f64>) -> Plan {
+    fn plan(&self, grasp_pose: Point3<f64>, objects: &[SeenObject]) -> Plan {
         let tags = self
             .memory
             .iter()
@@ -342,7 +369,16 @@ impl<R: Reachability> PlannerCore<R> {
                 passed: m.passed,
             })
             .collect();
-        Plan { tags, predicted_path: self.predicted_path.clone(), grasp_pose }
+        let m = self.settings.tagging.margin;
+        let objects = objects
+            .iter()
+            .map(|o| {
+                let target = o.label == self.settings.target_label;
+                let cylinder = if target { o.cylinder() } else { o.cylinder().grown(m) };
+                PlannedObject { label: o.label.clone(), target, cylinder }
+            })
+            .collect();
+        Plan { tags, predicted_path: self.predicted_path.clone(), grasp_pose, objects }
     }
 
     /// The segment the reach is in: the first tagged obstacle not yet passed, else the

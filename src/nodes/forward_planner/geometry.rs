@@ -52,6 +52,14 @@ pub struct ObjectCylinder {
     pub height: f64,
 }
 
+impl ObjectCylinder {
+    /// The cylinder grown by `margin` in every direction (radius + m, height + 2m, same centre):
+    /// what the tagging checks, the hand being a point (seed 002 line 383).
+    pub fn grown(&self, margin: f64) -> ObjectCylinder {
+        ObjectCylinder { centre: self.centre, radius: self.radius + margin, height: self.height + 2.0 * margin }
+    }
+}
+
 /// On which side of an obstacle the hand passes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum PassSide {
@@ -239,7 +247,8 @@ struct Grown {
 
 impl Grown {
     fn new(object: &ObjectCylinder, margin: f64) -> Self {
-        let (radius, half_height) = (object.radius + margin, 0.5 * object.height + margin);
+        let object = object.grown(margin);
+        let (radius, half_height) = (object.radius, 0.5 * object.height);
         let half = Vector3::new(radius, radius, half_height);
         // A quarter turn about x takes parry's local y axis onto the root z axis.
         let rotation = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), FRAC_PI_2);
