@@ -6,14 +6,14 @@ forward_planner:
     safety_distance: 0.071   # [m] palm centre to obstacle centre along x (0.142 m human x 0.5)
     tie_band: 0.005          # [m] obstacle on the line: passed anterior
     target_label: target
-    grasp_offset: [0.044, 0.036, 0.02]
+    grasp_offset: [0.035, 0.040, -0.005]  # [m] palm goal − target centre: beside the flute
     lift_height: 0.05
     switch_distance: 0.012
     replan_distance: 0.01
     hold_distance: 0.12      # [m] objects this near the palm keep their position (occlusion) ...
     jump_distance: 0.035     # [m] ... unless the estimate jumps this far in one cycle (a perturbation)
-    silhouette_offset: 0.015 # [m] vision's point above the volume centre
-    target_size: [0.03, 0.11]
+    silhouette_offset: -0.005 # [m] vision's point above the volume centre (measured: 5 mm below for the champagne glass)
+    target_size: [0.02, 0.12]  # champagne glass
     obstacle_size: [0.02, 0.12]
     gaze_model: config/models/gaze_ds.yaml
     eye_arm_model: config/models/eye_arm_coupling.yaml

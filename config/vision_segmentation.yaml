@@ -8,12 +8,12 @@ vision_segmentation:
     fovy_deg: 50.0            # until camera_info arrives
     pose_tolerance: 0.05      # [s] image vs joint state stamp
     image_timeout: 1.0        # [s]
-    target:                   # red wine glass
+    target:                   # red champagne glass (the paper's iCub target, Fig. 12)
       chroma_r: [0.55, 1.0]
       chroma_g: [0.0, 0.3]
       min_brightness: 12.0
-      width_m: 0.06
-      height_m: 0.11
+      width_m: 0.04
+      height_m: 0.12
     obstacle:                 # green champagne glass
       chroma_r: [0.0, 0.3]
       chroma_g: [0.5, 1.0]

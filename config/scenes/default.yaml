@@ -1,11 +1,11 @@
 # Scene of icub_sim (format: src/sim/scene.rs). Root frame: x backward, y right, z up [m].
-# The default scene: a red wine glass (target) behind a green champagne glass (obstacle)
+# The default scene: a red champagne glass (target, as in the paper's iCub runs, Fig. 12) behind a green champagne glass (obstacle)
 # on the path of the right hand; the target jumps 5 cm when the palm comes within a
 # distance drawn from [0.09, 0.15] m (seed 002 section 4.2).
 name: default
 table: { center: [-0.36, 0.0, -0.11], half_size: [0.20, 0.40, 0.01], rgba: [0.55, 0.45, 0.35, 1] }
 objects:
-  - { name: target, role: target, shape: wine_glass, xy: [-0.27, 0.0], rgba: [0.9, 0.08, 0.08, 1] }
+  - { name: target, role: target, shape: champagne_glass, xy: [-0.27, 0.0], rgba: [0.9, 0.08, 0.08, 1] }
   - { name: obstacle, role: obstacle, shape: champagne_glass, xy: [-0.25, 0.10], rgba: [0.1, 0.8, 0.1, 1] }
 posture:
   torso_pitch: -0.0634

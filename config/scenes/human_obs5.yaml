@@ -4,7 +4,7 @@
 name: human_obs5
 table: { center: [-0.36, 0.0, -0.11], half_size: [0.20, 0.40, 0.01], rgba: [0.55, 0.45, 0.35, 1] }
 objects:
-  - { name: target, role: target, shape: wine_glass, xy: [-0.250, -0.005], rgba: [0.9, 0.08, 0.08, 1] }
+  - { name: target, role: target, shape: champagne_glass, xy: [-0.250, -0.005], rgba: [0.9, 0.08, 0.08, 1] }
   - { name: obstacle, role: obstacle, shape: champagne_glass, xy: [-0.270, 0.095], rgba: [0.1, 0.8, 0.1, 1] }
 posture:
   torso_pitch: -0.0634

@@ -4,7 +4,7 @@
 name: random
 table: { center: [-0.36, 0.0, -0.11], half_size: [0.20, 0.40, 0.01], rgba: [0.55, 0.45, 0.35, 1] }
 objects:
-  - { name: target, role: target, shape: wine_glass, xy: [-0.27, 0.0], rgba: [0.9, 0.08, 0.08, 1] }
+  - { name: target, role: target, shape: champagne_glass, xy: [-0.27, 0.0], rgba: [0.9, 0.08, 0.08, 1] }
   - { name: obstacle, role: obstacle, shape: champagne_glass, xy: [-0.25, 0.10], rgba: [0.1, 0.8, 0.1, 1] }
 random_target: { center: [-0.30, 0.02, 0.0], side: 0.15, seed: 11 }
 posture:

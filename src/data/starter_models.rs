@@ -92,12 +92,16 @@ pub fn norm_coupling(
 
 /// Open hand (every joint at its lower limit but the thumb opposed), rad, iCub hand order.
 pub const HAND_OPEN: [f64; 9] = [0.0, 0.6, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
-/// Wrap grasp of a glass, rad, iCub hand order.
-pub const HAND_GRASP: [f64; 9] = [0.0, 1.2, 0.6, 0.9, 0.9, 0.9, 0.9, 0.9, 1.2];
+/// Wrap grasp of a champagne glass's flute from the side, rad, iCub hand order: found in
+/// MuJoCo by a random search over the closing hand and the glass's place beside the palm
+/// (the arm in the posture the CDS brings it to), chosen as the configuration that held the
+/// glass through the lift over the widest patch of places (22 of a 4 × 3 × 3 grid of palm
+/// offsets 3–4.5 cm × 3.5–4.5 cm × 6–7.6 cm).
+pub const HAND_GRASP: [f64; 9] = [0.06, 0.89, 0.75, 0.19, 0.22, 0.79, 1.24, 1.04, 0.71];
 
 /// Palm distance (m) from its goal at which the starter arm→hand coupling has the hand fully
 /// open (the preshape); it closes linearly to the goal configuration at the goal.
-pub const HAND_OPEN_DISTANCE: f64 = 0.08;
+pub const HAND_OPEN_DISTANCE: f64 = 0.012;
 
 /// The five models of the CDS: `(file name, model)`.
 pub fn starter_set() -> Result<Vec<(&'static str, ModelFile)>> {
@@ -106,7 +110,7 @@ pub fn starter_set() -> Result<Vec<(&'static str, ModelFile)>> {
     Ok(vec![
         ("gaze_ds.yaml", linear_dynamics("gaze_ds", 2, 6.0, 60.0, "px")?),
         ("arm_ds.yaml", linear_dynamics("arm_ds", 3, 2.0, 0.1, "m")?),
-        ("hand_ds.yaml", linear_dynamics("hand_ds", 9, 6.0, 0.5, "rad")?),
+        ("hand_ds.yaml", linear_dynamics("hand_ds", 9, 1.5, 0.5, "rad")?),
         // the gaze does not pull the arm off its own path (no learned coupling yet)
         ("eye_arm_coupling.yaml", norm_coupling("eye_arm_coupling", 2, &[0.0; 3], 60.0, 0.05, ("px", "m"))?),
         // the hand stays open while the palm is far and closes as it arrives

@@ -2,7 +2,7 @@
 
 use nalgebra::Vector3;
 
-use super::core::PlannerSettings;
+use super::core::{PlannerSettings, GRASP_OFFSET};
 use super::geometry::TaggingParams;
 use crate::data::starter_models::{HAND_GRASP, HAND_OPEN};
 use crate::ros::params::positive;
@@ -17,7 +17,7 @@ pub fn specs() -> Vec<ParamSpec> {
         ParamSpec::string("target_label", "target", "the object to grasp (never tagged)"),
         ParamSpec::f64_array(
             "grasp_offset",
-            &[0.044, 0.036, 0.02],
+            &GRASP_OFFSET,
             "palm goal minus the target's volume centre, for the start posture's hand (palm to -y, fingers to -x) [m]",
         ),
         ParamSpec::f64("lift_height", 0.05, "how far the palm lifts after the grasp [m]").with_check(positive),
@@ -29,8 +29,8 @@ pub fn specs() -> Vec<ParamSpec> {
         ParamSpec::f64_array("hand_grasp", &HAND_GRASP, "hand configuration of the grasp [rad]"),
         ParamSpec::f64("hold_distance", 0.12, "objects this near the palm keep their position ... [m]"),
         ParamSpec::f64("jump_distance", 0.035, "... unless their estimate jumps this far in one cycle [m]"),
-        ParamSpec::f64("silhouette_offset", 0.015, "vision's point lies this far above the volume centre [m]"),
-        ParamSpec::f64_array("target_size", &[0.03, 0.11], "target cylinder radius, height [m]"),
+        ParamSpec::f64("silhouette_offset", -0.005, "vision's point lies this far above the volume centre [m] (champagne glass: 5 mm below)"),
+        ParamSpec::f64_array("target_size", &[0.02, 0.12], "target cylinder radius, height [m]"),
         ParamSpec::f64_array("obstacle_size", &[0.02, 0.12], "obstacle cylinder radius, height [m]"),
         ParamSpec::string("gaze_model", "config/models/gaze_ds.yaml", "gaze DS of the forward model"),
         ParamSpec::string(
