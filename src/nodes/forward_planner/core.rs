@@ -22,7 +22,10 @@
 //!   an object keeps the position it had when the palm came that near, so that the palm does
 //!   not chase, and push, the object it is about to grasp, unless one estimate differs from
 //!   the one before by more than `jump_distance` (a perturbation: the object jumps between
-//!   two frames, an occlusion slides over several).
+//!   two frames, an occlusion slides over several). Within `grasp_distance` the hand hides
+//!   the object and its estimates jump as well (measured: 3–5 cm between frames once the
+//!   palm is beside the glass), so there the position is kept whatever vision says: the
+//!   buffered position of the last good view (line 220).
 
 use nalgebra::{Point3, Vector3};
 
@@ -123,6 +126,8 @@ pub struct PlannerSettings {
     pub hold_distance: f64,
     /// ... unless the estimate jumps by more than this from one cycle to the next (m).
     pub jump_distance: f64,
+    /// Objects this near the palm keep their position even when the estimate jumps (m).
+    pub grasp_distance: f64,
 }
 
 /// Palm goal minus the target's volume centre for the hand the arm IK brings beside a
@@ -146,6 +151,7 @@ impl Default for PlannerSettings {
             hand_grasp: HAND_GRASP,
             hold_distance: 0.12,
             jump_distance: 0.035,
+            grasp_distance: 0.06,
         }
     }
 }
@@ -234,20 +240,24 @@ impl<R: Reachability> PlannerCore<R> {
 
     /// The estimates, with objects near the palm held where they were unless they jumped.
     fn track(&mut self, objects: &[SeenObject], palm: Option<Point3<f64>>) -> Vec<SeenObject> {
-        let (hold, jump) = (self.settings.hold_distance, self.settings.jump_distance);
+        let (hold, jump, grasp) =
+            (self.settings.hold_distance, self.settings.jump_distance, self.settings.grasp_distance);
         let mut out = Vec::with_capacity(objects.len());
         for o in objects {
             let jumped =
                 self.last_raw.iter().find(|r| r.label == o.label).is_some_and(|r| (r.centre - o.centre).norm() > jump);
-            let kept = self
-                .tracked
-                .iter()
-                .find(|t| t.label == o.label)
-                .filter(|t| !jumped && palm.is_some_and(|p| (p - t.centre).norm() < hold));
+            let kept = self.tracked.iter().find(|t| t.label == o.label).filter(|t| {
+                let near = palm.map(|p| (p - t.centre).norm());
+                near.is_some_and(|d| d < grasp || (d < hold && !jumped))
+            });
             out.push(kept.cloned().unwrap_or_else(|| o.clone()));
         }
         self.last_raw = objects.to_vec();
-        self.tracked = out.clone();
+        // an object vision lost for a while (hidden by the hand) keeps its held position for
+        // when it is seen again
+        let unseen: Vec<SeenObject> =
+            self.tracked.drain(..).filter(|t| !objects.iter().any(|o| o.label == t.label)).collect();
+        self.tracked = out.iter().cloned().chain(unseen).collect();
         out
     }
 
@@ -567,7 +577,8 @@ mod tests {
     #[test]
     fn near_the_palm_a_sliding_estimate_is_held_and_a_jump_is_followed() {
         let mut p = planner();
-        let palm = Some(Point3::new(-0.25, -0.04, 0.0));
+        // 8 cm from the glass: within hold_distance, beyond grasp_distance
+        let palm = Some(Point3::new(-0.25, -0.02, 0.0));
         let mut y = -0.10;
         p.step(&PlannerInputs { objects: &[object("target", -0.25, y)], palm, ..Default::default() }).unwrap();
         for _ in 0..4 {
@@ -579,6 +590,31 @@ mod tests {
         // a perturbation: 5 cm between two frames
         let out = p.step(&PlannerInputs { objects: &[object("target", -0.25, y - 0.05)], palm, ..Default::default() });
         assert!((out.unwrap().segment.expect("follows the jump").palm_goal.y - (y - 0.05)).abs() < 1e-9);
+    }
+
+    #[test]
+    fn an_estimate_lost_for_a_while_near_the_palm_comes_back_held() {
+        let mut p = planner();
+        let palm = Some(Point3::new(-0.25, -0.06, 0.0));
+        p.step(&PlannerInputs { objects: &[object("target", -0.25, -0.10)], palm, ..Default::default() }).unwrap();
+        let none: [SeenObject; 0] = [];
+        assert!(p.step(&PlannerInputs { objects: &none, palm, ..Default::default() }).is_err(), "no target this cycle");
+        let back = [object("target", -0.22, -0.10)];
+        let out = p.step(&PlannerInputs { objects: &back, palm, ..Default::default() }).unwrap();
+        assert_eq!(out, PlannerOutputs::default(), "the held position, not the new estimate 3 cm off");
+    }
+
+    #[test]
+    fn at_the_grasp_even_a_jumping_estimate_is_held() {
+        let mut p = planner();
+        // the palm 4 cm from the glass (< grasp_distance): the hand hides it
+        let palm = Some(Point3::new(-0.25, -0.06, 0.0));
+        p.step(&PlannerInputs { objects: &[object("target", -0.25, -0.10)], palm, ..Default::default() }).unwrap();
+        for jump in [0.04, -0.05, 0.045] {
+            let objects = [object("target", -0.25 + jump, -0.10)];
+            let out = p.step(&PlannerInputs { objects: &objects, palm, ..Default::default() }).unwrap();
+            assert_eq!(out, PlannerOutputs::default(), "held while the estimate jumps by {jump}");
+        }
     }
 
     #[test]
