@@ -1,6 +1,6 @@
 //! The paper's system as separate processes against the simulated iCub (real DDS, real
 //! MuJoCo): icub_sim, vision_segmentation, forward_planner and the five CDS nodes, with a
-//! bag recorded and read back into a run report. Domains 91–92.
+//! bag recorded and read back into a run report. Domains 91–96.
 
 use std::path::{Path, PathBuf};
 use std::time::Duration;
@@ -57,6 +57,22 @@ fn run(scene: &str, domain: u16, seconds: f64) -> (RunReport, RunSeries, Scene) 
 /// Where the palm crossed the line y = `y` (first crossing), if it did.
 fn crossing(series: &RunSeries, y: f64) -> Option<nalgebra::Point3<f64>> {
     series.palm.windows(2).find(|w| (w[0].1.y - y) * (w[1].1.y - y) <= 0.0).map(|w| w[1].1)
+}
+
+/// A grasp is a hold (issue 9, deliverable 4): the hand closes, the arm lifts the palm by
+/// 5 cm, and the glass rises with the palm within 1 cm and stays upright.
+#[test]
+fn without_an_obstacle_the_glass_is_grasped_lifted_and_held_upright() {
+    let (report, _, _) = run("no_obstacle.yaml", 96, 12.0);
+    assert!(report.segments.iter().any(|s| s.kind == "lift"), "the lift began: {:?}", report.segments);
+    assert!(report.target_upright, "the glass stayed upright");
+    assert!(
+        report.palm_rise_m > 0.03 && (report.target_rise_m - report.palm_rise_m).abs() < 0.01,
+        "the glass rose {:.3} m with the palm {:.3} m",
+        report.target_rise_m,
+        report.palm_rise_m
+    );
+    assert!(report.success, "{}", report.reason);
 }
 
 #[test]
