@@ -2,7 +2,7 @@
 
 use cds_reach::robot::icub::REACH_DOF;
 use cds_reach::robot::solve::gaze::{Fixation, GazeKinematics, HeadJoints};
-use cds_reach::robot::{names, Chain, FixedChain, Icub, IkOutcome, IkSettings, IkSolver, NamedChain};
+use cds_reach::robot::{names, Chain, FixedChain, HandOrientation, Icub, IkOutcome, IkSettings, IkSolver, NamedChain};
 use nalgebra::{Point3, SVector, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -113,6 +113,30 @@ fn ik_on_the_reaching_workspace_stays_near_the_rest_posture() {
         let p = solver.chain.fk(&q).translation.vector;
         assert!((p - target.coords).norm() < 1e-3);
     }
+}
+
+#[test]
+fn ik_with_a_hand_orientation_turns_the_hand_and_keeps_the_position() {
+    let icub = Icub::load_default().unwrap();
+    let mut solver = IkSolver::new(icub.right_reach_chain().unwrap(), IkSettings::default());
+    // a posture the CDS reaches beside a glass: its palm pose is the goal
+    let q_goal = nalgebra::SVector::<f64, 10>::from_column_slice(&[-0.26, 0.03, 0.08, -0.21, 0.0, 0.28, 0.86, -0.02, 0.21, -0.05]);
+    let goal = solver.chain.fk(&q_goal);
+    let target = Point3::from(goal.translation.vector);
+    let angle_to_goal = |q| (solver.chain.fk(q).rotation.inverse() * goal.rotation).angle();
+    let plain = *solver.solve(&target, &rest(), &rest()).q();
+    solver.orientation = Some(HandOrientation::new(goal.rotation));
+    // warm-started from the last solution, as the arm node does every cycle
+    let mut q = rest();
+    for _ in 0..20 {
+        let out = solver.solve(&target, &q, &rest());
+        assert!(out.reached(), "{out:?}");
+        q = *out.q();
+    }
+    let (without, with) = (angle_to_goal(&plain), angle_to_goal(&q));
+    eprintln!("hand orientation error: {without:.3} rad without the task, {with:.3} rad with it");
+    assert!(with < 0.05 && with < 0.5 * without, "{with} vs {without}");
+    assert!((solver.chain.fk(&q).translation.vector - target.coords).norm() < 1e-3);
 }
 
 #[test]

@@ -5,7 +5,7 @@
 use cds_reach::msgs::cds_reach_msgs::{DsState, TaskSegment};
 use cds_reach::msgs::sensor_msgs::JointState;
 use cds_reach::nodes::control_clock::ControlClock;
-use cds_reach::nodes::ds_node::arm::{ArmCommand, ArmCore, ArmInputs};
+use cds_reach::nodes::ds_node::arm::{hand_orientation, ArmCommand, ArmCore, ArmInputs, GRASP_HAND_ORIENTATION};
 use cds_reach::nodes::ds_node::{adapter, params};
 use cds_reach::nodes::watchdog::Watchdog;
 use cds_reach::robot::{names, rest_posture::default_rest, Icub, IkSettings, IkSolver};
@@ -18,8 +18,14 @@ fn run() -> anyhow::Result<()> {
         "start",
         "IK rest posture: `start` (the reach's first posture) or `home`",
     ));
+    specs.push(ParamSpec::f64_array(
+        "hand_orientation",
+        &GRASP_HAND_ORIENTATION,
+        "palm frame the IK turns the hand toward, quaternion [w, x, y, z] in root_link ([] = free)",
+    ));
     let mut shell = NodeShell::start("arm_ds", specs)?;
-    let solver = IkSolver::new(Icub::load_default()?.right_reach_chain()?, IkSettings::default());
+    let mut solver = IkSolver::new(Icub::load_default()?.right_reach_chain()?, IkSettings::default());
+    solver.orientation = hand_orientation(&shell.param_f64_array("hand_orientation")).map_err(anyhow::Error::msg)?;
     let rest = match shell.param_string("rest_posture").as_str() {
         "start" => None,
         "home" => Some(default_rest()),

@@ -5,14 +5,39 @@
 //! The rest posture is the posture the reach started from (so the hand keeps the orientation
 //! it had: palm-position IK leaves it free), or, with a posture model `P(q | x)` (q: torso
 //! pitch, torso yaw, shoulder abduction, shoulder flexion), `E[q | x]` at the new palm
-//! position for those four joints, held with a higher weight.
+//! position for those four joints, held with a higher weight. With a hand orientation
+//! (`hand_orientation`, the palm frame the grasp configuration was found for), the IK turns
+//! the hand toward it as far as the palm position leaves it free, ahead of the rest posture:
+//! a grasp holds only for the hand orientation it was made for.
 
-use nalgebra::{Point3, SVector, Vector3};
+use nalgebra::{Point3, Quaternion, SVector, UnitQuaternion, Vector3};
 
 use super::level::DsLevel;
 use crate::ds::posture::PostureModel;
 use crate::robot::icub::REACH_DOF;
-use crate::robot::{IkOutcome, IkSolver};
+use crate::robot::{HandOrientation, IkOutcome, IkSolver};
+
+/// The palm frame (root frame, `[w, x, y, z]`) in which the MuJoCo hand held the champagne
+/// glass with `HAND_GRASP` (palm to −y, fingers forward and a little down, thumb up): the
+/// posture the reach came to in `no_obstacle` when the grasp search was made.
+pub const GRASP_HAND_ORIENTATION: [f64; 4] = [0.2088, -0.0609, 0.7089, -0.6709];
+
+/// The `hand_orientation` parameter: a quaternion `[w, x, y, z]` of the palm frame in the
+/// root frame, or empty for none (normalised; zero, non-finite or of another length is an
+/// error).
+pub fn hand_orientation(wxyz: &[f64]) -> Result<Option<HandOrientation>, String> {
+    match wxyz {
+        [] => Ok(None),
+        &[w, x, y, z] => {
+            let q = Quaternion::new(w, x, y, z);
+            if !(q.coords.iter().all(|c| c.is_finite()) && q.norm() > 1e-6) {
+                return Err(format!("hand_orientation {wxyz:?}: a finite, non-zero quaternion [w, x, y, z]"));
+            }
+            Ok(Some(HandOrientation::new(UnitQuaternion::from_quaternion(q))))
+        }
+        other => Err(format!("hand_orientation: {} values, want a quaternion [w, x, y, z] or []", other.len())),
+    }
+}
 
 /// Reach-chain indices of the posture model's joints: torso pitch, torso yaw, shoulder
 /// abduction (`r_shoulder_roll`), shoulder flexion (`r_shoulder_pitch`).
@@ -114,5 +139,20 @@ impl ArmCore {
             }
         }
         rest
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hand_orientation_parameter_is_a_quaternion_or_nothing() {
+        assert_eq!(hand_orientation(&[]), Ok(None));
+        let o = hand_orientation(&[0.0, 0.0, 0.0, 2.0]).unwrap().unwrap();
+        assert!((o.target.quaternion().k - 1.0).abs() < 1e-12, "normalised");
+        assert!(hand_orientation(&[0.0; 4]).unwrap_err().contains("non-zero"));
+        assert!(hand_orientation(&[f64::NAN, 0.0, 0.0, 1.0]).is_err());
+        assert!(hand_orientation(&[1.0, 0.0, 0.0]).unwrap_err().contains("3 values"));
     }
 }

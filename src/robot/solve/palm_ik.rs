@@ -21,13 +21,26 @@
 //!   q     ← clamp(q + Δq, q_L, q_U)
 //! ```
 //!
+//! With a hand orientation R_d (optional), the null-space step carries a secondary task
+//! ahead of the rest posture (task-priority inverse kinematics, Siciliano & Slotine 1991):
+//!
+//! ```text
+//!   e_ω    = log(R_d Rᵀ)                      (axis × angle, root frame)
+//!   Ĵ      = J_ω (I − J# J)                   (J_ω: the angular rows of the Jacobian)
+//!   Ĵ#     = Ĵᵀ (Ĵ Ĵᵀ + μ² I₃)⁻¹
+//!   z      = Ĵ# (k_ω e_ω − J_ω J# e) + (I − Ĵ# Ĵ)(−k_r W (q − q_rest))
+//! ```
+//!
+//! and z replaces the rest step above: the palm position stays exact, the hand turns toward
+//! R_d as far as the position leaves it free, the rest posture takes what is left.
+//!
 //! A joint sitting on a limit whose step points outward is removed from S and the step is
 //! recomputed (active-set clamping, Baerlocher & Boulic 2004; the step is
 //! [`crate::robot::solve::dls`]). If the position error stops
 //! decreasing above ε, the target is reported unreachable with the nearest point reached
 //! (a local minimum of ‖x_d − p(q)‖ within the limits).
 
-use nalgebra::{Point3, SMatrix, SVector, Vector3};
+use nalgebra::{Matrix3, Point3, SMatrix, SVector, UnitQuaternion, Vector3};
 
 use crate::robot::fixed_chain::FixedChain;
 use crate::robot::solve::dls::{dls_step, DlsSettings};
@@ -62,6 +75,22 @@ impl Default for IkSettings {
             max_iterations: 300,
             rest_iterations: 10,
         }
+    }
+}
+
+/// The secondary task: turn the palm frame toward `target` (root frame).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HandOrientation {
+    pub target: UnitQuaternion<f64>,
+    /// Gain k_ω per iteration.
+    pub gain: f64,
+    /// Damping μ of the orientation inverse (rad).
+    pub damping: f64,
+}
+
+impl HandOrientation {
+    pub fn new(target: UnitQuaternion<f64>) -> Self {
+        Self { target, gain: 0.3, damping: 0.05 }
     }
 }
 
@@ -113,11 +142,13 @@ pub struct IkSolver<const N: usize> {
     pub settings: IkSettings,
     /// Diagonal of W (rest-posture weights, ≥ 0).
     pub rest_weights: SVector<f64, N>,
+    /// The hand orientation to keep as far as the position allows, if any.
+    pub orientation: Option<HandOrientation>,
 }
 
 impl<const N: usize> IkSolver<N> {
     pub fn new(chain: FixedChain<N>, settings: IkSettings) -> Self {
-        Self { chain, settings, rest_weights: SVector::repeat(1.0) }
+        Self { chain, settings, rest_weights: SVector::repeat(1.0), orientation: None }
     }
 
     /// Solves for the palm position `target`, starting from `q_start` (e.g. the current
@@ -157,7 +188,8 @@ impl<const N: usize> IkSolver<N> {
         let mut settled = 0usize;
         let mut iterations = 0usize;
         loop {
-            let (p, jac) = self.chain.position_jacobian(&q);
+            let (tip, full) = self.chain.jacobian(&q);
+            let (p, jac) = (Point3::from(tip.translation.vector), full.fixed_rows::<3>(0).into_owned());
             let e = target - p;
             let err = e.norm();
             if err <= s.tolerance {
@@ -183,6 +215,13 @@ impl<const N: usize> IkSolver<N> {
             let rest_step = -(q - q_rest).component_mul(&self.rest_weights) * s.rest_gain;
             // damping fades near the goal, so the null-space projection becomes exact there
             let lambda = s.damping * (err / (10.0 * s.tolerance)).min(1.0);
+            let rest_step = match &self.orientation {
+                Some(o) => {
+                    let angular = full.fixed_rows::<3>(3).into_owned();
+                    Self::orientation_step(o, &tip.rotation, &jac, &angular, &e_step, lambda, &rest_step)
+                }
+                None => rest_step,
+            };
             let dq = self.step(&q, &jac, &e_step, &rest_step, lambda);
             q = self.chain.clamp(&(q + dq));
         }
@@ -193,6 +232,30 @@ impl<const N: usize> IkSolver<N> {
         } else {
             IkOutcome::Unreachable { q, nearest: p, distance, iterations }
         }
+    }
+
+    /// `z = Ĵ# (k_ω e_ω − J_ω J# e) + (I − Ĵ# Ĵ) rest` with `Ĵ = J_ω (I − J# J)` (module doc).
+    #[allow(clippy::too_many_arguments)]
+    fn orientation_step(
+        o: &HandOrientation,
+        rotation: &UnitQuaternion<f64>,
+        jac: &SMatrix<f64, 3, N>,
+        angular: &SMatrix<f64, 3, N>,
+        e: &Vector3<f64>,
+        lambda: f64,
+        rest: &SVector<f64, N>,
+    ) -> SVector<f64, N> {
+        let damped_pinv = |j: &SMatrix<f64, 3, N>, damping: f64| -> Option<SMatrix<f64, N, 3>> {
+            let a = j * j.transpose() + Matrix3::identity() * (damping * damping);
+            a.try_inverse().map(|a_inv| j.transpose() * a_inv)
+        };
+        let Some(j_pinv) = damped_pinv(jac, lambda) else { return *rest };
+        let null = SMatrix::<f64, N, N>::identity() - j_pinv * jac;
+        let j_hat = angular * null;
+        let Some(j_hat_pinv) = damped_pinv(&j_hat, o.damping) else { return *rest };
+        let e_omega = (o.target * rotation.inverse()).scaled_axis();
+        let first = j_pinv * e;
+        j_hat_pinv * (e_omega * o.gain - angular * first) + (rest - j_hat_pinv * (j_hat * rest))
     }
 
     /// One DLS + null-space step ([`dls_step`]); a joint on a limit whose step points
