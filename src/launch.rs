@@ -60,8 +60,23 @@ fn nodes(opts: &SuiteOptions) -> Vec<(&'static str, Vec<String>)> {
     ]
 }
 
+/// Longest wait for a node to announce itself ("… started on domain …" in its log).
+const STARTUP_DEADLINE: Duration = Duration::from_secs(10);
+/// Starts of a node that stays silent before the suite gives up on it.
+const STARTUP_ATTEMPTS: usize = 3;
+/// Pause between two nodes when their logs cannot be watched.
+const STAGGER: Duration = Duration::from_millis(150);
+
+/// Whether the node logging to `log` has announced itself (its `NodeShell` is up).
+fn announced(log: &Path) -> bool {
+    std::fs::read_to_string(log).is_ok_and(|t| t.contains(" started on domain "))
+}
+
 impl Suite {
-    /// Starts every node.
+    /// Starts every node, one after the other: with a log folder each node must announce
+    /// itself before the next starts, and one that stays silent past the deadline is killed
+    /// and started again (measured: about one suite start in ten had a node hang before its
+    /// DDS participant came up when all eight started at once; the cause is not found yet).
     pub fn start(opts: &SuiteOptions) -> anyhow::Result<Suite> {
         let mut suite = Suite { children: Vec::new() };
         if let Some(d) = &opts.log_dir {
@@ -70,19 +85,44 @@ impl Suite {
         for (name, args) in nodes(opts) {
             let bin = opts.bin_dir.join(name);
             anyhow::ensure!(bin.exists(), "{} not found (cargo build --bins)", bin.display());
-            let mut cmd = Command::new(&bin);
-            cmd.args(&args).stdin(Stdio::null());
-            if let Some(d) = opts.domain {
-                cmd.env("ROS_DOMAIN_ID", d.to_string());
+            let log = opts.log_dir.as_ref().map(|d| d.join(format!("{name}.log")));
+            let mut started = None;
+            for attempt in 1..=STARTUP_ATTEMPTS {
+                let mut child = Self::spawn(&bin, &args, opts.domain, log.as_deref(), attempt > 1)?;
+                let Some(log) = &log else {
+                    std::thread::sleep(STAGGER);
+                    started = Some(child);
+                    break;
+                };
+                let until = Instant::now() + STARTUP_DEADLINE;
+                while !announced(log) && child.try_wait().ok().flatten().is_none() && Instant::now() < until {
+                    std::thread::sleep(Duration::from_millis(20));
+                }
+                if announced(log) || child.try_wait().ok().flatten().is_some() {
+                    started = Some(child);
+                    break;
+                }
+                let _ = child.kill();
+                let _ = child.wait();
+                tracing::warn!("{name} did not start within {STARTUP_DEADLINE:?} (attempt {attempt}): restarted");
             }
-            if let Some(dir) = &opts.log_dir {
-                let log = std::fs::File::create(dir.join(format!("{name}.log")))?;
-                cmd.stdout(log.try_clone()?).stderr(log);
-            }
-            let child = cmd.spawn().with_context(|| format!("starting {}", bin.display()))?;
+            let child = started.with_context(|| format!("{name} did not start in {STARTUP_ATTEMPTS} attempts"))?;
             suite.children.push((name, child));
         }
         Ok(suite)
+    }
+
+    fn spawn(bin: &Path, args: &[String], domain: Option<u16>, log: Option<&Path>, append: bool) -> anyhow::Result<Child> {
+        let mut cmd = Command::new(bin);
+        cmd.args(args).stdin(Stdio::null());
+        if let Some(d) = domain {
+            cmd.env("ROS_DOMAIN_ID", d.to_string());
+        }
+        if let Some(log) = log {
+            let file = std::fs::OpenOptions::new().create(true).write(true).append(append).truncate(!append).open(log)?;
+            cmd.stdout(file.try_clone()?).stderr(file);
+        }
+        cmd.spawn().with_context(|| format!("starting {}", bin.display()))
     }
 
     /// The nodes that have exited, with their status.
