@@ -43,6 +43,10 @@ pub struct DemoArgs {
     /// Parent of the run folder.
     #[arg(long, default_value = "out/demo")]
     pub out: PathBuf,
+    /// Seed of the scene's random target and perturbation (default: the scene file's); the
+    /// reseeded scene is written into the run folder and run from there.
+    #[arg(long)]
+    pub seed: Option<u64>,
 }
 
 /// How long the hold is watched after the lift begins (s).
@@ -50,10 +54,19 @@ const HOLD_WATCH: f64 = 2.5;
 
 pub fn run(args: DemoArgs) -> anyhow::Result<()> {
     anyhow::ensure!(args.timeout.is_finite() && args.timeout > 0.0, "--timeout must be positive");
-    let scene_file = args.scene.clone().unwrap_or_else(Scene::default_file);
-    let scene = Scene::load(&scene_file)?;
-    let run_dir = args.out.join(format!("{}_{}", scene.name, chrono::Utc::now().format("%Y%m%d_%H%M%S")));
+    let mut scene_file = args.scene.clone().unwrap_or_else(Scene::default_file);
+    let mut scene = Scene::load(&scene_file)?;
+    let seed_tag = args.seed.map(|s| format!("_seed{s}")).unwrap_or_default();
+    let stamp = chrono::Utc::now().format("%Y%m%d_%H%M%S");
+    let run_dir = args.out.join(format!("{}{seed_tag}_{stamp}", scene.name));
     std::fs::create_dir_all(&run_dir)?;
+    if let Some(seed) = args.seed {
+        let text = std::fs::read_to_string(&scene_file)?;
+        let seeded = run_dir.join("scene.yaml");
+        std::fs::write(&seeded, Scene::reseeded(&text, &scene_file, seed)?)?;
+        scene = Scene::load(&seeded)?;
+        scene_file = seeded;
+    }
     let opts = SuiteOptions {
         bin_dir: sibling_bin_dir()?,
         scene: scene_file.clone(),

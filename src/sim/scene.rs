@@ -245,6 +245,27 @@ impl Scene {
         Ok(scene)
     }
 
+    /// The text of a scene file with every `seed` (the random target's, the perturbation's)
+    /// set to `seed`: the scene a seeded run uses, written beside its results. The text is
+    /// checked as a scene after the change.
+    pub fn reseeded(text: &str, file: &Path, seed: u64) -> Result<String, SimError> {
+        let bad = |reason: String| SimError::Scene { file: file.to_path_buf(), reason };
+        let mut doc: serde_yaml::Value = serde_yaml::from_str(text).map_err(|e| bad(e.to_string()))?;
+        let mut seeded = 0;
+        for key in ["random_target", "perturbation"] {
+            if let Some(section) = doc.get_mut(key).and_then(|v| v.as_mapping_mut()) {
+                section.insert("seed".into(), seed.into());
+                seeded += 1;
+            }
+        }
+        if seeded == 0 {
+            return Err(bad("--seed: the scene has neither random_target nor perturbation to seed".into()));
+        }
+        let out = serde_yaml::to_string(&doc).map_err(|e| bad(e.to_string()))?;
+        Scene::parse(&out, file)?;
+        Ok(out)
+    }
+
     /// The default scene shipped in `config/scenes/default.yaml`.
     pub fn default_file() -> PathBuf {
         crate::paths::config_dir().join("scenes").join("default.yaml")
@@ -262,6 +283,18 @@ mod tests {
     const OK: &str = "table: { center: [-0.3, 0, -0.16], half_size: [0.2, 0.35, 0.01] }\nobjects:\n  - { name: target, role: target, shape: wine_glass, xy: [-0.28, 0.05], rgba: [1, 0, 0, 1] }\n";
 
     #[test]
+    fn a_reseeded_random_scene_places_its_target_by_the_new_seed() {
+        let file = crate::paths::config_dir().join("scenes/random.yaml");
+        let text = std::fs::read_to_string(&file).unwrap();
+        let (a, b) = (Scene::reseeded(&text, &file, 1).unwrap(), Scene::reseeded(&text, &file, 2).unwrap());
+        let place = |t: &str| Scene::parse(t, &file).unwrap().object("target").unwrap().xy;
+        assert_ne!(place(&a), place(&b));
+        assert_eq!(place(&a), place(&Scene::reseeded(&text, &file, 1).unwrap()));
+        let plain = std::fs::read_to_string(crate::paths::config_dir().join("scenes/no_obstacle.yaml")).unwrap();
+        assert!(Scene::reseeded(&plain, &file, 1).unwrap_err().to_string().contains("neither random_target"));
+    }
+
+        #[test]
     fn shape_numbers_follow_from_its_parts() {
         assert!((Shape::WineGlass.height() - 0.11).abs() < 1e-12 && Shape::WineGlass.radius() == 0.03);
         assert!((Shape::ChampagneGlass.height() - 0.12).abs() < 1e-12 && Shape::ChampagneGlass.radius() == 0.02);
