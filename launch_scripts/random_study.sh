@@ -11,7 +11,7 @@ out=${3:-out/random_study}
 bin=target/debug/cds_reach
 [ -x "$bin" ] || cargo build --locked --bins
 mkdir -p "$out"
-for seed in $(seq 1 "$count"); do
+for seed in $(seq "${FIRST_SEED:-1}" $(( ${FIRST_SEED:-1} + count - 1 ))); do
   "$bin" demo --scene "$scene" --seed "$seed" --timeout 16 --headless --out "$out" | sed -n 1p
 done
 .venv/bin/python - "$out" <<'PY'

@@ -1,6 +1,6 @@
 //! The paper's system as separate processes against the simulated iCub (real DDS, real
 //! MuJoCo): icub_sim, vision_segmentation, forward_planner and the five CDS nodes, with a
-//! bag recorded and read back into a run report. Domains 91–96.
+//! bag recorded and read back into a run report. Domains 91–96 and 100–119.
 
 use std::path::{Path, PathBuf};
 use std::time::Duration;
@@ -21,11 +21,17 @@ fn repo() -> PathBuf {
 /// One suite at a time: eight processes and a real-time simulator fill this machine's two cores.
 static ONE_SUITE: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
-/// Runs the suite on `scene` for `seconds` and reads its bag back.
+/// Runs the suite on `scene` (a file of config/scenes) for `seconds` and reads its bag back.
 fn run(scene: &str, domain: u16, seconds: f64) -> (RunReport, RunSeries, Scene) {
+    run_file(&repo().join("config/scenes").join(scene), domain, seconds)
+}
+
+/// Runs the suite on the scene file `scene_file` for `seconds` and reads its bag back.
+fn run_file(scene_file: &Path, domain: u16, seconds: f64) -> (RunReport, RunSeries, Scene) {
     let _alone = ONE_SUITE.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
     let dir = tempfile::tempdir().expect("tempdir").keep();
-    let scene_file = repo().join("config/scenes").join(scene);
+    let scene_file = scene_file.to_path_buf();
+    let scene = scene_file.display().to_string();
     let loaded = Scene::load(&scene_file).expect("scene");
     let opts = SuiteOptions {
         bin_dir: Path::new(env!("CARGO_BIN_EXE_icub_sim")).parent().expect("bin dir").to_path_buf(),
@@ -73,6 +79,25 @@ fn without_an_obstacle_the_glass_is_grasped_lifted_and_held_upright() {
         report.palm_rise_m
     );
     assert!(report.success, "{}", report.reason);
+}
+
+/// Twenty seeded random targets in the 15 cm cube (seed 002 §4.2), no obstacle: at least
+/// 95 % are grasped, lifted with the palm and held upright (measured: 20 of 20).
+#[test]
+fn twenty_random_targets_without_an_obstacle_are_grasped_and_held() {
+    let file = repo().join("config/scenes/random_no_obstacle.yaml");
+    let text = std::fs::read_to_string(&file).expect("scene");
+    let dir = tempfile::tempdir().expect("tempdir");
+    let mut failed = Vec::new();
+    for seed in 1..=20u16 {
+        let seeded = dir.path().join(format!("random_no_obstacle_seed{seed}.yaml"));
+        std::fs::write(&seeded, Scene::reseeded(&text, &file, u64::from(seed)).expect("reseeded")).expect("write");
+        let (report, _, scene) = run_file(&seeded, 99 + seed, 9.0);
+        if !report.success {
+            failed.push(format!("seed {seed} (target at {:?}): {}", scene.object("target").map(|t| t.xy), report.reason));
+        }
+    }
+    assert!(failed.len() <= 1, "{} of 20 failed (95 % must succeed): {failed:#?}", failed.len());
 }
 
 #[test]
