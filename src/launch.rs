@@ -112,14 +112,21 @@ impl Suite {
         Ok(suite)
     }
 
-    fn spawn(bin: &Path, args: &[String], domain: Option<u16>, log: Option<&Path>, append: bool) -> anyhow::Result<Child> {
+    fn spawn(
+        bin: &Path,
+        args: &[String],
+        domain: Option<u16>,
+        log: Option<&Path>,
+        append: bool,
+    ) -> anyhow::Result<Child> {
         let mut cmd = Command::new(bin);
         cmd.args(args).stdin(Stdio::null());
         if let Some(d) = domain {
             cmd.env("ROS_DOMAIN_ID", d.to_string());
         }
         if let Some(log) = log {
-            let file = std::fs::OpenOptions::new().create(true).write(true).append(append).truncate(!append).open(log)?;
+            let file =
+                std::fs::OpenOptions::new().create(true).write(true).append(append).truncate(!append).open(log)?;
             cmd.stdout(file.try_clone()?).stderr(file);
         }
         cmd.spawn().with_context(|| format!("starting {}", bin.display()))

@@ -136,7 +136,7 @@ pub fn analyse(messages: &[BagMessage]) -> (RunReport, RunSeries) {
             "/planner/obstacles" => {
                 if let Some(o) = decode::<ObstacleTags>(m) {
                     replans += 1;
-                    s.predicted_paths.push(o.predicted_path.iter().map(|p| Point3::from(p.clone())).collect());
+                    s.predicted_paths.push(o.predicted_path.iter().map(|p| Point3::from(*p)).collect());
                     tags = Some(o);
                 }
             }
@@ -147,7 +147,7 @@ pub fn analyse(messages: &[BagMessage]) -> (RunReport, RunSeries) {
                         (_, true) => "lift",
                         _ => "grasp",
                     };
-                    s.palm_goals.push((t(m), kind, Point3::from(seg.hand_goal.clone())));
+                    s.palm_goals.push((t(m), kind, Point3::from(seg.hand_goal)));
                     if segments.last().is_none_or(|l| l.index != seg.index) {
                         s.events.push((t(m), format!("{kind} ({})", seg.visual_target_label)));
                         segments.push(SegmentReport {
@@ -159,7 +159,7 @@ pub fn analyse(messages: &[BagMessage]) -> (RunReport, RunSeries) {
                         });
                     }
                     if seg.kind == TaskSegment::KIND_VIA_POINT {
-                        let v = Point3::from(seg.hand_goal.clone());
+                        let v = Point3::from(seg.hand_goal);
                         if s.via_points.last().is_none_or(|l| (l - v).norm() > 0.005) {
                             s.via_points.push(v);
                         }
@@ -184,7 +184,7 @@ pub fn analyse(messages: &[BagMessage]) -> (RunReport, RunSeries) {
     }
     let mut perturbations_seen = 0;
     for (time, g) in &truth {
-        s.palm.push((*time, Point3::from(g.palm_pose.position.clone())));
+        s.palm.push((*time, Point3::from(g.palm_pose.position)));
         if g.perturbations > perturbations_seen {
             perturbations_seen = g.perturbations;
             s.perturbations.push(*time);
@@ -210,7 +210,7 @@ pub fn analyse(messages: &[BagMessage]) -> (RunReport, RunSeries) {
             .object_names
             .iter()
             .zip(&g.object_poses)
-            .map(|(n, p)| (n.clone(), Point3::from(p.position.clone())))
+            .map(|(n, p)| (n.clone(), Point3::from(p.position)))
             .collect();
     }
     let min_palm_obstacle = obstacle_index.and_then(|k| {
@@ -276,7 +276,7 @@ pub fn analyse(messages: &[BagMessage]) -> (RunReport, RunSeries) {
 }
 
 fn tag_report(o: &ObstacleTag) -> TagReport {
-    let via = Point3::from(o.via_point.clone());
+    let via = Point3::from(o.via_point);
     TagReport {
         label: o.label.clone(),
         tag: match o.tag {
@@ -289,7 +289,7 @@ fn tag_report(o: &ObstacleTag) -> TagReport {
         } else {
             "anterior"
         }),
-        position: p3(&Point3::from(o.obstacle_position.clone())),
+        position: p3(&Point3::from(o.obstacle_position)),
         via_point: via.coords.iter().all(|v| v.is_finite()).then(|| p3(&via)),
         predicted_clearance: o.clearance,
     }

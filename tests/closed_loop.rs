@@ -94,7 +94,11 @@ fn twenty_random_targets_without_an_obstacle_are_grasped_and_held() {
         std::fs::write(&seeded, Scene::reseeded(&text, &file, u64::from(seed)).expect("reseeded")).expect("write");
         let (report, _, scene) = run_file(&seeded, 99 + seed, 9.0);
         if !report.success {
-            failed.push(format!("seed {seed} (target at {:?}): {}", scene.object("target").map(|t| t.xy), report.reason));
+            failed.push(format!(
+                "seed {seed} (target at {:?}): {}",
+                scene.object("target").map(|t| t.xy),
+                report.reason
+            ));
         }
     }
     assert!(failed.len() <= 1, "{} of 20 failed (95 % must succeed): {failed:#?}", failed.len());

@@ -120,7 +120,9 @@ fn ik_with_a_hand_orientation_turns_the_hand_and_keeps_the_position() {
     let icub = Icub::load_default().unwrap();
     let mut solver = IkSolver::new(icub.right_reach_chain().unwrap(), IkSettings::default());
     // a posture the CDS reaches beside a glass: its palm pose is the goal
-    let q_goal = nalgebra::SVector::<f64, 10>::from_column_slice(&[-0.26, 0.03, 0.08, -0.21, 0.0, 0.28, 0.86, -0.02, 0.21, -0.05]);
+    let q_goal = nalgebra::SVector::<f64, 10>::from_column_slice(&[
+        -0.26, 0.03, 0.08, -0.21, 0.0, 0.28, 0.86, -0.02, 0.21, -0.05,
+    ]);
     let goal = solver.chain.fk(&q_goal);
     let target = Point3::from(goal.translation.vector);
     let angle_to_goal = |q| (solver.chain.fk(q).rotation.inverse() * goal.rotation).angle();

@@ -294,7 +294,7 @@ mod tests {
         assert!(Scene::reseeded(&plain, &file, 1).unwrap_err().to_string().contains("neither random_target"));
     }
 
-        #[test]
+    #[test]
     fn shape_numbers_follow_from_its_parts() {
         assert!((Shape::WineGlass.height() - 0.11).abs() < 1e-12 && Shape::WineGlass.radius() == 0.03);
         assert!((Shape::ChampagneGlass.height() - 0.12).abs() < 1e-12 && Shape::ChampagneGlass.radius() == 0.02);

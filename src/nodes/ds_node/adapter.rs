@@ -117,7 +117,7 @@ pub struct SegmentGoals {
 }
 
 pub fn segment_goals(s: &TaskSegment) -> Option<SegmentGoals> {
-    let palm_goal = Point3::from(s.hand_goal.clone());
+    let palm_goal = Point3::from(s.hand_goal);
     let finite = palm_goal.coords.iter().all(|v| v.is_finite());
     let hand = (s.hand_configuration.len() == 9 && s.hand_configuration.iter().all(|v| v.is_finite()))
         .then(|| SVector::from_column_slice(&s.hand_configuration))?;
@@ -133,7 +133,7 @@ pub fn segment_goals(s: &TaskSegment) -> Option<SegmentGoals> {
 /// The object `label` if vision has a fresh position of it.
 pub fn visual_target(objects: &ObjectEstimates, label: &str) -> Option<VisualTarget> {
     let o = objects.objects.iter().find(|o| o.label == label && o.status == ObjectEstimate::STATUS_OK)?;
-    let p = Point3::from(o.position.clone());
+    let p = Point3::from(o.position);
     p.coords.iter().all(|v| v.is_finite()).then(|| VisualTarget { label: o.label.clone(), position: p })
 }
 

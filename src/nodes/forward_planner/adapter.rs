@@ -24,7 +24,7 @@ pub fn seen_objects(
         .iter()
         .filter(|o| o.status == ObjectEstimate::STATUS_OK)
         .filter_map(|o| {
-            let p = Point3::from(o.position.clone());
+            let p = Point3::from(o.position);
             p.coords.iter().all(|v| v.is_finite()).then(|| {
                 let [radius, height] = size(&o.label);
                 SeenObject { label: o.label.clone(), centre: p - Vector3::z() * silhouette_offset, radius, height }

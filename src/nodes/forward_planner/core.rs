@@ -326,8 +326,7 @@ impl<R: Reachability> PlannerCore<R> {
     /// against the new prediction.
     fn update_tags(&mut self, objects: &[SeenObject], may_tag: bool) -> Result<(), TaggingError> {
         let target = objects.iter().position(|o| o.label == self.settings.target_label);
-        let cylinders: Vec<ObjectCylinder> =
-            objects.iter().map(SeenObject::cylinder).collect();
+        let cylinders: Vec<ObjectCylinder> = objects.iter().map(SeenObject::cylinder).collect();
         let tags = tag_objects(&self.predicted_path, &cylinders, target, &self.settings.tagging)?;
         for tag in tags {
             let o = &objects[tag.object];

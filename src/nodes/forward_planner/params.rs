@@ -29,8 +29,16 @@ pub fn specs() -> Vec<ParamSpec> {
         ParamSpec::f64_array("hand_grasp", &HAND_GRASP, "hand configuration of the grasp [rad]"),
         ParamSpec::f64("hold_distance", 0.12, "objects this near the palm keep their position ... [m]"),
         ParamSpec::f64("jump_distance", 0.035, "... unless their estimate jumps this far in one cycle [m]"),
-        ParamSpec::f64("grasp_distance", 0.06, "objects this near the palm keep their position even when they jump [m]"),
-        ParamSpec::f64("silhouette_offset", -0.005, "vision's point lies this far above the volume centre [m] (champagne glass: 5 mm below)"),
+        ParamSpec::f64(
+            "grasp_distance",
+            0.06,
+            "objects this near the palm keep their position even when they jump [m]",
+        ),
+        ParamSpec::f64(
+            "silhouette_offset",
+            -0.005,
+            "vision's point lies this far above the volume centre [m] (champagne glass: 5 mm below)",
+        ),
         ParamSpec::f64_array("target_size", &[0.02, 0.12], "target cylinder radius, height [m]"),
         ParamSpec::f64_array("obstacle_size", &[0.02, 0.12], "obstacle cylinder radius, height [m]"),
         ParamSpec::string("gaze_model", "config/models/gaze_ds.yaml", "gaze DS of the forward model"),
