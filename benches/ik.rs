@@ -1,6 +1,7 @@
 //! IK timing: palm position over torso + right arm (10 DoF) with the rest posture, on
-//! reachable targets (FK of random configurations), from the rest posture.
-use cds_reach::robot::{Icub, IkSettings, IkSolver, NamedChain};
+//! reachable targets (FK of random configurations), from the rest posture; and one control
+//! cycle of arm_ds (warm start, 2 mm step) without and with the hand-orientation task.
+use cds_reach::robot::{HandOrientation, Icub, IkSettings, IkSolver, NamedChain};
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::{Point3, SVector};
 use rand::{Rng, SeedableRng};
@@ -42,7 +43,29 @@ fn bench_ik(c: &mut Criterion) {
             std::hint::black_box(solver.solve(&wide[k], &rest, &rest))
         })
     });
-    let _ = SVector::<f64, 3>::zeros();
+    // one arm_ds control cycle: the palm target moves 2 mm from the last solution, warm start,
+    // without and with the hand-orientation task (arm_ds's `hand_orientation`)
+    let steps: Vec<(Point3<f64>, SVector<f64, 10>)> = (0..64)
+        .map(|i| {
+            let q = *solver.solve(&targets[i], &rest, &rest).q();
+            let p = solver.chain.fk(&q).translation.vector + nalgebra::Vector3::new(0.002, -0.001, 0.001);
+            (Point3::from(p), q)
+        })
+        .collect();
+    c.bench_function("ik_control_cycle_warm_position_only", |b| {
+        b.iter(|| {
+            k = (k + 1) % steps.len();
+            std::hint::black_box(solver.solve(&steps[k].0, &steps[k].1, &rest))
+        })
+    });
+    let mut oriented = solver.clone();
+    oriented.orientation = Some(HandOrientation::new(solver.chain.fk(&steps[0].1).rotation));
+    c.bench_function("ik_control_cycle_warm_with_hand_orientation", |b| {
+        b.iter(|| {
+            k = (k + 1) % steps.len();
+            std::hint::black_box(oriented.solve(&steps[k].0, &steps[k].1, &rest))
+        })
+    });
 }
 
 criterion_group!(benches, bench_ik);
