@@ -100,7 +100,8 @@ pub const HAND_OPEN: [f64; 9] = [0.0, 0.6, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
 pub const HAND_GRASP: [f64; 9] = [0.06, 0.89, 0.75, 0.19, 0.22, 0.79, 1.24, 1.04, 0.71];
 
 /// Palm distance (m) from its goal at which the starter arm→hand coupling has the hand fully
-/// open (the preshape); it closes linearly to the goal configuration at the goal.
+/// open (the preshape); it closes linearly to the goal configuration at the goal. At 3–8 cm
+/// the curling fingers reached the glass before the palm and hooked and dragged it.
 pub const HAND_OPEN_DISTANCE: f64 = 0.012;
 
 /// The five models of the CDS: `(file name, model)`.
@@ -110,6 +111,7 @@ pub fn starter_set() -> Result<Vec<(&'static str, ModelFile)>> {
     Ok(vec![
         ("gaze_ds.yaml", linear_dynamics("gaze_ds", 2, 6.0, 60.0, "px")?),
         ("arm_ds.yaml", linear_dynamics("arm_ds", 3, 2.0, 0.1, "m")?),
+        // slow enough that the fingers wrap the glass (at rate 6 they flicked it away)
         ("hand_ds.yaml", linear_dynamics("hand_ds", 9, 1.5, 0.5, "rad")?),
         // the gaze does not pull the arm off its own path (no learned coupling yet)
         ("eye_arm_coupling.yaml", norm_coupling("eye_arm_coupling", 2, &[0.0; 3], 60.0, 0.05, ("px", "m"))?),
