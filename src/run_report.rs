@@ -206,12 +206,8 @@ pub fn analyse(messages: &[BagMessage]) -> (RunReport, RunSeries) {
     let obstacle_index = truth.first().and_then(|(_, g)| g.object_names.iter().position(|n| n != "target"));
     let target_index = truth.first().and_then(|(_, g)| g.object_names.iter().position(|n| n == "target"));
     if let Some((_, g)) = truth.first() {
-        s.objects = g
-            .object_names
-            .iter()
-            .zip(&g.object_poses)
-            .map(|(n, p)| (n.clone(), Point3::from(p.position)))
-            .collect();
+        s.objects =
+            g.object_names.iter().zip(&g.object_poses).map(|(n, p)| (n.clone(), Point3::from(p.position))).collect();
     }
     let min_palm_obstacle = obstacle_index.and_then(|k| {
         truth
