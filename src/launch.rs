@@ -95,10 +95,17 @@ impl Suite {
                     break;
                 };
                 let until = Instant::now() + STARTUP_DEADLINE;
-                while !announced(log) && child.try_wait().ok().flatten().is_none() && Instant::now() < until {
+                let up = loop {
+                    // announced, or exited (the caller sees that in `exited`)
+                    if announced(log) || child.try_wait().ok().flatten().is_some() {
+                        break true;
+                    }
+                    if Instant::now() >= until {
+                        break false;
+                    }
                     std::thread::sleep(Duration::from_millis(20));
-                }
-                if announced(log) || child.try_wait().ok().flatten().is_some() {
+                };
+                if up {
                     started = Some(child);
                     break;
                 }

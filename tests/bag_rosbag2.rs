@@ -53,18 +53,25 @@ fn image(i: u32) -> Image {
     }
 }
 
+/// `cds_reach bag record <what> -o <bag> --duration <seconds>` on `domain`.
+fn start_recorder(domain: u16, what: &[&str], bag: &std::path::Path, seconds: u32) -> std::process::Child {
+    Command::new(env!("CARGO_BIN_EXE_cds_reach"))
+        .args(["bag", "record"])
+        .args(what)
+        .arg("-o")
+        .arg(bag)
+        .args(["--duration", &seconds.to_string()])
+        .env("ROS_DOMAIN_ID", domain.to_string())
+        .spawn()
+        .expect("start recorder")
+}
+
 #[test]
 fn recorded_bag_reads_back_identically_with_third_party_readers() {
     let domain = 31;
     let dir = tempfile::tempdir().expect("tempdir");
     let bag = dir.path().join("live_bag");
-    let mut recorder = Command::new(env!("CARGO_BIN_EXE_cds_reach"))
-        .args(["bag", "record", "/bagtest/ds", "/bagtest/image", "/bagtest/joint_states", "-o"])
-        .arg(&bag)
-        .args(["--duration", "9"])
-        .env("ROS_DOMAIN_ID", domain.to_string())
-        .spawn()
-        .expect("start recorder");
+    let mut recorder = start_recorder(domain, &["/bagtest/ds", "/bagtest/image", "/bagtest/joint_states"], &bag, 9);
     let talker = Peer::spawn(
         domain,
         &[
@@ -139,13 +146,7 @@ fn a_busy_topic_does_not_hide_a_later_one_from_the_recorder() {
     let domain = 33;
     let dir = tempfile::tempdir().expect("tempdir");
     let bag = dir.path().join("busy_bag");
-    let mut recorder = Command::new(env!("CARGO_BIN_EXE_cds_reach"))
-        .args(["bag", "record", "--regex", "^/busytest/", "-o"])
-        .arg(&bag)
-        .args(["--duration", "7"])
-        .env("ROS_DOMAIN_ID", domain.to_string())
-        .spawn()
-        .expect("start recorder");
+    let mut recorder = start_recorder(domain, &["--regex", "^/busytest/"], &bag, 7);
     let mut shell = NodeShell::start_on_domain(domain, "busy_source", vec![], Vec::<String>::new()).expect("node");
     let busy = shell.publisher::<DsState>("/busytest/busy", QosPreset::Command).expect("pub");
     let start = Instant::now();
