@@ -4,6 +4,7 @@ forward_planner:
   ros__parameters:
     margin: 0.05             # [m] cylinder expansion (the robot hand); human-study scenes: 0.025
     safety_distance: 0.071   # [m] palm centre to obstacle centre along x (0.142 m human x 0.5)
+    pass_height: 0.04        # [m] via point above the obstacle's top: the forearm, level with the obstacle, passes over it
     tie_band: 0.005          # [m] obstacle on the line: passed anterior
     target_label: target
     grasp_offset: [0.035, 0.040, -0.005]  # [m] palm goal − target centre: beside the flute

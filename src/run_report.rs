@@ -144,6 +144,7 @@ pub fn analyse(messages: &[BagMessage]) -> (RunReport, RunSeries) {
                 if let Some(seg) = decode::<TaskSegment>(m) {
                     let kind = match (seg.kind, seg.final_segment) {
                         (TaskSegment::KIND_VIA_POINT, _) => "via",
+                        (TaskSegment::KIND_APPROACH, _) => "approach",
                         (_, true) => "lift",
                         _ => "grasp",
                     };

@@ -115,11 +115,9 @@ fn an_obstacle_on_the_hand_target_line_is_tagged_and_passed_anterior() {
     let obstacle = scene.objects.iter().find(|o| o.name == "obstacle").unwrap();
     let at = crossing(&series, obstacle.xy[1]).expect("the palm passes the obstacle");
     // anterior: the palm passes on the far side (−x), palm centre to obstacle centre along x,
-    // clear of the obstacle's radius (2 cm) and the palm's half width. The issue asks for
-    // d_safety − 1 cm (0.061 m); the palm stops short of the via point where the forearm meets
-    // the obstacle (measured 0.053–0.055 m), so this checks the side, not the distance.
+    // at d_safety − 1 cm or more (the via point is at d_safety = 0.071 m, above the obstacle)
     let clearance = obstacle.xy[0] - at.x;
-    assert!(clearance >= 0.03, "passed at {clearance:.3} m along x (palm {at})");
+    assert!(clearance >= 0.071 - 0.01, "passed at {clearance:.3} m along x (palm {at})");
 }
 
 #[test]

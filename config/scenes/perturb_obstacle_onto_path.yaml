@@ -22,4 +22,5 @@ posture:
   eyes_tilt: -0.35
 # Half the robot hand's 5 cm: the people's table at 0.5 scale (forward_planner margin).
 planner_margin: 0.025
-perturbation: { object: obstacle, trigger_distance: [0.15, 0.17], displacement: [0.08, 0.0, 0.0], seed: 5 }
+# The hand starts 14.8 cm from the obstacle's axis and passes it at 8 cm: it jumps on the way.
+perturbation: { object: obstacle, trigger_distance: [0.10, 0.13], displacement: [0.08, 0.0, 0.0], seed: 5 }

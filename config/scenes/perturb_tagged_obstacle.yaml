@@ -22,4 +22,5 @@ posture:
   eyes_tilt: -0.35
 # Half the robot hand's 5 cm: the people's table at 0.5 scale (forward_planner margin).
 planner_margin: 0.025
-perturbation: { object: obstacle, trigger_distance: [0.09, 0.15], displacement: [0.05, 0.0, 0.0], seed: 4 }
+# The hand starts 12.5 cm from the obstacle's axis: the paper's upper trigger distances would fire at once.
+perturbation: { object: obstacle, trigger_distance: [0.09, 0.11], displacement: [0.05, 0.0, 0.0], seed: 4 }

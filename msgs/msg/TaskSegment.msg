@@ -2,6 +2,9 @@
 # segments, one per via point, then the target.
 uint8 KIND_VIA_POINT = 0
 uint8 KIND_TARGET = 1
+# After a via point: the palm to the approach point in line with the grasp pose, gaze on the
+# target, hand open (when the straight way on would cut back through the obstacle).
+uint8 KIND_APPROACH = 2
 
 std_msgs/Header header
 uint32 index

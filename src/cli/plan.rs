@@ -94,22 +94,38 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<()> {
         println!("{}", serde_json::to_string_pretty(&v)?);
         return Ok(());
     }
-    println!("scene {} (margin {} m), palm at {:?}", v["scene"], v["margin"], v["palm"]);
+    println!("scene {} (margin {} m), palm at {}", text(&v["scene"]), v["margin"], point(&v["palm"]));
     println!("| object | tag | side | via point [m] | clearance [m] |\n|---|---|---|---|---|");
     for t in v["tags"].as_array().into_iter().flatten() {
         println!(
             "| {} | {} | {} | {} | {:.3} |",
-            t["label"],
-            t["tag"],
-            t["side"],
-            t["via_point"],
+            text(&t["label"]),
+            text(&t["tag"]),
+            text(&t["side"]),
+            point(&t["via_point"]),
             t["clearance"].as_f64().unwrap_or(f64::NAN)
         );
     }
     println!(
-        "predicted path: {} points to {:?}",
+        "predicted path: {} points to the grasp pose {}",
         v["predicted_path"].as_array().map_or(0, |a| a.len()),
-        v["grasp_pose"]
+        point(&v["grasp_pose"])
     );
     Ok(())
+}
+
+/// A JSON string as plain text, `-` for null.
+fn text(v: &serde_json::Value) -> String {
+    v.as_str().map_or_else(|| if v.is_null() { "-".into() } else { v.to_string() }, str::to_string)
+}
+
+/// A JSON array of numbers as `[x, y, z]` in millimetre resolution, `-` for null.
+fn point(v: &serde_json::Value) -> String {
+    match v.as_array() {
+        Some(a) => {
+            let parts: Vec<String> = a.iter().map(|x| format!("{:.3}", x.as_f64().unwrap_or(f64::NAN))).collect();
+            format!("[{}]", parts.join(", "))
+        }
+        None => text(v),
+    }
 }

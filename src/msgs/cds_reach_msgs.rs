@@ -99,6 +99,7 @@ pub struct TaskSegment {
 impl TaskSegment {
     pub const KIND_VIA_POINT: u8 = 0;
     pub const KIND_TARGET: u8 = 1;
+    pub const KIND_APPROACH: u8 = 2;
 }
 
 super::ros_message!(DsState, "cds_reach_msgs", "DsState");

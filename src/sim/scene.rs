@@ -135,7 +135,9 @@ fn default_mass() -> f64 {
 #[serde(deny_unknown_fields)]
 pub struct PerturbationSpec {
     pub object: String,
-    /// The palm–object distance that triggers the jump is drawn uniformly from this range [m].
+    /// The horizontal distance from the palm to the object's axis that triggers the jump is
+    /// drawn uniformly from this range [m] (seed 002 §4.2: 0.09–0.15 m). Horizontal, so that
+    /// a palm passing over an obstacle (the via point's height) approaches it as one beside it.
     #[serde(default = "default_trigger")]
     pub trigger_distance: [f64; 2],
     pub displacement: [f64; 3],
@@ -157,7 +159,15 @@ pub struct RandomTarget {
     pub side: f64,
     #[serde(default)]
     pub seed: u64,
+    /// Least horizontal distance from the target's axis to every other object's [m]; draws
+    /// nearer are drawn again (seeded): a target on or against an obstacle is not a scene the
+    /// hand can grasp in without touching it (0: no condition).
+    #[serde(default)]
+    pub clearance: f64,
 }
+
+/// Draws of the random target before a scene whose `clearance` leaves no room is refused.
+const RANDOM_TARGET_DRAWS: usize = 1000;
 
 fn default_side() -> f64 {
     0.15
@@ -232,15 +242,32 @@ impl Scene {
             }
         }
         if let Some(r) = scene.random_target.clone() {
-            let Some(target) = scene.objects.iter_mut().find(|o| o.role == Role::Target) else {
+            if !scene.objects.iter().any(|o| o.role == Role::Target) {
                 return Err(bad("random_target: the scene has no object with role target".into()));
-            };
+            }
             if !(r.side.is_finite() && r.side > 0.0) || !finite(&r.center) {
                 return Err(bad("random_target: side must be > 0 and center finite".into()));
             }
+            if !(r.clearance.is_finite() && r.clearance >= 0.0) {
+                return Err(bad(format!("random_target: clearance must be a distance >= 0, got {}", r.clearance)));
+            }
+            let others: Vec<[f64; 2]> = scene.objects.iter().filter(|o| o.role != Role::Target).map(|o| o.xy).collect();
             let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(r.seed);
             let h = r.side / 2.0;
-            target.xy = [r.center[0] + rng.random_range(-h..=h), r.center[1] + rng.random_range(-h..=h)];
+            let clear = |xy: [f64; 2]| others.iter().all(|o| (xy[0] - o[0]).hypot(xy[1] - o[1]) >= r.clearance);
+            let xy = (0..RANDOM_TARGET_DRAWS)
+                .map(|_| [r.center[0] + rng.random_range(-h..=h), r.center[1] + rng.random_range(-h..=h)])
+                .find(|xy| clear(*xy))
+                .ok_or_else(|| {
+                    bad(format!(
+                        "random_target: no place in the {} m square keeps {} m from the other objects",
+                        r.side, r.clearance
+                    ))
+                })?;
+            let Some(target) = scene.objects.iter_mut().find(|o| o.role == Role::Target) else {
+                return Err(bad("random_target: the scene has no object with role target".into()));
+            };
+            target.xy = xy;
         }
         Ok(scene)
     }
@@ -335,5 +362,26 @@ mod tests {
         assert!((a.objects[0].xy[0] + 0.28).abs() <= 0.075 && (a.objects[0].xy[1] - 0.05).abs() <= 0.075);
         let c = Scene::parse(&text.replace("seed: 4", "seed: 5"), Path::new("r.yaml")).unwrap();
         assert_ne!(a.objects[0].xy, c.objects[0].xy);
+    }
+
+    #[test]
+    fn a_random_target_keeps_its_clearance_from_the_other_objects_or_the_scene_is_refused() {
+        let obstacle =
+            "  - { name: obstacle, role: obstacle, shape: champagne_glass, xy: [-0.28, 0.05], rgba: [0, 1, 0, 1] }\n";
+        let scene = |clearance: f64, seed: u64| {
+            let cube = format!(
+                "random_target: {{ center: [-0.28, 0.05, 0], side: 0.15, seed: {seed}, clearance: {clearance} }}\n"
+            );
+            Scene::parse(&format!("{OK}{obstacle}{cube}"), Path::new("c.yaml"))
+        };
+        for seed in 0..200 {
+            let xy = scene(0.06, seed).unwrap().object("target").unwrap().xy;
+            assert!((xy[0] + 0.28).hypot(xy[1] - 0.05) >= 0.06, "seed {seed}: {xy:?}");
+            assert!((xy[0] + 0.28).abs() <= 0.075 && (xy[1] - 0.05).abs() <= 0.075, "seed {seed}: {xy:?}");
+        }
+        // the obstacle in the square's centre, 0.11 m from everywhere in it: no place
+        let e = scene(0.11, 1).unwrap_err().to_string();
+        assert!(e.contains("c.yaml") && e.contains("0.11 m from the other objects"), "{e}");
+        assert!(scene(-0.01, 1).unwrap_err().to_string().contains("clearance"));
     }
 }

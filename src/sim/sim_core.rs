@@ -304,9 +304,9 @@ impl IcubSim {
         }
         if let Some(p) = self.perturbation {
             if !p.fired {
-                let palm = self.body_position(self.palm_body);
-                let obj = self.body_position(self.objects[p.object].body);
-                if (palm - obj).norm() < p.trigger_distance {
+                // horizontal: from the palm to the object's axis, whatever the palm's height
+                let offset = self.body_position(self.palm_body) - self.body_position(self.objects[p.object].body);
+                if offset.x.hypot(offset.y) < p.trigger_distance {
                     let name = self.objects[p.object].name.clone();
                     let _ = self.perturb(&name, p.displacement);
                     if let Some(pp) = self.perturbation.as_mut() {

@@ -78,6 +78,7 @@ pub fn segment(s: &Segment, stamp: Time) -> TaskSegment {
         index: s.index,
         kind: match s.kind {
             SegmentKind::Via => TaskSegment::KIND_VIA_POINT,
+            SegmentKind::Approach => TaskSegment::KIND_APPROACH,
             SegmentKind::Grasp | SegmentKind::Lift => TaskSegment::KIND_TARGET,
         },
         visual_target_label: s.visual_target.clone(),

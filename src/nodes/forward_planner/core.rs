@@ -14,6 +14,9 @@
 //!   so a via segment ends on distance: when the palm is within `switch_distance` of the via
 //!   point and abreast of it on the way on to the target, or when it leaves the via point
 //!   again after its closest approach (line 211).
+//! - Approach: when the straight way from the last via point to the grasp pose would cut back
+//!   through the obstacle just passed, a segment toward the target's approach point comes
+//!   first (gaze on the target, hand open), ended the same way as a via segment.
 //! - Re-plan: whenever an object estimate moved by more than `replan_distance` since the
 //!   last plan. Once the palm is within `hold_distance` of the target (the grasp is under
 //!   way) no new tag is made.
@@ -29,7 +32,9 @@
 
 use nalgebra::{Point3, Vector3};
 
-use super::geometry::{tag_objects, CollisionKind, ObjectCylinder, PassSide, TaggingError, TaggingParams};
+use super::geometry::{
+    approach_point, tag_objects, via_point, CollisionKind, ObjectCylinder, PassSide, TaggingError, TaggingParams,
+};
 use super::prediction::ReachPredictor;
 use crate::data::starter_models::{HAND_GRASP, HAND_OPEN};
 use crate::types::RetinalError;
@@ -56,6 +61,10 @@ impl SeenObject {
 pub enum SegmentKind {
     /// Pass an obstacle: gaze on it, palm to its via point, hand to the preshape.
     Via,
+    /// After a via point, when the straight way on would cut back through the obstacle: gaze
+    /// on the target, palm to the approach point in line with the grasp pose, hand open
+    /// ([`super::geometry::approach_point`]).
+    Approach,
     /// Reach the target: gaze on it, palm to the grasp pose, hand to the grasp.
     Grasp,
     /// Hold: the palm lifts by `lift_height` with the hand closed.
@@ -199,9 +208,23 @@ struct Memory {
     side: Option<PassSide>,
     /// Where the obstacle was when it was tagged (or last moved).
     position: Point3<f64>,
+    radius: f64,
+    height: f64,
     clearance: f64,
     order: usize,
     passed: bool,
+    /// When it was passed (counts passes), to find the obstacle passed last.
+    passed_as: u32,
+}
+
+impl Memory {
+    fn seen(&mut self, o: &SeenObject) {
+        (self.position, self.radius, self.height) = (o.centre, o.radius, o.height);
+    }
+
+    fn cylinder(&self) -> ObjectCylinder {
+        ObjectCylinder { centre: self.position, radius: self.radius, height: self.height }
+    }
 }
 
 /// The planner between cycles.
@@ -214,6 +237,9 @@ pub struct PlannerCore<R: Reachability> {
     current: Option<Segment>,
     closest_to_via: f64,
     stalled_cycles: u32,
+    passes: u32,
+    /// The palm has been at the approach point of this grasp.
+    approached: bool,
     segment_counter: u32,
     predicted_path: Vec<Point3<f64>>,
     tracked: Vec<SeenObject>,
@@ -231,6 +257,8 @@ impl<R: Reachability> PlannerCore<R> {
             current: None,
             closest_to_via: f64::INFINITY,
             stalled_cycles: 0,
+            passes: 0,
+            approached: false,
             segment_counter: 0,
             predicted_path: Vec::new(),
             tracked: Vec::new(),
@@ -331,25 +359,26 @@ impl<R: Reachability> PlannerCore<R> {
         for tag in tags {
             let o = &objects[tag.object];
             match self.memory.iter_mut().find(|m| m.label == o.label) {
-                Some(m) if m.kind != CollisionKind::None => {
-                    m.position = o.centre;
-                }
+                Some(m) if m.kind != CollisionKind::None => m.seen(o),
                 Some(m) if may_tag || tag.kind == CollisionKind::None => {
                     m.kind = tag.kind;
                     m.side = tag.side;
-                    m.position = o.centre;
+                    m.seen(o);
                     m.clearance = tag.clearance;
                     m.order = tag.closest_path_index;
                 }
-                Some(m) => m.position = o.centre,
+                Some(m) => m.seen(o),
                 None => self.memory.push(Memory {
                     label: o.label.clone(),
                     kind: tag.kind,
                     side: tag.side,
                     position: o.centre,
+                    radius: o.radius,
+                    height: o.height,
                     clearance: tag.clearance,
                     order: tag.closest_path_index,
                     passed: false,
+                    passed_as: 0,
                 }),
             }
         }
@@ -357,11 +386,7 @@ impl<R: Reachability> PlannerCore<R> {
     }
 
     fn via_point(&self, m: &Memory) -> Option<Point3<f64>> {
-        let d = self.settings.tagging.safety_distance;
-        m.side.map(|side| match side {
-            PassSide::Anterior => m.position - Vector3::x() * d,
-            PassSide::Ventral => m.position + Vector3::x() * d,
-        })
+        m.side.map(|side| via_point(&m.cylinder(), side, &self.settings.tagging))
     }
 
     fn plan(&self, grasp_pose: Point3<f64>, objects: &[SeenObject]) -> Plan {
@@ -390,34 +415,64 @@ impl<R: Reachability> PlannerCore<R> {
         Plan { tags, predicted_path: self.predicted_path.clone(), grasp_pose, objects }
     }
 
+    /// The approach point on the way on from the via point of `m` to the grasp pose, if the
+    /// straight way would cut back through `m`'s obstacle (seen or held estimate).
+    fn approach_after(&self, m: &Memory, grasp: &Point3<f64>) -> Option<Point3<f64>> {
+        approach_point(&self.via_point(m)?, grasp, &m.cylinder(), self.settings.tagging.margin)
+    }
+
+    /// Whether the palm is done with the current via or approach segment: near its goal and
+    /// abreast of it on the way on to `onward`, or leaving it again after its closest
+    /// approach, or no longer getting closer near it.
+    fn waypoint_done(&mut self, palm: Point3<f64>, goal: Point3<f64>, onward: Point3<f64>) -> bool {
+        let d = (palm - goal).norm();
+        if d < self.closest_to_via - STALL_PROGRESS {
+            self.closest_to_via = d;
+            self.stalled_cycles = 0;
+        } else {
+            self.stalled_cycles += 1;
+        }
+        // a stable DS closes in on its attractor ever more slowly, and the servos leave
+        // a few millimetres: near the goal and no longer getting closer is there
+        let stalled = self.closest_to_via < STALL_RADIUS && self.stalled_cycles >= STALL_CYCLES;
+        let leaving = self.closest_to_via < 2.0 * self.settings.switch_distance && d > self.closest_to_via + 0.005;
+        // abreast of the goal along the way on (horizontal), so that the next segment does
+        // not cut the corner back past the obstacle
+        let way_on = Vector3::new(onward.x - goal.x, onward.y - goal.y, 0.0);
+        let ahead = way_on.try_normalize(1e-9).map_or(0.0, |u| (palm - goal).dot(&u));
+        let arrived = d < self.settings.switch_distance && ahead >= -ABREAST_TOLERANCE;
+        arrived || leaving || stalled
+    }
+
     /// The segment the reach is in: the first tagged obstacle not yet passed, else the
-    /// target, else (hand closed at the grasp) the lift.
+    /// approach point after it (if the way on needs one), else the target, else (hand closed
+    /// at the grasp) the lift.
     fn next_segment(&mut self, inputs: &PlannerInputs<'_>, target: &SeenObject, grasp: Point3<f64>) -> Segment {
-        if let (Some(cur), Some(palm)) = (&self.current, inputs.palm) {
-            if cur.kind == SegmentKind::Via {
-                let d = (palm - cur.palm_goal).norm();
-                if d < self.closest_to_via - STALL_PROGRESS {
-                    self.closest_to_via = d;
-                    self.stalled_cycles = 0;
-                } else {
-                    self.stalled_cycles += 1;
-                }
-                // a stable DS closes in on its attractor ever more slowly, and the servos leave
-                // a few millimetres: near the via point and no longer getting closer is there
-                let stalled = self.closest_to_via < STALL_RADIUS && self.stalled_cycles >= STALL_CYCLES;
-                let leaving =
-                    self.closest_to_via < 2.0 * self.settings.switch_distance && d > self.closest_to_via + 0.005;
-                // abreast of the via point along the way on to the target (horizontal), so that
-                // the next segment does not cut the corner back past the obstacle
-                let onward = Vector3::new(grasp.x - cur.palm_goal.x, grasp.y - cur.palm_goal.y, 0.0);
-                let ahead = onward.try_normalize(1e-9).map_or(0.0, |u| (palm - cur.palm_goal).dot(&u));
-                let arrived = d < self.settings.switch_distance && ahead >= -ABREAST_TOLERANCE;
-                if arrived || leaving || stalled {
-                    let label = cur.visual_target.clone();
-                    if let Some(m) = self.memory.iter_mut().find(|m| m.label == label) {
-                        m.passed = true;
+        if let (Some(cur), Some(palm)) = (self.current.clone(), inputs.palm) {
+            match cur.kind {
+                SegmentKind::Via => {
+                    let onward = self
+                        .memory
+                        .iter()
+                        .find(|m| m.label == cur.visual_target)
+                        .and_then(|m| self.approach_after(m, &grasp))
+                        .unwrap_or(grasp);
+                    if self.waypoint_done(palm, cur.palm_goal, onward) {
+                        self.passes += 1;
+                        let pass = self.passes;
+                        if let Some(m) = self.memory.iter_mut().find(|m| m.label == cur.visual_target) {
+                            m.passed = true;
+                            m.passed_as = pass;
+                        }
+                        self.approached = false;
                     }
                 }
+                SegmentKind::Approach => {
+                    if self.waypoint_done(palm, cur.palm_goal, grasp) {
+                        self.approached = true;
+                    }
+                }
+                SegmentKind::Grasp | SegmentKind::Lift => {}
             }
         }
         let lifting = self.current.as_ref().is_some_and(|c| c.kind == SegmentKind::Lift);
@@ -445,23 +500,32 @@ impl<R: Reachability> PlannerCore<R> {
             .filter(|m| m.kind != CollisionKind::None && !m.passed)
             .min_by_key(|m| m.order)
             .and_then(|m| Some((m, self.via_point(m)?)));
-        match via {
-            Some((m, via)) => Segment {
+        if let Some((m, via)) = via {
+            return Segment {
                 index: 0,
                 kind: SegmentKind::Via,
                 visual_target: m.label.clone(),
                 visual_target_position: m.position,
                 palm_goal: via,
                 hand_configuration: self.settings.hand_preshape,
-            },
-            None => Segment {
-                index: 0,
-                kind: SegmentKind::Grasp,
-                visual_target: target.label.clone(),
-                visual_target_position: target.centre,
-                palm_goal: grasp,
-                hand_configuration: self.settings.hand_grasp,
-            },
+            };
+        }
+        let approach = if self.approached {
+            None
+        } else {
+            self.memory
+                .iter()
+                .filter(|m| m.kind != CollisionKind::None && m.passed)
+                .max_by_key(|m| m.passed_as)
+                .and_then(|m| self.approach_after(m, &grasp))
+        };
+        Segment {
+            index: 0,
+            kind: if approach.is_some() { SegmentKind::Approach } else { SegmentKind::Grasp },
+            visual_target: target.label.clone(),
+            visual_target_position: target.centre,
+            palm_goal: approach.unwrap_or(grasp),
+            hand_configuration: if approach.is_some() { self.settings.hand_preshape } else { self.settings.hand_grasp },
         }
     }
 }
@@ -515,6 +579,9 @@ mod tests {
         PlannerCore::new(settings(), super::super::prediction::tests::starter_predictor(), AlwaysReachable)
     }
 
+    /// The via points' height: 4 cm above the test objects' top (0.05 m).
+    const VIA_Z: f64 = 0.09;
+
     fn object(label: &str, x: f64, y: f64) -> SeenObject {
         SeenObject { label: label.into(), centre: Point3::new(x, y, 0.0), radius: 0.0125, height: 0.1 }
     }
@@ -531,11 +598,11 @@ mod tests {
         assert_eq!((tag.kind, tag.side), (CollisionKind::Certain, Some(PassSide::Anterior)));
         let seg = out.segment.expect("segment");
         assert_eq!((seg.kind, seg.visual_target.as_str(), seg.index), (SegmentKind::Via, "obstacle", 1));
-        assert!((seg.palm_goal - Point3::new(-0.321, 0.0, 0.0)).norm() < 1e-9);
+        assert!((seg.palm_goal - Point3::new(-0.321, 0.0, VIA_Z)).norm() < 1e-9);
         // nothing moved: no new plan, no new segment
         assert_eq!(p.step(&inputs).unwrap(), PlannerOutputs::default());
         // the palm arrives at the via point: on to the target
-        inputs.palm = Some(Point3::new(-0.31, 0.0, 0.0));
+        inputs.palm = Some(Point3::new(-0.31, 0.0, VIA_Z));
         let seg = p.step(&inputs).unwrap().segment.expect("target segment");
         assert_eq!((seg.kind, seg.visual_target.as_str(), seg.index), (SegmentKind::Grasp, "target", 2));
         assert!(p.memory[0].kind == CollisionKind::Certain, "a passed obstacle keeps its tag");
@@ -548,6 +615,39 @@ mod tests {
     }
 
     #[test]
+    fn when_the_way_on_would_cut_back_through_the_obstacle_the_palm_goes_round_by_the_approach_point() {
+        // the grasp pose beside and behind the target (as for the robot hand), the target beside
+        // the obstacle: the straight way from the via point to the grasp pose cuts through it
+        let offset = Vector3::new(0.035, 0.04, 0.0);
+        let mut p = PlannerCore::new(
+            PlannerSettings { grasp_offset: offset, ..settings() },
+            super::super::prediction::tests::starter_predictor(),
+            AlwaysReachable,
+        );
+        let objects = [object("target", -0.27, -0.08), object("obstacle", -0.25, 0.0)];
+        let mut inputs =
+            PlannerInputs { objects: &objects, palm: Some(Point3::new(-0.25, 0.125, 0.0)), ..Default::default() };
+        assert_eq!(p.step(&inputs).unwrap().segment.expect("via").kind, SegmentKind::Via);
+        inputs.palm = Some(Point3::new(-0.315, -0.002, VIA_Z));
+        let seg = p.step(&inputs).unwrap().segment.expect("approach");
+        assert_eq!((seg.kind, seg.visual_target.as_str(), seg.index), (SegmentKind::Approach, "target", 2));
+        assert!((seg.palm_goal - Point3::new(-0.321, -0.04, VIA_Z)).norm() < 1e-9, "{:?}", seg.palm_goal);
+        assert_eq!(seg.hand_configuration, p.settings.hand_preshape, "the hand stays open");
+        // at the approach point (above the obstacle, level with the via point): on to the grasp
+        inputs.palm = Some(Point3::new(-0.316, -0.04, VIA_Z));
+        let seg = p.step(&inputs).unwrap().segment.expect("grasp");
+        assert_eq!((seg.kind, seg.index), (SegmentKind::Grasp, 3));
+        assert!((seg.palm_goal - Point3::new(-0.235, -0.04, 0.0)).norm() < 1e-9);
+        // a target clear of the obstacle needs no approach: straight on from the via point
+        let mut p = planner();
+        let objects = [object("target", -0.33, -0.10), object("obstacle", -0.25, 0.0)];
+        inputs = PlannerInputs { objects: &objects, palm: Some(Point3::new(-0.25, 0.125, 0.0)), ..Default::default() };
+        assert_eq!(p.step(&inputs).unwrap().segment.expect("via").kind, SegmentKind::Via);
+        inputs.palm = Some(Point3::new(-0.315, -0.002, VIA_Z));
+        assert_eq!(p.step(&inputs).unwrap().segment.expect("grasp").kind, SegmentKind::Grasp);
+    }
+
+    #[test]
     fn a_tagged_obstacle_that_moves_takes_its_via_point_along_and_the_target_is_never_tagged() {
         let mut p = planner();
         let palm = Some(Point3::new(-0.25, 0.125, 0.0));
@@ -556,7 +656,7 @@ mod tests {
         let moved = [object("target", -0.25, -0.10), object("obstacle", -0.25, 0.03)];
         let out = p.step(&PlannerInputs { objects: &moved, palm, ..Default::default() }).unwrap();
         assert!(out.plan.unwrap().tags.iter().all(|t| t.label != "target"));
-        assert!((out.segment.unwrap().palm_goal - Point3::new(-0.321, 0.03, 0.0)).norm() < 1e-9);
+        assert!((out.segment.unwrap().palm_goal - Point3::new(-0.321, 0.03, VIA_Z)).norm() < 1e-9);
     }
 
     #[test]

@@ -29,7 +29,18 @@
 //!   the path (Δ > τ), or within the tie band |Δ| ≤ τ, where most subjects went anterior. A likely collision
 //!   is always passed anteriorly.
 //! * **Via point**: v = c − d·x̂ when anterior, v = c + d·x̂ when ventral, d being the safety distance from
-//!   the palm centre to the obstacle centre.
+//!   the palm centre to the obstacle centre (seed 002 line 400), at the height c.z + h/2 + u, u above the
+//!   obstacle's top. The paper leaves the height open; the robot's forearm runs back from the wrist at
+//!   about the palm's height, 5–12 cm behind the palm and 2–6 cm to its right, so at d = 0.071 m in front
+//!   of an obstacle it lies level with it and at the palm's height it touched its side in every random
+//!   scene (MuJoCo, session 4). Above the top by u = 4 cm it passes over it.
+//! * **Approach point** (after a via point): the straight way on from the via point v to the grasp pose g
+//!   may cut back through the grown cylinder it was passed around (g lies beside the target, and a target
+//!   near the obstacle puts g level with it in x). Then the palm first goes to a = (v.x, g.y, v.z): level
+//!   with the via point, so still d from the obstacle along x and above it, and in line with the grasp
+//!   pose, which it then reaches along x. Not in the paper, whose human hands pass an obstacle and close in
+//!   on the target in one movement; the robot hand's grasp has one approach direction (the pre-grasp pose
+//!   of grasp planning), and without it the palm met the obstacle in every random scene with one.
 //!
 //! Bounding boxes cull the segment and triangle tests before the exact parry queries; nothing is allocated
 //! except the returned vector.
@@ -89,11 +100,13 @@ pub struct TaggingParams {
     pub safety_distance: f64,
     /// |c.x − x_path| at or below this counts as a tie and is passed anteriorly, ≥ 0 (default 0.005 m).
     pub tie_band: f64,
+    /// Height of the via point above the obstacle's top (unscaled cylinder), ≥ 0 (default 0.04 m).
+    pub pass_height: f64,
 }
 
 impl Default for TaggingParams {
     fn default() -> Self {
-        Self { margin: 0.05, safety_distance: 0.071, tie_band: 0.005 }
+        Self { margin: 0.05, safety_distance: 0.071, tie_band: 0.005, pass_height: 0.04 }
     }
 }
 
@@ -132,6 +145,8 @@ pub enum TaggingError {
     InvalidSafetyDistance(f64),
     #[error("tie band must be finite and non-negative, got {0}")]
     InvalidTieBand(f64),
+    #[error("pass height must be finite and non-negative, got {0}")]
+    InvalidPassHeight(f64),
     #[error("target index {target} is out of range for {len} object(s)")]
     TargetOutOfRange { target: usize, len: usize },
 }
@@ -162,13 +177,30 @@ pub fn tag_objects(
         } else {
             (CollisionKind::None, None)
         };
-        let via_point = side.map(|side| {
-            let sign = if side == PassSide::Anterior { -1.0 } else { 1.0 };
-            object.centre + Vector3::x() * (sign * params.safety_distance)
-        });
+        let via_point = side.map(|side| via_point(object, side, params));
         tags.push(ObstacleTag { object: index, kind, side, via_point, closest_path_index, clearance });
     }
     Ok(tags)
+}
+
+/// The via point by which the palm passes `obstacle` on `side` (see the module doc).
+pub fn via_point(obstacle: &ObjectCylinder, side: PassSide, params: &TaggingParams) -> Point3<f64> {
+    let sign = if side == PassSide::Anterior { -1.0 } else { 1.0 };
+    let c = obstacle.centre;
+    Point3::new(c.x + sign * params.safety_distance, c.y, c.z + 0.5 * obstacle.height + params.pass_height)
+}
+
+/// The pre-grasp approach point on the way from the via point `via`, by which the palm passed
+/// `obstacle`, to the grasp pose `grasp`, if the straight way between them enters the obstacle's
+/// cylinder grown by `margin` (see the module doc); `None` when the straight way is clear.
+pub fn approach_point(
+    via: &Point3<f64>,
+    grasp: &Point3<f64>,
+    obstacle: &ObjectCylinder,
+    margin: f64,
+) -> Option<Point3<f64>> {
+    let grown = Grown::new(obstacle, margin);
+    grown.meets_path(&[*via, *grasp]).then(|| Point3::new(via.x, grasp.y, via.z))
 }
 
 /// The tagged (certain or likely) obstacle met first along the path: lowest `closest_path_index`, then
@@ -192,6 +224,9 @@ fn validate(
     }
     if !finite_non_negative(params.tie_band) {
         return Err(TaggingError::InvalidTieBand(params.tie_band));
+    }
+    if !finite_non_negative(params.pass_height) {
+        return Err(TaggingError::InvalidPassHeight(params.pass_height));
     }
     if path.len() < 2 {
         return Err(TaggingError::PathTooShort { len: path.len() });
@@ -324,6 +359,11 @@ mod tests {
         tags[0]
     }
 
+    /// `p` at the via points' height: 4 cm above the test object's top.
+    fn over_top(p: Point3<f64>) -> Point3<f64> {
+        Point3::new(p.x, p.y, 0.105 + 0.04)
+    }
+
     fn assert_point_eq(a: Point3<f64>, b: Point3<f64>) {
         assert!((a - b).norm() < EPS, "{a:?} != {b:?}");
     }
@@ -334,7 +374,7 @@ mod tests {
         let tag = tag_one(object);
         assert_eq!(tag.kind, CollisionKind::Certain);
         assert_eq!(tag.side, Some(PassSide::Anterior));
-        assert_point_eq(tag.via_point.expect("via point"), object.centre - Vector3::x() * 0.071);
+        assert_point_eq(tag.via_point.expect("via point"), over_top(object.centre - Vector3::x() * 0.071));
         assert!(tag.clearance.abs() < EPS);
         assert_eq!(tag.closest_path_index, 25); // y = 0.125 − 25 · 0.005 = 0
     }
@@ -345,8 +385,24 @@ mod tests {
         let tag = tag_one(object);
         assert_eq!(tag.kind, CollisionKind::Certain);
         assert_eq!(tag.side, Some(PassSide::Ventral));
-        assert_point_eq(tag.via_point.expect("via point"), object.centre + Vector3::x() * 0.071);
+        assert_point_eq(tag.via_point.expect("via point"), over_top(object.centre + Vector3::x() * 0.071));
         assert!((tag.clearance - 0.04).abs() < 1e-9);
+    }
+
+    #[test]
+    fn the_way_on_from_a_via_point_goes_round_the_obstacle_only_when_it_would_cut_through_it() {
+        let obstacle = object_at(-0.25, 0.10);
+        let via = via_point(&obstacle, PassSide::Anterior, &TaggingParams::default());
+        assert_point_eq(via, Point3::new(-0.321, 0.10, 0.105 + 0.04));
+        // a grasp pose level with the obstacle in x, low: the straight way cuts through its grown cylinder
+        let grasp = Point3::new(-0.235, 0.03, obstacle.centre.z);
+        let a = approach_point(&via, &grasp, &obstacle, 0.05).expect("an approach point");
+        assert_point_eq(a, Point3::new(via.x, grasp.y, via.z));
+        let clear = |p: Point3<f64>, q: Point3<f64>| !Grown::new(&obstacle, 0.05).meets_path(&[p, q]);
+        assert!(clear(via, a) && clear(a, grasp), "both legs of the way round are clear");
+        // a grasp pose beyond the via point, away from the obstacle: straight on
+        let far = Point3::new(-0.36, -0.05, obstacle.centre.z);
+        assert_eq!(approach_point(&via, &far, &obstacle, 0.05), None);
     }
 
     #[test]
@@ -355,7 +411,7 @@ mod tests {
         let tag = tag_one(object);
         assert_eq!(tag.kind, CollisionKind::Likely);
         assert_eq!(tag.side, Some(PassSide::Anterior));
-        assert_point_eq(tag.via_point.expect("via point"), object.centre - Vector3::x() * 0.071);
+        assert_point_eq(tag.via_point.expect("via point"), over_top(object.centre - Vector3::x() * 0.071));
     }
 
     #[test]

@@ -13,6 +13,11 @@ pub fn specs() -> Vec<ParamSpec> {
         ParamSpec::f64("margin", 0.05, "cylinder expansion in radius and height (the hand around the palm point) [m]"),
         ParamSpec::f64("safety_distance", 0.071, "via point: palm centre to obstacle centre along x [m]")
             .with_check(positive),
+        ParamSpec::f64(
+            "pass_height",
+            0.04,
+            "via point height above the obstacle's top (the forearm passes over it) [m]",
+        ),
         ParamSpec::f64("tie_band", 0.005, "|obstacle x − path x| counted as on the line (passed anterior) [m]"),
         ParamSpec::string("target_label", "target", "the object to grasp (never tagged)"),
         ParamSpec::f64_array(
@@ -66,6 +71,7 @@ pub fn settings(shell: &NodeShell) -> anyhow::Result<PlannerSettings> {
             margin,
             safety_distance: shell.param_f64("safety_distance"),
             tie_band: shell.param_f64("tie_band"),
+            pass_height: shell.param_f64("pass_height"),
         },
         target_label: shell.param_string("target_label"),
         grasp_offset: Vector3::from(array::<3>(shell, "grasp_offset")?),
