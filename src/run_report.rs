@@ -50,6 +50,14 @@ pub struct RunReport {
     pub target_upright: bool,
     /// Smallest horizontal distance palm centre – obstacle centre (as the paper's d_safety).
     pub min_palm_obstacle_m: Option<f64>,
+    /// Smallest distance between the right arm's collision shapes (upper arm to fingertips) and
+    /// the obstacle's, from the simulator (ground truth at 30 Hz; negative: interpenetration).
+    pub min_arm_obstacle_m: Option<f64>,
+    /// How long before the arm the gaze left the obstacle (s): from the end of the via segment
+    /// (the gaze turns to the next target) to the palm's closest approach to the via point,
+    /// where the arm turns away from the obstacle (people: the gaze leaves ~200 ms, median,
+    /// before the arm; seed 002 §2). Negative: the arm left first.
+    pub gaze_exit_lead_s: Option<f64>,
     pub obstacle_contact: bool,
     pub obstacle_contact_steps: u32,
     pub tags: Vec<TagReport>,
@@ -219,6 +227,23 @@ pub fn analyse(messages: &[BagMessage]) -> (RunReport, RunSeries) {
             })
             .reduce(f64::min)
     });
+    let min_arm_obstacle =
+        truth.iter().map(|(_, g)| g.arm_obstacle_distance).filter(|d| d.is_finite()).reduce(f64::min);
+    let gaze_exit_lead = obstacle_index.and_then(|k| {
+        let label = truth.first().map(|(_, g)| g.object_names[k].clone())?;
+        let via = segments.iter().position(|s| s.kind == "via" && s.visual_target == label)?;
+        let (start, gaze_leaves) = (segments[via].start_s, segments.get(via + 1)?.start_s);
+        let end = segments.get(via + 2).map_or(f64::INFINITY, |s| s.start_s);
+        // the via point as last published in that segment (it follows the obstacle)
+        let goal = s.palm_goals.iter().rev().find(|(t, kind, _)| *kind == "via" && *t < gaze_leaves)?.2;
+        let arm_leaves = s
+            .palm
+            .iter()
+            .filter(|(t, _)| (start..end).contains(t))
+            .min_by(|a, b| (a.1 - goal).norm().total_cmp(&(b.1 - goal).norm()))?
+            .0;
+        Some(arm_leaves - gaze_leaves)
+    });
     let time_to_grasp = truth.iter().find(|(_, g)| g.target_grasped).map(|(t, _)| *t);
     // The hold: from the grasp to the end, the target rose with the palm.
     let (mut target_rise, mut palm_rise, mut upright) = (0.0, 0.0, false);
@@ -260,6 +285,8 @@ pub fn analyse(messages: &[BagMessage]) -> (RunReport, RunSeries) {
         palm_rise_m: palm_rise,
         target_upright: upright,
         min_palm_obstacle_m: min_palm_obstacle,
+        min_arm_obstacle_m: min_arm_obstacle,
+        gaze_exit_lead_s: gaze_exit_lead,
         obstacle_contact: contact,
         obstacle_contact_steps: last.map_or(0, |g| g.obstacle_contact_steps),
         tags: tags.map(|o| o.obstacles.iter().map(tag_report).collect()).unwrap_or_default(),

@@ -312,6 +312,7 @@ fn every_type_crosses_both_ways_field_by_field() {
                 target_upright: true,
                 obstacle_touched: true,
                 obstacle_contact_steps: 12,
+                arm_obstacle_distance: 0.0375,
                 perturbations: 1,
             },
             &mut spec,

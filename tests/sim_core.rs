@@ -111,8 +111,8 @@ fn perturbations_by_request_and_by_trigger() {
     assert!(matches!(s.perturb("teapot", Vector3::zeros()), Err(SimError::UnknownObject { .. })));
     assert_eq!(s.ground_truth().perturbations, 1);
 
-    // The scene's trigger: drive the palm towards the target (IK) and it jumps once,
-    // at a palm distance within the scene's [0.09, 0.15] m.
+    // The scene's trigger: drive the palm towards the target (IK) and it jumps once, at a
+    // horizontal palm–axis distance within the scene's [0.09, 0.15] m (the palm stays 8 cm up).
     let (mut s, scene) = sim("default.yaml");
     let start = s.object_pose("target").expect("target").translation.vector;
     let icub = Icub::load_default().expect("kinematics");
@@ -132,7 +132,7 @@ fn perturbations_by_request_and_by_trigger() {
         s.step();
         if (s.object_pose("target").expect("target").translation.vector - start).norm() > 0.03 {
             moved = true;
-            palm_at_jump = (before - start).norm();
+            palm_at_jump = (before.x - start.x).hypot(before.y - start.y);
             break;
         }
     }
@@ -140,4 +140,23 @@ fn perturbations_by_request_and_by_trigger() {
     assert!(moved, "no jump; palm ended at {}", s.palm_pose().translation.vector);
     assert_eq!(gt.perturbations, 1);
     assert!((0.085..=0.155).contains(&palm_at_jump), "jumped at palm distance {palm_at_jump}");
+}
+
+#[test]
+fn the_arm_obstacle_distance_is_the_gap_between_collision_shapes_and_negative_inside() {
+    let (mut s, _) = sim("default.yaml");
+    let palm = s.palm_pose().translation.vector;
+    let obstacle = s.object_pose("obstacle").expect("obstacle").translation.vector;
+    let apart = s.arm_obstacle_distance().expect("the scene has an obstacle");
+    // the palm starts 12 cm from the obstacle's axis (radius 2 cm): the hand's shapes are
+    // nearer than the palm centre, but not touching
+    let palm_gap = (palm.x - obstacle.x).hypot(palm.y - obstacle.y) - 0.02;
+    assert!(apart > 0.0 && apart < palm_gap, "arm–obstacle {apart:.3} m, palm centre gap {palm_gap:.3} m");
+    assert_eq!(s.ground_truth().arm_obstacle_distance, Some(apart));
+    // the obstacle moved onto the palm (its flute spans the palm's height): interpenetration
+    s.perturb("obstacle", Vector3::new(palm.x - obstacle.x, palm.y - obstacle.y, 0.0)).expect("perturb");
+    let inside = s.arm_obstacle_distance().expect("obstacle");
+    assert!(inside < 0.0, "obstacle on the palm: {inside:.3} m");
+    let (mut s, _) = sim("no_obstacle.yaml");
+    assert_eq!(s.arm_obstacle_distance(), None);
 }

@@ -144,15 +144,17 @@ fn summary(scene: &str, end: &str, r: &RunReport, messages: u64, killed: &[&str]
     let tags: Vec<String> = r.tags.iter().map(|t| format!("{} {} {}", t.label, t.tag, t.side.unwrap_or("-"))).collect();
     format!(
         "scene {scene}: {end}; success {} ({})\n\
-         time to grasp {}, min palm–obstacle {}, obstacle contact {} ({} steps)\n\
+         time to grasp {}, min palm–obstacle {}, min arm–obstacle {}, obstacle contact {} ({} steps), gaze left the obstacle {} before the arm\n\
          tags [{}], re-plans {}, segments {}, palm speed max {:.2} m/s, min near a via point {}\n\
          bag: {messages} messages{}",
         r.success,
         r.reason,
         r.time_to_grasp_s.map_or("-".into(), |t| format!("{t:.2} s")),
         r.min_palm_obstacle_m.map_or("-".into(), |d| format!("{d:.3} m")),
+        r.min_arm_obstacle_m.map_or("-".into(), |d| format!("{d:.3} m")),
         r.obstacle_contact,
         r.obstacle_contact_steps,
+        r.gaze_exit_lead_s.map_or("-".into(), |t| format!("{t:.3} s")),
         tags.join(", "),
         r.replans,
         r.segments.len(),

@@ -121,6 +121,7 @@ pub struct SimGroundTruth {
     pub target_upright: bool,
     pub obstacle_touched: bool,
     pub obstacle_contact_steps: u32,
+    pub arm_obstacle_distance: f64,
     pub perturbations: u32,
 }
 

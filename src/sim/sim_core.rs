@@ -94,8 +94,14 @@ pub struct GroundTruth {
     pub target_upright: bool,
     pub obstacle_touched: bool,
     pub obstacle_contact_steps: u32,
+    /// Least distance between the right arm's collision geoms and the obstacles' [m]
+    /// (negative: interpenetration; at most [`ARM_DISTANCE_MAX`]); `None` without obstacles.
+    pub arm_obstacle_distance: Option<f64>,
     pub perturbations: u32,
 }
+
+/// Distances beyond this are reported as this [m] (MuJoCo's `distmax`).
+pub const ARM_DISTANCE_MAX: f64 = 0.5;
 
 #[derive(Debug, Clone)]
 struct ActuatedJoint {
@@ -134,6 +140,9 @@ pub struct IcubSim {
     body_names: Vec<String>,
     robot_body: Vec<bool>,
     obstacle_body: Vec<bool>,
+    /// Collision geoms of the right arm (bodies `r_*`: upper arm to fingertips) and of the obstacles.
+    arm_geoms: Vec<usize>,
+    obstacle_geoms: Vec<usize>,
     palm_body: usize,
     cameras: [usize; 2],
     cams: [CameraBackend; 2],
@@ -181,8 +190,15 @@ impl IcubSim {
         let scene_body: Vec<bool> =
             body_names.iter().map(|n| n == "world" || n == "table" || scene.object(n).is_some()).collect();
         let robot_body = scene_body.iter().map(|s| !s).collect();
-        let obstacle_body =
+        let obstacle_body: Vec<bool> =
             (0..nbody).map(|b| objects.iter().any(|o| o.body == b && o.role == Role::Obstacle)).collect();
+        let colliding = |g: usize| model.geom_contype()[g] != 0 || model.geom_conaffinity()[g] != 0;
+        let geom_body = |g: usize| model.geom_bodyid()[g] as usize;
+        let ngeom = model.geom_bodyid().len();
+        let arm_geoms: Vec<usize> = (0..ngeom)
+            .filter(|&g| colliding(g) && !scene_body[geom_body(g)] && body_names[geom_body(g)].starts_with("r_"))
+            .collect();
+        let obstacle_geoms: Vec<usize> = (0..ngeom).filter(|&g| colliding(g) && obstacle_body[geom_body(g)]).collect();
         let palm_body =
             id(MjtObjBase::mjOBJ_BODY, names::RIGHT_PALM).ok_or_else(|| SimError::Model("no palm body".into()))?;
         let cameras = [
@@ -239,6 +255,8 @@ impl IcubSim {
             objects,
             body_names,
             robot_body,
+            arm_geoms,
+            obstacle_geoms,
             obstacle_body,
             palm_body,
             cameras,
@@ -465,7 +483,22 @@ impl IcubSim {
     }
 
     /// Everything the simulator knows, for tests and reports.
-    pub fn ground_truth(&self) -> GroundTruth {
+    /// The least distance now between the right arm's collision geoms and the obstacles'
+    /// (MuJoCo's `mj_geomDistance`, capped at [`ARM_DISTANCE_MAX`]); `None` without obstacles.
+    pub fn arm_obstacle_distance(&mut self) -> Option<f64> {
+        let mut least: Option<f64> = None;
+        for &a in &self.arm_geoms {
+            for &o in &self.obstacle_geoms {
+                if let Ok(d) = self.data.try_geom_distance(a, o, ARM_DISTANCE_MAX, None) {
+                    least = Some(least.map_or(d, |l| l.min(d)));
+                }
+            }
+        }
+        least
+    }
+
+    pub fn ground_truth(&mut self) -> GroundTruth {
+        let arm_obstacle_distance = self.arm_obstacle_distance();
         let contacts = self.contacts();
         let target = self.objects.iter().find(|o| o.role == Role::Target);
         let on_target = self.parts_on_target();
@@ -487,6 +520,7 @@ impl IcubSim {
             target_upright: upright,
             obstacle_touched: self.obstacle_contact_steps > 0,
             obstacle_contact_steps: self.obstacle_contact_steps,
+            arm_obstacle_distance,
             perturbations: self.perturbations,
         }
     }

@@ -74,6 +74,7 @@ pub fn ground_truth(g: GroundTruth, t_ns: i64) -> SimGroundTruth {
         target_upright: g.target_upright,
         obstacle_touched: g.obstacle_touched,
         obstacle_contact_steps: g.obstacle_contact_steps,
+        arm_obstacle_distance: g.arm_obstacle_distance.unwrap_or(f64::NAN),
         perturbations: g.perturbations,
     }
 }
