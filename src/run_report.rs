@@ -48,6 +48,8 @@ pub struct RunReport {
     pub target_rise_m: f64,
     pub palm_rise_m: f64,
     pub target_upright: bool,
+    /// The simulator's truth at the end: the target grasped and off the table.
+    pub target_held: bool,
     /// Smallest horizontal distance palm centre – obstacle centre (as the paper's d_safety).
     pub min_palm_obstacle_m: Option<f64>,
     /// Smallest distance between the right arm's collision shapes (upper arm to fingertips) and
@@ -120,6 +122,26 @@ fn p3(p: &Point3<f64>) -> [f64; 3] {
 
 fn norm(v: &[f64]) -> f64 {
     v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}
+
+/// How long before the arm the gaze left obstacle `label` (see [`RunReport::gaze_exit_lead_s`]):
+/// the start of the segment after its via segment, to the palm's closest approach to the via
+/// point (as last published in that segment) within the via segment and the next one.
+fn gaze_exit_lead(
+    segments: &[SegmentReport],
+    palm: &[(f64, Point3<f64>)],
+    palm_goals: &[(f64, &str, Point3<f64>)],
+    label: &str,
+) -> Option<f64> {
+    let via = segments.iter().position(|s| s.kind == "via" && s.visual_target == label)?;
+    let (start, gaze_leaves) = (segments[via].start_s, segments.get(via + 1)?.start_s);
+    let end = segments.get(via + 2).map_or(f64::INFINITY, |s| s.start_s);
+    let goal = palm_goals.iter().rev().find(|(t, kind, _)| *kind == "via" && *t < gaze_leaves)?.2;
+    let (arm_leaves, _) = palm
+        .iter()
+        .filter(|(t, _)| (start..end).contains(t))
+        .min_by(|a, b| (a.1 - goal).norm().total_cmp(&(b.1 - goal).norm()))?;
+    Some(arm_leaves - gaze_leaves)
 }
 
 /// Reads a run from its bag's messages (any order; sorted by log time here).
@@ -230,19 +252,8 @@ pub fn analyse(messages: &[BagMessage]) -> (RunReport, RunSeries) {
     let min_arm_obstacle =
         truth.iter().map(|(_, g)| g.arm_obstacle_distance).filter(|d| d.is_finite()).reduce(f64::min);
     let gaze_exit_lead = obstacle_index.and_then(|k| {
-        let label = truth.first().map(|(_, g)| g.object_names[k].clone())?;
-        let via = segments.iter().position(|s| s.kind == "via" && s.visual_target == label)?;
-        let (start, gaze_leaves) = (segments[via].start_s, segments.get(via + 1)?.start_s);
-        let end = segments.get(via + 2).map_or(f64::INFINITY, |s| s.start_s);
-        // the via point as last published in that segment (it follows the obstacle)
-        let goal = s.palm_goals.iter().rev().find(|(t, kind, _)| *kind == "via" && *t < gaze_leaves)?.2;
-        let arm_leaves = s
-            .palm
-            .iter()
-            .filter(|(t, _)| (start..end).contains(t))
-            .min_by(|a, b| (a.1 - goal).norm().total_cmp(&(b.1 - goal).norm()))?
-            .0;
-        Some(arm_leaves - gaze_leaves)
+        let label = &truth.first()?.1.object_names[k];
+        gaze_exit_lead(&segments, &s.palm, &s.palm_goals, label)
     });
     let time_to_grasp = truth.iter().find(|(_, g)| g.target_grasped).map(|(t, _)| *t);
     // The hold: from the grasp to the end, the target rose with the palm.
@@ -255,8 +266,9 @@ pub fn analyse(messages: &[BagMessage]) -> (RunReport, RunSeries) {
             upright = b.target_upright;
         }
     }
-    let lifted = target_rise >= LIFT_RISE && (target_rise - palm_rise).abs() <= LIFT_TOLERANCE && upright;
     let last = truth.last().map(|(_, g)| g);
+    let held = last.is_some_and(|g| g.target_held);
+    let lifted = target_rise >= LIFT_RISE && (target_rise - palm_rise).abs() <= LIFT_TOLERANCE && upright && held;
     let contact = last.is_some_and(|g| g.obstacle_touched);
     let speed_near_via = s
         .speed
@@ -270,7 +282,9 @@ pub fn analyse(messages: &[BagMessage]) -> (RunReport, RunSeries) {
     } else if time_to_grasp.is_none() {
         "the target was never grasped".to_string()
     } else if !lifted {
-        format!("no hold: target rose {target_rise:.3} m with the palm {palm_rise:.3} m (upright {upright})")
+        format!(
+            "no hold: target rose {target_rise:.3} m with the palm {palm_rise:.3} m (upright {upright}, held {held})"
+        )
     } else if contact {
         "grasped and lifted, but the obstacle was touched".to_string()
     } else {
@@ -284,6 +298,7 @@ pub fn analyse(messages: &[BagMessage]) -> (RunReport, RunSeries) {
         target_rise_m: target_rise,
         palm_rise_m: palm_rise,
         target_upright: upright,
+        target_held: held,
         min_palm_obstacle_m: min_palm_obstacle,
         min_arm_obstacle_m: min_arm_obstacle,
         gaze_exit_lead_s: gaze_exit_lead,
@@ -316,5 +331,36 @@ fn tag_report(o: &ObstacleTag) -> TagReport {
         position: p3(&Point3::from(o.obstacle_position)),
         via_point: via.coords.iter().all(|v| v.is_finite()).then(|| p3(&via)),
         predicted_clearance: o.clearance,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector3;
+
+    fn segment(kind: &'static str, visual_target: &str, start_s: f64) -> SegmentReport {
+        SegmentReport { index: 0, kind, visual_target: visual_target.into(), start_s, palm_goal: [0.0; 3] }
+    }
+
+    #[test]
+    fn the_gaze_exit_lead_runs_from_the_segment_switch_to_the_palm_closest_to_the_via_point() {
+        let segments =
+            [segment("via", "obstacle", 0.0), segment("grasp", "target", 1.0), segment("lift", "target", 3.0)];
+        let via = Point3::new(-0.3, 0.1, 0.0);
+        let goals = [(0.0, "via", Point3::new(-0.3, 0.2, 0.0)), (0.5, "via", via), (1.0, "grasp", Point3::origin())];
+        // the palm closes in on the via point until 1.2 s, then turns away; at 3.5 s (after the
+        // next segment) it passes nearer, which does not count
+        let palm: Vec<(f64, Point3<f64>)> = (0..40)
+            .map(|i| {
+                let t = 0.1 * i as f64;
+                let off = if t > 3.4 { 0.0 } else { (t - 1.2).abs() * 0.05 + 0.001 };
+                (t, via + Vector3::new(off, 0.0, 0.0))
+            })
+            .collect();
+        let lead = gaze_exit_lead(&segments, &palm, &goals, "obstacle").expect("a lead");
+        assert!((lead - 0.2).abs() < 1e-9, "{lead}");
+        assert_eq!(gaze_exit_lead(&segments, &palm, &goals, "vase"), None, "no via segment for it");
+        assert_eq!(gaze_exit_lead(&segments[..1], &palm, &goals, "obstacle"), None, "never left");
     }
 }

@@ -310,6 +310,7 @@ fn every_type_crosses_both_ways_field_by_field() {
                 contacts: vec!["r_thumb_distal|target".into()],
                 target_grasped: false,
                 target_upright: true,
+                target_held: false,
                 obstacle_touched: true,
                 obstacle_contact_steps: 12,
                 arm_obstacle_distance: 0.0375,

@@ -40,7 +40,12 @@ fn holds_posture_without_a_controller() {
     let target = s.object_pose("target").expect("target").translation.vector;
     let spec = scene.object("target").expect("target");
     assert!((target.x - spec.xy[0]).abs() < 0.005 && (target.y - spec.xy[1]).abs() < 0.005, "target moved: {target}");
-    assert!(s.ground_truth().target_upright);
+    let truth = s.ground_truth();
+    assert!(truth.target_upright && !truth.target_grasped && !truth.target_held, "resting on the table");
+    // lifted off the table by no hand is not held either
+    s.perturb("target", Vector3::new(0.0, 0.0, 0.03)).expect("perturb");
+    s.step();
+    assert!(!s.ground_truth().target_held, "off the table but in no hand");
 }
 
 #[test]

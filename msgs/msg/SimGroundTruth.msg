@@ -10,6 +10,8 @@ string[] contacts
 # Grasp truth: thumb and at least one opposing finger on the target, target upright.
 bool target_grasped
 bool target_upright
+# Grasped and off the table: not touching it, its base at least 5 mm above the table top.
+bool target_held
 # Any contact of hand or arm with an obstacle since the start (and the count of steps with one).
 bool obstacle_touched
 uint32 obstacle_contact_steps

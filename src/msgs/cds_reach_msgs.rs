@@ -119,6 +119,7 @@ pub struct SimGroundTruth {
     pub contacts: Vec<String>,
     pub target_grasped: bool,
     pub target_upright: bool,
+    pub target_held: bool,
     pub obstacle_touched: bool,
     pub obstacle_contact_steps: u32,
     pub arm_obstacle_distance: f64,

@@ -91,6 +91,9 @@ pub struct GroundTruth {
     pub palm_pose: Isometry3<f64>,
     pub contacts: Vec<BodyContact>,
     pub target_grasped: bool,
+    /// Grasped and off the table: held in the hand, not touching the table, its base at
+    /// least [`HELD_CLEARANCE`] above the table top (the hold after the lift).
+    pub target_held: bool,
     pub target_upright: bool,
     pub obstacle_touched: bool,
     pub obstacle_contact_steps: u32,
@@ -99,6 +102,9 @@ pub struct GroundTruth {
     pub arm_obstacle_distance: Option<f64>,
     pub perturbations: u32,
 }
+
+/// A grasped target whose base is this far above the table top is held off it [m].
+pub const HELD_CLEARANCE: f64 = 0.005;
 
 /// Distances beyond this are reported as this [m] (MuJoCo's `distmax`).
 pub const ARM_DISTANCE_MAX: f64 = 0.5;
@@ -144,6 +150,9 @@ pub struct IcubSim {
     arm_geoms: Vec<usize>,
     obstacle_geoms: Vec<usize>,
     palm_body: usize,
+    /// The table's top surface (z, root frame) and body.
+    table_top: f64,
+    table_body: Option<usize>,
     cameras: [usize; 2],
     cams: [CameraBackend; 2],
     intrinsics: PinholeCamera,
@@ -199,6 +208,7 @@ impl IcubSim {
             .filter(|&g| colliding(g) && !scene_body[geom_body(g)] && body_names[geom_body(g)].starts_with("r_"))
             .collect();
         let obstacle_geoms: Vec<usize> = (0..ngeom).filter(|&g| colliding(g) && obstacle_body[geom_body(g)]).collect();
+        let table_body = body_names.iter().position(|n| n == "table");
         let palm_body =
             id(MjtObjBase::mjOBJ_BODY, names::RIGHT_PALM).ok_or_else(|| SimError::Model("no palm body".into()))?;
         let cameras = [
@@ -259,6 +269,8 @@ impl IcubSim {
             obstacle_geoms,
             obstacle_body,
             palm_body,
+            table_top: scene.table.top_z(),
+            table_body,
             cameras,
             cams,
             intrinsics,
@@ -508,6 +520,14 @@ impl IcubSim {
                 grasp::upright((r * Vector3::z()).z)
             })
             .unwrap_or(false);
+        let grasped = grasp::grasped(&on_target, upright);
+        let off_table = target.is_some_and(|t| {
+            let on_table = contacts.iter().any(|&(a, b)| {
+                let pair = |x: usize, y: usize| x == t.body && Some(y) == self.table_body;
+                pair(a, b) || pair(b, a)
+            });
+            !on_table && self.body_position(t.body).z > self.table_top + HELD_CLEARANCE
+        });
         GroundTruth {
             object_names: self.objects.iter().map(|o| o.name.clone()).collect(),
             object_poses: self.objects.iter().map(|o| self.body_pose(o.body)).collect(),
@@ -516,7 +536,8 @@ impl IcubSim {
                 .iter()
                 .map(|&(a, b)| BodyContact { a: self.body_names[a].clone(), b: self.body_names[b].clone() })
                 .collect(),
-            target_grasped: grasp::grasped(&on_target, upright),
+            target_grasped: grasped,
+            target_held: grasped && off_table,
             target_upright: upright,
             obstacle_touched: self.obstacle_contact_steps > 0,
             obstacle_contact_steps: self.obstacle_contact_steps,

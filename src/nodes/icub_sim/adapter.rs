@@ -72,6 +72,7 @@ pub fn ground_truth(g: GroundTruth, t_ns: i64) -> SimGroundTruth {
         contacts: g.contacts.into_iter().map(|c| format!("{}|{}", c.a, c.b)).collect(),
         target_grasped: g.target_grasped,
         target_upright: g.target_upright,
+        target_held: g.target_held,
         obstacle_touched: g.obstacle_touched,
         obstacle_contact_steps: g.obstacle_contact_steps,
         arm_obstacle_distance: g.arm_obstacle_distance.unwrap_or(f64::NAN),
