@@ -166,6 +166,21 @@ fn the_target_jumps_mid_reach_and_the_plan_and_the_hand_follow() {
     assert!(after_max > at_jump + 0.05, "|ξh| {at_jump:.3} at the jump, at most {after_max:.3} after");
 }
 
+/// The default scene: a green flute on the way, the red one jumps 5 cm mid-reach. The palm
+/// passes the obstacle above its rim, goes round it by the approach point and grasps, lifts and
+/// holds the jumped glass without any part of the arm touching the obstacle.
+#[test]
+fn the_default_scene_passes_the_obstacle_untouched_and_holds_the_jumped_glass() {
+    let (report, series, _) = run("default.yaml", 97, 13.0);
+    assert!(!series.perturbations.is_empty(), "the target jumped");
+    let kinds: Vec<&str> = report.segments.iter().map(|s| s.kind).collect();
+    assert_eq!(kinds, ["via", "approach", "grasp", "lift"], "{:?}", report.segments);
+    assert!(!report.obstacle_contact, "the arm touched the obstacle in {} steps", report.obstacle_contact_steps);
+    let gap = report.min_arm_obstacle_m.expect("the simulator measured the arm–obstacle distance");
+    assert!(gap > 0.0, "least arm–obstacle distance {gap:.3} m");
+    assert!(report.success, "{}", report.reason);
+}
+
 #[test]
 fn a_tagged_obstacle_that_jumps_takes_its_via_point_along() {
     let (report, series, _) = run("perturb_tagged_obstacle.yaml", 94, 10.0);
