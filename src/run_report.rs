@@ -52,7 +52,7 @@ pub struct RunReport {
     pub target_held: bool,
     /// Smallest horizontal distance palm centre – obstacle centre (as the paper's d_safety).
     pub min_palm_obstacle_m: Option<f64>,
-    /// Smallest distance between the right arm's collision shapes (upper arm to fingertips) and
+    /// Smallest distance between the right arm's collision shapes (shoulder to fingertips) and
     /// the obstacle's, from the simulator (ground truth at 30 Hz; negative: interpenetration).
     pub min_arm_obstacle_m: Option<f64>,
     /// How long before the arm the gaze left the obstacle (s): from the end of the via segment

@@ -15,7 +15,7 @@ bool target_held
 # Any contact of hand or arm with an obstacle since the start (and the count of steps with one).
 bool obstacle_touched
 uint32 obstacle_contact_steps
-# Least distance now between the right arm's collision shapes (upper arm to fingertips) and
+# Least distance now between the right arm's collision shapes (shoulder to fingertips) and
 # any obstacle's [m], negative when they interpenetrate; NaN without an obstacle; at most 0.5.
 float64 arm_obstacle_distance
 # Perturbations that have happened so far.

@@ -106,6 +106,9 @@ pub struct GroundTruth {
 /// A grasped target whose base is this far above the table top is held off it [m].
 pub const HELD_CLEARANCE: f64 = 0.005;
 
+/// The first body of the right arm: it and its descendants count for the arm–obstacle distance.
+const ARM_ROOT_BODY: &str = "r_shoulder_1";
+
 /// Distances beyond this are reported as this [m] (MuJoCo's `distmax`).
 pub const ARM_DISTANCE_MAX: f64 = 0.5;
 
@@ -146,7 +149,7 @@ pub struct IcubSim {
     body_names: Vec<String>,
     robot_body: Vec<bool>,
     obstacle_body: Vec<bool>,
-    /// Collision geoms of the right arm (bodies `r_*`: upper arm to fingertips) and of the obstacles.
+    /// Collision geoms of the right arm (shoulder to fingertips) and of the obstacles.
     arm_geoms: Vec<usize>,
     obstacle_geoms: Vec<usize>,
     palm_body: usize,
@@ -204,9 +207,19 @@ impl IcubSim {
         let colliding = |g: usize| model.geom_contype()[g] != 0 || model.geom_conaffinity()[g] != 0;
         let geom_body = |g: usize| model.geom_bodyid()[g] as usize;
         let ngeom = model.geom_bodyid().len();
-        let arm_geoms: Vec<usize> = (0..ngeom)
-            .filter(|&g| colliding(g) && !scene_body[geom_body(g)] && body_names[geom_body(g)].starts_with("r_"))
-            .collect();
+        // the right arm: the bodies from the shoulder out (the eyes are `r_*` too)
+        let shoulder = body_names.iter().position(|n| n == ARM_ROOT_BODY);
+        let parent = |b: usize| model.body_parentid()[b] as usize;
+        let in_arm = |mut b: usize| loop {
+            if Some(b) == shoulder {
+                break true;
+            }
+            if b == 0 {
+                break false;
+            }
+            b = parent(b);
+        };
+        let arm_geoms: Vec<usize> = (0..ngeom).filter(|&g| colliding(g) && in_arm(geom_body(g))).collect();
         let obstacle_geoms: Vec<usize> = (0..ngeom).filter(|&g| colliding(g) && obstacle_body[geom_body(g)]).collect();
         let table_body = body_names.iter().position(|n| n == "table");
         let palm_body =

@@ -235,7 +235,7 @@ pub struct PlannerCore<R: Reachability> {
     memory: Vec<Memory>,
     planned_positions: Vec<(String, Point3<f64>)>,
     current: Option<Segment>,
-    closest_to_via: f64,
+    closest_to_goal: f64,
     stalled_cycles: u32,
     passes: u32,
     /// The palm has been at the approach point of this grasp.
@@ -255,7 +255,7 @@ impl<R: Reachability> PlannerCore<R> {
             memory: Vec::new(),
             planned_positions: Vec::new(),
             current: None,
-            closest_to_via: f64::INFINITY,
+            closest_to_goal: f64::INFINITY,
             stalled_cycles: 0,
             passes: 0,
             approached: false,
@@ -328,7 +328,7 @@ impl<R: Reachability> PlannerCore<R> {
         if changed {
             if self.current.as_ref().is_none_or(|c| c.kind != seg.kind || c.visual_target != seg.visual_target) {
                 self.segment_counter += 1;
-                self.closest_to_via = f64::INFINITY;
+                self.closest_to_goal = f64::INFINITY;
                 self.stalled_cycles = 0;
             }
             seg.index = self.segment_counter;
@@ -426,16 +426,16 @@ impl<R: Reachability> PlannerCore<R> {
     /// approach, or no longer getting closer near it.
     fn waypoint_done(&mut self, palm: Point3<f64>, goal: Point3<f64>, onward: Point3<f64>) -> bool {
         let d = (palm - goal).norm();
-        if d < self.closest_to_via - STALL_PROGRESS {
-            self.closest_to_via = d;
+        if d < self.closest_to_goal - STALL_PROGRESS {
+            self.closest_to_goal = d;
             self.stalled_cycles = 0;
         } else {
             self.stalled_cycles += 1;
         }
         // a stable DS closes in on its attractor ever more slowly, and the servos leave
         // a few millimetres: near the goal and no longer getting closer is there
-        let stalled = self.closest_to_via < STALL_RADIUS && self.stalled_cycles >= STALL_CYCLES;
-        let leaving = self.closest_to_via < 2.0 * self.settings.switch_distance && d > self.closest_to_via + 0.005;
+        let stalled = self.closest_to_goal < STALL_RADIUS && self.stalled_cycles >= STALL_CYCLES;
+        let leaving = self.closest_to_goal < 2.0 * self.settings.switch_distance && d > self.closest_to_goal + 0.005;
         // abreast of the goal along the way on (horizontal), so that the next segment does
         // not cut the corner back past the obstacle
         let way_on = Vector3::new(onward.x - goal.x, onward.y - goal.y, 0.0);
