@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The paper's system on COUNT seeded random scenes (target uniform in the 15 cm cube of
-# config/scenes/random.yaml, obstacle as the scene places it), one `cds_reach demo` each;
+# config/scenes/random.yaml, drawn again within the scene's `clearance` of the obstacle;
+# obstacle as the scene places it), one `cds_reach demo` each;
 # prints one line per run and the success and contact statistics.
 #   bash launch_scripts/random_study.sh [COUNT=20] [SCENE=config/scenes/random.yaml] [OUT=out/random_study]
 set -euo pipefail
