@@ -80,6 +80,8 @@ pub struct RunSeries {
     pub objects: Vec<(String, Point3<f64>)>,
     pub predicted_paths: Vec<Vec<Point3<f64>>>,
     pub via_points: Vec<Point3<f64>>,
+    /// The approach points after a via point, as published (a new one when it moved by 5 mm).
+    pub approach_points: Vec<Point3<f64>>,
     pub eye: Vec<(f64, f64)>,
     pub arm: Vec<(f64, f64)>,
     pub hand: Vec<(f64, f64)>,
@@ -189,10 +191,15 @@ pub fn analyse(messages: &[BagMessage]) -> (RunReport, RunSeries) {
                             palm_goal: [seg.hand_goal.x, seg.hand_goal.y, seg.hand_goal.z],
                         });
                     }
-                    if seg.kind == TaskSegment::KIND_VIA_POINT {
+                    let points = match seg.kind {
+                        TaskSegment::KIND_VIA_POINT => Some(&mut s.via_points),
+                        TaskSegment::KIND_APPROACH => Some(&mut s.approach_points),
+                        _ => None,
+                    };
+                    if let Some(points) = points {
                         let v = Point3::from(seg.hand_goal);
-                        if s.via_points.last().is_none_or(|l| (l - v).norm() > 0.005) {
-                            s.via_points.push(v);
+                        if points.last().is_none_or(|l| (l - v).norm() > 0.005) {
+                            points.push(v);
                         }
                     }
                 }

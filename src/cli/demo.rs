@@ -182,13 +182,15 @@ fn plots(scene: &Scene, r: &RunReport, s: &RunSeries, dir: &std::path::Path) -> 
         }
     }
     let via: Vec<[f64; 3]> = s.via_points.iter().map(arr).collect();
-    let title = format!("{}: palm path, predicted paths, obstacle cylinders, via points", scene.name);
+    let approach: Vec<[f64; 3]> = s.approach_points.iter().map(arr).collect();
+    let title = format!("{}: palm path, predicted paths, obstacle cylinders, via and approach points", scene.name);
     let view = TopView {
         title: &title,
         palm_path: &palm,
         predicted_paths: &predicted,
         obstacles: &obstacles,
         via_points: &via,
+        approach_points: &approach,
         target,
     };
     plot_top_view(&view, &dir.join("top_view.png")).context("top view")?;

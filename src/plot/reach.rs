@@ -98,6 +98,8 @@ pub struct TopView<'a> {
     pub obstacles: &'a [ObstacleDisc],
     /// Via points of the plan (crosses labelled "via").
     pub via_points: &'a [[f64; 3]],
+    /// Approach points after a via point (crosses labelled "approach").
+    pub approach_points: &'a [[f64; 3]],
     /// Target, if any.
     pub target: Option<TargetDisc>,
 }
@@ -172,6 +174,7 @@ const OBSTACLE_EDGE: RGBColor = RGBColor(95, 95, 95);
 const TAGGED: RGBColor = RGBColor(215, 48, 39);
 const TAGGED_EDGE: RGBColor = RGBColor(170, 30, 25);
 const VIA: RGBColor = RGBColor(130, 40, 160);
+const APPROACH: RGBColor = RGBColor(20, 130, 150);
 const TARGET: RGBColor = RGBColor(30, 150, 60);
 const EVENT: RGBColor = RGBColor(70, 70, 70);
 const GRID: RGBColor = RGBColor(242, 242, 242);
@@ -327,6 +330,7 @@ struct TopScene {
     predicted: Vec<Vec<Vec<Pt>>>,
     obstacles: Vec<Disc>,
     via: Vec<Pt>,
+    approach: Vec<Pt>,
     /// (centre, radius if positive)
     target: Option<(Pt, Option<f64>)>,
     bounds: Bounds,
@@ -350,13 +354,14 @@ impl TopScene {
             })
             .collect();
         let via: Vec<Pt> = view.via_points.iter().filter_map(to_view).collect();
+        let approach: Vec<Pt> = view.approach_points.iter().filter_map(to_view).collect();
         let target = view.target.as_ref().and_then(|t| {
             let c = to_view(&t.centre)?;
             Some((c, (t.radius.is_finite() && t.radius > 0.0).then_some(t.radius)))
         });
 
         let mut bounds = Bounds::new();
-        for p in palm.iter().chain(predicted.iter().flatten()).flatten().chain(&via) {
+        for p in palm.iter().chain(predicted.iter().flatten()).flatten().chain(&via).chain(&approach) {
             bounds.add(*p);
         }
         for o in &obstacles {
@@ -371,6 +376,7 @@ impl TopScene {
                 && view.predicted_paths.iter().all(|p| p.is_empty())
                 && view.obstacles.is_empty()
                 && view.via_points.is_empty()
+                && view.approach_points.is_empty()
                 && view.target.is_none();
             return Err(if nothing {
                 PlotError::Empty { path: out.into(), what: format!("{what} are all") }
@@ -384,7 +390,7 @@ impl TopScene {
                 what: "top view: the extent of the scene has".into(),
             });
         }
-        Ok(TopScene { palm, predicted, obstacles, via, target, bounds })
+        Ok(TopScene { palm, predicted, obstacles, via, approach, target, bounds })
     }
 
     /// Points used to choose the legend corner.
@@ -395,6 +401,7 @@ impl TopScene {
             pts.push(o.centre);
         }
         pts.extend(&self.via);
+        pts.extend(&self.approach);
         if let Some((c, r)) = self.target {
             pts.extend(circle(c, r.unwrap_or(0.0)).into_iter().step_by(8));
         }
@@ -512,14 +519,19 @@ impl TopScene {
 
         let text = fonts.on;
         let small = fonts.style(13);
-        for (j, p) in self.via.iter().enumerate() {
-            let anno = chart.draw_series(std::iter::once(Cross::new(*p, 7, VIA.stroke_width(3)))).map_err(e)?;
-            if j == 0 {
-                anno.label("via point").legend(|(x, y)| Cross::new((x + 8, y), 6, VIA.stroke_width(3)));
-            }
-            if text {
-                let t = EmptyElement::at(*p) + Text::new("via", (9, -18), small.clone().color(&VIA));
-                chart.plotting_area().draw(&t).map_err(e)?;
+        for (points, colour, name, short) in
+            [(&self.via, VIA, "via point", "via"), (&self.approach, APPROACH, "approach point", "approach")]
+        {
+            for (j, p) in points.iter().enumerate() {
+                let anno = chart.draw_series(std::iter::once(Cross::new(*p, 7, colour.stroke_width(3)))).map_err(e)?;
+                if j == 0 {
+                    anno.label(name).legend(move |(x, y)| Cross::new((x + 8, y), 6, colour.stroke_width(3)));
+                }
+                // one label per kind, at the last (the goal as it ended); the others moved with the estimates
+                if text && j + 1 == points.len() {
+                    let t = EmptyElement::at(*p) + Text::new(short, (9, -18), small.clone().color(&colour));
+                    chart.plotting_area().draw(&t).map_err(e)?;
+                }
             }
         }
 
@@ -918,6 +930,7 @@ mod tests {
             predicted_paths: &predicted,
             obstacles: &obstacles,
             via_points: &via,
+            approach_points: &[[-0.27, 0.05, 0.05]],
             target: Some(target),
         };
         let p = out_dir().join("top_view.png");
@@ -952,6 +965,7 @@ mod tests {
             predicted_paths: &[],
             obstacles: &obstacles,
             via_points: &[],
+            approach_points: &[],
             target: None,
         };
         // A family no font is registered under: any attempt to draw text would fail.
@@ -979,6 +993,7 @@ mod tests {
             predicted_paths: &predicted,
             obstacles: &obstacles,
             via_points: &via,
+            approach_points: &[],
             target: Some(target),
         };
         let buf = render_top(&view, Fonts { family: "reach-plot-missing-font", on: false });
@@ -1097,8 +1112,15 @@ mod tests {
         assert!(matches!(err, PlotError::Empty { .. }), "{err}");
         assert!(err.to_string().contains("mismatch.png"), "{err}");
 
-        let empty =
-            TopView { title: "", palm_path: &[], predicted_paths: &[], obstacles: &[], via_points: &[], target: None };
+        let empty = TopView {
+            title: "",
+            palm_path: &[],
+            predicted_paths: &[],
+            obstacles: &[],
+            via_points: &[],
+            approach_points: &[],
+            target: None,
+        };
         let err = plot_top_view(&empty, &p).unwrap_err();
         assert!(matches!(err, PlotError::Empty { .. }), "{err}");
         let nan_palm = [[f64::NAN, 0.0, 0.0], [0.0, f64::INFINITY, 0.0]];
