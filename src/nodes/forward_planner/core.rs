@@ -206,10 +206,8 @@ struct Memory {
     label: String,
     kind: CollisionKind,
     side: Option<PassSide>,
-    /// Where the obstacle was when it was tagged (or last moved).
-    position: Point3<f64>,
-    radius: f64,
-    height: f64,
+    /// The obstacle's cylinder where it was when tagged (or last moved).
+    cylinder: ObjectCylinder,
     clearance: f64,
     order: usize,
     passed: bool,
@@ -219,11 +217,7 @@ struct Memory {
 
 impl Memory {
     fn seen(&mut self, o: &SeenObject) {
-        (self.position, self.radius, self.height) = (o.centre, o.radius, o.height);
-    }
-
-    fn cylinder(&self) -> ObjectCylinder {
-        ObjectCylinder { centre: self.position, radius: self.radius, height: self.height }
+        self.cylinder = o.cylinder();
     }
 }
 
@@ -372,9 +366,7 @@ impl<R: Reachability> PlannerCore<R> {
                     label: o.label.clone(),
                     kind: tag.kind,
                     side: tag.side,
-                    position: o.centre,
-                    radius: o.radius,
-                    height: o.height,
+                    cylinder: o.cylinder(),
                     clearance: tag.clearance,
                     order: tag.closest_path_index,
                     passed: false,
@@ -386,7 +378,7 @@ impl<R: Reachability> PlannerCore<R> {
     }
 
     fn via_point(&self, m: &Memory) -> Option<Point3<f64>> {
-        m.side.map(|side| via_point(&m.cylinder(), side, &self.settings.tagging))
+        m.side.map(|side| via_point(&m.cylinder, side, &self.settings.tagging))
     }
 
     fn plan(&self, grasp_pose: Point3<f64>, objects: &[SeenObject]) -> Plan {
@@ -397,7 +389,7 @@ impl<R: Reachability> PlannerCore<R> {
                 label: m.label.clone(),
                 kind: m.kind,
                 side: m.side,
-                position: m.position,
+                position: m.cylinder.centre,
                 via_point: self.via_point(m),
                 clearance: m.clearance,
                 passed: m.passed,
@@ -418,7 +410,7 @@ impl<R: Reachability> PlannerCore<R> {
     /// The approach point on the way on from the via point of `m` to the grasp pose, if the
     /// straight way would cut back through `m`'s obstacle (seen or held estimate).
     fn approach_after(&self, m: &Memory, grasp: &Point3<f64>) -> Option<Point3<f64>> {
-        approach_point(&self.via_point(m)?, grasp, &m.cylinder(), self.settings.tagging.margin)
+        approach_point(&self.via_point(m)?, grasp, &m.cylinder, self.settings.tagging.margin)
     }
 
     /// Whether the palm is done with the current via or approach segment: near its goal and
@@ -505,7 +497,7 @@ impl<R: Reachability> PlannerCore<R> {
                 index: 0,
                 kind: SegmentKind::Via,
                 visual_target: m.label.clone(),
-                visual_target_position: m.position,
+                visual_target_position: m.cylinder.centre,
                 palm_goal: via,
                 hand_configuration: self.settings.hand_preshape,
             };
