@@ -104,6 +104,10 @@ pub struct Reaction {
     pub arm_s: Option<f64>,
 }
 
+/// Palm speeds are differences over at least this long (s): the ground truth's 30 Hz period
+/// less its jitter.
+const SPEED_MIN_DT: f64 = 0.025;
+
 /// A goal that moved by more than this counts as a reaction (m).
 const REACTION_MOVE: f64 = 0.02;
 
@@ -235,10 +239,21 @@ pub fn analyse(messages: &[BagMessage]) -> (RunReport, RunSeries) {
         .iter()
         .map(|&at| Reaction { at_s: at, planner_s: reaction(&planner_goals, at), arm_s: reaction(&arm_goals, at) })
         .collect();
-    for w in s.palm.windows(2) {
-        let dt = w[1].0 - w[0].0;
-        if dt > 1e-6 {
-            s.speed.push((w[1].0, (w[1].1 - w[0].1).norm() / dt));
+    // times are the recorder's receive times: two samples delivered together arrive microseconds
+    // apart (measured: 1.7 µs for a 0.1 mm step, "46 m/s"), so differences span at least
+    // SPEED_MIN_DT
+    let mut from: Option<(f64, Point3<f64>)> = None;
+    let mut speed_at = Vec::new();
+    for &(t, p) in &s.palm {
+        match from {
+            Some((t0, p0)) if t - t0 >= SPEED_MIN_DT => {
+                let v = (p - p0).norm() / (t - t0);
+                s.speed.push((t, v));
+                speed_at.push((p, v));
+                from = Some((t, p));
+            }
+            Some(_) => {}
+            None => from = Some((t, p)),
         }
     }
     let obstacle_index = truth.first().and_then(|(_, g)| g.object_names.iter().position(|n| n != "target"));
@@ -277,12 +292,10 @@ pub fn analyse(messages: &[BagMessage]) -> (RunReport, RunSeries) {
     let held = last.is_some_and(|g| g.target_held);
     let lifted = target_rise >= LIFT_RISE && (target_rise - palm_rise).abs() <= LIFT_TOLERANCE && upright && held;
     let contact = last.is_some_and(|g| g.obstacle_touched);
-    let speed_near_via = s
-        .speed
+    let speed_near_via = speed_at
         .iter()
-        .zip(s.palm.iter().skip(1))
-        .filter(|(_, (_, p))| s.via_points.iter().any(|v| (v - p).norm() < NEAR_VIA))
-        .map(|((_, v), _)| *v)
+        .filter(|(p, _)| s.via_points.iter().any(|v| (v - p).norm() < NEAR_VIA))
+        .map(|(_, v)| *v)
         .reduce(f64::min);
     let reason = if truth.is_empty() {
         "no ground truth recorded".to_string()
