@@ -179,6 +179,54 @@ fn a_busy_topic_does_not_hide_a_later_one_from_the_recorder() {
     assert!(late as f64 >= 0.5 * late_sent as f64, "{late} of {late_sent} late messages");
 }
 
+/// A latched topic (reliable, transient local: `/planner/segment`, camera info) published once
+/// before the recorder starts is in the bag: the recorder adapts its reader to the publishers'
+/// offer as `ros2 bag record` does, from our nodes and from rclpy alike, and says so in the
+/// metadata.
+#[test]
+fn a_latched_sample_published_before_the_recorder_started_is_recorded() {
+    let domain = 34;
+    let dir = tempfile::tempdir().expect("tempdir");
+    let bag = dir.path().join("latched_bag");
+    // rclpy: one latched joint state (rate 0.1 Hz: the first message at once, the next after the run)
+    let talker = Peer::spawn(
+        domain,
+        &["talk", "/latchtest/rclpy", "sensor_msgs/msg/JointState", "--qos", "latched", "--rate", "0.1"]
+            .into_iter()
+            .chain(["--duration", "9", "--warmup", "0"])
+            .collect::<Vec<_>>(),
+    );
+    talker.wait_ready(Duration::from_secs(30));
+    let mut shell = NodeShell::start_on_domain(domain, "latch_source", vec![], Vec::<String>::new()).expect("node");
+    let latched = shell.publisher::<DsState>("/latchtest/ours", QosPreset::LatchedState).expect("pub");
+    let volatile = shell.publisher::<DsState>("/latchtest/volatile", QosPreset::Command).expect("pub");
+    latched.publish(ds(7)).expect("publish latched");
+    volatile.publish(ds(8)).expect("publish volatile");
+    std::thread::sleep(Duration::from_secs(2));
+    let mut recorder = start_recorder(domain, &["--regex", "^/latchtest/"], &bag, 5);
+    assert!(recorder.wait().expect("recorder exit").success(), "recorder failed");
+    drop(talker);
+
+    let ours = BagReader::open(&bag).expect("bag");
+    let topic = |name: &str| ours.metadata.topics_with_message_count.iter().find(|t| t.topic_metadata.name == name);
+    for name in ["/latchtest/ours", "/latchtest/rclpy"] {
+        let t = topic(name).unwrap_or_else(|| panic!("{name} is in the bag: {:?}", ours.metadata));
+        assert_eq!(t.message_count, 1, "{name}");
+        let qos = &t.topic_metadata.offered_qos_profiles[0];
+        assert_eq!(
+            (qos["reliability"].as_str(), qos["durability"].as_str()),
+            (Some("reliable"), Some("transient_local"))
+        );
+    }
+    // a volatile sample sent before the recorder matched is gone, as with rosbag2
+    assert!(topic("/latchtest/volatile").is_none_or(|t| t.message_count == 0));
+    let third = read_with_third_party(&bag);
+    let got: Vec<&serde_json::Value> =
+        third["rosbags"].as_array().expect("messages").iter().filter(|m| m["topic"] == "/latchtest/ours").collect();
+    assert_eq!(got.len(), 1);
+    assert_eq!(got[0]["value"], serde_json::to_value(ds(7)).expect("json"));
+}
+
 #[test]
 fn play_reaches_an_rclpy_subscriber() {
     let domain = 32;

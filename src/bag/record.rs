@@ -1,12 +1,15 @@
 //! `cds_reach bag record`: subscribes to live topics as raw CDR and writes them to a bag.
 //!
-//! Topics are chosen by exact name or regular expression and picked up as they are
-//! discovered (a node that starts later is recorded from then on). Readers are best
-//! effort and volatile, so they match every publisher; receive time is the log time,
-//! as `ros2 bag record` does. Messages go through a channel to one writer thread, so
-//! the DDS side never waits on the disk.
+//! Topics are chosen by exact name or regular expression and picked up once a publisher
+//! of theirs is discovered (a node that starts later is recorded from then on). Each
+//! reader's QoS is adapted to the publishers it finds, as `ros2 bag record` does
+//! ([`ReaderQos::adapted_to`]): a latched topic (reliable, transient local, such as
+//! `/planner/segment`) is read reliable and transient local, so its last sample reaches
+//! the bag even when it was published before the recorder matched. Receive time is the
+//! log time. Messages go through a channel to one writer thread, so the DDS side never
+//! waits on the disk.
 
-use std::collections::BTreeSet;
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 use std::time::{Duration, Instant};
 
@@ -66,8 +69,67 @@ pub fn ros_topic_of(dds_name: &str, dds_type: &str) -> Option<(String, String)> 
     Some((topic, format!("{pkg}/msg/{name}")))
 }
 
+/// The reliability and durability of a reader or of a publisher's offer.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ReaderQos {
+    pub reliable: bool,
+    pub transient_local: bool,
+}
+
+impl ReaderQos {
+    /// rosbag2's rule: reliable only when every publisher offers reliable, transient local
+    /// only when every publisher offers transient local (else best effort / volatile, which
+    /// any publisher matches). None without a publisher: nothing to adapt to yet.
+    pub fn adapted_to(offers: &[ReaderQos]) -> Option<ReaderQos> {
+        if offers.is_empty() {
+            return None;
+        }
+        Some(ReaderQos {
+            reliable: offers.iter().all(|o| o.reliable),
+            transient_local: offers.iter().all(|o| o.transient_local),
+        })
+    }
+
+    /// What a discovered publisher offers (DDS defaults for absent policies: a writer is
+    /// reliable and volatile by default).
+    fn offered_by(writer: &rustdds::discovery::DiscoveredWriterData) -> ReaderQos {
+        let data = &writer.publication_topic_data;
+        ReaderQos {
+            reliable: !matches!(data.reliability, Some(Reliability::BestEffort)),
+            transient_local: matches!(
+                data.durability,
+                Some(Durability::TransientLocal | Durability::Transient | Durability::Persistent)
+            ),
+        }
+    }
+
+    fn policies(self) -> rustdds::QosPolicies {
+        QosPolicyBuilder::new()
+            .reliability(if self.reliable {
+                Reliability::Reliable { max_blocking_time: rustdds::Duration::from_millis(100) }
+            } else {
+                Reliability::BestEffort
+            })
+            .durability(if self.transient_local { Durability::TransientLocal } else { Durability::Volatile })
+            .history(History::KeepLast { depth: READER_DEPTH })
+            .build()
+    }
+}
+
+/// The offers of the discovered publishers, by DDS topic name.
+fn offers_by_topic(context: &Context) -> BTreeMap<String, Vec<ReaderQos>> {
+    let mut offers: BTreeMap<String, Vec<ReaderQos>> = BTreeMap::new();
+    for w in context.domain_participant().discovered_writers() {
+        offers.entry(w.publication_topic_data.topic_name.clone()).or_default().push(ReaderQos::offered_by(&w));
+    }
+    offers
+}
+
+/// History depth of every recording reader.
+const READER_DEPTH: i32 = 100;
+
 enum Event {
-    NewTopic { topic: String, ros_type: String },
+    NewTopic { topic: String, ros_type: String, qos: ReaderQos },
     Message { topic: String, time_ns: u64, raw: RawCdr },
 }
 
@@ -93,11 +155,6 @@ pub fn record(
     let participant = context.domain_participant();
     let subscriber =
         participant.create_subscriber(&QosPolicyBuilder::new().build()).map_err(|e| BagError::Dds(e.to_string()))?;
-    let reader_qos = QosPolicyBuilder::new()
-        .reliability(Reliability::BestEffort)
-        .durability(Durability::Volatile)
-        .history(History::KeepLast { depth: 100 })
-        .build();
 
     let started = Instant::now();
     let mut subscribed = BTreeSet::new();
@@ -112,6 +169,7 @@ pub fn record(
         }
         if last_discovery.is_none_or(|t| t.elapsed() > DISCOVERY_PERIOD) {
             last_discovery = Some(Instant::now());
+            let offers = offers_by_topic(context);
             for t in context.discovered_topics() {
                 let Some((topic, ros_type)) = ros_topic_of(&t.name, &t.type_name) else {
                     continue;
@@ -119,6 +177,11 @@ pub fn record(
                 if !options.wants(&topic) || subscribed.contains(&topic) {
                     continue;
                 }
+                // a topic known only from its subscribers waits for a publisher to adapt to
+                let Some(qos) = ReaderQos::adapted_to(offers.get(&t.name).map_or(&[][..], Vec::as_slice)) else {
+                    continue;
+                };
+                let reader_qos = qos.policies();
                 let dds_topic = participant
                     .create_topic(t.name.clone(), t.type_name.clone(), &reader_qos, TopicKind::NoKey)
                     .map_err(|e| BagError::Dds(e.to_string()))?;
@@ -126,7 +189,7 @@ pub fn record(
                     .create_simple_datareader_no_key::<RawCdr, RawCdrAdapter>(&dds_topic, Some(reader_qos.clone()))
                     .map_err(|e| BagError::Dds(e.to_string()))?;
                 subscribed.insert(topic.clone());
-                let _ = tx.send(Event::NewTopic { topic: topic.clone(), ros_type });
+                let _ = tx.send(Event::NewTopic { topic: topic.clone(), ros_type, qos });
                 let tx = tx.clone();
                 runtime.spawn(async move {
                     let stream = reader.as_async_stream();
@@ -148,9 +211,13 @@ pub fn record(
         let drain_until = Instant::now() + DISCOVERY_PERIOD;
         while let Ok(ev) = rx.recv_deadline(drain_until) {
             match ev {
-                Event::NewTopic { topic, ros_type } => {
-                    tracing::info!("recording {topic} [{ros_type}]");
-                    writer.add_topic(&topic, &ros_type, qos_entry(false, false, 100))?;
+                Event::NewTopic { topic, ros_type, qos } => {
+                    tracing::info!("recording {topic} [{ros_type}] {qos:?}");
+                    writer.add_topic(
+                        &topic,
+                        &ros_type,
+                        qos_entry(qos.reliable, qos.transient_local, READER_DEPTH as u32),
+                    )?;
                 }
                 Event::Message { topic, time_ns, raw } => writer.write(&topic, time_ns, &raw.0)?,
             }
@@ -167,7 +234,11 @@ pub fn record(
     // Drain what already arrived.
     while let Ok(ev) = rx.try_recv() {
         match ev {
-            Event::NewTopic { topic, ros_type } => writer.add_topic(&topic, &ros_type, qos_entry(false, false, 100))?,
+            Event::NewTopic { topic, ros_type, qos } => writer.add_topic(
+                &topic,
+                &ros_type,
+                qos_entry(qos.reliable, qos.transient_local, READER_DEPTH as u32),
+            )?,
             Event::Message { topic, time_ns, raw } => {
                 if options.max_messages.is_none_or(|m| writer.message_count() < m) {
                     writer.write(&topic, time_ns, &raw.0)?
@@ -191,6 +262,18 @@ mod tests {
         );
         assert_eq!(ros_topic_of("rq/x/get_parametersRequest", "a::srv::dds_::B_"), None);
         assert_eq!(ros_topic_of("ros_discovery_info", "rmw_dds_common::msg::dds_::ParticipantEntitiesInfo_"), None);
+    }
+
+    #[test]
+    fn the_reader_adapts_to_the_publishers_offers() {
+        let latched = ReaderQos { reliable: true, transient_local: true };
+        let sensor = ReaderQos { reliable: false, transient_local: false };
+        let command = ReaderQos { reliable: true, transient_local: false };
+        assert_eq!(ReaderQos::adapted_to(&[]), None);
+        assert_eq!(ReaderQos::adapted_to(&[latched]), Some(latched));
+        assert_eq!(ReaderQos::adapted_to(&[latched, command]), Some(command));
+        assert_eq!(ReaderQos::adapted_to(&[command, sensor]), Some(sensor));
+        assert_eq!(ReaderQos::adapted_to(&[sensor]), Some(sensor));
     }
 
     #[test]
