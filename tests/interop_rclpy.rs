@@ -284,6 +284,7 @@ fn every_type_crosses_both_ways_field_by_field() {
                 hand_goal: Point::new(-0.24, 0.05, 0.06),
                 hand_configuration: vec![0.0, 0.2, 0.4, 0.1, 0.3, 0.1, 0.3, 0.0, 0.5],
                 final_segment: false,
+                hand_orientation: Quaternion { x: -0.0609, y: 0.7089, z: -0.6709, w: 0.2088 },
             },
             &mut spec,
         ),

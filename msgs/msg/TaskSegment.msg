@@ -16,3 +16,6 @@ geometry_msgs/Point visual_target
 geometry_msgs/Point hand_goal
 float64[] hand_configuration
 bool final_segment
+# The palm frame the arm turns the hand toward in this segment (root frame): the grasp's, from
+# the side the planner chose. All zeros: none given (the arm keeps its own hand_orientation).
+geometry_msgs/Quaternion hand_orientation

@@ -22,7 +22,7 @@ fn run() -> anyhow::Result<()> {
         setup::predictor(&path("gaze_model"), &path("eye_arm_model"), &path("arm_model"), Gains::default())?;
     let icub = Icub::load_default()?;
     let chain = icub.right_reach_chain()?;
-    let mut core = PlannerCore::new(params::settings(&shell)?, predictor, setup::IkReachability::new(&icub)?);
+    let mut core = PlannerCore::new(params::settings(&shell)?, predictor, setup::IkArm::new(&icub)?);
     let sizes = [("target", params::object_size(&shell, "target")?), ("", params::object_size(&shell, "obstacle")?)];
     let target_label = shell.param_string("target_label");
     let silhouette = shell.param_f64("silhouette_offset");
@@ -35,6 +35,7 @@ fn run() -> anyhow::Result<()> {
     let reach_joints: Vec<&str> = names::TORSO.iter().chain(names::RIGHT_ARM.iter()).copied().collect();
     let (mut estimates, mut palm, mut hand_at_goal) = (None::<ObjectEstimates>, None::<Point3<f64>>, false);
     let mut last_error = String::new();
+    let mut grasp_azimuth = None::<f64>;
     let period = std::time::Duration::from_secs_f64(1.0 / shell.param_f64("rate_hz"));
 
     spin_every(&mut shell, period, |shell| {
@@ -58,6 +59,17 @@ fn run() -> anyhow::Result<()> {
             Ok(out) => {
                 let now = shell.now();
                 if let Some(plan) = &out.plan {
+                    if grasp_azimuth != Some(plan.grasp.azimuth) {
+                        grasp_azimuth = Some(plan.grasp.azimuth);
+                        let fit = plan.grasp.fit.map_or("no arm fit".to_string(), |f| {
+                            format!(
+                                "arm {:.3} m from the others, hand within {:.1}°",
+                                f.clearance,
+                                f.orientation_error.to_degrees()
+                            )
+                        });
+                        tracing::info!("grasp from azimuth {:.0}° ({fit})", plan.grasp.azimuth.to_degrees());
+                    }
                     let _ = tags_pub.publish(adapter::obstacles(plan, now));
                     let _ = markers_pub.publish(markers::markers(plan, now));
                 }

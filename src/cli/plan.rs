@@ -62,7 +62,7 @@ pub fn plan_scene(args: &PlanArgs) -> anyhow::Result<serde_json::Value> {
         target_label: target.name.clone(),
         ..Default::default()
     };
-    let mut planner = PlannerCore::new(settings, predictor, setup::IkReachability::new(&icub)?);
+    let mut planner = PlannerCore::new(settings, predictor, setup::IkArm::new(&icub)?);
     let out = planner.step(&PlannerInputs { objects: &objects, palm: Some(palm), ..Default::default() })?;
     let plan = out.plan.context("no plan")?;
     let p3 = |p: &Point3<f64>| [p.x, p.y, p.z];

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::geometry_msgs::Point;
+use super::geometry_msgs::{Point, Quaternion};
 use super::std_msgs::Header;
 
 /// `cds_reach_msgs/msg/DsState`: one DS of the coupled model (seed 002, Algorithm 1).
@@ -94,6 +94,7 @@ pub struct TaskSegment {
     pub hand_goal: Point,
     pub hand_configuration: Vec<f64>,
     pub final_segment: bool,
+    pub hand_orientation: Quaternion,
 }
 
 impl TaskSegment {

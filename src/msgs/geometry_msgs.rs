@@ -56,6 +56,22 @@ impl Default for Quaternion {
     }
 }
 
+impl From<nalgebra::UnitQuaternion<f64>> for Quaternion {
+    fn from(q: nalgebra::UnitQuaternion<f64>) -> Self {
+        let q = q.into_inner();
+        Quaternion { x: q.i, y: q.j, z: q.k, w: q.w }
+    }
+}
+
+impl Quaternion {
+    /// The rotation, normalised; None for a zero or non-finite quaternion ("none given").
+    pub fn to_unit(&self) -> Option<nalgebra::UnitQuaternion<f64>> {
+        let q = nalgebra::Quaternion::new(self.w, self.x, self.y, self.z);
+        (q.coords.iter().all(|c| c.is_finite()) && q.norm() > 1e-6)
+            .then(|| nalgebra::UnitQuaternion::from_quaternion(q))
+    }
+}
+
 /// `geometry_msgs/msg/Pose`.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct Pose {
@@ -66,8 +82,7 @@ pub struct Pose {
 impl From<nalgebra::Isometry3<f64>> for Pose {
     fn from(iso: nalgebra::Isometry3<f64>) -> Self {
         let t = iso.translation.vector;
-        let q = iso.rotation.into_inner();
-        Pose { position: Point::new(t.x, t.y, t.z), orientation: Quaternion { x: q.i, y: q.j, z: q.k, w: q.w } }
+        Pose { position: Point::new(t.x, t.y, t.z), orientation: Quaternion::from(iso.rotation) }
     }
 }
 

@@ -2,7 +2,7 @@
 //! DS states, task segments, object estimates, joint commands. The only file of these nodes
 //! that knows `msgs`.
 
-use nalgebra::{Point3, SVector};
+use nalgebra::{Point3, SVector, UnitQuaternion};
 
 use super::gaze::VisualTarget;
 use super::level::DsLevel;
@@ -114,6 +114,8 @@ pub struct SegmentGoals {
     pub hand_configuration: SVector<f64, 9>,
     /// The lift after the grasp.
     pub final_segment: bool,
+    /// The hand orientation of the segment, if it gives one.
+    pub hand_orientation: Option<UnitQuaternion<f64>>,
 }
 
 pub fn segment_goals(s: &TaskSegment) -> Option<SegmentGoals> {
@@ -127,6 +129,7 @@ pub fn segment_goals(s: &TaskSegment) -> Option<SegmentGoals> {
         palm_goal,
         hand_configuration: hand,
         final_segment: s.final_segment,
+        hand_orientation: s.hand_orientation.to_unit(),
     })
 }
 

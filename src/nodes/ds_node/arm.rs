@@ -8,35 +8,28 @@
 //! position for those four joints, held with a higher weight. With a hand orientation
 //! (`hand_orientation`, the palm frame the grasp configuration was found for), the IK turns
 //! the hand toward it as far as the palm position leaves it free, ahead of the rest posture:
-//! a grasp holds only for the hand orientation it was made for.
+//! a grasp holds only for the hand orientation it was made for. A segment that gives its own
+//! hand orientation (the planner's grasp from the side it chose) takes its place.
 
-use nalgebra::{Point3, Quaternion, SVector, UnitQuaternion, Vector3};
+use nalgebra::{Point3, SVector, UnitQuaternion, Vector3};
 
 use super::level::DsLevel;
 use crate::ds::posture::PostureModel;
+use crate::robot::grasp::unit_quaternion;
 use crate::robot::icub::REACH_DOF;
 use crate::robot::{HandOrientation, IkOutcome, IkSolver};
 
-/// The palm frame (root frame, `[w, x, y, z]`) in which the MuJoCo hand held the champagne
-/// glass with `HAND_GRASP` (palm to −y, fingers forward and a little down, thumb up): the
-/// posture the reach came to in `no_obstacle` when the grasp search was made.
-pub const GRASP_HAND_ORIENTATION: [f64; 4] = [0.2088, -0.0609, 0.7089, -0.6709];
+pub use crate::robot::grasp::GRASP_HAND_ORIENTATION;
 
 /// The `hand_orientation` parameter: a quaternion `[w, x, y, z]` of the palm frame in the
 /// root frame, or empty for none (normalised; zero, non-finite or of another length is an
 /// error).
 pub fn hand_orientation(wxyz: &[f64]) -> Result<Option<HandOrientation>, String> {
-    match wxyz {
-        [] => Ok(None),
-        &[w, x, y, z] => {
-            let q = Quaternion::new(w, x, y, z);
-            if !(q.coords.iter().all(|c| c.is_finite()) && q.norm() > 1e-6) {
-                return Err(format!("hand_orientation {wxyz:?}: a finite, non-zero quaternion [w, x, y, z]"));
-            }
-            Ok(Some(HandOrientation::new(UnitQuaternion::from_quaternion(q))))
-        }
-        other => Err(format!("hand_orientation: {} values, want a quaternion [w, x, y, z] or []", other.len())),
+    if wxyz.is_empty() {
+        return Ok(None);
     }
+    let q = unit_quaternion(wxyz).map_err(|e| format!("hand_orientation: {e}"))?;
+    Ok(Some(HandOrientation::new(q)))
 }
 
 /// Reach-chain indices of the posture model's joints: torso pitch, torso yaw, shoulder
@@ -54,6 +47,8 @@ pub struct ArmInputs {
     pub desired: Option<Vector3<f64>>,
     /// Measured torso + right arm joints (reach-chain order).
     pub joints: Option<SVector<f64, REACH_DOF>>,
+    /// The segment's hand orientation (None: the node's own, if any).
+    pub hand_orientation: Option<UnitQuaternion<f64>>,
 }
 
 /// What it gives back.
@@ -73,6 +68,8 @@ pub struct ArmCore {
     posture: Option<PostureModel>,
     goal: Option<Point3<f64>>,
     last_q: Option<SVector<f64, REACH_DOF>>,
+    /// The node's own hand orientation (the solver's at construction), for segments without one.
+    own_orientation: Option<HandOrientation>,
 }
 
 impl ArmCore {
@@ -89,7 +86,8 @@ impl ArmCore {
                 solver.rest_weights[j] = POSTURE_WEIGHT;
             }
         }
-        ArmCore { level, solver, rest, posture, goal: None, last_q: None }
+        let own_orientation = solver.orientation;
+        ArmCore { level, solver, rest, posture, goal: None, last_q: None, own_orientation }
     }
 
     /// The current goal.
@@ -115,6 +113,12 @@ impl ArmCore {
             _ => {}
         }
         self.goal = Some(goal);
+        self.solver.orientation = match inputs.hand_orientation {
+            Some(hand) => {
+                Some(HandOrientation { target: hand, ..self.own_orientation.unwrap_or(HandOrientation::new(hand)) })
+            }
+            None => self.own_orientation,
+        };
         let xi = *self.level.step(dt)?;
         let palm_target = goal + xi;
         let start = self.last_q.or(inputs.joints)?;

@@ -7,7 +7,7 @@ use super::core::{Plan, SeenObject, Segment, SegmentKind};
 use super::geometry::{CollisionKind, PassSide};
 use crate::msgs::builtin_interfaces::Time;
 use crate::msgs::cds_reach_msgs::{ObjectEstimate, ObjectEstimates, ObstacleTag, ObstacleTags, TaskSegment};
-use crate::msgs::geometry_msgs::Point;
+use crate::msgs::geometry_msgs::{Point, Quaternion};
 use crate::msgs::std_msgs::Header;
 use crate::robot::names;
 use crate::types::RetinalError;
@@ -86,5 +86,6 @@ pub fn segment(s: &Segment, stamp: Time) -> TaskSegment {
         hand_goal: Point::from(s.palm_goal),
         hand_configuration: s.hand_configuration.to_vec(),
         final_segment: s.kind == SegmentKind::Lift,
+        hand_orientation: Quaternion::from(s.hand_orientation),
     }
 }

@@ -16,7 +16,16 @@
 //!   again after its closest approach (line 211).
 //! - Approach: when the straight way from the last via point to the grasp pose would cut back
 //!   through the obstacle just passed, a segment toward the target's approach point comes
-//!   first (gaze on the target, hand open), ended the same way as a via segment.
+//!   first (gaze on the target, hand open), ended the same way as a via segment. Once the
+//!   grasp segment has begun, no approach segment comes back.
+//! - A passed obstacle keeps the position it had when the palm passed it: behind the arm,
+//!   vision's estimates of it drift by centimetres (measured: the approach point moved 3 cm
+//!   in x and the estimate once sank below the table while the forearm hid the flute).
+//! - Grasp side: on every re-plan before the grasp is under way, the side from which the hand
+//!   grasps the target is chosen so that the arm's grasp posture keeps clear of the other
+//!   objects ([`super::grasp_choice`]); the grasp pose and the hand orientation of the
+//!   approach, grasp and lift segments follow it (the via segments keep the untouched grasp's
+//!   hand orientation, so the hand does not turn near the obstacle it passes).
 //! - Re-plan: whenever an object estimate moved by more than `replan_distance` since the
 //!   last plan. Once the palm is within `hold_distance` of the target (the grasp is under
 //!   way) no new tag is made.
@@ -30,13 +39,15 @@
 //!   palm is beside the glass), so there the position is kept whatever vision says: the
 //!   buffered position of the last good view (line 220).
 
-use nalgebra::{Point3, Vector3};
+use nalgebra::{Point3, UnitQuaternion, Vector3};
 
 use super::geometry::{
     approach_point, tag_objects, via_point, CollisionKind, ObjectCylinder, PassSide, TaggingError, TaggingParams,
 };
+use super::grasp_choice::{choose, ArmFit, GraspChoice, GraspChoiceParams};
 use super::prediction::ReachPredictor;
 use crate::data::starter_models::{HAND_GRASP, HAND_OPEN};
+use crate::robot::grasp::Grasp;
 use crate::types::RetinalError;
 
 /// One object as the planner sees it.
@@ -84,6 +95,8 @@ pub struct Segment {
     pub palm_goal: Point3<f64>,
     /// The hand's goal, nine joints (rad).
     pub hand_configuration: [f64; 9],
+    /// The orientation the arm turns the hand toward (root frame).
+    pub hand_orientation: UnitQuaternion<f64>,
 }
 
 /// The tag of one object (for `/planner/obstacles`).
@@ -115,6 +128,8 @@ pub struct Plan {
     pub tags: Vec<Tag>,
     pub predicted_path: Vec<Point3<f64>>,
     pub grasp_pose: Point3<f64>,
+    /// The side the target is grasped from, and how the arm fits it.
+    pub grasp: GraspChoice,
     /// The objects of this plan (tracked estimates), in input order.
     pub objects: Vec<PlannedObject>,
 }
@@ -124,8 +139,11 @@ pub struct Plan {
 pub struct PlannerSettings {
     pub tagging: TaggingParams,
     pub target_label: String,
-    /// Palm goal for the grasp, relative to the target's volume centre (m).
-    pub grasp_offset: Vector3<f64>,
+    /// The grasp from its preferred side: palm goal relative to the target's volume centre
+    /// and hand orientation.
+    pub grasp: Grasp,
+    /// From which other sides the grasp may be made.
+    pub grasp_choice: GraspChoiceParams,
     pub lift_height: f64,
     pub switch_distance: f64,
     pub replan_distance: f64,
@@ -139,12 +157,7 @@ pub struct PlannerSettings {
     pub grasp_distance: f64,
 }
 
-/// Palm goal minus the target's volume centre for the hand the arm IK brings beside a
-/// champagne glass (palm to −y, fingers to −x, thumb up): the palm beside the flute's lower
-/// half, 4 cm from its axis and 3.5 cm behind it, where [`HAND_GRASP`] closes around it (the centre of the patch
-/// of places where the MuJoCo hand held the glass through a lift; the wider wine-glass bowl
-/// does not fit this hand, and lower, round the stem, the little finger drags on the table) [m].
-pub const GRASP_OFFSET: [f64; 3] = [0.035, 0.040, -0.005];
+pub use crate::robot::grasp::GRASP_OFFSET;
 
 impl Default for PlannerSettings {
     /// The values of `config/forward_planner.yaml`.
@@ -152,7 +165,8 @@ impl Default for PlannerSettings {
         PlannerSettings {
             tagging: TaggingParams::default(),
             target_label: "target".into(),
-            grasp_offset: Vector3::from(GRASP_OFFSET),
+            grasp: Grasp::default(),
+            grasp_choice: GraspChoiceParams::default(),
             lift_height: 0.05,
             switch_distance: 0.012,
             replan_distance: 0.01,
@@ -196,9 +210,19 @@ pub enum PlanError {
     Tagging(#[from] TaggingError),
 }
 
-/// Checks whether the arm can reach a palm goal; `Err(distance)` when it cannot.
-pub trait Reachability {
+/// What the planner asks of the arm.
+pub trait ArmModel {
+    /// Whether the arm can reach a palm goal; `Err(distance)` by which it cannot.
     fn check(&self, palm_goal: &Point3<f64>) -> Result<(), f64>;
+
+    /// How the arm fits the posture that puts the palm at `palm_goal` with the hand turned
+    /// to `hand`: its least distance to the `others` (real size, not grown) and the
+    /// orientation it misses by; None when the palm goal is out of reach. Without a model of
+    /// the arm's shape: None (the grasp keeps its preferred side).
+    fn fit(&self, palm_goal: &Point3<f64>, hand: &UnitQuaternion<f64>, others: &[ObjectCylinder]) -> Option<ArmFit> {
+        let _ = (palm_goal, hand, others);
+        None
+    }
 }
 
 #[derive(Debug, Clone)]
@@ -222,13 +246,15 @@ impl Memory {
 }
 
 /// The planner between cycles.
-pub struct PlannerCore<R: Reachability> {
+pub struct PlannerCore<R: ArmModel> {
     pub settings: PlannerSettings,
     predictor: ReachPredictor,
     reach: R,
     memory: Vec<Memory>,
     planned_positions: Vec<(String, Point3<f64>)>,
     current: Option<Segment>,
+    /// The side the target is grasped from (chosen at each re-plan until the grasp is under way).
+    grasp: Option<GraspChoice>,
     closest_to_goal: f64,
     stalled_cycles: u32,
     passes: u32,
@@ -240,7 +266,7 @@ pub struct PlannerCore<R: Reachability> {
     last_raw: Vec<SeenObject>,
 }
 
-impl<R: Reachability> PlannerCore<R> {
+impl<R: ArmModel> PlannerCore<R> {
     pub fn new(settings: PlannerSettings, predictor: ReachPredictor, reach: R) -> Self {
         PlannerCore {
             settings,
@@ -249,6 +275,7 @@ impl<R: Reachability> PlannerCore<R> {
             memory: Vec::new(),
             planned_positions: Vec::new(),
             current: None,
+            grasp: None,
             closest_to_goal: f64::INFINITY,
             stalled_cycles: 0,
             passes: 0,
@@ -298,26 +325,31 @@ impl<R: Reachability> PlannerCore<R> {
             .iter()
             .find(|o| o.label == self.settings.target_label)
             .ok_or_else(|| PlanError::NoTarget(self.settings.target_label.clone()))?;
-        let grasp_pose = target.centre + self.settings.grasp_offset;
+        let preferred = self.settings.grasp.palm_goal(&target.centre);
         if self.needs_plan(inputs.objects) {
             let Some(palm) = inputs.palm else { return Ok(out) };
-            self.reach.check(&grasp_pose).map_err(|distance| PlanError::Unreachable { distance })?;
+            self.reach.check(&preferred).map_err(|distance| PlanError::Unreachable { distance })?;
+            let grasping = (palm - target.centre).norm() < self.settings.hold_distance;
             let eye = inputs.eye.unwrap_or_default();
             // the path ends in the target (line 383); the grasp pose beside it is the arm's goal
             self.predicted_path = self.predictor.predict(eye, palm, target.centre);
             // the grasp is under way: nothing is left to pass (late estimates of objects
             // behind the moving arm are unreliable, and they must not add a via point now)
-            let grasping = (palm - target.centre).norm() < self.settings.hold_distance;
             self.update_tags(inputs.objects, !grasping)?;
+            if !grasping || self.grasp.is_none() {
+                self.grasp = Some(self.choose_grasp(target));
+            }
             self.planned_positions = inputs.objects.iter().map(|o| (o.label.clone(), o.centre)).collect();
-            out.plan = Some(self.plan(grasp_pose, inputs.objects));
+            out.plan = Some(self.plan(target, inputs.objects));
         }
-        let mut seg = self.next_segment(inputs, target, grasp_pose);
+        let grasp = self.grasp.map_or(self.settings.grasp, |g| g.grasp);
+        let mut seg = self.next_segment(inputs, target, &grasp);
         let changed = self.current.as_ref().is_none_or(|c| {
             c.kind != seg.kind
                 || c.visual_target != seg.visual_target
                 || (c.palm_goal - seg.palm_goal).norm() > GOAL_RESOLUTION
                 || c.hand_configuration != seg.hand_configuration
+                || c.hand_orientation.angle_to(&seg.hand_orientation) > ORIENTATION_RESOLUTION
         });
         if changed {
             if self.current.as_ref().is_none_or(|c| c.kind != seg.kind || c.visual_target != seg.visual_target) {
@@ -330,6 +362,26 @@ impl<R: Reachability> PlannerCore<R> {
             out.segment = Some(seg);
         }
         Ok(out)
+    }
+
+    /// The side to grasp `target` from, with the arm kept clear of every other object seen
+    /// so far, where it was last seen (one hidden by the arm is still there). The side chosen
+    /// before stays while it still keeps the arm clear, so that the hand does not turn back
+    /// and forth with the estimates' jitter.
+    fn choose_grasp(&self, target: &SeenObject) -> GraspChoice {
+        let others: Vec<ObjectCylinder> = self.memory.iter().map(|m| m.cylinder).collect();
+        let fit = |g: &Grasp| self.reach.fit(&g.palm_goal(&target.centre), &g.hand, &others);
+        let params = &self.settings.grasp_choice;
+        if let Some(current) = self.grasp {
+            let refit = fit(&current.grasp);
+            let still = refit.is_some_and(|f| {
+                f.clearance >= params.arm_clearance && f.orientation_error <= params.max_orientation_error
+            });
+            if still {
+                return GraspChoice { fit: refit, ..current };
+            }
+        }
+        choose(&self.settings.grasp, params, fit)
     }
 
     fn needs_plan(&self, objects: &[SeenObject]) -> bool {
@@ -353,6 +405,9 @@ impl<R: Reachability> PlannerCore<R> {
         for tag in tags {
             let o = &objects[tag.object];
             match self.memory.iter_mut().find(|m| m.label == o.label) {
+                // passed: where it stood when the palm went by (behind the arm, vision's
+                // estimates of it drift by centimetres and the approach point with them)
+                Some(m) if m.passed => {}
                 Some(m) if m.kind != CollisionKind::None => m.seen(o),
                 Some(m) if may_tag || tag.kind == CollisionKind::None => {
                     m.kind = tag.kind;
@@ -381,7 +436,9 @@ impl<R: Reachability> PlannerCore<R> {
         m.side.map(|side| via_point(&m.cylinder, side, &self.settings.tagging))
     }
 
-    fn plan(&self, grasp_pose: Point3<f64>, objects: &[SeenObject]) -> Plan {
+    fn plan(&self, target: &SeenObject, objects: &[SeenObject]) -> Plan {
+        let grasp = self.grasp.unwrap_or(GraspChoice { azimuth: 0.0, grasp: self.settings.grasp, fit: None });
+        let grasp_pose = grasp.grasp.palm_goal(&target.centre);
         let tags = self
             .memory
             .iter()
@@ -404,7 +461,7 @@ impl<R: Reachability> PlannerCore<R> {
                 PlannedObject { label: o.label.clone(), target, cylinder }
             })
             .collect();
-        Plan { tags, predicted_path: self.predicted_path.clone(), grasp_pose, objects }
+        Plan { tags, predicted_path: self.predicted_path.clone(), grasp_pose, grasp, objects }
     }
 
     /// The approach point on the way on from the via point of `m` to the grasp pose, if the
@@ -439,7 +496,8 @@ impl<R: Reachability> PlannerCore<R> {
     /// The segment the reach is in: the first tagged obstacle not yet passed, else the
     /// approach point after it (if the way on needs one), else the target, else (hand closed
     /// at the grasp) the lift.
-    fn next_segment(&mut self, inputs: &PlannerInputs<'_>, target: &SeenObject, grasp: Point3<f64>) -> Segment {
+    fn next_segment(&mut self, inputs: &PlannerInputs<'_>, target: &SeenObject, chosen: &Grasp) -> Segment {
+        let grasp = chosen.palm_goal(&target.centre);
         if let (Some(cur), Some(palm)) = (self.current.clone(), inputs.palm) {
             match cur.kind {
                 SegmentKind::Via => {
@@ -464,7 +522,8 @@ impl<R: Reachability> PlannerCore<R> {
                         self.approached = true;
                     }
                 }
-                SegmentKind::Grasp | SegmentKind::Lift => {}
+                // the grasp under way does not turn back to an approach point
+                SegmentKind::Grasp | SegmentKind::Lift => self.approached = true,
             }
         }
         let lifting = self.current.as_ref().is_some_and(|c| c.kind == SegmentKind::Lift);
@@ -484,6 +543,7 @@ impl<R: Reachability> PlannerCore<R> {
                     .map(|c| c.palm_goal)
                     .unwrap_or(grasp + Vector3::z() * self.settings.lift_height),
                 hand_configuration: self.settings.hand_grasp,
+                hand_orientation: chosen.hand,
             };
         }
         let via = self
@@ -500,6 +560,7 @@ impl<R: Reachability> PlannerCore<R> {
                 visual_target_position: m.cylinder.centre,
                 palm_goal: via,
                 hand_configuration: self.settings.hand_preshape,
+                hand_orientation: self.settings.grasp.hand,
             };
         }
         let approach = if self.approached {
@@ -518,6 +579,7 @@ impl<R: Reachability> PlannerCore<R> {
             visual_target_position: target.centre,
             palm_goal: approach.unwrap_or(grasp),
             hand_configuration: if approach.is_some() { self.settings.hand_preshape } else { self.settings.hand_grasp },
+            hand_orientation: chosen.hand,
         }
     }
 }
@@ -535,19 +597,21 @@ const ABREAST_TOLERANCE: f64 = 0.003;
 /// A segment's palm goal that moves less than this is not published again (m): vision's
 /// estimates jitter by a few millimetres.
 const GOAL_RESOLUTION: f64 = 0.005;
+/// Nor a hand orientation that turns less than this (rad).
+const ORIENTATION_RESOLUTION: f64 = 1e-3;
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
     struct AlwaysReachable;
-    impl Reachability for AlwaysReachable {
+    impl ArmModel for AlwaysReachable {
         fn check(&self, _: &Point3<f64>) -> Result<(), f64> {
             Ok(())
         }
     }
     struct ReachOf(f64);
-    impl Reachability for ReachOf {
+    impl ArmModel for ReachOf {
         fn check(&self, p: &Point3<f64>) -> Result<(), f64> {
             let d = p.coords.norm() - self.0;
             if d > 0.0 {
@@ -561,7 +625,7 @@ mod tests {
     fn settings() -> PlannerSettings {
         PlannerSettings {
             tagging: TaggingParams { margin: 0.025, ..Default::default() },
-            grasp_offset: Vector3::zeros(),
+            grasp: Grasp { offset: Vector3::zeros(), ..Grasp::default() },
             switch_distance: 0.02,
             ..Default::default()
         }
@@ -607,12 +671,59 @@ mod tests {
     }
 
     #[test]
+    fn once_the_grasp_segment_has_begun_no_approach_point_comes_back() {
+        let offset = Vector3::new(0.035, 0.04, 0.0);
+        let mut p = PlannerCore::new(
+            PlannerSettings { grasp: Grasp { offset, ..Grasp::default() }, ..settings() },
+            super::super::prediction::tests::starter_predictor(),
+            AlwaysReachable,
+        );
+        let objects = [object("target", -0.34, -0.16), object("obstacle", -0.25, 0.0)];
+        let mut inputs =
+            PlannerInputs { objects: &objects, palm: Some(Point3::new(-0.25, 0.125, 0.0)), ..Default::default() };
+        assert_eq!(p.step(&inputs).unwrap().segment.expect("via").kind, SegmentKind::Via);
+        inputs.palm = Some(Point3::new(-0.315, -0.002, VIA_Z));
+        assert_eq!(p.step(&inputs).unwrap().segment.expect("grasp").kind, SegmentKind::Grasp);
+        inputs.palm = Some(Point3::new(-0.31, -0.05, 0.05));
+        p.step(&inputs).unwrap();
+        // the grasp pose moves to where, coming from the via point, it would have needed one
+        let moved = [object("target", -0.27, -0.08), object("obstacle", -0.25, 0.0)];
+        inputs.objects = &moved;
+        let seg = p.step(&inputs).unwrap().segment.expect("the grasp goal follows the target");
+        assert_eq!(seg.kind, SegmentKind::Grasp);
+        assert!((seg.palm_goal - Point3::new(-0.235, -0.04, 0.0)).norm() < 1e-9, "{:?}", seg.palm_goal);
+    }
+
+    /// Behind the arm a passed obstacle's estimate drifts: the planner keeps where it stood,
+    /// and once the grasp segment has begun, no approach point comes back.
+    #[test]
+    fn a_passed_obstacle_stays_where_it_was_passed_and_the_grasp_does_not_turn_back() {
+        let mut p = planner();
+        let objects = [object("target", -0.33, -0.10), object("obstacle", -0.25, 0.0)];
+        let mut inputs =
+            PlannerInputs { objects: &objects, palm: Some(Point3::new(-0.25, 0.125, 0.0)), ..Default::default() };
+        assert_eq!(p.step(&inputs).unwrap().segment.expect("via").kind, SegmentKind::Via);
+        inputs.palm = Some(Point3::new(-0.315, -0.002, VIA_Z));
+        assert_eq!(p.step(&inputs).unwrap().segment.expect("grasp").kind, SegmentKind::Grasp);
+        // the obstacle's estimate slides 6 cm toward the target (the forearm hides it): had the
+        // planner followed it, the way on to the grasp would now need an approach point
+        let drifted = [object("target", -0.33, -0.10), object("obstacle", -0.30, -0.06)];
+        inputs.objects = &drifted;
+        inputs.palm = Some(Point3::new(-0.32, -0.03, 0.02));
+        let out = p.step(&inputs).unwrap();
+        assert!(out.segment.as_ref().is_none_or(|s| s.kind == SegmentKind::Grasp), "{:?}", out.segment);
+        let tag = out.plan.expect("re-planned").tags.into_iter().find(|t| t.label == "obstacle").expect("tag");
+        assert!((tag.position - objects[1].centre).norm() < 1e-9, "kept where passed: {:?}", tag.position);
+        assert_eq!(p.segment().map(|s| s.kind), Some(SegmentKind::Grasp));
+    }
+
+    #[test]
     fn when_the_way_on_would_cut_back_through_the_obstacle_the_palm_goes_round_by_the_approach_point() {
         // the grasp pose beside and behind the target (as for the robot hand), the target beside
         // the obstacle: the straight way from the via point to the grasp pose cuts through it
         let offset = Vector3::new(0.035, 0.04, 0.0);
         let mut p = PlannerCore::new(
-            PlannerSettings { grasp_offset: offset, ..settings() },
+            PlannerSettings { grasp: Grasp { offset, ..Grasp::default() }, ..settings() },
             super::super::prediction::tests::starter_predictor(),
             AlwaysReachable,
         );

@@ -90,9 +90,11 @@ pub fn markers(plan: &Plan, stamp: Time) -> MarkerArray {
 mod tests {
     use nalgebra::Point3;
 
-    use super::super::core::{PlannerCore, PlannerInputs, PlannerSettings, Reachability, SeenObject, Tag};
+    use super::super::core::{ArmModel, PlannerCore, PlannerInputs, PlannerSettings, SeenObject, Tag};
     use super::super::geometry::{ObjectCylinder, PassSide, TaggingParams};
+    use super::super::grasp_choice::GraspChoice;
     use super::*;
+    use crate::robot::grasp::Grasp;
 
     fn cylinder(x: f64, y: f64, z: f64, radius: f64, height: f64) -> ObjectCylinder {
         ObjectCylinder { centre: Point3::new(x, y, z), radius, height }
@@ -122,6 +124,7 @@ mod tests {
                 Point3::new(-0.25, -0.1, 0.06),
             ],
             grasp_pose: Point3::new(-0.22, -0.06, 0.02),
+            grasp: GraspChoice { azimuth: 0.0, grasp: Grasp::default(), fit: None },
             objects: vec![
                 PlannedObject {
                     label: "target".into(),
@@ -176,7 +179,7 @@ mod tests {
     }
 
     struct AlwaysReachable;
-    impl Reachability for AlwaysReachable {
+    impl ArmModel for AlwaysReachable {
         fn check(&self, _: &Point3<f64>) -> Result<(), f64> {
             Ok(())
         }

@@ -2,9 +2,11 @@
 
 use nalgebra::Vector3;
 
-use super::core::{PlannerSettings, GRASP_OFFSET};
+use super::core::PlannerSettings;
 use super::geometry::TaggingParams;
+use super::grasp_choice::{GraspChoiceParams, GRASP_AZIMUTHS_DEG};
 use crate::data::starter_models::{HAND_GRASP, HAND_OPEN};
+use crate::robot::grasp::{unit_quaternion, Grasp, GRASP_HAND_ORIENTATION, GRASP_OFFSET};
 use crate::ros::params::positive;
 use crate::ros::{NodeShell, ParamSpec};
 
@@ -23,8 +25,30 @@ pub fn specs() -> Vec<ParamSpec> {
         ParamSpec::f64_array(
             "grasp_offset",
             &GRASP_OFFSET,
-            "palm goal minus the target's volume centre, for the start posture's hand (palm to -y, fingers to -x) [m]",
+            "palm goal minus the target's volume centre, grasped from its preferred side (palm to -y, fingers to -x) [m]",
         ),
+        ParamSpec::f64_array(
+            "grasp_orientation",
+            &GRASP_HAND_ORIENTATION,
+            "palm frame of the grasp from its preferred side, quaternion [w, x, y, z] in root_link",
+        ),
+        ParamSpec::f64_array(
+            "grasp_azimuths_deg",
+            &GRASP_AZIMUTHS_DEG,
+            "sides to grasp from, turned about the target's vertical axis, in order of preference [deg]",
+        ),
+        ParamSpec::f64(
+            "arm_clearance",
+            0.03,
+            "least distance of the arm's collision shapes from the other objects wanted in the grasp posture [m]",
+        )
+        .with_check(positive),
+        ParamSpec::f64(
+            "max_orientation_error_deg",
+            8.0,
+            "largest miss of the grasp's hand orientation by the grasp posture [deg]",
+        )
+        .with_check(positive),
         ParamSpec::f64("lift_height", 0.05, "how far the palm lifts after the grasp [m]").with_check(positive),
         ParamSpec::f64("switch_distance", 0.012, "a via segment ends within this distance of the via point [m]")
             .with_check(positive),
@@ -74,7 +98,12 @@ pub fn settings(shell: &NodeShell) -> anyhow::Result<PlannerSettings> {
             pass_height: shell.param_f64("pass_height"),
         },
         target_label: shell.param_string("target_label"),
-        grasp_offset: Vector3::from(array::<3>(shell, "grasp_offset")?),
+        grasp: Grasp {
+            offset: Vector3::from(array::<3>(shell, "grasp_offset")?),
+            hand: unit_quaternion(&shell.param_f64_array("grasp_orientation"))
+                .map_err(|e| anyhow::anyhow!("parameter grasp_orientation: {e}"))?,
+        },
+        grasp_choice: grasp_choice(shell)?,
         lift_height: shell.param_f64("lift_height"),
         switch_distance: shell.param_f64("switch_distance"),
         replan_distance: shell.param_f64("replan_distance"),
@@ -83,6 +112,19 @@ pub fn settings(shell: &NodeShell) -> anyhow::Result<PlannerSettings> {
         hold_distance: shell.param_f64("hold_distance"),
         jump_distance: shell.param_f64("jump_distance"),
         grasp_distance: shell.param_f64("grasp_distance"),
+    })
+}
+
+fn grasp_choice(shell: &NodeShell) -> anyhow::Result<GraspChoiceParams> {
+    let azimuths = shell.param_f64_array("grasp_azimuths_deg");
+    anyhow::ensure!(
+        !azimuths.is_empty() && azimuths.iter().all(|a| a.is_finite() && a.abs() <= 180.0),
+        "parameter grasp_azimuths_deg: want one or more angles in [-180, 180], got {azimuths:?}"
+    );
+    Ok(GraspChoiceParams {
+        azimuths: azimuths.iter().map(|a| a.to_radians()).collect(),
+        arm_clearance: shell.param_f64("arm_clearance"),
+        max_orientation_error: shell.param_f64("max_orientation_error_deg").to_radians(),
     })
 }
 
