@@ -39,7 +39,7 @@ impl Default for GraspChoiceParams {
     fn default() -> Self {
         GraspChoiceParams {
             azimuths: GRASP_AZIMUTHS_DEG.iter().map(|a| a.to_radians()).collect(),
-            arm_clearance: 0.03,
+            arm_clearance: 0.04,
             max_orientation_error: 8.0_f64.to_radians(),
         }
     }

@@ -39,7 +39,7 @@ pub fn specs() -> Vec<ParamSpec> {
         ),
         ParamSpec::f64(
             "arm_clearance",
-            0.03,
+            0.04,
             "least distance of the arm's collision shapes from the other objects wanted in the grasp posture [m]",
         )
         .with_check(positive),
