@@ -16,7 +16,9 @@
 //!   again after its closest approach (line 211).
 //! - Approach: when the straight way from the last via point to the grasp pose would cut back
 //!   through the obstacle just passed, a segment toward the target's approach point comes
-//!   first (gaze on the target, hand open), ended the same way as a via segment. Once the
+//!   first (gaze on the target, hand open), ended the same way as a via segment; so does one
+//!   when the palm's way is clear but the arm on it would come nearer than `arm_clearance` to
+//!   an object (the forearm trailing over the obstacle as the palm comes down). Once the
 //!   grasp segment has begun, no approach segment comes back.
 //! - A passed obstacle keeps the position it had when the palm passed it: behind the arm,
 //!   vision's estimates of it drift by centimetres (measured: the approach point moved 3 cm
@@ -42,7 +44,7 @@
 use nalgebra::{Point3, UnitQuaternion, Vector3};
 
 use super::geometry::{
-    approach_point, tag_objects, via_point, CollisionKind, ObjectCylinder, PassSide, TaggingError, TaggingParams,
+    approach_point, approach_point_between, tag_objects, via_point, CollisionKind, ObjectCylinder, PassSide, TaggingError, TaggingParams,
 };
 use super::grasp_choice::{choose, ArmFit, GraspChoice, GraspChoiceParams};
 use super::prediction::ReachPredictor;
@@ -237,6 +239,9 @@ struct Memory {
     passed: bool,
     /// When it was passed (counts passes), to find the obstacle passed last.
     passed_as: u32,
+    /// On the straight way from its via point down to the grasp pose the arm would come
+    /// nearer than `arm_clearance` to an object (judged at each re-plan).
+    arm_blocked: bool,
 }
 
 impl Memory {
@@ -338,6 +343,7 @@ impl<R: ArmModel> PlannerCore<R> {
             self.update_tags(inputs.objects, !grasping)?;
             if !grasping || self.grasp.is_none() {
                 self.grasp = Some(self.choose_grasp(target));
+                self.judge_ways_down(target);
             }
             self.planned_positions = inputs.objects.iter().map(|o| (o.label.clone(), o.centre)).collect();
             out.plan = Some(self.plan(target, inputs.objects));
@@ -384,6 +390,35 @@ impl<R: ArmModel> PlannerCore<R> {
         choose(&self.settings.grasp, params, fit)
     }
 
+    /// For each tagged obstacle not yet passed: whether the arm, on the straight way from its
+    /// via point to the grasp pose, keeps `arm_clearance` from every object seen so far. The
+    /// way is judged at `WAY_DOWN_SAMPLES` palm positions between them (excluding both ends:
+    /// the grasp posture is the grasp choice's), each posture by palm IK with the grasp's hand
+    /// orientation, toward which the arm turns the hand on the way.
+    fn judge_ways_down(&mut self, target: &SeenObject) {
+        let Some(choice) = self.grasp else { return };
+        let grasp = choice.grasp.palm_goal(&target.centre);
+        let others: Vec<ObjectCylinder> = self.memory.iter().map(|m| m.cylinder).collect();
+        let wanted = self.settings.grasp_choice.arm_clearance;
+        let judged: Vec<Option<bool>> = self
+            .memory
+            .iter()
+            .map(|m| {
+                let via = self.via_point(m).filter(|_| m.kind != CollisionKind::None && !m.passed)?;
+                let blocked = (1..=WAY_DOWN_SAMPLES).any(|k| {
+                    let palm = via + (grasp - via) * (k as f64 / (WAY_DOWN_SAMPLES + 1) as f64);
+                    self.reach.fit(&palm, &choice.grasp.hand, &others).is_some_and(|f| f.clearance < wanted)
+                });
+                Some(blocked)
+            })
+            .collect();
+        for (m, blocked) in self.memory.iter_mut().zip(judged) {
+            if let Some(b) = blocked {
+                m.arm_blocked = b;
+            }
+        }
+    }
+
     fn needs_plan(&self, objects: &[SeenObject]) -> bool {
         if self.planned_positions.is_empty() || objects.len() != self.planned_positions.len() {
             return true;
@@ -426,6 +461,7 @@ impl<R: ArmModel> PlannerCore<R> {
                     order: tag.closest_path_index,
                     passed: false,
                     passed_as: 0,
+                    arm_blocked: false,
                 }),
             }
         }
@@ -465,9 +501,12 @@ impl<R: ArmModel> PlannerCore<R> {
     }
 
     /// The approach point on the way on from the via point of `m` to the grasp pose, if the
-    /// straight way would cut back through `m`'s obstacle (seen or held estimate).
+    /// straight way would cut back through `m`'s obstacle (seen or held estimate), or the arm
+    /// on it would come too near an object.
     fn approach_after(&self, m: &Memory, grasp: &Point3<f64>) -> Option<Point3<f64>> {
-        approach_point(&self.via_point(m)?, grasp, &m.cylinder, self.settings.tagging.margin)
+        let via = self.via_point(m)?;
+        approach_point(&via, grasp, &m.cylinder, self.settings.tagging.margin)
+            .or_else(|| m.arm_blocked.then(|| approach_point_between(&via, grasp)))
     }
 
     /// Whether the palm is done with the current via or approach segment: near its goal and
@@ -599,6 +638,9 @@ const ABREAST_TOLERANCE: f64 = 0.003;
 const GOAL_RESOLUTION: f64 = 0.005;
 /// Nor a hand orientation that turns less than this (rad).
 const ORIENTATION_RESOLUTION: f64 = 1e-3;
+
+/// Palm positions at which the way from a via point down to the grasp pose is judged.
+const WAY_DOWN_SAMPLES: usize = 3;
 
 #[cfg(test)]
 mod tests {

@@ -41,6 +41,8 @@
 //!   pose, which it then reaches along x. Not in the paper, whose human hands pass an obstacle and close in
 //!   on the target in one movement; the robot hand's grasp has one approach direction (the pre-grasp pose
 //!   of grasp planning), and without it the palm met the obstacle in every random scene with one.
+//!   The planner also takes it when the palm's way is clear but the arm's is not (the forearm, trailing
+//!   over the obstacle as the palm comes down from the via point: `core`).
 //!
 //! Bounding boxes cull the segment and triangle tests before the exact parry queries; nothing is allocated
 //! except the returned vector.
@@ -200,7 +202,13 @@ pub fn approach_point(
     margin: f64,
 ) -> Option<Point3<f64>> {
     let grown = Grown::new(obstacle, margin);
-    grown.meets_path(&[*via, *grasp]).then(|| Point3::new(via.x, grasp.y, via.z))
+    grown.meets_path(&[*via, *grasp]).then(|| approach_point_between(via, grasp))
+}
+
+/// The approach point a = (v.x, g.y, v.z) between the via point `via` and the grasp pose
+/// `grasp`, whether or not the straight way needs it.
+pub fn approach_point_between(via: &Point3<f64>, grasp: &Point3<f64>) -> Point3<f64> {
+    Point3::new(via.x, grasp.y, via.z)
 }
 
 /// The tagged (certain or likely) obstacle met first along the path: lowest `closest_path_index`, then
