@@ -17,7 +17,7 @@
 //! - Approach: when the straight way from the last via point to the grasp pose would cut back
 //!   through the obstacle just passed, a segment toward the target's approach point comes
 //!   first (gaze on the target, hand open), ended the same way as a via segment; so does one
-//!   when the palm's way is clear but the arm on it would come nearer than `arm_clearance` to
+//!   when the palm's way is clear but the arm on it would come nearer than `way_clearance` to
 //!   an object (the forearm trailing over the obstacle as the palm comes down). Once the
 //!   grasp segment has begun, no approach segment comes back.
 //! - A passed obstacle keeps the position it had when the palm passed it: behind the arm,
@@ -44,7 +44,8 @@
 use nalgebra::{Point3, UnitQuaternion, Vector3};
 
 use super::geometry::{
-    approach_point, approach_point_between, tag_objects, via_point, CollisionKind, ObjectCylinder, PassSide, TaggingError, TaggingParams,
+    approach_point, approach_point_between, tag_objects, via_point, CollisionKind, ObjectCylinder, PassSide,
+    TaggingError, TaggingParams,
 };
 use super::grasp_choice::{choose, ArmFit, GraspChoice, GraspChoiceParams};
 use super::prediction::ReachPredictor;
@@ -315,6 +316,19 @@ impl<R: ArmModel> PlannerCore<R> {
         out
     }
 
+    /// The target as seen now, or, hidden by the hand near the palm (within `hold_distance`),
+    /// where it was held when last seen.
+    fn target_estimate(&self, inputs: &PlannerInputs<'_>) -> Result<SeenObject, PlanError> {
+        let label = &self.settings.target_label;
+        let seen = inputs.objects.iter().find(|o| o.label == *label);
+        let hidden = || {
+            self.tracked.iter().find(|t| {
+                t.label == *label && inputs.palm.is_some_and(|p| (p - t.centre).norm() < self.settings.hold_distance)
+            })
+        };
+        seen.or_else(hidden).cloned().ok_or_else(|| PlanError::NoTarget(label.clone()))
+    }
+
     /// The current segment, if any.
     pub fn segment(&self) -> Option<&Segment> {
         self.current.as_ref()
@@ -325,11 +339,8 @@ impl<R: ArmModel> PlannerCore<R> {
         let tracked = self.track(inputs.objects, inputs.palm);
         let inputs = &PlannerInputs { objects: &tracked, ..inputs.clone() };
         let mut out = PlannerOutputs::default();
-        let target = inputs
-            .objects
-            .iter()
-            .find(|o| o.label == self.settings.target_label)
-            .ok_or_else(|| PlanError::NoTarget(self.settings.target_label.clone()))?;
+        let target = self.target_estimate(inputs)?;
+        let target = &target;
         let preferred = self.settings.grasp.palm_goal(&target.centre);
         if self.needs_plan(inputs.objects) {
             let Some(palm) = inputs.palm else { return Ok(out) };
@@ -391,7 +402,7 @@ impl<R: ArmModel> PlannerCore<R> {
     }
 
     /// For each tagged obstacle not yet passed: whether the arm, on the straight way from its
-    /// via point to the grasp pose, keeps `arm_clearance` from every object seen so far. The
+    /// via point to the grasp pose, keeps `way_clearance` from every object seen so far. The
     /// way is judged at `WAY_DOWN_SAMPLES` palm positions between them (excluding both ends:
     /// the grasp posture is the grasp choice's), each posture by palm IK with the grasp's hand
     /// orientation, toward which the arm turns the hand on the way.
@@ -399,7 +410,7 @@ impl<R: ArmModel> PlannerCore<R> {
         let Some(choice) = self.grasp else { return };
         let grasp = choice.grasp.palm_goal(&target.centre);
         let others: Vec<ObjectCylinder> = self.memory.iter().map(|m| m.cylinder).collect();
-        let wanted = self.settings.grasp_choice.arm_clearance;
+        let wanted = self.settings.grasp_choice.way_clearance;
         let judged: Vec<Option<bool>> = self
             .memory
             .iter()
@@ -837,15 +848,25 @@ mod tests {
     }
 
     #[test]
-    fn an_estimate_lost_for_a_while_near_the_palm_comes_back_held() {
+    fn a_target_hidden_by_the_hand_is_held_and_comes_back_held() {
         let mut p = planner();
         let palm = Some(Point3::new(-0.25, -0.06, 0.0));
         p.step(&PlannerInputs { objects: &[object("target", -0.25, -0.10)], palm, ..Default::default() }).unwrap();
         let none: [SeenObject; 0] = [];
-        assert!(p.step(&PlannerInputs { objects: &none, palm, ..Default::default() }).is_err(), "no target this cycle");
+        // hidden by the hand: the reach goes on to where it was held (the hand turned round the
+        // glass hid it from both cameras in the random scenes, and the planner stopped)
+        let hidden = p.step(&PlannerInputs { objects: &none, palm, ..Default::default() }).expect("held target");
+        assert_eq!(hidden.segment, None, "the segment goes on unchanged");
+        assert!(hidden.plan.is_none_or(|p| p.grasp_pose == Point3::new(-0.25, -0.10, 0.0)), "to the held position");
+        assert_eq!(p.segment().map(|s| s.visual_target.as_str()), Some("target"));
+        // lost far from the palm: no target
+        let far = Some(Point3::new(-0.05, 0.2, 0.1));
+        let lost = p.step(&PlannerInputs { objects: &none, palm: far, ..Default::default() });
+        assert!(matches!(lost, Err(PlanError::NoTarget(_))), "{lost:?}");
         let back = [object("target", -0.22, -0.10)];
         let out = p.step(&PlannerInputs { objects: &back, palm, ..Default::default() }).unwrap();
-        assert_eq!(out, PlannerOutputs::default(), "the held position, not the new estimate 3 cm off");
+        assert_eq!(out.segment, None, "the held position, not the new estimate 3 cm off");
+        assert!(out.plan.is_none_or(|p| p.grasp_pose == Point3::new(-0.25, -0.10, 0.0)), "held");
     }
 
     #[test]

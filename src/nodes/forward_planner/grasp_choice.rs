@@ -28,6 +28,9 @@ pub struct GraspChoiceParams {
     /// Largest miss of the hand orientation in the grasp posture (rad): a grasp holds only
     /// for the hand orientation it was made for.
     pub max_orientation_error: f64,
+    /// Least distance between the arm and every other object wanted on the straight way from
+    /// a via point down to the grasp pose (m); nearer, the palm goes by the approach point.
+    pub way_clearance: f64,
 }
 
 /// The azimuths tried by default (deg): 0, then 10° steps out to −90° (the right arm reaches
@@ -41,6 +44,7 @@ impl Default for GraspChoiceParams {
             azimuths: GRASP_AZIMUTHS_DEG.iter().map(|a| a.to_radians()).collect(),
             arm_clearance: 0.04,
             max_orientation_error: 8.0_f64.to_radians(),
+            way_clearance: 0.02,
         }
     }
 }
@@ -90,7 +94,12 @@ mod tests {
     use super::*;
 
     fn params() -> GraspChoiceParams {
-        GraspChoiceParams { azimuths: vec![0.0, -0.2, 0.2, -0.4], arm_clearance: 0.03, max_orientation_error: 0.1 }
+        GraspChoiceParams {
+            azimuths: vec![0.0, -0.2, 0.2, -0.4],
+            arm_clearance: 0.03,
+            max_orientation_error: 0.1,
+            way_clearance: 0.02,
+        }
     }
 
     /// `fit` answering from `fits` (clearance, orientation error) in the order of `params().azimuths`.

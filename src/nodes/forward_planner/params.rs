@@ -44,6 +44,12 @@ pub fn specs() -> Vec<ParamSpec> {
         )
         .with_check(positive),
         ParamSpec::f64(
+            "way_clearance",
+            0.02,
+            "least arm distance from the other objects wanted on the way down from a via point; nearer: by the approach point [m]",
+        )
+        .with_check(positive),
+        ParamSpec::f64(
             "max_orientation_error_deg",
             8.0,
             "largest miss of the grasp's hand orientation by the grasp posture [deg]",
@@ -125,6 +131,7 @@ fn grasp_choice(shell: &NodeShell) -> anyhow::Result<GraspChoiceParams> {
         azimuths: azimuths.iter().map(|a| a.to_radians()).collect(),
         arm_clearance: shell.param_f64("arm_clearance"),
         max_orientation_error: shell.param_f64("max_orientation_error_deg").to_radians(),
+        way_clearance: shell.param_f64("way_clearance"),
     })
 }
 
