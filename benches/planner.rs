@@ -1,4 +1,6 @@
-//! The forward planner's plan (eye–arm prediction + tagging) for 1 and 10 objects, and one
+//! The forward planner's plan (eye–arm prediction + tagging) for 1 and 10 objects, with no
+//! arm model (`plan_*`) and with the node's arm model (`plan_with_arm_*`: the grasp side
+//! chosen by palm IK + collision shapes, the way down from a via point judged), and one
 //! control cycle of a DS node core (arm: DS level + palm IK; hand: DS level), with the
 //! starter models. Goals (issue 9): plan ≤ 0.5 ms, one CDS node cycle ≤ 10 µs of compute
 //! (the arm's IK is reported beside it).
@@ -11,14 +13,17 @@ use cds_reach::ds::coupling::Coupling;
 use cds_reach::ds::dynamics::DynamicsModel;
 use cds_reach::nodes::ds_node::hand::{HandCore, HandInputs};
 use cds_reach::nodes::ds_node::level::DsLevel;
-use cds_reach::nodes::forward_planner::core::{PlannerCore, PlannerInputs, PlannerSettings, Reachability, SeenObject};
+use cds_reach::nodes::forward_planner::core::{ArmModel, PlannerCore, PlannerInputs, PlannerSettings, SeenObject};
 use cds_reach::nodes::forward_planner::prediction::{PredictionSettings, ReachPredictor};
+use cds_reach::nodes::forward_planner::setup::IkArm;
+use cds_reach::robot::grasp::Grasp;
+use cds_reach::robot::Icub;
 use cds_reach::types::Gains;
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::{Point3, SVector, Vector3};
 
 struct Reachable;
-impl Reachability for Reachable {
+impl ArmModel for Reachable {
     fn check(&self, _: &Point3<f64>) -> Result<(), f64> {
         Ok(())
     }
@@ -37,12 +42,12 @@ fn models() -> (DynamicsModel, Coupling, DynamicsModel, DynamicsModel) {
     (dynamics("gaze_ds.yaml"), c.clone(), dynamics("arm_ds.yaml"), dynamics("hand_ds.yaml"))
 }
 
-fn planner() -> PlannerCore<Reachable> {
+fn planner<A: ArmModel>(arm_model: A, grasp: Grasp) -> PlannerCore<A> {
     let (gaze, coupling, arm, _) = models();
     let predictor =
         ReachPredictor::new(gaze, coupling, arm, Gains::default(), PredictionSettings::default()).expect("predictor");
-    let settings = PlannerSettings { grasp_offset: Vector3::zeros(), ..Default::default() };
-    PlannerCore::new(settings, predictor, Reachable)
+    let settings = PlannerSettings { grasp, ..Default::default() };
+    PlannerCore::new(settings, predictor, arm_model)
 }
 
 fn scene(n_obstacles: usize) -> Vec<SeenObject> {
@@ -64,25 +69,36 @@ fn scene(n_obstacles: usize) -> Vec<SeenObject> {
 }
 
 fn bench(c: &mut Criterion) {
+    let point_grasp = Grasp { offset: Vector3::zeros(), ..Grasp::default() };
     for n in [0usize, 9] {
-        let objects = scene(n);
-        let mut moved = objects.clone();
-        c.bench_function(&format!("plan_{}_objects", n + 1), |b| {
-            let mut p = planner();
-            let mut k = 0u64;
-            b.iter(|| {
-                // every iteration re-plans: the target moves by more than the re-plan distance
-                k += 1;
-                moved[0].centre.y = -0.1 + 0.02 * (k % 2) as f64;
-                let inputs = PlannerInputs {
-                    objects: &moved,
-                    palm: Some(Point3::new(-0.25, 0.22, -0.01)),
-                    ..Default::default()
-                };
-                black_box(p.step(black_box(&inputs)).expect("plan"))
-            })
+        plan_bench(c, &format!("plan_{}_objects", n + 1), scene(n), || planner(Reachable, point_grasp));
+    }
+    let icub = Icub::load_default().expect("urdf");
+    for n in [0usize, 9] {
+        plan_bench(c, &format!("plan_with_arm_{}_objects", n + 1), scene(n), || {
+            planner(IkArm::new(&icub).expect("arm"), Grasp::default())
         });
     }
+    hand_cycle(c);
+}
+
+/// Re-plans every iteration (the target moves by more than the re-plan distance).
+fn plan_bench<A: ArmModel>(c: &mut Criterion, name: &str, objects: Vec<SeenObject>, make: impl Fn() -> PlannerCore<A>) {
+    let mut moved = objects;
+    c.bench_function(name, |b| {
+        let mut p = make();
+        let mut k = 0u64;
+        b.iter(|| {
+            k += 1;
+            moved[0].centre.y = -0.1 + 0.02 * (k % 2) as f64;
+            let inputs =
+                PlannerInputs { objects: &moved, palm: Some(Point3::new(-0.25, 0.22, -0.01)), ..Default::default() };
+            black_box(p.step(black_box(&inputs)).expect("plan"))
+        })
+    });
+}
+
+fn hand_cycle(c: &mut Criterion) {
     let (_, _, _, hand) = models();
     let mut core = HandCore::new(
         DsLevel::new(hand.to_fixed().expect("fixed"), Gains::default(), 1e-9),

@@ -8,6 +8,11 @@ forward_planner:
     tie_band: 0.005          # [m] obstacle on the line: passed anterior
     target_label: target
     grasp_offset: [0.035, 0.040, -0.005]  # [m] palm goal − target centre: beside the flute
+    grasp_orientation: [0.2088, -0.0609, 0.7089, -0.6709]  # palm frame of that grasp [w,x,y,z]
+    grasp_azimuths_deg: [0.0, -10.0, 10.0, -20.0, -30.0, -40.0, -50.0, -60.0, -70.0, -80.0, -90.0]  # sides to grasp from, in order of preference
+    arm_clearance: 0.04      # [m] the arm's least distance from the other objects wanted in the grasp posture
+    way_clearance: 0.015     # [m] ... on the way down from a via point (nearer: by the approach point)
+    max_orientation_error_deg: 8.0  # the grasp posture's largest miss of the hand orientation
     lift_height: 0.05
     switch_distance: 0.012
     replan_distance: 0.01

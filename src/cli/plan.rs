@@ -71,6 +71,8 @@ pub fn plan_scene(args: &PlanArgs) -> anyhow::Result<serde_json::Value> {
         "margin": margin,
         "palm": p3(&palm),
         "grasp_pose": p3(&plan.grasp_pose),
+        "grasp_azimuth_deg": plan.grasp.azimuth.to_degrees(),
+        "arm_clearance": plan.grasp.fit.map(|f| f.clearance).filter(|c| c.is_finite()),
         "tags": plan.tags.iter().map(|t| serde_json::json!({
             "label": t.label,
             "tag": format!("{:?}", t.kind).to_lowercase(),
@@ -110,6 +112,11 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<()> {
         "predicted path: {} points to the grasp pose {}",
         v["predicted_path"].as_array().map_or(0, |a| a.len()),
         point(&v["grasp_pose"])
+    );
+    println!(
+        "grasp from azimuth {:.0}° (the arm's least distance from the other objects in the grasp posture: {})",
+        v["grasp_azimuth_deg"].as_f64().unwrap_or(f64::NAN),
+        v["arm_clearance"].as_f64().map_or("-".to_string(), |c| format!("{c:.3} m"))
     );
     Ok(())
 }

@@ -44,7 +44,7 @@ impl Default for GraspChoiceParams {
             azimuths: GRASP_AZIMUTHS_DEG.iter().map(|a| a.to_radians()).collect(),
             arm_clearance: 0.04,
             max_orientation_error: 8.0_f64.to_radians(),
-            way_clearance: 0.02,
+            way_clearance: 0.015,
         }
     }
 }
@@ -98,7 +98,7 @@ mod tests {
             azimuths: vec![0.0, -0.2, 0.2, -0.4],
             arm_clearance: 0.03,
             max_orientation_error: 0.1,
-            way_clearance: 0.02,
+            way_clearance: 0.015,
         }
     }
 

@@ -45,7 +45,7 @@ pub fn specs() -> Vec<ParamSpec> {
         .with_check(positive),
         ParamSpec::f64(
             "way_clearance",
-            0.02,
+            0.015,
             "least arm distance from the other objects wanted on the way down from a via point; nearer: by the approach point [m]",
         )
         .with_check(positive),
