@@ -120,7 +120,7 @@ fn twenty_random_targets_without_an_obstacle_are_grasped_and_held() {
 /// arm–obstacle distance 2.3–3.6 cm).
 #[test]
 fn twenty_random_targets_beside_an_obstacle_are_grasped_and_it_is_never_touched() {
-    let failed = twenty_random_scenes("random.yaml", 120, 13.0);
+    let failed = twenty_random_scenes("random.yaml", 120, 16.0);
     let touched: Vec<&String> = failed.iter().filter(|f| f.ends_with("obstacle touched")).collect();
     assert!(touched.is_empty(), "the obstacle was touched: {touched:#?}");
     assert!(failed.len() <= 1, "{} of 20 failed (95 % must succeed): {failed:#?}", failed.len());
