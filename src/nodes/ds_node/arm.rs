@@ -149,6 +149,51 @@ impl ArmCore {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::data::model_file::LoadedModel;
+    use crate::data::starter_models::starter_set;
+    use crate::robot::grasp::Grasp;
+    use crate::robot::rest_posture::default_rest;
+    use crate::robot::{Icub, IkSettings};
+    use crate::types::Gains;
+
+    fn core(own: UnitQuaternion<f64>) -> ArmCore {
+        let (_, file) = starter_set().expect("starter").into_iter().find(|(n, _)| *n == "arm_ds.yaml").expect("arm");
+        let Ok(LoadedModel::Dynamics(arm)) = file.to_model() else { panic!("arm DS") };
+        let level = DsLevel::new(arm.to_fixed().expect("3-D"), Gains::default(), 1e-3);
+        let mut solver = IkSolver::new(
+            Icub::load_default().expect("urdf").right_reach_chain().expect("chain"),
+            IkSettings::default(),
+        );
+        solver.orientation = Some(HandOrientation::new(own));
+        ArmCore::new(level, solver, None, None)
+    }
+
+    /// The hand orientation the commands of `cycles` cycles toward `goal` end in.
+    fn hand_after(core: &mut ArmCore, hand: Option<UnitQuaternion<f64>>, cycles: usize) -> UnitQuaternion<f64> {
+        let q0 = default_rest();
+        let goal = Some(core.solver.chain.fk(&q0).translation.vector.into());
+        let mut q = q0;
+        for _ in 0..cycles {
+            let inputs = ArmInputs { goal, desired: Some(Vector3::zeros()), joints: Some(q), hand_orientation: hand };
+            if let Some(ArmCommand::Move { q: next, .. } | ArmCommand::OutOfReach { q: next, .. }) =
+                core.step(&inputs, 0.01)
+            {
+                q = next;
+            }
+        }
+        core.solver.chain.fk(&q).rotation
+    }
+
+    #[test]
+    fn a_segments_hand_orientation_takes_the_place_of_the_nodes_own_and_gives_it_back() {
+        let own = Grasp::default().hand;
+        let turned = Grasp::default().turned(-0.5).hand;
+        let mut c = core(own);
+        let with_segment = hand_after(&mut c, Some(turned), 200);
+        assert!(with_segment.angle_to(&turned) < 0.5 * own.angle_to(&turned), "turned toward the segment's");
+        let without = hand_after(&mut c, None, 200);
+        assert!(without.angle_to(&own) < without.angle_to(&turned), "back toward the node's own");
+    }
 
     #[test]
     fn hand_orientation_parameter_is_a_quaternion_or_nothing() {

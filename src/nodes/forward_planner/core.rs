@@ -241,7 +241,7 @@ struct Memory {
     /// When it was passed (counts passes), to find the obstacle passed last.
     passed_as: u32,
     /// On the straight way from its via point down to the grasp pose the arm would come
-    /// nearer than `arm_clearance` to an object (judged at each re-plan).
+    /// nearer than `way_clearance` to an object (judged at each re-plan).
     arm_blocked: bool,
 }
 
@@ -252,10 +252,10 @@ impl Memory {
 }
 
 /// The planner between cycles.
-pub struct PlannerCore<R: ArmModel> {
+pub struct PlannerCore<A: ArmModel> {
     pub settings: PlannerSettings,
     predictor: ReachPredictor,
-    reach: R,
+    arm: A,
     memory: Vec<Memory>,
     planned_positions: Vec<(String, Point3<f64>)>,
     current: Option<Segment>,
@@ -272,12 +272,12 @@ pub struct PlannerCore<R: ArmModel> {
     last_raw: Vec<SeenObject>,
 }
 
-impl<R: ArmModel> PlannerCore<R> {
-    pub fn new(settings: PlannerSettings, predictor: ReachPredictor, reach: R) -> Self {
+impl<A: ArmModel> PlannerCore<A> {
+    pub fn new(settings: PlannerSettings, predictor: ReachPredictor, arm: A) -> Self {
         PlannerCore {
             settings,
             predictor,
-            reach,
+            arm,
             memory: Vec::new(),
             planned_positions: Vec::new(),
             current: None,
@@ -344,7 +344,7 @@ impl<R: ArmModel> PlannerCore<R> {
         let preferred = self.settings.grasp.palm_goal(&target.centre);
         if self.needs_plan(inputs.objects) {
             let Some(palm) = inputs.palm else { return Ok(out) };
-            self.reach.check(&preferred).map_err(|distance| PlanError::Unreachable { distance })?;
+            self.arm.check(&preferred).map_err(|distance| PlanError::Unreachable { distance })?;
             let grasping = (palm - target.centre).norm() < self.settings.hold_distance;
             let eye = inputs.eye.unwrap_or_default();
             // the path ends in the target (line 383); the grasp pose beside it is the arm's goal
@@ -387,7 +387,7 @@ impl<R: ArmModel> PlannerCore<R> {
     /// and forth with the estimates' jitter.
     fn choose_grasp(&self, target: &SeenObject) -> GraspChoice {
         let others: Vec<ObjectCylinder> = self.memory.iter().map(|m| m.cylinder).collect();
-        let fit = |g: &Grasp| self.reach.fit(&g.palm_goal(&target.centre), &g.hand, &others);
+        let fit = |g: &Grasp| self.arm.fit(&g.palm_goal(&target.centre), &g.hand, &others);
         let params = &self.settings.grasp_choice;
         if let Some(current) = self.grasp {
             let refit = fit(&current.grasp);
@@ -418,7 +418,7 @@ impl<R: ArmModel> PlannerCore<R> {
                 let via = self.via_point(m).filter(|_| m.kind != CollisionKind::None && !m.passed)?;
                 let blocked = (1..=WAY_DOWN_SAMPLES).any(|k| {
                     let palm = via + (grasp - via) * (k as f64 / (WAY_DOWN_SAMPLES + 1) as f64);
-                    self.reach.fit(&palm, &choice.grasp.hand, &others).is_some_and(|f| f.clearance < wanted)
+                    self.arm.fit(&palm, &choice.grasp.hand, &others).is_some_and(|f| f.clearance < wanted)
                 });
                 Some(blocked)
             })
