@@ -10,9 +10,11 @@ use crate::bag::reader::BagMessage;
 use crate::msgs::cds_reach_msgs::{DsState, ObstacleTag, ObstacleTags, SimGroundTruth, TaskSegment};
 use crate::ros::raw::{from_raw, RawCdr};
 
-/// A lift counts when the target rose at least this much (m) ...
+/// A lift counts when the palm rose at least this much (the lift's 5 cm, within 1 cm) (m) ...
 pub const LIFT_RISE: f64 = 0.04;
-/// ... and within this distance of the palm's rise (m).
+/// ... and the target rose with it, within this distance of the palm's rise (m) (issue 9:
+/// "the arm lifts the palm by 5 cm, and success means the target rose with the palm (within
+/// 1 cm) and stayed upright").
 pub const LIFT_TOLERANCE: f64 = 0.01;
 /// The arm's speed minimum is sought within this distance of a via point (m).
 const NEAR_VIA: f64 = 0.05;
@@ -148,6 +150,13 @@ fn gaze_exit_lead(
         .filter(|(t, _)| (start..end).contains(t))
         .min_by(|a, b| (a.1 - goal).norm().total_cmp(&(b.1 - goal).norm()))?;
     Some(arm_leaves - gaze_leaves)
+}
+
+/// Whether the grasp held through the lift: the palm rose by [`LIFT_RISE`] or more, the
+/// target rose with it within [`LIFT_TOLERANCE`], stayed upright, and the simulator saw it held
+/// off the table (rises from the grasp to the end of the run, m).
+pub fn is_hold(target_rise: f64, palm_rise: f64, upright: bool, held: bool) -> bool {
+    palm_rise >= LIFT_RISE && (target_rise - palm_rise).abs() <= LIFT_TOLERANCE && upright && held
 }
 
 /// Reads a run from its bag's messages (any order; sorted by log time here).
@@ -290,7 +299,7 @@ pub fn analyse(messages: &[BagMessage]) -> (RunReport, RunSeries) {
     }
     let last = truth.last().map(|(_, g)| g);
     let held = last.is_some_and(|g| g.target_held);
-    let lifted = target_rise >= LIFT_RISE && (target_rise - palm_rise).abs() <= LIFT_TOLERANCE && upright && held;
+    let lifted = is_hold(target_rise, palm_rise, upright, held);
     let contact = last.is_some_and(|g| g.obstacle_touched);
     let speed_near_via = speed_at
         .iter()
@@ -361,6 +370,16 @@ mod tests {
 
     fn segment(kind: &'static str, visual_target: &str, start_s: f64) -> SegmentReport {
         SegmentReport { index: 0, kind, visual_target: visual_target.into(), start_s, palm_goal: [0.0; 3] }
+    }
+
+    #[test]
+    fn a_hold_is_the_glass_rising_with_the_lifted_palm_within_a_centimetre() {
+        // measured in the random scenes with the obstacle: the palm 4.7 cm up, the glass 3.9 cm
+        assert!(is_hold(0.039, 0.047, true, true));
+        assert!(!is_hold(0.030, 0.047, true, true), "slipped 1.7 cm in the hand");
+        assert!(!is_hold(0.02, 0.02, true, true), "the lift did not happen");
+        assert!(!is_hold(0.045, 0.047, false, true), "tipped over");
+        assert!(!is_hold(0.045, 0.047, true, false), "not held off the table");
     }
 
     #[test]
