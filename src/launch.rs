@@ -67,9 +67,9 @@ const STARTUP_ATTEMPTS: usize = 3;
 /// Pause between two nodes when their logs cannot be watched.
 const STAGGER: Duration = Duration::from_millis(150);
 
-/// Whether the node logging to `log` has announced itself (its `NodeShell` is up).
-fn announced(log: &Path) -> bool {
-    std::fs::read_to_string(log).is_ok_and(|t| t.contains(" started on domain "))
+/// How often the node logging to `log` has announced itself (its `NodeShell` came up).
+fn announcements(log: &Path) -> usize {
+    std::fs::read_to_string(log).map_or(0, |t| t.matches(" started on domain ").count())
 }
 
 impl Suite {
@@ -83,40 +83,66 @@ impl Suite {
             std::fs::create_dir_all(d).with_context(|| format!("creating {}", d.display()))?;
         }
         for (name, args) in nodes(opts) {
-            let bin = opts.bin_dir.join(name);
-            anyhow::ensure!(bin.exists(), "{} not found (cargo build --bins)", bin.display());
-            let log = opts.log_dir.as_ref().map(|d| d.join(format!("{name}.log")));
-            let mut started = None;
-            for attempt in 1..=STARTUP_ATTEMPTS {
-                let mut child = Self::spawn(&bin, &args, opts.domain, log.as_deref(), attempt > 1)?;
-                let Some(log) = &log else {
-                    std::thread::sleep(STAGGER);
-                    started = Some(child);
-                    break;
-                };
-                let until = Instant::now() + STARTUP_DEADLINE;
-                let up = loop {
-                    // announced, or exited (the caller sees that in `exited`)
-                    if announced(log) || child.try_wait().ok().flatten().is_some() {
-                        break true;
-                    }
-                    if Instant::now() >= until {
-                        break false;
-                    }
-                    std::thread::sleep(Duration::from_millis(20));
-                };
-                if up {
-                    started = Some(child);
-                    break;
-                }
-                let _ = child.kill();
-                let _ = child.wait();
-                tracing::warn!("{name} did not start within {STARTUP_DEADLINE:?} (attempt {attempt}): restarted");
-            }
-            let child = started.with_context(|| format!("{name} did not start in {STARTUP_ATTEMPTS} attempts"))?;
+            let child = Self::start_node(opts, name, &args, false)?;
             suite.children.push((name, child));
         }
         Ok(suite)
+    }
+
+    /// Starts one node and waits for it to announce itself (see [`Suite::start`]); `again`:
+    /// its log is appended to.
+    fn start_node(opts: &SuiteOptions, name: &'static str, args: &[String], again: bool) -> anyhow::Result<Child> {
+        let bin = opts.bin_dir.join(name);
+        anyhow::ensure!(bin.exists(), "{} not found (cargo build --bins)", bin.display());
+        let log = opts.log_dir.as_ref().map(|d| d.join(format!("{name}.log")));
+        for attempt in 1..=STARTUP_ATTEMPTS {
+            let mut child = Self::spawn(&bin, args, opts.domain, log.as_deref(), again || attempt > 1)?;
+            let Some(log) = &log else {
+                std::thread::sleep(STAGGER);
+                return Ok(child);
+            };
+            let before = if again || attempt > 1 { announcements(log) } else { 0 };
+            let until = Instant::now() + STARTUP_DEADLINE;
+            let up = loop {
+                // announced, or exited (the caller sees that in `exited`)
+                if announcements(log) > before || child.try_wait().ok().flatten().is_some() {
+                    break true;
+                }
+                if Instant::now() >= until {
+                    break false;
+                }
+                std::thread::sleep(Duration::from_millis(20));
+            };
+            if up {
+                return Ok(child);
+            }
+            let _ = child.kill();
+            let _ = child.wait();
+            tracing::warn!("{name} did not start within {STARTUP_DEADLINE:?} (attempt {attempt}): restarted");
+        }
+        anyhow::bail!("{name} did not start in {STARTUP_ATTEMPTS} attempts")
+    }
+
+    /// Kills node `name` (as a crash would: SIGKILL), if this suite runs it.
+    pub fn kill(&mut self, name: &str) {
+        if let Some((_, c)) = self.children.iter_mut().find(|(n, _)| *n == name) {
+            let _ = c.kill();
+            let _ = c.wait();
+        }
+    }
+
+    /// Starts node `name` again (after [`Suite::kill`], or one that died) with the arguments
+    /// of `opts`, its log appended to; a running one is killed first.
+    pub fn restart(&mut self, name: &str, opts: &SuiteOptions) -> anyhow::Result<()> {
+        let (name, args) =
+            nodes(opts).into_iter().find(|(n, _)| *n == name).with_context(|| format!("no node `{name}`"))?;
+        self.kill(name);
+        let child = Self::start_node(opts, name, &args, true)?;
+        match self.children.iter_mut().find(|(n, _)| *n == name) {
+            Some(slot) => slot.1 = child,
+            None => self.children.push((name, child)),
+        }
+        Ok(())
     }
 
     fn spawn(

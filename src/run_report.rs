@@ -45,6 +45,9 @@ pub struct SegmentReport {
 pub struct RunReport {
     pub success: bool,
     pub reason: String,
+    /// Why the planner stopped the reach, if its last segment was a stop (the target unseen
+    /// past its deadline, or out of reach).
+    pub stop_reason: Option<String>,
     pub duration_s: f64,
     pub time_to_grasp_s: Option<f64>,
     pub target_rise_m: f64,
@@ -170,6 +173,7 @@ pub fn analyse(messages: &[BagMessage]) -> (RunReport, RunSeries) {
     let mut tags: Option<ObstacleTags> = None;
     let mut replans = 0;
     let mut segments: Vec<SegmentReport> = Vec::new();
+    let mut stop_reason: Option<String> = None;
     let mut arm_goals: Vec<(f64, Point3<f64>)> = Vec::new();
     for m in &msgs {
         match m.topic.as_str() {
@@ -190,10 +194,15 @@ pub fn analyse(messages: &[BagMessage]) -> (RunReport, RunSeries) {
                     let kind = match (seg.kind, seg.final_segment) {
                         (TaskSegment::KIND_VIA_POINT, _) => "via",
                         (TaskSegment::KIND_APPROACH, _) => "approach",
+                        (TaskSegment::KIND_STOP, _) => "stop",
                         (_, true) => "lift",
                         _ => "grasp",
                     };
-                    s.palm_goals.push((t(m), kind, Point3::from(seg.hand_goal)));
+                    // a stop holds where the palm is: not a goal
+                    stop_reason = (seg.kind == TaskSegment::KIND_STOP).then(|| seg.reason.clone());
+                    if stop_reason.is_none() {
+                        s.palm_goals.push((t(m), kind, Point3::from(seg.hand_goal)));
+                    }
                     if segments.last().is_none_or(|l| l.index != seg.index) {
                         s.events.push((t(m), format!("{kind} ({})", seg.visual_target_label)));
                         segments.push(SegmentReport {
@@ -308,6 +317,8 @@ pub fn analyse(messages: &[BagMessage]) -> (RunReport, RunSeries) {
         .reduce(f64::min);
     let reason = if truth.is_empty() {
         "no ground truth recorded".to_string()
+    } else if let Some(why) = stop_reason.as_ref().filter(|_| time_to_grasp.is_none()) {
+        format!("the planner stopped the reach: {why}")
     } else if time_to_grasp.is_none() {
         "the target was never grasped".to_string()
     } else if !lifted {
@@ -322,6 +333,7 @@ pub fn analyse(messages: &[BagMessage]) -> (RunReport, RunSeries) {
     let report = RunReport {
         success: lifted && !contact,
         reason,
+        stop_reason,
         duration_s: msgs.last().map_or(0.0, |m| t(m)),
         time_to_grasp_s: time_to_grasp,
         target_rise_m: target_rise,

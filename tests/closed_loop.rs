@@ -1,6 +1,6 @@
 //! The paper's system as separate processes against the simulated iCub (real DDS, real
 //! MuJoCo): icub_sim, vision_segmentation, forward_planner and the five CDS nodes, with a
-//! bag recorded and read back into a run report. Domains 91–97 and 100–139.
+//! bag recorded and read back into a run report. Domains 91–97 and 100–142.
 
 use std::path::{Path, PathBuf};
 use std::time::Duration;
@@ -28,6 +28,16 @@ fn run(scene: &str, domain: u16, seconds: f64) -> (RunReport, RunSeries, Scene) 
 
 /// Runs the suite on the scene file `scene_file` for `seconds` and reads its bag back.
 fn run_file(scene_file: &Path, domain: u16, seconds: f64) -> (RunReport, RunSeries, Scene) {
+    run_with(scene_file, domain, seconds, |_, _| {})
+}
+
+/// As [`run_file`], with `meanwhile` done to the running suite while the bag records.
+fn run_with(
+    scene_file: &Path,
+    domain: u16,
+    seconds: f64,
+    meanwhile: impl FnOnce(&mut Suite, &SuiteOptions),
+) -> (RunReport, RunSeries, Scene) {
     let _alone = ONE_SUITE.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
     let dir = tempfile::tempdir().expect("tempdir").keep();
     let scene_file = scene_file.to_path_buf();
@@ -52,7 +62,8 @@ fn run_file(scene_file: &Path, domain: u16, seconds: f64) -> (RunReport, RunSeri
         };
         record(&ctx, &rec_bag, &options, &ShutdownFlag::manual(), |_| {})
     });
-    let suite = Suite::start(&opts).expect("suite");
+    let mut suite = Suite::start(&opts).expect("suite");
+    meanwhile(&mut suite, &opts);
     recorder.join().expect("recorder thread").expect("recording");
     suite.stop(Duration::from_secs(3));
     let (report, series) = analyse(&BagReader::open(&bag).expect("bag").messages().expect("messages"));
@@ -226,3 +237,99 @@ fn an_untagged_obstacle_that_jumps_onto_the_path_is_tagged_and_passed() {
     let grasp_after = report.segments.iter().any(|s| s.kind == "grasp" && s.start_s > at);
     assert!(grasp_after, "passed: the reach went on to the target after the via point: {:?}", report.segments);
 }
+
+/// After the planner stopped the reach at `stop_s`: no node commands any more (each
+/// publishes its state with its command), and the palm stays where it stopped.
+fn every_node_holds_after(series: &RunSeries, stop_s: f64) {
+    for (name, states) in [("eye", &series.eye), ("arm", &series.arm), ("hand", &series.hand)] {
+        let late = states.iter().filter(|(t, _)| *t > stop_s + 0.1).count();
+        assert_eq!(late, 0, "the {name} node went on commanding after the stop ({late} states)");
+    }
+    let after: Vec<_> = series.palm.iter().filter(|(t, _)| *t > stop_s + 0.3).map(|(_, p)| *p).collect();
+    assert!(after.len() >= 30, "{} palm poses after the stop", after.len());
+    let drift = after.iter().map(|p| (p - after[0]).norm()).fold(0.0, f64::max);
+    assert!(drift < 0.01, "the palm moved {drift:.3} m after the stop");
+}
+
+/// The stop segment of a run, with the planner's reason.
+fn stop_of(report: &RunReport) -> (f64, &str) {
+    let stop = report.segments.iter().find(|s| s.kind == "stop").expect("a stop segment");
+    let why = report.stop_reason.as_deref().expect("the planner's reason");
+    assert!(report.reason.starts_with("the planner stopped the reach: "), "{}", report.reason);
+    assert!(!report.success);
+    (stop.start_s, why)
+}
+
+/// A target lost on the way (it jumps out of both cameras' view when the palm comes within
+/// 15 cm) ends the reach with that reason after the planner's `target_timeout` (3 s): the gaze
+/// holds, the arm stops, the hand keeps its posture (issue 9, bad input).
+#[test]
+fn a_target_lost_on_the_way_stops_the_reach_with_that_reason_and_every_node_holds() {
+    let (report, series, _) = run("perturb_target_out_of_view.yaml", 140, 10.0);
+    let &at = series.perturbations.first().expect("the target jumped");
+    let (stop_s, why) = stop_of(&report);
+    assert!(why.contains("the target `target` is not seen"), "{why}");
+    // the planner's own clock is sim time; the bag's times are when the messages arrived, and
+    // the ground truth arrives up to 0.25 s later than the segments (measured)
+    let unseen: f64 = why
+        .split("(for ")
+        .nth(1)
+        .and_then(|r| r.split(' ').next())
+        .and_then(|d| d.parse().ok())
+        .unwrap_or_else(|| panic!("no time in `{why}`"));
+    assert!(unseen >= 3.0, "stopped after {unseen} s unseen (target_timeout 3 s)");
+    let waited = stop_s - at;
+    assert!(waited < 3.6, "stopped {waited:.2} s after the target was lost (target_timeout 3 s)");
+    every_node_holds_after(&series, stop_s);
+}
+
+/// A target out of the arm's reach (the table's far corner) is refused with the distance by
+/// which it is out of reach, and the reach stops (issue 9, bad input).
+#[test]
+fn a_target_out_of_reach_is_refused_with_the_distance_and_every_node_holds() {
+    let (report, series, _) = run("out_of_reach.yaml", 141, 6.0);
+    let (stop_s, why) = stop_of(&report);
+    let distance: f64 = why
+        .split("out of reach by ")
+        .nth(1)
+        .and_then(|r| r.split(' ').next())
+        .and_then(|d| d.parse().ok())
+        .unwrap_or_else(|| panic!("no distance in `{why}`"));
+    assert!(distance > 0.02, "out of reach by {distance} m");
+    assert!(stop_s < 3.0, "stopped at {stop_s:.2} s (unreachable_timeout 0.5 s)");
+    every_node_holds_after(&series, stop_s);
+}
+
+/// Silence of an upstream node past its deadline: the eye→arm coupling dies mid-reach (SIGKILL)
+/// and is started again 2 s later. The arm holds (no command from `input_timeout`, 0.5 s,
+/// after its coupling fell silent) instead of drifting, and the reach resumes and grasps once
+/// the coupling is back.
+#[test]
+fn a_silent_coupling_makes_the_arm_hold_and_the_reach_resumes_when_it_is_back() {
+    let (report, series, _) = run_with(&repo().join("config/scenes/no_obstacle.yaml"), 142, 14.0, |suite, opts| {
+        std::thread::sleep(Duration::from_millis(KILL_AFTER_START_MS));
+        suite.kill("eye_arm_coupling");
+        std::thread::sleep(Duration::from_secs(2));
+        suite.restart("eye_arm_coupling", opts).expect("the coupling starts again");
+    });
+    // the longest silence of the arm, and where the palm was meanwhile
+    let (gap_start, gap_end) = series
+        .arm
+        .windows(2)
+        .map(|w| (w[0].0, w[1].0))
+        .max_by(|a, b| (a.1 - a.0).total_cmp(&(b.1 - b.0)))
+        .expect("arm states");
+    let gap = gap_end - gap_start;
+    assert!(gap >= 1.2, "the arm held for {gap:.2} s of the coupling's 2 s absence");
+    let during: Vec<_> =
+        series.palm.iter().filter(|(t, _)| *t > gap_start + 0.2 && *t < gap_end).map(|(_, p)| *p).collect();
+    let drift = during.iter().map(|p| (p - during[0]).norm()).fold(0.0, f64::max);
+    assert!(drift < 0.01, "the palm drifted {drift:.3} m while the arm held");
+    let grasp = report.time_to_grasp_s.expect("grasped after the coupling came back");
+    eprintln!("the arm held {gap:.2} s from {gap_start:.2} s (palm drift {drift:.4} m); grasp at {grasp:.2} s");
+    assert!(grasp > gap_end, "the silence came mid-reach (grasp at {grasp:.2} s, the arm went on at {gap_end:.2} s)");
+    assert!(report.success, "{}", report.reason);
+}
+
+/// When the coupling is killed after the suite is up: the reach is under way by then.
+const KILL_AFTER_START_MS: u64 = 800;

@@ -274,6 +274,19 @@ fn every_type_crosses_both_ways_field_by_field() {
         probe(&mut shell, "marker_array_empty", MarkerArray::default(), &mut spec),
         probe(
             &mut shell,
+            "task_segment_stop",
+            TaskSegment {
+                header: header("root_link"),
+                index: 4,
+                kind: TaskSegment::KIND_STOP,
+                visual_target_label: "target".into(),
+                reason: "the target is out of reach by 0.213 m".into(),
+                ..Default::default()
+            },
+            &mut spec,
+        ),
+        probe(
+            &mut shell,
             "task_segment",
             TaskSegment {
                 header: header("root_link"),
@@ -285,6 +298,7 @@ fn every_type_crosses_both_ways_field_by_field() {
                 hand_configuration: vec![0.0, 0.2, 0.4, 0.1, 0.3, 0.1, 0.3, 0.0, 0.5],
                 final_segment: false,
                 hand_orientation: Quaternion { x: -0.0609, y: 0.7089, z: -0.6709, w: 0.2088 },
+                reason: String::new(),
             },
             &mut spec,
         ),

@@ -5,6 +5,10 @@ uint8 KIND_TARGET = 1
 # After a via point: the palm to the approach point in line with the grasp pose, gaze on the
 # target, hand open (when the straight way on would cut back through the obstacle).
 uint8 KIND_APPROACH = 2
+# The planner gave the reach up (the target unseen past its deadline, or out of the arm's
+# reach; `reason` says which): the gaze holds, the arm stops, the hand keeps its posture,
+# until a segment of another kind follows.
+uint8 KIND_STOP = 3
 
 std_msgs/Header header
 uint32 index
@@ -19,3 +23,5 @@ bool final_segment
 # The palm frame the arm turns the hand toward in this segment (root frame): the grasp's, from
 # the side the planner chose. All zeros: none given (the arm keeps its own hand_orientation).
 geometry_msgs/Quaternion hand_orientation
+# Why the planner stopped the reach (KIND_STOP); empty otherwise.
+string reason

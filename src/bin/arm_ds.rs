@@ -45,11 +45,19 @@ fn run() -> anyhow::Result<()> {
     let mut inputs = ArmInputs::default();
     let mut segment_index = 0u32;
     let mut warned_reach = false;
+    let mut stopped = false;
 
     spin_every(&mut shell, std::time::Duration::from_millis(2), |shell| {
         let wall_ns = wall.elapsed().as_nanos() as i64;
         if let Some(s) = segment_in.latest().as_ref().and_then(adapter::segment_goals) {
-            (inputs.goal, inputs.hand_orientation, segment_index) = (Some(s.palm_goal), s.hand_orientation, s.index);
+            stopped = s.stop.is_some();
+            match s.stop {
+                Some(reason) => tracing::warn!("the planner stopped the reach ({reason}): the arm stops"),
+                None => {
+                    (inputs.goal, inputs.hand_orientation, segment_index) =
+                        (Some(s.palm_goal), s.hand_orientation, s.index)
+                }
+            }
         }
         if let Some(d) = desired_in.latest().as_ref().and_then(adapter::desired_vector::<3>) {
             inputs.desired = Some(d);
@@ -58,7 +66,7 @@ fn run() -> anyhow::Result<()> {
         joints_in.drain(|js, _| inputs.joints = adapter::joints(&js, &reach_joints).or(inputs.joints));
         let Some(dt) = clock.tick(shell.now_ns()) else { return Ok(true) };
         // Without the coupling the arm would drift from the gaze: hold until it speaks.
-        if coupling.must_hold(wall_ns) {
+        if stopped || coupling.must_hold(wall_ns) {
             return Ok(true);
         }
         let Some(command) = core.step(&inputs, dt) else { return Ok(true) };

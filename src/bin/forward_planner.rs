@@ -9,6 +9,7 @@ use cds_reach::msgs::sensor_msgs::JointState;
 use cds_reach::msgs::visualization_msgs::MarkerArray;
 use cds_reach::nodes::ds_node::adapter::joints;
 use cds_reach::nodes::forward_planner::core::{PlanError, PlannerCore, PlannerInputs};
+use cds_reach::nodes::forward_planner::give_up::GiveUpRule;
 use cds_reach::nodes::forward_planner::{adapter, markers, params, setup};
 use cds_reach::robot::{names, Icub};
 use cds_reach::ros::{spin::spin_every, NodeShell, QosPreset};
@@ -34,7 +35,10 @@ fn run() -> anyhow::Result<()> {
     let segment_pub = shell.publisher::<TaskSegment>("/planner/segment", QosPreset::LatchedState)?;
     let reach_joints: Vec<&str> = names::TORSO.iter().chain(names::RIGHT_ARM.iter()).copied().collect();
     let (mut estimates, mut palm, mut hand_at_goal) = (None::<ObjectEstimates>, None::<Point3<f64>>, false);
-    let mut last_error = String::new();
+    // the kind of the last failure, logged once per run of failures (a distance out of reach
+    // changes with every estimate)
+    let mut last_error = None::<std::mem::Discriminant<PlanError>>;
+    let mut give_up = GiveUpRule::new(shell.param_f64("target_timeout"), shell.param_f64("unreachable_timeout"));
     let mut grasp_azimuth = None::<f64>;
     let period = std::time::Duration::from_secs_f64(1.0 / shell.param_f64("rate_hz"));
 
@@ -50,12 +54,20 @@ fn run() -> anyhow::Result<()> {
         if let Some(h) = hand_in.latest() {
             hand_at_goal = h.attractor_reached;
         }
-        let Some(e) = &estimates else { return Ok(true) };
+        // no estimates at all (vision not up, or silent) is the target unseen
+        let none = ObjectEstimates::default();
+        let e = estimates.as_ref().unwrap_or(&none);
         let size = |label: &str| if label == target_label { sizes[0].1 } else { sizes[1].1 };
         let objects = adapter::seen_objects(e, silhouette, size);
         let inputs =
             PlannerInputs { objects: &objects, palm, eye: adapter::retinal_error(e, &target_label), hand_at_goal };
-        match core.step(&inputs) {
+        let outcome = core.step(&inputs);
+        if let Some(reason) = give_up.observe(shell.now_ns(), outcome.as_ref().err()) {
+            tracing::warn!("reach stopped: {reason}");
+            let seg = core.stop(reason, palm);
+            let _ = segment_pub.publish(adapter::segment(&seg, shell.now()));
+        }
+        match outcome {
             Ok(out) => {
                 let now = shell.now();
                 if let Some(plan) = &out.plan {
@@ -83,16 +95,16 @@ fn run() -> anyhow::Result<()> {
                     );
                     let _ = segment_pub.publish(adapter::segment(seg, now));
                 }
-                last_error.clear();
+                last_error = None;
             }
             Err(err) => {
-                let text = err.to_string();
-                if text != last_error {
+                let kind = std::mem::discriminant(&err);
+                if last_error != Some(kind) {
                     match err {
-                        PlanError::NoTarget(_) => tracing::info!("{text}"),
-                        _ => tracing::warn!("{text}"),
+                        PlanError::NoTarget(_) => tracing::info!("{err}"),
+                        _ => tracing::warn!("{err}"),
                     }
-                    last_error = text;
+                    last_error = Some(kind);
                 }
             }
         }

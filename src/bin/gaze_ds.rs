@@ -29,11 +29,16 @@ fn run() -> anyhow::Result<()> {
     let wall = std::time::Instant::now();
     let (mut label, mut segment_index) = (shell.param_string("initial_target"), 0u32);
     let (mut objects, mut inputs) = (None::<ObjectEstimates>, GazeInputs::default());
+    let mut stopped = false;
 
     spin_every(&mut shell, std::time::Duration::from_millis(2), |shell| {
         let wall_ns = wall.elapsed().as_nanos() as i64;
         if let Some(s) = segment_in.latest().as_ref().and_then(adapter::segment_goals) {
-            (label, segment_index) = (s.visual_target_label, s.index);
+            stopped = s.stop.is_some();
+            match s.stop {
+                Some(reason) => tracing::warn!("the planner stopped the reach ({reason}): the gaze holds"),
+                None => (label, segment_index) = (s.visual_target_label, s.index),
+            }
         }
         if let Some(o) = objects_in.latest() {
             objects = Some(o);
@@ -46,7 +51,7 @@ fn run() -> anyhow::Result<()> {
             tracing::warn!("no object estimates: the gaze holds");
         }
         let Some(dt) = clock.tick(shell.now_ns()) else { return Ok(true) };
-        if vision.must_hold(wall_ns) {
+        if stopped || vision.must_hold(wall_ns) {
             return Ok(true);
         }
         inputs.target = objects.as_ref().and_then(|o| adapter::visual_target(o, &label));

@@ -39,11 +39,16 @@ fn run() -> anyhow::Result<()> {
     let mut inputs = HandInputs::default();
     let mut segment_index = 0u32;
     let mut holding = false;
+    let mut stopped = false;
 
     spin_every(&mut shell, std::time::Duration::from_millis(2), |shell| {
         let wall_ns = wall.elapsed().as_nanos() as i64;
         if let Some(s) = segment_in.latest().as_ref().and_then(adapter::segment_goals) {
-            (inputs.goal, segment_index, holding) = (Some(s.hand_configuration), s.index, s.final_segment);
+            stopped = s.stop.is_some();
+            match s.stop {
+                Some(reason) => tracing::warn!("the planner stopped the reach ({reason}): the hand keeps its posture"),
+                None => (inputs.goal, segment_index, holding) = (Some(s.hand_configuration), s.index, s.final_segment),
+            }
         }
         if let Some(d) = desired_in.latest().as_ref().and_then(adapter::desired_vector::<9>) {
             // during the lift the hand holds the grasp: the arm's new offset must not re-open it
@@ -52,7 +57,7 @@ fn run() -> anyhow::Result<()> {
         }
         joints_in.drain(|js, _| inputs.joints = adapter::joints(&js, &names::RIGHT_HAND).or(inputs.joints));
         let Some(dt) = clock.tick(shell.now_ns()) else { return Ok(true) };
-        if coupling.must_hold(wall_ns) {
+        if stopped || coupling.must_hold(wall_ns) {
             return Ok(true);
         }
         let Some(q) = core.step(&inputs, dt) else { return Ok(true) };

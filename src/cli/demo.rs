@@ -109,6 +109,9 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
             break format!("timeout after {:.0} s", args.timeout);
         }
         if let Some(s) = segment_in.latest() {
+            if s.kind == TaskSegment::KIND_STOP {
+                break format!("the planner stopped the reach: {}", s.reason);
+            }
             segment = format!("segment {} → {}", s.index, s.visual_target_label);
             if s.final_segment && lift_since.is_none() {
                 lift_since = Some(Instant::now());

@@ -95,12 +95,14 @@ pub struct TaskSegment {
     pub hand_configuration: Vec<f64>,
     pub final_segment: bool,
     pub hand_orientation: Quaternion,
+    pub reason: String,
 }
 
 impl TaskSegment {
     pub const KIND_VIA_POINT: u8 = 0;
     pub const KIND_TARGET: u8 = 1;
     pub const KIND_APPROACH: u8 = 2;
+    pub const KIND_STOP: u8 = 3;
 }
 
 super::ros_message!(DsState, "cds_reach_msgs", "DsState");

@@ -116,6 +116,9 @@ pub struct SegmentGoals {
     pub final_segment: bool,
     /// The hand orientation of the segment, if it gives one.
     pub hand_orientation: Option<UnitQuaternion<f64>>,
+    /// The planner stopped the reach, for this reason (`KIND_STOP`): the node holds where it
+    /// is and keeps its goals for when the reach goes on.
+    pub stop: Option<String>,
 }
 
 pub fn segment_goals(s: &TaskSegment) -> Option<SegmentGoals> {
@@ -130,6 +133,7 @@ pub fn segment_goals(s: &TaskSegment) -> Option<SegmentGoals> {
         hand_configuration: hand,
         final_segment: s.final_segment,
         hand_orientation: s.hand_orientation.to_unit(),
+        stop: (s.kind == TaskSegment::KIND_STOP).then(|| s.reason.clone()),
     })
 }
 

@@ -80,6 +80,7 @@ pub fn segment(s: &Segment, stamp: Time) -> TaskSegment {
             SegmentKind::Via => TaskSegment::KIND_VIA_POINT,
             SegmentKind::Approach => TaskSegment::KIND_APPROACH,
             SegmentKind::Grasp | SegmentKind::Lift => TaskSegment::KIND_TARGET,
+            SegmentKind::Stop => TaskSegment::KIND_STOP,
         },
         visual_target_label: s.visual_target.clone(),
         visual_target: Point::from(s.visual_target_position),
@@ -87,5 +88,6 @@ pub fn segment(s: &Segment, stamp: Time) -> TaskSegment {
         hand_configuration: s.hand_configuration.to_vec(),
         final_segment: s.kind == SegmentKind::Lift,
         hand_orientation: Quaternion::from(s.hand_orientation),
+        reason: s.reason.clone(),
     }
 }

@@ -83,6 +83,9 @@ pub enum SegmentKind {
     Grasp,
     /// Hold: the palm lifts by `lift_height` with the hand closed.
     Lift,
+    /// The reach is given up ([`super::give_up`]): the gaze holds, the arm stops, the hand
+    /// keeps its posture, until a plan makes a segment of another kind.
+    Stop,
 }
 
 /// The current visuomotor target and hand goal.
@@ -100,6 +103,8 @@ pub struct Segment {
     pub hand_configuration: [f64; 9],
     /// The orientation the arm turns the hand toward (root frame).
     pub hand_orientation: UnitQuaternion<f64>,
+    /// Why the reach was given up ([`SegmentKind::Stop`]); empty otherwise.
+    pub reason: String,
 }
 
 /// The tag of one object (for `/planner/obstacles`).
@@ -205,7 +210,7 @@ pub struct PlannerOutputs {
 /// Why there is no plan.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum PlanError {
-    #[error("no estimate of the target `{0}` yet")]
+    #[error("the target `{0}` is not seen")]
     NoTarget(String),
     #[error("the target is out of reach by {distance:.3} m")]
     Unreachable { distance: f64 },
@@ -270,6 +275,9 @@ pub struct PlannerCore<A: ArmModel> {
     predicted_path: Vec<Point3<f64>>,
     tracked: Vec<SeenObject>,
     last_raw: Vec<SeenObject>,
+    /// The target was within `hold_distance` of the palm when it was last seen: if it is
+    /// unseen now, the hand may be hiding it.
+    target_near_palm: bool,
 }
 
 impl<A: ArmModel> PlannerCore<A> {
@@ -290,6 +298,7 @@ impl<A: ArmModel> PlannerCore<A> {
             predicted_path: Vec::new(),
             tracked: Vec::new(),
             last_raw: Vec::new(),
+            target_near_palm: false,
         }
     }
 
@@ -316,22 +325,48 @@ impl<A: ArmModel> PlannerCore<A> {
         out
     }
 
-    /// The target as seen now, or, hidden by the hand near the palm (within `hold_distance`),
-    /// where it was held when last seen.
-    fn target_estimate(&self, inputs: &PlannerInputs<'_>) -> Result<SeenObject, PlanError> {
+    /// The target as seen now, or, hidden by the hand near the palm (within `hold_distance`,
+    /// now and when it was last seen), where it was held when last seen. A target that
+    /// vanished far from the hand is lost, even once the palm comes near where it stood.
+    fn target_estimate(&mut self, inputs: &PlannerInputs<'_>) -> Result<SeenObject, PlanError> {
         let label = &self.settings.target_label;
-        let seen = inputs.objects.iter().find(|o| o.label == *label);
-        let hidden = || {
-            self.tracked.iter().find(|t| {
-                t.label == *label && inputs.palm.is_some_and(|p| (p - t.centre).norm() < self.settings.hold_distance)
-            })
-        };
-        seen.or_else(hidden).cloned().ok_or_else(|| PlanError::NoTarget(label.clone()))
+        let hold = self.settings.hold_distance;
+        let near_palm = |c: &Point3<f64>| inputs.palm.is_some_and(|p| (p - c).norm() < hold);
+        if let Some(seen) = inputs.objects.iter().find(|o| o.label == *label) {
+            self.target_near_palm = near_palm(&seen.centre);
+            return Ok(seen.clone());
+        }
+        let hidden = self.tracked.iter().find(|t| t.label == *label && self.target_near_palm && near_palm(&t.centre));
+        hidden.cloned().ok_or_else(|| PlanError::NoTarget(label.clone()))
     }
 
     /// The current segment, if any.
     pub fn segment(&self) -> Option<&Segment> {
         self.current.as_ref()
+    }
+
+    /// Gives the reach up for `reason` (when the [`super::give_up`] rule says so): a stop
+    /// segment with the current segment's targets, the palm goal where the palm is. The next
+    /// plan that succeeds makes a segment of another kind, and the reach goes on from there.
+    pub fn stop(&mut self, reason: String, palm: Option<Point3<f64>>) -> Segment {
+        let base = self.current.take();
+        self.segment_counter += 1;
+        self.closest_to_goal = f64::INFINITY;
+        self.stalled_cycles = 0;
+        let seg = Segment {
+            index: self.segment_counter,
+            kind: SegmentKind::Stop,
+            visual_target: base
+                .as_ref()
+                .map_or_else(|| self.settings.target_label.clone(), |b| b.visual_target.clone()),
+            visual_target_position: base.as_ref().map_or(Point3::origin(), |b| b.visual_target_position),
+            palm_goal: palm.or(base.as_ref().map(|b| b.palm_goal)).unwrap_or(Point3::origin()),
+            hand_configuration: base.as_ref().map_or(self.settings.hand_preshape, |b| b.hand_configuration),
+            hand_orientation: base.as_ref().map_or(self.settings.grasp.hand, |b| b.hand_orientation),
+            reason,
+        };
+        self.current = Some(seg.clone());
+        seg
     }
 
     /// One cycle: re-plan if the objects moved, advance the segment if it is done.
@@ -574,6 +609,7 @@ impl<A: ArmModel> PlannerCore<A> {
                 }
                 // the grasp under way does not turn back to an approach point
                 SegmentKind::Grasp | SegmentKind::Lift => self.approached = true,
+                SegmentKind::Stop => {}
             }
         }
         let lifting = self.current.as_ref().is_some_and(|c| c.kind == SegmentKind::Lift);
@@ -594,6 +630,7 @@ impl<A: ArmModel> PlannerCore<A> {
                     .unwrap_or(grasp + Vector3::z() * self.settings.lift_height),
                 hand_configuration: self.settings.hand_grasp,
                 hand_orientation: chosen.hand,
+                reason: String::new(),
             };
         }
         let via = self
@@ -611,6 +648,7 @@ impl<A: ArmModel> PlannerCore<A> {
                 palm_goal: via,
                 hand_configuration: self.settings.hand_preshape,
                 hand_orientation: self.settings.grasp.hand,
+                reason: String::new(),
             };
         }
         let approach = if self.approached {
@@ -630,6 +668,7 @@ impl<A: ArmModel> PlannerCore<A> {
             palm_goal: approach.unwrap_or(grasp),
             hand_configuration: if approach.is_some() { self.settings.hand_preshape } else { self.settings.hand_grasp },
             hand_orientation: chosen.hand,
+            reason: String::new(),
         }
     }
 }
@@ -870,6 +909,18 @@ mod tests {
     }
 
     #[test]
+    fn a_target_that_vanished_far_from_the_hand_is_lost_even_when_the_palm_comes_near() {
+        let mut p = planner();
+        let far = Some(Point3::new(-0.05, 0.2, 0.1));
+        p.step(&PlannerInputs { objects: &[object("target", -0.25, -0.10)], palm: far, ..Default::default() }).unwrap();
+        let none: [SeenObject; 0] = [];
+        // it jumped out of view while the palm was 35 cm away; the arm goes on to where it stood
+        let near = Some(Point3::new(-0.25, -0.06, 0.0));
+        let lost = p.step(&PlannerInputs { objects: &none, palm: near, ..Default::default() });
+        assert!(matches!(lost, Err(PlanError::NoTarget(_))), "not hidden by the hand: {lost:?}");
+    }
+
+    #[test]
     fn at_the_grasp_even_a_jumping_estimate_is_held() {
         let mut p = planner();
         // the palm 4 cm from the glass (< grasp_distance): the hand hides it
@@ -893,5 +944,26 @@ mod tests {
         }
         let none: [SeenObject; 0] = [];
         assert!(matches!(p.step(&PlannerInputs { objects: &none, ..Default::default() }), Err(PlanError::NoTarget(_))));
+    }
+
+    #[test]
+    fn a_stopped_reach_holds_the_palm_and_goes_on_when_the_target_is_back() {
+        let mut p = planner();
+        let palm = Some(Point3::new(-0.05, 0.2, 0.1));
+        let objects = [object("target", -0.25, -0.10)];
+        let first = p.step(&PlannerInputs { objects: &objects, palm, ..Default::default() }).unwrap();
+        let grasp = first.segment.expect("grasp segment");
+        let stop = p.stop("the target is lost".into(), palm);
+        assert_eq!(
+            (stop.kind, stop.index, stop.reason.as_str()),
+            (SegmentKind::Stop, grasp.index + 1, "the target is lost")
+        );
+        assert_eq!(stop.palm_goal, palm.unwrap(), "holds where the palm is");
+        assert_eq!((stop.visual_target.as_str(), stop.hand_configuration), ("target", grasp.hand_configuration));
+        // the target seen again: the reach goes on with a new segment of its own kind
+        let back = p.step(&PlannerInputs { objects: &objects, palm, ..Default::default() }).unwrap();
+        let resumed = back.segment.expect("a new segment after the stop");
+        assert_eq!((resumed.kind, resumed.index), (SegmentKind::Grasp, stop.index + 1));
+        assert_eq!(resumed.palm_goal, grasp.palm_goal);
     }
 }

@@ -70,6 +70,18 @@ pub fn specs() -> Vec<ParamSpec> {
             "objects this near the palm keep their position even when they jump [m]",
         ),
         ParamSpec::f64(
+            "target_timeout",
+            3.0,
+            "the target unseen this long (never, or lost far from the hand) stops the reach [s]",
+        )
+        .with_check(positive),
+        ParamSpec::f64(
+            "unreachable_timeout",
+            0.5,
+            "the target out of the arm's reach this long stops the reach [s]",
+        )
+        .with_check(positive),
+        ParamSpec::f64(
             "silhouette_offset",
             -0.005,
             "vision's point lies this far above the volume centre [m] (champagne glass: 5 mm below)",
