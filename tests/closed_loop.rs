@@ -269,8 +269,9 @@ fn a_target_lost_on_the_way_stops_the_reach_with_that_reason_and_every_node_hold
     let &at = series.perturbations.first().expect("the target jumped");
     let (stop_s, why) = stop_of(&report);
     assert!(why.contains("the target `target` is not seen"), "{why}");
-    // the planner's own clock is sim time; the bag's times are when the messages arrived, and
-    // the ground truth arrives up to 0.25 s later than the segments (measured)
+    // the planner times on sim time, the bag on the wall clock, and under load the simulator
+    // falls up to 0.35 s behind the wall clock and catches up (measured): 3 s of sim time
+    // took 2.7 s of wall time in one run
     let unseen: f64 = why
         .split("(for ")
         .nth(1)
