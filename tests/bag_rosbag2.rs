@@ -310,3 +310,65 @@ fn bad_bag_folders_are_refused_clearly() {
     assert!(matches!(e, BagError::Exists(_)), "{e}");
     assert_eq!(std::fs::read_to_string(not_bag.join("readme.txt")).expect("still there"), "hello");
 }
+
+/// A topic whose message definition cannot be found (a type no package here defines) is
+/// skipped and named, in the log and in the bag's metadata, and the other topics are recorded
+/// into a complete bag (before: the whole recording stopped, and no metadata.yaml was left).
+#[test]
+fn a_topic_of_an_unknown_type_is_skipped_and_named_and_the_rest_is_recorded() {
+    use cds_reach::ros::raw::{RawCdr, RawCdrAdapter};
+    let domain = 35;
+    let dir = tempfile::tempdir().expect("tempdir");
+    let bag = dir.path().join("unknown_type_bag");
+    let context = cds_reach::ros::domain::context_on(domain).expect("context");
+    let participant = context.domain_participant();
+    let qos = rustdds::QosPolicyBuilder::new().build();
+    let topic = participant
+        .create_topic(
+            "rt/unknowntest/bogus".into(),
+            "bogus_msgs::msg::dds_::Nothing_".into(),
+            &qos,
+            rustdds::TopicKind::NoKey,
+        )
+        .expect("topic");
+    let bogus = participant
+        .create_publisher(&qos)
+        .expect("publisher")
+        .create_datawriter_no_key::<RawCdr, RawCdrAdapter>(&topic, None)
+        .expect("writer");
+    let mut shell = NodeShell::start_on_domain(domain, "unknown_source", vec![], Vec::<String>::new()).expect("node");
+    let known = shell.publisher::<DsState>("/unknowntest/known", QosPreset::Command).expect("pub");
+    let recorder = Command::new(env!("CARGO_BIN_EXE_cds_reach"))
+        .args(["bag", "record", "--regex", "^/unknowntest/", "-o"])
+        .arg(&bag)
+        .args(["--duration", "4"])
+        .env("ROS_DOMAIN_ID", domain.to_string())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("start recorder");
+    let start = Instant::now();
+    let mut i = 0;
+    while start.elapsed() < Duration::from_secs(4) {
+        let _ = bogus.write(RawCdr(vec![0, 1, 0, 0, 1, 2, 3, 4]), None);
+        known.publish(ds(i)).expect("publish");
+        i += 1;
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let out = recorder.wait_with_output().expect("recorder exit");
+    let log = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "the recording went on: {log}");
+    assert!(log.contains("not recording /unknowntest/bogus"), "named in the log: {log}");
+    let ours = BagReader::open(&bag).expect("a complete bag");
+    let names: Vec<&str> =
+        ours.metadata.topics_with_message_count.iter().map(|t| t.topic_metadata.name.as_str()).collect();
+    assert_eq!(names, ["/unknowntest/known"]);
+    let skipped = ours.metadata.custom_data.as_ref().and_then(|c| c.get("cds_reach.skipped:/unknowntest/bogus"));
+    assert!(
+        skipped.is_some_and(|why| why.contains("bogus_msgs")),
+        "named in the metadata: {:?}",
+        ours.metadata.custom_data
+    );
+    let third = read_with_third_party(&bag);
+    let got = third["rosbags"].as_array().expect("messages").len();
+    assert!(got > 50, "{got} messages read back by rosbags");
+}

@@ -7,10 +7,17 @@
 //! `/planner/segment`) is read reliable and transient local, so its last sample reaches
 //! the bag even when it was published before the recorder matched. Receive time is the
 //! log time. Messages go through a channel to one writer thread, so the DDS side never
-//! waits on the disk.
+//! waits on the disk; the bytes waiting there are bounded ([`MAX_QUEUED_BYTES`]): beyond
+//! it a message is dropped and counted (the disk fell behind), and the count per topic is
+//! logged and kept in the bag's metadata (`custom_data`, `cds_reach.dropped:<topic>`).
+//! A topic that cannot be recorded (its message definition not found, a reader refused)
+//! is skipped and named in the log and in the metadata (`cds_reach.skipped:<topic>`); the
+//! rest of the recording goes on.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use futures::StreamExt;
@@ -128,9 +135,65 @@ fn offers_by_topic(context: &Context) -> BTreeMap<String, Vec<ReaderQos>> {
 /// History depth of every recording reader.
 const READER_DEPTH: i32 = 100;
 
-enum Event {
-    NewTopic { topic: String, ros_type: String, qos: ReaderQos },
-    Message { topic: String, time_ns: u64, raw: RawCdr },
+/// One received message on its way to the writer.
+struct Received {
+    topic: String,
+    time_ns: u64,
+    raw: RawCdr,
+}
+
+/// Most bytes of received messages waiting for the writer (about 1100 camera images).
+pub const MAX_QUEUED_BYTES: usize = 256 << 20;
+
+/// The bytes waiting for the writer, shared by every reader task: a message is admitted
+/// while they stay within the budget.
+#[derive(Debug, Clone)]
+struct QueueBudget {
+    queued: Arc<AtomicUsize>,
+    budget: usize,
+}
+
+impl QueueBudget {
+    fn new(budget: usize) -> Self {
+        QueueBudget { queued: Arc::new(AtomicUsize::new(0)), budget }
+    }
+
+    /// Whether a message of `len` bytes may wait (then it counts until [`Self::release`]).
+    fn admit(&self, len: usize) -> bool {
+        let before = self.queued.fetch_add(len, Ordering::AcqRel);
+        if before.saturating_add(len) > self.budget {
+            self.queued.fetch_sub(len, Ordering::AcqRel);
+            return false;
+        }
+        true
+    }
+
+    /// A message of `len` bytes left the queue.
+    fn release(&self, len: usize) {
+        self.queued.fetch_sub(len, Ordering::AcqRel);
+    }
+}
+
+/// Subscribes to `t` for the bag: its type is resolved and added to the writer first, so
+/// that a topic that cannot be written gets no reader.
+fn subscribe(
+    participant: &rustdds::DomainParticipant,
+    subscriber: &rustdds::Subscriber,
+    writer: &mut BagWriter,
+    (dds_name, dds_type): (&str, &str),
+    (topic, ros_type): (&str, &str),
+    qos: ReaderQos,
+) -> Result<rustdds::no_key::SimpleDataReader<RawCdr, RawCdrAdapter>, String> {
+    writer
+        .add_topic(topic, ros_type, qos_entry(qos.reliable, qos.transient_local, READER_DEPTH as u32))
+        .map_err(|e| e.to_string())?;
+    let reader_qos = qos.policies();
+    let dds_topic = participant
+        .create_topic(dds_name.to_string(), dds_type.to_string(), &reader_qos, TopicKind::NoKey)
+        .map_err(|e| e.to_string())?;
+    subscriber
+        .create_simple_datareader_no_key::<RawCdr, RawCdrAdapter>(&dds_topic, Some(reader_qos))
+        .map_err(|e| e.to_string())
 }
 
 /// How often the recorder looks for new topics.
@@ -146,7 +209,8 @@ pub fn record(
     mut progress: impl FnMut(u64),
 ) -> Result<BagMetadata, BagError> {
     let mut writer = BagWriter::create(folder)?;
-    let (tx, rx) = crossbeam_channel::unbounded::<Event>();
+    let (tx, rx) = crossbeam_channel::unbounded::<Received>();
+    let budget = QueueBudget::new(MAX_QUEUED_BYTES);
     let runtime = tokio::runtime::Builder::new_multi_thread()
         .worker_threads(1)
         .enable_all()
@@ -157,9 +221,16 @@ pub fn record(
         participant.create_subscriber(&QosPolicyBuilder::new().build()).map_err(|e| BagError::Dds(e.to_string()))?;
 
     let started = Instant::now();
+    // topics looked at (recorded or skipped), messages dropped per topic, topics skipped
     let mut subscribed = BTreeSet::new();
+    let mut dropped: BTreeMap<String, Arc<AtomicU64>> = BTreeMap::new();
+    let mut skipped: BTreeMap<String, String> = BTreeMap::new();
     let mut last_discovery = None::<Instant>;
     let mut last_progress = Instant::now();
+    let write = |writer: &mut BagWriter, m: Received| {
+        budget.release(m.raw.0.len());
+        writer.write(&m.topic, m.time_ns, &m.raw.0)
+    };
     loop {
         if shutdown.requested() || options.duration.is_some_and(|d| started.elapsed() >= d) {
             break;
@@ -181,16 +252,26 @@ pub fn record(
                 let Some(qos) = ReaderQos::adapted_to(offers.get(&t.name).map_or(&[][..], Vec::as_slice)) else {
                     continue;
                 };
-                let reader_qos = qos.policies();
-                let dds_topic = participant
-                    .create_topic(t.name.clone(), t.type_name.clone(), &reader_qos, TopicKind::NoKey)
-                    .map_err(|e| BagError::Dds(e.to_string()))?;
-                let reader = subscriber
-                    .create_simple_datareader_no_key::<RawCdr, RawCdrAdapter>(&dds_topic, Some(reader_qos.clone()))
-                    .map_err(|e| BagError::Dds(e.to_string()))?;
                 subscribed.insert(topic.clone());
-                let _ = tx.send(Event::NewTopic { topic: topic.clone(), ros_type, qos });
-                let tx = tx.clone();
+                let reader = match subscribe(
+                    &participant,
+                    &subscriber,
+                    &mut writer,
+                    (&t.name, &t.type_name),
+                    (&topic, &ros_type),
+                    qos,
+                ) {
+                    Ok(r) => r,
+                    Err(reason) => {
+                        tracing::warn!("not recording {topic} [{ros_type}]: {reason}");
+                        skipped.insert(topic, reason);
+                        continue;
+                    }
+                };
+                tracing::info!("recording {topic} [{ros_type}] {qos:?}");
+                let lost = Arc::new(AtomicU64::new(0));
+                dropped.insert(topic.clone(), lost.clone());
+                let (tx, budget) = (tx.clone(), budget.clone());
                 runtime.spawn(async move {
                     let stream = reader.as_async_stream();
                     futures::pin_mut!(stream);
@@ -198,7 +279,11 @@ pub fn record(
                         if let Ok(change) = sample {
                             let time_ns = Time::now().to_nanos() as u64;
                             let raw = change.into_value();
-                            if tx.send(Event::Message { topic: topic.clone(), time_ns, raw }).is_err() {
+                            if !budget.admit(raw.0.len()) {
+                                lost.fetch_add(1, Ordering::Relaxed);
+                                continue;
+                            }
+                            if tx.send(Received { topic: topic.clone(), time_ns, raw }).is_err() {
                                 break;
                             }
                         }
@@ -209,18 +294,8 @@ pub fn record(
         // Drain for at most one discovery period: a busy topic (100 Hz /clock beside 100 Hz joint
         // states) never leaves a 10 ms gap, and an unbounded drain would starve discovery.
         let drain_until = Instant::now() + DISCOVERY_PERIOD;
-        while let Ok(ev) = rx.recv_deadline(drain_until) {
-            match ev {
-                Event::NewTopic { topic, ros_type, qos } => {
-                    tracing::info!("recording {topic} [{ros_type}] {qos:?}");
-                    writer.add_topic(
-                        &topic,
-                        &ros_type,
-                        qos_entry(qos.reliable, qos.transient_local, READER_DEPTH as u32),
-                    )?;
-                }
-                Event::Message { topic, time_ns, raw } => writer.write(&topic, time_ns, &raw.0)?,
-            }
+        while let Ok(m) = rx.recv_deadline(drain_until) {
+            write(&mut writer, m)?;
             if options.max_messages.is_some_and(|m| writer.message_count() >= m) {
                 break;
             }
@@ -232,19 +307,20 @@ pub fn record(
     }
     runtime.shutdown_background();
     // Drain what already arrived.
-    while let Ok(ev) = rx.try_recv() {
-        match ev {
-            Event::NewTopic { topic, ros_type, qos } => writer.add_topic(
-                &topic,
-                &ros_type,
-                qos_entry(qos.reliable, qos.transient_local, READER_DEPTH as u32),
-            )?,
-            Event::Message { topic, time_ns, raw } => {
-                if options.max_messages.is_none_or(|m| writer.message_count() < m) {
-                    writer.write(&topic, time_ns, &raw.0)?
-                }
-            }
+    while let Ok(m) = rx.try_recv() {
+        if options.max_messages.is_none_or(|max| writer.message_count() < max) {
+            write(&mut writer, m)?;
         }
+    }
+    for (topic, lost) in &dropped {
+        let n = lost.load(Ordering::Relaxed);
+        if n > 0 {
+            tracing::warn!("{topic}: {n} messages dropped (the writer fell behind; {MAX_QUEUED_BYTES} bytes waiting)");
+            writer.set_custom_data(&format!("cds_reach.dropped:{topic}"), &n.to_string());
+        }
+    }
+    for (topic, reason) in &skipped {
+        writer.set_custom_data(&format!("cds_reach.skipped:{topic}"), reason);
     }
     progress(writer.message_count());
     writer.finish()
@@ -274,6 +350,17 @@ mod tests {
         assert_eq!(ReaderQos::adapted_to(&[latched, command]), Some(command));
         assert_eq!(ReaderQos::adapted_to(&[command, sensor]), Some(sensor));
         assert_eq!(ReaderQos::adapted_to(&[sensor]), Some(sensor));
+    }
+
+    #[test]
+    fn the_queue_admits_messages_within_its_byte_budget() {
+        let budget = QueueBudget::new(1000);
+        assert!(budget.admit(600));
+        assert!(!budget.admit(600), "1200 bytes would wait");
+        assert!(budget.admit(400), "the refused message does not count");
+        budget.release(600);
+        assert!(budget.admit(500));
+        assert_eq!(budget.queued.load(Ordering::Relaxed), 900);
     }
 
     #[test]

@@ -27,6 +27,7 @@ pub struct BagWriter {
     first_ns: Option<u64>,
     last_ns: u64,
     sequence: u32,
+    custom_data: BTreeMap<String, String>,
 }
 
 impl BagWriter {
@@ -56,6 +57,7 @@ impl BagWriter {
             first_ns: None,
             last_ns: 0,
             sequence: 0,
+            custom_data: BTreeMap::new(),
         })
     }
 
@@ -116,6 +118,11 @@ impl BagWriter {
         Ok(())
     }
 
+    /// Sets `key` of the metadata's `custom_data` (rosbag2's free-form strings).
+    pub fn set_custom_data(&mut self, key: &str, value: &str) {
+        self.custom_data.insert(key.to_string(), value.to_string());
+    }
+
     /// Messages written so far.
     pub fn message_count(&self) -> u64 {
         self.topics.values().map(|t| t.count).sum()
@@ -146,7 +153,7 @@ impl BagWriter {
                 duration: Nanoseconds { nanoseconds: duration },
                 message_count: count,
             }],
-            custom_data: None,
+            custom_data: (!self.custom_data.is_empty()).then(|| std::mem::take(&mut self.custom_data)),
             ros_distro: "jazzy".into(),
         };
         let yaml = meta.to_yaml();

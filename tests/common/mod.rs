@@ -1,7 +1,7 @@
 //! Helpers for tests that run a real rclpy peer in its own process.
 //!
 //! Each test that opens DDS uses its own ROS_DOMAIN_ID, listed here so that two
-//! never share one: interop_rclpy 21–23, bag_rosbag2 31–33, node_shell 42–43, rosout 41.
+//! never share one: interop_rclpy 21–23, bag_rosbag2 31–35, node_shell 42–43, rosout 41.
 #![allow(dead_code)]
 
 use std::io::{BufRead, BufReader};
