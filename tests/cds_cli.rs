@@ -309,3 +309,30 @@ fn bad_input_gives_clear_errors_naming_file_and_part() {
         stderr(&o)
     );
 }
+
+/// Every numeric option is checked before it is used (issue 11, item 7): a value that would
+/// panic in `Duration`, divide by zero or loop without end is refused as a usage error that
+/// names the option, and nothing starts (before: `--rate 0`, `--wait inf`, `--duration -1`
+/// panicked).
+#[test]
+fn numeric_options_out_of_range_are_refused_with_the_option_named() {
+    let cases: &[(&[&str], &str)] = &[
+        (&["bag", "record", "-a", "-o", "/nonexistent/bag", "--duration=-1"], "--duration"),
+        (&["bag", "record", "-a", "-o", "/nonexistent/bag", "--duration", "inf"], "--duration"),
+        (&["bag", "play", "/nonexistent/bag", "--wait", "inf"], "--wait"),
+        (&["bag", "play", "/nonexistent/bag", "--rate", "0"], "--rate"),
+        (&["bag", "play", "/nonexistent/bag", "--clock", "nan"], "--clock"),
+        (&["demo", "--timeout", "nan"], "--timeout"),
+        (&["plan", "--scene", "config/scenes/default.yaml", "--margin=-0.1"], "--margin"),
+        (&["probe", "talk", "/t", "joint-state", "--rate", "0"], "--rate"),
+        (&["probe", "listen", "/t", "joint-state", "--duration", "1e300"], "--duration"),
+        (&["train", "ds", "--demos", "/nonexistent.csv", "--out", "/nonexistent.yaml", "--k", "0"], "--k"),
+    ];
+    for (args, option) in cases {
+        let out = run(args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?} is a usage error: {err}");
+        assert!(err.contains("invalid value") && err.contains(option), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+    }
+}

@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 use std::time::Duration;
 
+use super::values;
 use clap::{Args, Subcommand};
 use regex::Regex;
 
@@ -35,7 +36,7 @@ pub struct RecordArgs {
     #[arg(short, long)]
     pub all: bool,
     /// Stop after this many seconds (default: on Ctrl-C).
-    #[arg(short, long)]
+    #[arg(short, long, value_parser = values::seconds)]
     pub duration: Option<f64>,
     /// Stop after this many messages.
     #[arg(long)]
@@ -49,13 +50,13 @@ pub struct RecordArgs {
 pub struct PlayArgs {
     pub bag: PathBuf,
     /// Speed factor.
-    #[arg(short, long, default_value_t = 1.0)]
+    #[arg(short, long, default_value_t = 1.0, value_parser = values::speed)]
     pub rate: f64,
     /// Publish /clock at this rate [Hz] with the bag's time.
-    #[arg(long)]
+    #[arg(long, value_parser = values::rate_hz)]
     pub clock: Option<f64>,
     /// Seconds to wait for subscribers before the first message.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, value_parser = values::wait_seconds)]
     pub wait: f64,
     /// Best-effort writers instead of reliable ones.
     #[arg(long)]

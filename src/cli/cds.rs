@@ -5,6 +5,7 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+use super::values;
 use anyhow::{bail, Context};
 use clap::{Args, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -44,7 +45,7 @@ pub struct TrainDsArgs {
     /// Output model file (.yaml or .json).
     #[arg(long)]
     pub out: PathBuf,
-    #[arg(long, default_value_t = 7)]
+    #[arg(long, default_value_t = 7, value_parser = values::count)]
     pub k: usize,
     /// likelihood | mse
     #[arg(long, default_value = "mse")]
@@ -56,10 +57,10 @@ pub struct TrainDsArgs {
     pub cv_k: Vec<usize>,
     #[arg(long, value_delimiter = ',', default_value = "mse,likelihood")]
     pub cv_objectives: Vec<Objective>,
-    #[arg(long, default_value_t = 10)]
+    #[arg(long, default_value_t = 10, value_parser = values::count)]
     pub folds: usize,
     /// Keep every n-th sample of each demonstration.
-    #[arg(long, default_value_t = 10)]
+    #[arg(long, default_value_t = 10, value_parser = values::count)]
     pub stride: usize,
     #[arg(long, default_value_t = 500)]
     pub max_iter: u64,
@@ -88,16 +89,16 @@ pub struct TrainCouplingArgs {
     pub psi: CouplingFn,
     #[arg(long)]
     pub out: PathBuf,
-    #[arg(long, default_value_t = 3)]
+    #[arg(long, default_value_t = 3, value_parser = values::count)]
     pub k: usize,
     /// Cross-validated choice of K (held-out log-likelihood) over --cv-k.
     #[arg(long)]
     pub cv: bool,
     #[arg(long, value_delimiter = ',', default_value = "1,2,3,4,5,6")]
     pub cv_k: Vec<usize>,
-    #[arg(long, default_value_t = 10)]
+    #[arg(long, default_value_t = 10, value_parser = values::count)]
     pub folds: usize,
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = values::count)]
     pub stride: usize,
     /// Use states as given instead of relative to each demo's end point.
     #[arg(long)]
@@ -126,12 +127,12 @@ pub struct SimulateArgs {
     /// Start state, comma separated; repeat for several starts.
     #[arg(long = "start", required = true, allow_hyphen_values = true)]
     pub starts: Vec<String>,
-    #[arg(long, default_value_t = 0.01)]
+    #[arg(long, default_value_t = 0.01, value_parser = values::small_positive)]
     pub dt: f64,
-    #[arg(long, default_value_t = 10_000)]
+    #[arg(long, default_value_t = 10_000, value_parser = values::count)]
     pub max_steps: usize,
     /// Stop when closer than this to the attractor.
-    #[arg(long, default_value_t = 1e-3)]
+    #[arg(long, default_value_t = 1e-3, value_parser = values::small_positive)]
     pub tolerance: f64,
     /// CSV: start, t, x1 … xd, v1 … vd
     #[arg(long)]

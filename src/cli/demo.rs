@@ -9,6 +9,7 @@
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
+use super::values;
 use anyhow::Context as _;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -32,13 +33,13 @@ pub struct DemoArgs {
     #[arg(long)]
     pub scene: Option<PathBuf>,
     /// Longest run, sim ≈ wall seconds.
-    #[arg(long, default_value_t = 40.0)]
+    #[arg(long, default_value_t = 40.0, value_parser = values::seconds)]
     pub timeout: f64,
     /// No progress display (logs only).
     #[arg(long)]
     pub headless: bool,
     /// The planner's margin (default: the scene's, else 5 cm).
-    #[arg(long)]
+    #[arg(long, value_parser = values::metres)]
     pub margin: Option<f64>,
     /// Parent of the run folder.
     #[arg(long, default_value = "out/demo")]

@@ -13,6 +13,7 @@ use anyhow::{bail, Context};
 use nalgebra::{Isometry3, Point3, SVector};
 use serde::Serialize;
 
+use super::values;
 use crate::robot::error::{ensure_finite, KinError};
 use crate::robot::icub::Icub;
 use crate::robot::rest_posture::default_rest;
@@ -61,7 +62,7 @@ pub struct IkArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub start: Option<String>,
     /// Position tolerance (m).
-    #[arg(long, default_value_t = 2e-4)]
+    #[arg(long, default_value_t = 2e-4, value_parser = values::small_positive)]
     pub tolerance: f64,
 }
 

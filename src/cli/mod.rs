@@ -8,3 +8,4 @@ pub mod lasa;
 pub mod models;
 pub mod plan;
 pub mod probe;
+pub mod values;

@@ -4,6 +4,7 @@
 
 use std::path::PathBuf;
 
+use super::values;
 use anyhow::Context;
 use clap::Args;
 use nalgebra::{Point3, SVector};
@@ -22,7 +23,7 @@ pub struct PlanArgs {
     #[arg(long)]
     pub scene: PathBuf,
     /// Cylinder margin (m); default: the scene's `planner_margin`, else 0.05.
-    #[arg(long)]
+    #[arg(long, value_parser = values::metres)]
     pub margin: Option<f64>,
     /// Print JSON instead of a table.
     #[arg(long)]

@@ -7,6 +7,7 @@
 
 use std::time::{Duration, Instant};
 
+use super::values;
 use clap::{Args, Subcommand, ValueEnum};
 
 use crate::msgs::builtin_interfaces::Time;
@@ -42,11 +43,11 @@ pub struct ProbeArgs {
     pub msg_type: ProbeType,
     #[arg(long, value_enum, default_value = "sensor")]
     pub qos: ProbeQos,
-    #[arg(long, default_value_t = 10.0)]
+    #[arg(long, default_value_t = 10.0, value_parser = values::seconds)]
     pub duration: f64,
-    #[arg(long, default_value_t = 30.0)]
+    #[arg(long, default_value_t = 30.0, value_parser = values::rate_hz)]
     pub rate: f64,
-    #[arg(long, default_value_t = 1.5)]
+    #[arg(long, default_value_t = 1.5, value_parser = values::wait_seconds)]
     pub warmup: f64,
 }
 
