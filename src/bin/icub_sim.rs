@@ -6,13 +6,12 @@
 //! `/icub/sim/perturb`. Started with no arguments it runs `config/scenes/default.yaml` in
 //! real time and, with no controller, holds its posture. Parameters: `config/icub_sim.yaml`.
 
-use std::collections::BTreeSet;
 use std::time::{Duration, Instant};
 
 use cds_reach::msgs::cds_reach_msgs::{Perturbation, SimGroundTruth};
 use cds_reach::msgs::rosgraph_msgs::Clock;
 use cds_reach::msgs::sensor_msgs::{CameraInfo, Image, JointState};
-use cds_reach::nodes::icub_sim::commands::apply_command;
+use cds_reach::nodes::icub_sim::commands::{apply_command, FaultLog};
 use cds_reach::nodes::icub_sim::{adapter, lock_step::LockStep, pacing::Pacer, params, schedule::PublishSchedule};
 use cds_reach::robot::Part;
 use cds_reach::ros::{Inbox, NodeShell, QosPreset};
@@ -46,7 +45,7 @@ fn run() -> anyhow::Result<()> {
 
     let mut schedule = PublishSchedule::new(params::rates(&shell), shell.param_bool("cameras"));
     let max_ns = (shell.param_f64("max_duration").max(0.0) * 1e9) as i64;
-    let mut warned: BTreeSet<String> = BTreeSet::new();
+    let mut faults = FaultLog::default();
     let wall = Instant::now();
     let mut pacer = Pacer::new(shell.param_f64("real_time_factor"), wall.elapsed(), sim.time_ns());
     let mut lock_step =
@@ -59,7 +58,7 @@ fn run() -> anyhow::Result<()> {
         loop {
             let mut received = 0;
             for (part, inbox) in commands.iter_mut() {
-                received += inbox.drain(|cmd, _| apply_command(&mut sim, *part, &adapter::command(cmd), &mut warned));
+                received += inbox.drain(|cmd, _| apply_command(&mut sim, *part, &adapter::command(cmd), &mut faults));
             }
             if !lock_step.keep_waiting(received, wait_since.elapsed()) {
                 break;
@@ -73,7 +72,11 @@ fn run() -> anyhow::Result<()> {
             let (object, d) = adapter::perturbation(&p);
             match sim.perturb(object, d) {
                 Ok(()) => tracing::info!("perturbed {object} by {:?}", d.as_slice()),
-                Err(e) => tracing::warn!("perturbation refused: {e}"),
+                Err(e) => {
+                    if faults.first(&format!("perturb/{object}")) {
+                        tracing::warn!("perturbation refused: {e} (further refusals for `{object}` not logged)");
+                    }
+                }
             }
         });
 

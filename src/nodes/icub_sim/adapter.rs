@@ -83,11 +83,12 @@ pub fn ground_truth(g: GroundTruth, t_ns: i64) -> SimGroundTruth {
 /// A command message; names without a position are dropped.
 pub fn command(js: JointState) -> JointCommand {
     let n = js.name.len().min(js.position.len());
+    let unpaired = js.name.len().max(js.position.len()) - n;
     let mut names = js.name;
     names.truncate(n);
     let mut positions = js.position;
     positions.truncate(n);
-    JointCommand { names, positions }
+    JointCommand { names, positions, unpaired }
 }
 
 /// The object and displacement of a perturbation request.
