@@ -407,7 +407,7 @@ fn rclpy_sees_node_topics_and_parameters() {
     )
     .expect("params");
     let specs = vec![
-        ParamSpec::f64("gain", 1.0, "a gain"),
+        ParamSpec::f64("gain", 1.0, "a gain").live(),
         ParamSpec::i64("rate_hz", 30, "a rate"),
         ParamSpec::string("label", "x", "a label"),
     ];
@@ -442,6 +442,8 @@ fn rclpy_sees_node_topics_and_parameters() {
             "gain",
             "--set-value",
             "2.5",
+            "--readonly-name",
+            "rate_hz",
         ],
     );
     let handle = std::thread::spawn(move || peer.result(Duration::from_secs(60)));
@@ -465,6 +467,10 @@ fn rclpy_sees_node_topics_and_parameters() {
     assert_eq!(r["set_wrong_type"][0]["successful"], false, "{r}");
     assert!(r["set_wrong_type"][0]["reason"].as_str().unwrap_or("").contains("type"), "{r}");
     assert_eq!(r["after_set"][0]["double_value"], 2.5, "{r}");
+    // an integer parameter that applies at start only says so (rclcpp's read_only descriptor)
+    assert_eq!(r["set_readonly"][0]["successful"], false, "{r}");
+    assert!(r["set_readonly"][0]["reason"].as_str().unwrap_or("").contains("read-only"), "{r}");
+    assert_eq!(shell.param_i64("rate_hz"), 50);
     assert_eq!(shell.param_f64("gain"), 2.5);
 }
 

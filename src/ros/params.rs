@@ -46,11 +46,17 @@ pub struct ParamSpec {
     pub default: ParameterValue,
     pub doc: &'static str,
     pub check: Option<ParamCheck>,
+    /// The closed range of a double (or of each element of a double array), as rclcpp's
+    /// `FloatingPointRange` descriptor.
+    pub range: Option<(f64, f64)>,
+    /// The node reads it again while running, so a set over the parameter services takes
+    /// effect; otherwise it is read-only (it applies at start) and a set is refused.
+    pub live: bool,
 }
 
 impl ParamSpec {
     pub fn new(name: &'static str, default: ParameterValue, doc: &'static str) -> Self {
-        ParamSpec { name, default, doc, check: None }
+        ParamSpec { name, default, doc, check: None, range: None, live: false }
     }
     pub fn f64(name: &'static str, default: f64, doc: &'static str) -> Self {
         Self::new(name, ParameterValue::Double(default), doc)
@@ -72,6 +78,16 @@ impl ParamSpec {
     }
     pub fn with_check(mut self, check: ParamCheck) -> Self {
         self.check = Some(check);
+        self
+    }
+    /// Values outside `[lo, hi]` are refused, at start and on a set.
+    pub fn with_range(mut self, lo: f64, hi: f64) -> Self {
+        self.range = Some((lo, hi));
+        self
+    }
+    /// Sets over the parameter services take effect while the node runs.
+    pub fn live(mut self) -> Self {
+        self.live = true;
         self
     }
 
@@ -112,6 +128,16 @@ impl ParamSpec {
         if let ParameterValue::DoubleArray(xs) = &value {
             if xs.iter().any(|x| !x.is_finite()) {
                 return Err(format!("parameter `{}` must hold finite numbers", self.name));
+            }
+        }
+        if let Some((lo, hi)) = self.range {
+            let outside = match &value {
+                ParameterValue::Double(x) => !(lo..=hi).contains(x),
+                ParameterValue::DoubleArray(xs) => xs.iter().any(|x| !(lo..=hi).contains(x)),
+                _ => false,
+            };
+            if outside {
+                return Err(format!("parameter `{}` must lie in [{lo}, {hi}]", self.name));
             }
         }
         if let Some(check) = self.check {

@@ -126,8 +126,15 @@ impl NodeShell {
 
         let context = domain::context_on(domain)?;
         let validator_specs = specs.clone();
+        // ros2-client validates the declarations too: read-only parameters are refused only
+        // once the node is up
+        let running = Arc::new(std::sync::atomic::AtomicBool::new(false));
+        let validator_running = running.clone();
         let mut options = NodeOptions::new().enable_rosout(false).start_parameter_services(true).parameter_validator(
-            Box::new(move |pname: &str, value: &ParameterValue| validate_live_set(&validator_specs, pname, value)),
+            Box::new(move |pname: &str, value: &ParameterValue| {
+                let live = validator_running.load(std::sync::atomic::Ordering::Acquire);
+                validate_set(&validator_specs, pname, value, live)
+            }),
         );
         for (pname, value) in &values {
             options = options.declare_parameter(pname, value.clone());
@@ -137,6 +144,7 @@ impl NodeShell {
         let mut node = context
             .new_node(node_name, options)
             .map_err(|e| ShellError::Node { name: name.clone(), reason: format!("{e:?}") })?;
+        running.store(true, std::sync::atomic::Ordering::Release);
         let spinner = node.spinner().map_err(|e| ShellError::Node { name: name.clone(), reason: format!("{e:?}") })?;
         let spin_thread = std::thread::Builder::new()
             .name(format!("{name}-spinner"))
@@ -280,8 +288,9 @@ impl NodeShell {
     }
 }
 
-/// The validator for sets arriving over the parameter services.
-fn validate_live_set(specs: &[ParamSpec], name: &str, value: &ParameterValue) -> Result<(), String> {
+/// The validator of the node's parameters: `running` false while they are declared (every
+/// parameter may be set then), true for a set over the parameter services.
+fn validate_set(specs: &[ParamSpec], name: &str, value: &ParameterValue, running: bool) -> Result<(), String> {
     if name == "use_sim_time" {
         return match value {
             ParameterValue::Boolean(_) => Ok(()),
@@ -290,6 +299,9 @@ fn validate_live_set(specs: &[ParamSpec], name: &str, value: &ParameterValue) ->
     }
     let spec =
         specs.iter().find(|s| s.name == name).ok_or_else(|| format!("`{name}` is not a parameter of this node"))?;
+    if running && !spec.live {
+        return Err(format!("parameter `{name}` is read-only: it applies at start (start the node with -p {name}:=…)"));
+    }
     if ParamType::of(value) != spec.param_type() {
         return Err(format!("parameter `{name}` is of type {:?}, got {:?}", spec.param_type(), ParamType::of(value)));
     }
@@ -301,7 +313,11 @@ mod tests {
     use super::*;
 
     fn specs() -> Vec<ParamSpec> {
-        vec![ParamSpec::f64("gain", 1.0, ""), ParamSpec::i64("rate_hz", 30, ""), ParamSpec::string("label", "x", "")]
+        vec![
+            ParamSpec::f64("gain", 1.0, "").with_range(0.0, 10.0).live(),
+            ParamSpec::i64("rate_hz", 30, ""),
+            ParamSpec::string("label", "x", ""),
+        ]
     }
 
     #[test]
@@ -326,11 +342,25 @@ mod tests {
         assert!(e.contains("bad.yaml") && e.contains("rate_hz"), "{e}");
     }
 
+    fn validate_live_set(specs: &[ParamSpec], name: &str, value: &ParameterValue) -> Result<(), String> {
+        validate_set(specs, name, value, true)
+    }
+
     #[test]
     fn live_sets_are_type_checked() {
         let s = specs();
         assert!(validate_live_set(&s, "gain", &ParameterValue::Double(3.0)).is_ok());
         assert!(validate_live_set(&s, "gain", &ParameterValue::String("a".into())).unwrap_err().contains("type"));
         assert!(validate_live_set(&s, "nope", &ParameterValue::Double(3.0)).is_err());
+    }
+
+    #[test]
+    fn a_live_set_outside_the_range_or_of_a_read_only_parameter_is_refused_with_the_reason() {
+        let s = specs();
+        let outside = validate_live_set(&s, "gain", &ParameterValue::Double(11.0)).unwrap_err();
+        assert!(outside.contains("[0, 10]"), "{outside}");
+        let read_only = validate_live_set(&s, "rate_hz", &ParameterValue::Integer(10)).unwrap_err();
+        assert!(read_only.contains("read-only") && read_only.contains("-p rate_hz:="), "{read_only}");
+        assert!(validate_set(&s, "rate_hz", &ParameterValue::Integer(10), false).is_ok(), "declared at start");
     }
 }

@@ -180,6 +180,10 @@ def mode_graph(node, args):
         out['set_wrong_type'] = [to_plain(x) for x in r.results] if r else None
         r = call(GetParameters, 'get_parameters', GetParameters.Request(names=[args.set_name]))
         out['after_set'] = [to_plain(v) for v in r.values] if r else None
+    if args.readonly_name:
+        pv = ParameterValue(type=ParameterType.PARAMETER_INTEGER, integer_value=1)
+        r = call(SetParameters, 'set_parameters', SetParameters.Request(parameters=[Parameter(name=args.readonly_name, value=pv)]))
+        out['set_readonly'] = [to_plain(x) for x in r.results] if r else None
     emit({'result': out})
 
 
@@ -260,6 +264,7 @@ def main():
     ap.add_argument('--params', default='')
     ap.add_argument('--set-name', default='')
     ap.add_argument('--set-value', default='0')
+    ap.add_argument('--readonly-name', default='')
     ap.add_argument('--stop-when-done', action='store_true')
     ap.add_argument('--node-name', default='rclpy_peer')
     args = ap.parse_args()

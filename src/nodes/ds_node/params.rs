@@ -18,9 +18,9 @@ pub fn specs(default_model: &str, default_tolerance: f64) -> Vec<ParamSpec> {
         ParamSpec::f64("beta", 1.0, "coupling gain β of Algorithm 1").with_check(positive),
         ParamSpec::f64("tolerance", default_tolerance, "|ξ| below which the DS is at its attractor")
             .with_check(positive),
-        ParamSpec::f64("control_rate_hz", 100.0, "control rate on the node's clock [Hz]").with_check(positive),
+        ParamSpec::f64("control_rate_hz", 100.0, "control rate on the node's clock [Hz]").with_range(1.0, 1000.0),
         ParamSpec::f64("input_timeout", 0.5, "silence of an input after which the node holds [s, wall]")
-            .with_check(positive),
+            .with_range(0.01, 10.0),
     ]
 }
 

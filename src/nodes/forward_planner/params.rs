@@ -74,13 +74,13 @@ pub fn specs() -> Vec<ParamSpec> {
             3.0,
             "the target unseen this long (never, or lost far from the hand) stops the reach [s]",
         )
-        .with_check(positive),
+        .with_range(0.1, 600.0),
         ParamSpec::f64(
             "unreachable_timeout",
             0.5,
             "the target out of the arm's reach this long stops the reach [s]",
         )
-        .with_check(positive),
+        .with_range(0.02, 600.0),
         ParamSpec::f64(
             "silhouette_offset",
             -0.005,
@@ -95,7 +95,7 @@ pub fn specs() -> Vec<ParamSpec> {
             "eye→arm coupling of the forward model",
         ),
         ParamSpec::string("arm_model", "config/models/arm_ds.yaml", "arm DS of the forward model"),
-        ParamSpec::f64("rate_hz", 50.0, "planning rate [Hz]").with_check(positive),
+        ParamSpec::f64("rate_hz", 50.0, "planning rate [Hz]").with_range(1.0, 1000.0),
     ]
 }
 

@@ -1,6 +1,5 @@
 //! The simulator node's ROS parameters (`config/icub_sim.yaml`).
 
-use crate::ros::params::positive;
 use crate::ros::{NodeShell, ParamSpec};
 use crate::sim::{RendererKind, SimConfig};
 
@@ -10,16 +9,22 @@ pub fn specs() -> Vec<ParamSpec> {
     vec![
         ParamSpec::string("scene", "config/scenes/default.yaml", "scene file (relative to the repository or absolute)"),
         ParamSpec::string("urdf", "urdf/icub.urdf", "robot URDF (the single truth)"),
-        ParamSpec::f64("real_time_factor", 1.0, "sim seconds per wall second; <= 0 runs as fast as possible"),
-        ParamSpec::f64("timestep", 0.001, "physics step [s]").with_check(positive),
-        ParamSpec::f64("joint_state_rate_hz", 100.0, "joint state rate [Hz, sim time]").with_check(positive),
-        ParamSpec::f64("camera_rate_hz", 30.0, "camera rate [Hz, sim time]").with_check(positive),
-        ParamSpec::f64("clock_rate_hz", 200.0, "/clock rate [Hz, sim time]").with_check(positive),
-        ParamSpec::f64("ground_truth_rate_hz", 30.0, "ground truth rate [Hz, sim time]").with_check(positive),
+        ParamSpec::f64(
+            "real_time_factor",
+            1.0,
+            "sim seconds per wall second, 0.01 to 100; <= 0 runs as fast as possible (live)",
+        )
+        .with_check(real_time_factor)
+        .live(),
+        ParamSpec::f64("timestep", 0.001, "physics step [s]").with_range(1e-5, 0.01),
+        ParamSpec::f64("joint_state_rate_hz", 100.0, "joint state rate [Hz, sim time]").with_range(1.0, 1000.0),
+        ParamSpec::f64("camera_rate_hz", 30.0, "camera rate [Hz, sim time]").with_range(1.0, 1000.0),
+        ParamSpec::f64("clock_rate_hz", 200.0, "/clock rate [Hz, sim time]").with_range(1.0, 1000.0),
+        ParamSpec::f64("ground_truth_rate_hz", 30.0, "ground truth rate [Hz, sim time]").with_range(1.0, 1000.0),
         ParamSpec::bool("cameras", true, "render and publish the eye cameras"),
         ParamSpec::i64("image_width", 320, "camera width [px]"),
         ParamSpec::i64("image_height", 240, "camera height [px]"),
-        ParamSpec::f64("fovy_deg", 50.0, "camera vertical field of view [deg]").with_check(positive),
+        ParamSpec::f64("fovy_deg", 50.0, "camera vertical field of view [deg]").with_range(1.0, 170.0),
         ParamSpec::string(
             "renderer",
             "raycast",
@@ -29,15 +34,25 @@ pub fn specs() -> Vec<ParamSpec> {
             ros2_client::ParameterValue::String(s) => s.parse::<RendererKind>().map(|_| ()),
             _ => Err("expected a string".into()),
         }),
-        ParamSpec::f64("max_duration", 0.0, "stop after this much sim time [s]; 0 = run until stopped"),
+        ParamSpec::f64("max_duration", 0.0, "stop after this much sim time [s]; 0 = run until stopped")
+            .with_range(0.0, 1e9),
         ParamSpec::bool(
             "lock_step",
             false,
             "after each joint state, wait for a command (or lock_step_timeout) before simulating on",
         ),
         ParamSpec::f64("lock_step_timeout", 0.5, "longest wait for a controller in lock-step [s, wall]")
-            .with_check(positive),
+            .with_range(1e-3, 10.0),
     ]
+}
+
+/// A real-time factor the pacing can follow: 0.01 to 100, or <= 0 for as fast as possible
+/// (a tiny factor would sleep for hours between two steps, a huge one is free running).
+fn real_time_factor(v: &ros2_client::ParameterValue) -> Result<(), String> {
+    match v {
+        ros2_client::ParameterValue::Double(x) if *x <= 0.0 || (0.01..=100.0).contains(x) => Ok(()),
+        _ => Err("must be <= 0 (as fast as possible) or within [0.01, 100]".into()),
+    }
 }
 
 /// The physics and camera settings.
@@ -58,5 +73,26 @@ pub fn rates(shell: &NodeShell) -> Rates {
         joint_states: shell.param_f64("joint_state_rate_hz"),
         cameras: shell.param_f64("camera_rate_hz"),
         ground_truth: shell.param_f64("ground_truth_rate_hz"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ros2_client::ParameterValue::Double;
+
+    #[test]
+    fn a_tiny_real_time_factor_or_a_huge_timeout_is_refused_with_the_reason() {
+        let specs = specs();
+        let spec = |n: &str| specs.iter().find(|s| s.name == n).expect("declared");
+        let rtf = spec("real_time_factor");
+        // 1e-6 slept 17 minutes between two 1 ms steps
+        assert!(rtf.accept(&Double(1e-6)).unwrap_err().contains("[0.01, 100]"));
+        assert!(rtf.accept(&Double(0.0)).is_ok() && rtf.accept(&Double(-1.0)).is_ok(), "as fast as possible");
+        assert!(rtf.accept(&Double(2.0)).is_ok() && rtf.live, "set live");
+        // 1e12 s panicked in Duration::from_secs_f64 ... or waited for ever
+        assert!(spec("lock_step_timeout").accept(&Double(1e12)).is_err());
+        assert!(spec("timestep").accept(&Double(10.0)).is_err(), "a huge step diverges");
+        assert!(!spec("timestep").live, "read-only: applies at start");
     }
 }

@@ -12,9 +12,9 @@ pub fn specs() -> Vec<ParamSpec> {
     vec![
         ParamSpec::string("pipeline_config", "config/vision_pipeline.yaml", "log-polar, morphology, thresholds"),
         ParamSpec::f64("fovy_deg", 50.0, "camera field of view until camera_info arrives [deg]").with_check(positive),
-        ParamSpec::f64("pose_tolerance", 0.05, "largest image–joint-state stamp gap [s]").with_check(positive),
+        ParamSpec::f64("pose_tolerance", 0.05, "largest image–joint-state stamp gap [s]").with_range(1e-4, 1.0),
         ParamSpec::f64("image_timeout", 1.0, "silence after which every class is reported not seen [s]")
-            .with_check(positive),
+            .with_range(0.01, 60.0),
         ParamSpec::f64_array("target.chroma_r", &[0.55, 1.0], "target: normalised r range"),
         ParamSpec::f64_array("target.chroma_g", &[0.0, 0.3], "target: normalised g range"),
         ParamSpec::f64("target.min_brightness", 12.0, "target: least R+G+B/3"),
