@@ -124,3 +124,72 @@ fn fixated_target_is_triangulated_within_a_centimetre() {
     }
     assert!(silent_report.is_some(), "no 'not seen' report after the cameras stopped");
 }
+
+/// Images that never make a stereo pair (one camera dead, or the two cameras' stamps never
+/// equal) are reported as every class not seen after `image_timeout` (1 s), not left silent
+/// (issue 11, item 5: the watchdog was fed by any single image, and nothing was published
+/// before the first pair).
+#[test]
+fn a_dead_camera_or_stamps_that_never_pair_are_reported_not_seen() {
+    use cds_reach::msgs::builtin_interfaces::Time;
+    use cds_reach::msgs::sensor_msgs::Image;
+    use cds_reach::msgs::std_msgs::Header;
+    let domain = 72;
+    let params = common::repo().join("config/vision_segmentation.yaml");
+    let _vision = NodeProcess::spawn(
+        env!("CARGO_BIN_EXE_vision_segmentation"),
+        &["--ros-args", "--params-file", params.to_str().expect("utf8")],
+        domain,
+    );
+    let mut shell = NodeShell::start_on_domain(domain, "dead_camera_test", vec![], Vec::<String>::new()).expect("node");
+    let left = shell.publisher::<Image>("/icub/cam/left/image_raw", QosPreset::SensorData).expect("pub");
+    let right = shell.publisher::<Image>("/icub/cam/right/image_raw", QosPreset::SensorData).expect("pub");
+    let mut objects_in = shell.inbox::<ObjectEstimates>("/vision/objects", QosPreset::Command).expect("sub");
+    let image = |sec: i32, nanosec: u32| Image {
+        header: Header::new(Time { sec, nanosec }, "camera"),
+        height: 240,
+        width: 320,
+        encoding: "rgb8".into(),
+        is_bigendian: 0,
+        step: 960,
+        data: vec![40; 320 * 240 * 3],
+    };
+    // Sends images at 30 Hz until `until` holds for a report, for at most 8 s: the left
+    // camera's, and the right one's `right_offset_ns` later (None: the right camera is dead).
+    let mut k = 0u32;
+    let mut send_until = |right_offset_ns: Option<u32>, until: &dyn Fn(&ObjectEstimates) -> bool| {
+        let start = Instant::now();
+        let mut met = None;
+        while start.elapsed() < Duration::from_secs(8) && met.is_none() {
+            let (sec, ns) = (k as i32 / 30, (k % 30) * 33_000_000);
+            let _ = left.publish(image(sec, ns));
+            if let Some(offset) = right_offset_ns {
+                let _ = right.publish(image(sec, ns + offset));
+            }
+            k += 1;
+            objects_in.drain(|m, _| {
+                if met.is_none() && until(&m) {
+                    met = Some(start.elapsed());
+                }
+            });
+            std::thread::sleep(Duration::from_millis(33));
+        }
+        met
+    };
+    let not_seen = |m: &ObjectEstimates| {
+        !m.objects.is_empty()
+            && m.objects.iter().all(|o| o.status == ObjectEstimate::STATUS_NOT_SEEN && o.position.x.is_nan())
+    };
+    let dead = send_until(None, &not_seen).expect("the right camera dead: images flowed for 8 s, no 'not seen'");
+    // pairs (no joint states: reported without a camera pose, but processed)
+    let paired = |m: &ObjectEstimates| m.objects.iter().any(|o| o.status == ObjectEstimate::STATUS_NO_CAMERA_POSE);
+    send_until(Some(0), &paired).expect("stereo pairs are processed");
+    let unpaired =
+        send_until(Some(5_000_000), &not_seen).expect("stamps 5 ms apart: images flowed for 8 s, no 'not seen'");
+    eprintln!(
+        "every class reported not seen {:.2} s after the start with one camera dead, {:.2} s after the pairs stopped",
+        dead.as_secs_f64(),
+        unpaired.as_secs_f64()
+    );
+    assert!(unpaired >= Duration::from_millis(900), "not before image_timeout (1 s): {unpaired:?}");
+}

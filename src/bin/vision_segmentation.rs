@@ -5,8 +5,9 @@
 //! (camera poses from the head kinematics at the images' stamp); publishes
 //! `/vision/objects` (cds_reach_msgs/ObjectEstimates) once per stereo pair. Object classes
 //! and colours are ROS parameters (`config/vision_segmentation.yaml`); the pipeline's
-//! sizes and thresholds are `config/vision_pipeline.yaml`. With no images for
-//! `image_timeout` seconds it publishes every class as not seen, never a stale position.
+//! sizes and thresholds are `config/vision_pipeline.yaml`. With no completed stereo pair for
+//! `image_timeout` seconds (no images, one camera dead, stamps that never pair) it publishes
+//! every class as not seen, never a stale position.
 
 use std::time::{Duration, Instant};
 
@@ -40,7 +41,10 @@ fn run() -> anyhow::Result<()> {
     };
     let mut joint_states = shell.inbox::<JointState>("/icub/joint_states", QosPreset::SensorData)?;
     let out = shell.publisher::<ObjectEstimates>("/vision/objects", QosPreset::Command)?;
-    let mut watchdog = Watchdog::new("camera images", Duration::from_secs_f64(shell.param_f64("image_timeout")));
+    // fed by completed stereo pairs: a dead camera, or stamps that never pair, leave the
+    // images flowing and the estimates silent
+    let image_timeout = Duration::from_secs_f64(shell.param_f64("image_timeout"));
+    let mut watchdog = Watchdog::new("stereo pairs", image_timeout);
     let wall_start = Instant::now();
     let wall_ns = || wall_start.elapsed().as_nanos() as i64;
     let mut last_silence_report = Instant::now();
@@ -54,15 +58,11 @@ fn run() -> anyhow::Result<()> {
             }
         }
         let mut reports = Vec::new();
-        let mut got_image = false;
         for side in Side::BOTH {
-            images[side].drain(|img, _| {
-                got_image = true;
-                reports.extend(core.on_frame(side, adapter::frame(img)));
-            });
+            images[side].drain(|img, _| reports.extend(core.on_frame(side, adapter::frame(img))));
         }
-        if got_image && watchdog.feed(wall_ns()) == Some(WatchdogEvent::Recovered) {
-            tracing::info!("camera images are back");
+        if !reports.is_empty() && watchdog.feed(wall_ns()) == Some(WatchdogEvent::Recovered) {
+            tracing::info!("stereo pairs are back");
         }
         for r in &reports {
             pairs += 1;
@@ -72,13 +72,19 @@ fn run() -> anyhow::Result<()> {
             let _ = out.publish(adapter::estimates(r, core.labels()));
         }
         if let (_, Some(WatchdogEvent::Expired { silent_for })) = watchdog.check(wall_ns()) {
-            tracing::warn!("no camera images for {:.1} s: reporting every class as not seen", silent_for.as_secs_f64());
+            tracing::warn!(
+                "no stereo pair for {:.1} s ({} unmatched images): reporting every class as not seen",
+                silent_for.as_secs_f64(),
+                core.unmatched()
+            );
         }
-        if watchdog.must_hold(wall_ns()) && pairs > 0 && last_silence_report.elapsed() > Duration::from_millis(200) {
+        // also before the first pair, once the deadline has passed since the start
+        let waited = pairs > 0 || wall_start.elapsed() > image_timeout;
+        if watchdog.must_hold(wall_ns()) && waited && last_silence_report.elapsed() > Duration::from_millis(200) {
             last_silence_report = Instant::now();
             let header = Header::new(shell.now(), names::ROOT);
             let silent =
-                adapter::all_with_status(core.labels(), header, ObjectEstimate::STATUS_NOT_SEEN, "no camera images");
+                adapter::all_with_status(core.labels(), header, ObjectEstimate::STATUS_NOT_SEEN, "no stereo pair");
             let _ = out.publish(silent);
         }
         Ok(true)

@@ -5,7 +5,13 @@ use std::collections::VecDeque;
 
 use crate::robot::solve::gaze::HeadReading;
 
-/// Readings within `span_ns` of the newest, oldest first.
+/// Most readings kept, whatever their stamps (a span of 2 s at the simulator's 100 Hz is 200).
+pub const MAX_READINGS: usize = 1024;
+
+/// Readings within `span_ns` of the newest, oldest first, at most [`MAX_READINGS`]. Stamps
+/// only move forward within one run: a reading older than the newest starts the history
+/// again (a new simulator run: the earlier run's poses must not be matched to this run's
+/// images), and one with the newest's stamp replaces it.
 #[derive(Debug, Clone)]
 pub struct PoseHistory {
     readings: VecDeque<HeadReading>,
@@ -20,6 +26,16 @@ impl PoseHistory {
     /// Adds a reading; readings older than the span before it are dropped.
     pub fn push(&mut self, r: HeadReading) {
         let stamp = r.stamp_ns;
+        match self.readings.back().map(|b| b.stamp_ns) {
+            Some(newest) if stamp < newest => self.readings.clear(),
+            Some(newest) if stamp == newest => {
+                self.readings.pop_back();
+            }
+            _ => {}
+        }
+        if self.readings.len() >= MAX_READINGS {
+            self.readings.pop_front();
+        }
         self.readings.push_back(r);
         while self.readings.front().is_some_and(|s| s.stamp_ns < stamp - self.span_ns) {
             self.readings.pop_front();
@@ -60,5 +76,31 @@ mod tests {
         assert_eq!(h.nearest(85, 10).map(|r| r.stamp_ns), Some(80));
         assert!(h.nearest(100, 10).is_none());
         assert!(h.nearest(40, 30).is_none(), "dropped");
+    }
+
+    #[test]
+    fn a_new_simulator_run_clears_the_poses_of_the_earlier_one() {
+        let mut h = PoseHistory::new(2_000);
+        for t in (0..=5_000).step_by(10) {
+            h.push(at(t));
+        }
+        // the simulator restarted: its clock begins again at 1000
+        h.push(at(1_000));
+        assert_eq!(h.len(), 1);
+        assert!(h.nearest(4_000, 50).is_none(), "no pose of the earlier run");
+        assert_eq!(h.nearest(1_005, 10).map(|r| r.stamp_ns), Some(1_000));
+    }
+
+    #[test]
+    fn equal_stamps_and_a_long_span_do_not_grow_the_history() {
+        let mut h = PoseHistory::new(i64::MAX / 4);
+        for _ in 0..10_000 {
+            h.push(at(7));
+        }
+        assert_eq!(h.len(), 1, "a stamp that never advances replaces its reading");
+        for t in 0..10_000 {
+            h.push(at(8 + t));
+        }
+        assert_eq!(h.len(), MAX_READINGS);
     }
 }
