@@ -66,10 +66,11 @@ fn ik_reports_reached_or_unreachable_with_the_nearest_point() {
 #[test]
 fn committed_urdf_is_what_the_generator_produces() {
     let dir = env!("CARGO_MANIFEST_DIR");
-    let out = std::process::Command::new("python3")
+    // the project's venv (launch_scripts/setup.sh), not whichever python3 the machine has
+    let out = std::process::Command::new(format!("{dir}/.venv/bin/python"))
         .arg(format!("{dir}/urdf/gen_icub_urdf.py"))
         .output()
-        .expect("python3 for urdf/gen_icub_urdf.py");
+        .expect("the venv's python for urdf/gen_icub_urdf.py (run launch_scripts/setup.sh)");
     assert!(out.status.success());
     let committed = std::fs::read_to_string(format!("{dir}/urdf/icub.urdf")).unwrap();
     assert!(String::from_utf8_lossy(&out.stdout) == committed, "urdf/icub.urdf is stale: re-run the generator");

@@ -70,9 +70,11 @@ fn axis_mismatch(p_a: &Vector3<f64>, d_a: &Vector3<f64>, p_b: &Vector3<f64>, d_b
 #[test]
 fn palm_pose_matches_official_model_over_random_torso_arm_configurations() {
     let icub = Icub::load_default().expect("our URDF");
-    for (chain_name, official_frame, seed) in
-        [(NamedChain::RightArm, "r_hand_dh_frame", 11u64), (NamedChain::LeftArm, "l_hand_dh_frame", 12)]
-    {
+    // the README's claim: the right palm within 1 mm (measured 0.998), the left within 1.04 mm
+    for (chain_name, official_frame, seed, claim_m) in [
+        (NamedChain::RightArm, "r_hand_dh_frame", 11u64, 1.0e-3),
+        (NamedChain::LeftArm, "l_hand_dh_frame", 12, 1.04e-3),
+    ] {
         let chain = icub.chain(chain_name).unwrap();
         assert_eq!(chain.dof(), 10, "torso 3 + arm 7");
         let configs = random_configs(&chain, 60, seed);
@@ -95,8 +97,7 @@ fn palm_pose_matches_official_model_over_random_torso_arm_configurations() {
             max_rot,
             configs.len()
         );
-        // requirement: 5 mm / 1 deg; we hold the achieved 2 mm / 0.1 deg to catch regressions
-        assert!(max_pos <= 2e-3, "{chain_name}: palm position off by {max_pos} m");
+        assert!(max_pos <= claim_m, "{chain_name}: palm position off by {max_pos} m (README: {claim_m} m)");
         assert!(max_rot <= 0.1, "{chain_name}: palm orientation off by {max_rot} deg");
     }
 }
