@@ -108,8 +108,16 @@ fn icub_sim_publishes_obeys_and_survives_bad_input() {
     // Still alive after the bad input.
     std::thread::sleep(Duration::from_millis(300));
     let mut alive = 0;
-    js_in.drain(|_, _| alive += 1);
+    let mut now = None;
+    js_in.drain(|m, _| {
+        alive += 1;
+        now = Some(m);
+    });
     assert!(alive > 0, "icub_sim stopped publishing");
+    // the NaN command left its joint where it was (the good one beside it moved)
+    let now = now.expect("a joint state");
+    let tilt = (position(&first, "eyes_tilt"), position(&now, "eyes_tilt"));
+    assert!((tilt.0 - tilt.1).abs() < 0.01, "eyes_tilt moved from {} to {} on a NaN command", tilt.0, tilt.1);
     let r = images_py.result(Duration::from_secs(30));
     assert!(r["count"].as_u64().unwrap_or(0) > 0, "rclpy received no image: {r}");
 }
