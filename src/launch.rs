@@ -96,12 +96,15 @@ impl Suite {
         anyhow::ensure!(bin.exists(), "{} not found (cargo build --bins)", bin.display());
         let log = opts.log_dir.as_ref().map(|d| d.join(format!("{name}.log")));
         for attempt in 1..=STARTUP_ATTEMPTS {
-            let mut child = Self::spawn(&bin, args, opts.domain, log.as_deref(), again || attempt > 1)?;
+            // an appended log holds the earlier announcements: counted before the start, as a
+            // quick node announces itself at once
+            let append = again || attempt > 1;
+            let before = log.as_deref().filter(|_| append).map_or(0, announcements);
+            let mut child = Self::spawn(&bin, args, opts.domain, log.as_deref(), append)?;
             let Some(log) = &log else {
                 std::thread::sleep(STAGGER);
                 return Ok(child);
             };
-            let before = if again || attempt > 1 { announcements(log) } else { 0 };
             let until = Instant::now() + STARTUP_DEADLINE;
             let up = loop {
                 // announced, or exited (the caller sees that in `exited`)
