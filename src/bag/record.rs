@@ -174,8 +174,9 @@ impl QueueBudget {
     }
 }
 
-/// Subscribes to `t` for the bag: its type is resolved and added to the writer first, so
-/// that a topic that cannot be written gets no reader.
+/// Subscribes to the DDS topic `(dds_name, dds_type)` for the bag: its ROS type is resolved
+/// and added to the writer first, so that a topic that cannot be written gets no reader (one
+/// whose reader is refused stays in the bag with no messages).
 fn subscribe(
     participant: &rustdds::DomainParticipant,
     subscriber: &rustdds::Subscriber,
