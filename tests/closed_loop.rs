@@ -251,6 +251,15 @@ fn every_node_holds_after(series: &RunSeries, stop_s: f64) {
     assert!(drift < 0.01, "the palm moved {drift:.3} m after the stop");
 }
 
+/// The number that follows `prefix` in the planner's reason `why`.
+fn number_after(why: &str, prefix: &str) -> f64 {
+    why.split(prefix)
+        .nth(1)
+        .and_then(|r| r.split(' ').next())
+        .and_then(|d| d.parse().ok())
+        .unwrap_or_else(|| panic!("no number after `{prefix}` in `{why}`"))
+}
+
 /// The stop segment of a run, with the planner's reason.
 fn stop_of(report: &RunReport) -> (f64, &str) {
     let stop = report.segments.iter().find(|s| s.kind == "stop").expect("a stop segment");
@@ -272,12 +281,7 @@ fn a_target_lost_on_the_way_stops_the_reach_with_that_reason_and_every_node_hold
     // the planner times on sim time, the bag on the wall clock, and under load the simulator
     // falls up to 0.35 s behind the wall clock and catches up (measured): 3 s of sim time
     // took 2.7 s of wall time in one run
-    let unseen: f64 = why
-        .split("(for ")
-        .nth(1)
-        .and_then(|r| r.split(' ').next())
-        .and_then(|d| d.parse().ok())
-        .unwrap_or_else(|| panic!("no time in `{why}`"));
+    let unseen = number_after(why, "(for ");
     assert!(unseen >= 3.0, "stopped after {unseen} s unseen (target_timeout 3 s)");
     let waited = stop_s - at;
     assert!(waited < 3.6, "stopped {waited:.2} s after the target was lost (target_timeout 3 s)");
@@ -290,12 +294,7 @@ fn a_target_lost_on_the_way_stops_the_reach_with_that_reason_and_every_node_hold
 fn a_target_out_of_reach_is_refused_with_the_distance_and_every_node_holds() {
     let (report, series, _) = run("out_of_reach.yaml", 141, 6.0);
     let (stop_s, why) = stop_of(&report);
-    let distance: f64 = why
-        .split("out of reach by ")
-        .nth(1)
-        .and_then(|r| r.split(' ').next())
-        .and_then(|d| d.parse().ok())
-        .unwrap_or_else(|| panic!("no distance in `{why}`"));
+    let distance = number_after(why, "out of reach by ");
     assert!(distance > 0.02, "out of reach by {distance} m");
     assert!(stop_s < 3.0, "stopped at {stop_s:.2} s (unreachable_timeout 0.5 s)");
     every_node_holds_after(&series, stop_s);
