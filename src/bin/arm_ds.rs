@@ -50,13 +50,10 @@ fn run() -> anyhow::Result<()> {
     spin_every(&mut shell, std::time::Duration::from_millis(2), |shell| {
         let wall_ns = wall.elapsed().as_nanos() as i64;
         if let Some(s) = segment_in.latest().as_ref().and_then(adapter::segment_goals) {
-            stopped = s.stop.is_some();
-            match s.stop {
-                Some(reason) => tracing::warn!("the planner stopped the reach ({reason}): the arm stops"),
-                None => {
-                    (inputs.goal, inputs.hand_orientation, segment_index) =
-                        (Some(s.palm_goal), s.hand_orientation, s.index)
-                }
+            stopped = adapter::stops(&s, "the arm stops");
+            if !stopped {
+                (inputs.goal, inputs.hand_orientation, segment_index) =
+                    (Some(s.palm_goal), s.hand_orientation, s.index);
             }
         }
         if let Some(d) = desired_in.latest().as_ref().and_then(adapter::desired_vector::<3>) {

@@ -34,10 +34,9 @@ fn run() -> anyhow::Result<()> {
     spin_every(&mut shell, std::time::Duration::from_millis(2), |shell| {
         let wall_ns = wall.elapsed().as_nanos() as i64;
         if let Some(s) = segment_in.latest().as_ref().and_then(adapter::segment_goals) {
-            stopped = s.stop.is_some();
-            match s.stop {
-                Some(reason) => tracing::warn!("the planner stopped the reach ({reason}): the gaze holds"),
-                None => (label, segment_index) = (s.visual_target_label, s.index),
+            stopped = adapter::stops(&s, "the gaze holds");
+            if !stopped {
+                (label, segment_index) = (s.visual_target_label, s.index);
             }
         }
         if let Some(o) = objects_in.latest() {

@@ -44,10 +44,9 @@ fn run() -> anyhow::Result<()> {
     spin_every(&mut shell, std::time::Duration::from_millis(2), |shell| {
         let wall_ns = wall.elapsed().as_nanos() as i64;
         if let Some(s) = segment_in.latest().as_ref().and_then(adapter::segment_goals) {
-            stopped = s.stop.is_some();
-            match s.stop {
-                Some(reason) => tracing::warn!("the planner stopped the reach ({reason}): the hand keeps its posture"),
-                None => (inputs.goal, segment_index, holding) = (Some(s.hand_configuration), s.index, s.final_segment),
+            stopped = adapter::stops(&s, "the hand keeps its posture");
+            if !stopped {
+                (inputs.goal, segment_index, holding) = (Some(s.hand_configuration), s.index, s.final_segment);
             }
         }
         if let Some(d) = desired_in.latest().as_ref().and_then(adapter::desired_vector::<9>) {

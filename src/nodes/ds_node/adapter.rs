@@ -121,6 +121,15 @@ pub struct SegmentGoals {
     pub stop: Option<String>,
 }
 
+/// Whether segment `s` stops the reach; if so, logs the planner's reason with what the node
+/// does meanwhile (`holding`, e.g. "the arm stops").
+pub fn stops(s: &SegmentGoals, holding: &str) -> bool {
+    if let Some(reason) = &s.stop {
+        tracing::warn!("the planner stopped the reach ({reason}): {holding}");
+    }
+    s.stop.is_some()
+}
+
 pub fn segment_goals(s: &TaskSegment) -> Option<SegmentGoals> {
     let palm_goal = Point3::from(s.hand_goal);
     let finite = palm_goal.coords.iter().all(|v| v.is_finite());
