@@ -372,3 +372,173 @@ fn a_topic_of_an_unknown_type_is_skipped_and_named_and_the_rest_is_recorded() {
     let got = third["rosbags"].as_array().expect("messages").len();
     assert!(got > 50, "{got} messages read back by rosbags");
 }
+
+/// Writes `count` JointStates on `topic` at `t0_ns + i * step_ns` into a new bag `folder`.
+fn write_joint_bag(folder: &std::path::Path, topic: &str, t0_ns: u64, step_ns: u64, count: u64) {
+    let mut w = BagWriter::create(folder).expect("create");
+    w.add_topic(topic, "sensor_msgs/msg/JointState", cds_reach::bag::metadata::qos_entry(true, false, 10))
+        .expect("topic");
+    for i in 0..count {
+        let t = t0_ns + i * step_ns;
+        let js = JointState { name: vec![topic.into()], position: vec![t as f64], ..Default::default() };
+        w.write(topic, t, &to_raw(&js).expect("raw").0).expect("write");
+    }
+    w.finish().expect("finish");
+}
+
+/// A split bag (two storage files in `relative_file_paths`, as `ros2 bag record
+/// --max-bag-size` leaves it) is read whole, its files' messages merged in log-time order,
+/// the messages rosbags reads (before: only the first file was read).
+#[test]
+fn a_split_bag_is_read_from_all_its_files_in_log_time_order() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let split = dir.path().join("split");
+    let second = dir.path().join("second");
+    // Interleaved in time: file 0 holds even milliseconds on /a, file 1 odd ones on /b.
+    write_joint_bag(&split, "/a", 1_000_000_000, 2_000_000, 60);
+    write_joint_bag(&second, "/b", 1_001_000_000, 2_000_000, 50);
+    std::fs::rename(second.join("second_0.mcap"), split.join("split_1.mcap")).expect("move the second file");
+    let mut meta = cds_reach::bag::metadata::BagMetadata::load(&split).expect("metadata");
+    let other = cds_reach::bag::metadata::BagMetadata::load(&second).expect("metadata");
+    meta.relative_file_paths.push("split_1.mcap".into());
+    let mut file_1 = other.files[0].clone();
+    file_1.path = "split_1.mcap".into();
+    meta.files.push(file_1);
+    meta.message_count += other.message_count;
+    meta.topics_with_message_count.extend(other.topics_with_message_count.clone());
+    meta.duration.nanoseconds = 118_000_000;
+    std::fs::write(split.join("metadata.yaml"), meta.to_yaml()).expect("metadata.yaml");
+
+    let ours: Vec<(String, u64)> = BagReader::open(&split)
+        .expect("opens")
+        .messages()
+        .expect("reads")
+        .into_iter()
+        .map(|m| (m.topic, m.log_time_ns))
+        .collect();
+    assert_eq!(ours.len(), 110, "both files' messages");
+    assert!(ours.windows(2).all(|w| w[0].1 < w[1].1), "log-time order across files: {:?}", &ours[..6]);
+    assert_eq!(ours.iter().filter(|(t, _)| t == "/b").count(), 50);
+    let mut theirs: Vec<(String, u64)> = read_with_third_party(&split)["rosbags"]
+        .as_array()
+        .expect("rosbags list")
+        .iter()
+        .map(|m| (m["topic"].as_str().expect("topic").to_string(), m["log_time"].as_u64().expect("time")))
+        .collect();
+    // rosbags reads a split bag file after file; sorted, it is our sequence.
+    theirs.sort_by_key(|&(_, t)| t);
+    assert_eq!(ours, theirs, "the messages rosbags reads, in log-time order");
+    let info = Command::new(env!("CARGO_BIN_EXE_cds_reach")).args(["bag", "info"]).arg(&split).output().expect("info");
+    let text = String::from_utf8_lossy(&info.stdout);
+    assert!(text.contains("split_0.mcap, split_1.mcap") && text.contains("Messages:          110"), "{text}");
+}
+
+/// The peak resident memory of a child process in bytes (its `ru_maxrss`, as the kernel
+/// counted it until the end) and whether it succeeded; `None` if it did not end within
+/// `timeout` (it is killed).
+fn peak_memory_until_exit(child: &mut std::process::Child, timeout: Duration) -> Option<(u64, bool)> {
+    let pid = child.id() as libc::pid_t;
+    let start = Instant::now();
+    while start.elapsed() < timeout {
+        let mut status = 0;
+        // SAFETY: plain out-parameters; the child is ours and not yet reaped.
+        let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
+        let reaped = unsafe { libc::wait4(pid, &mut status, libc::WNOHANG, &mut usage) };
+        if reaped == pid {
+            let ok = libc::WIFEXITED(status) && libc::WEXITSTATUS(status) == 0;
+            return Some((usage.ru_maxrss as u64 * 1024, ok));
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let _ = child.kill();
+    None
+}
+
+/// `bag info` and `bag play` stream: on a 320 MB bag of camera images (a minute of one
+/// 320×240 camera at 30 Hz is 415 MB) neither holds more than 96 MB (before: the whole file
+/// was read into memory, and play copied every message once more).
+#[test]
+fn info_and_play_stream_a_large_bag_in_bounded_memory() {
+    let domain = 36;
+    let dir = tempfile::tempdir().expect("tempdir");
+    let bag = dir.path().join("camera");
+    let mut w = BagWriter::create(&bag).expect("create");
+    w.add_topic("/cam/image_raw", "sensor_msgs/msg/Image", cds_reach::bag::metadata::qos_entry(false, false, 5))
+        .expect("topic");
+    let frames = 1390u32; // × 230 415 B = 320 MB
+    for i in 0..frames {
+        let raw = to_raw(&image(i)).expect("raw");
+        w.write("/cam/image_raw", 1_000_000_000 + i as u64 * 1_000_000, &raw.0).expect("write");
+    }
+    w.finish().expect("finish");
+    let size: u64 =
+        std::fs::read_dir(&bag).expect("ls").map(|e| e.expect("entry").metadata().expect("stat").len()).sum();
+    assert!(size > 320_000_000, "the bag is {size} B");
+    let limit = 96 * 1024 * 1024;
+
+    let mut info = Command::new(env!("CARGO_BIN_EXE_cds_reach"))
+        .args(["bag", "info"])
+        .arg(&bag)
+        .stdout(std::process::Stdio::null())
+        .spawn()
+        .expect("info");
+    let (peak, ok) = peak_memory_until_exit(&mut info, Duration::from_secs(30)).expect("info ends");
+    assert!(ok, "bag info failed");
+    assert!(peak < limit, "bag info peaked at {} MB", peak >> 20);
+    eprintln!("bag info on {} MB: peak {} MB", size >> 20, peak >> 20);
+
+    let mut play = Command::new(env!("CARGO_BIN_EXE_cds_reach"))
+        .args(["bag", "play"])
+        .arg(&bag)
+        .args(["--rate", "50", "--wait", "0", "--best-effort"])
+        .env("ROS_DOMAIN_ID", domain.to_string())
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .expect("play");
+    let (peak, ok) = peak_memory_until_exit(&mut play, Duration::from_secs(120)).expect("play ends");
+    let mut out = String::new();
+    std::io::Read::read_to_string(&mut play.stdout.take().expect("stdout"), &mut out).expect("stdout");
+    assert!(ok, "{out}");
+    assert!(out.contains(&format!("published {frames} messages")), "{out}");
+    assert!(peak < limit, "bag play peaked at {} MB", peak >> 20);
+    eprintln!("bag play of {} MB: peak {} MB", size >> 20, peak >> 20);
+}
+
+/// `bag play` stops promptly on SIGINT while it waits for a message far ahead (before: it
+/// slept until that message was due, here a minute).
+#[test]
+fn play_stops_promptly_on_sigint_between_sparse_messages() {
+    let domain = 37;
+    let dir = tempfile::tempdir().expect("tempdir");
+    let bag = dir.path().join("sparse");
+    write_joint_bag(&bag, "/sparse", 1_000_000_000, 60_000_000_000, 2);
+    let mut play = Command::new(env!("CARGO_BIN_EXE_cds_reach"))
+        .args(["bag", "play"])
+        .arg(&bag)
+        .args(["--wait", "0", "--clock", "10"])
+        .env("ROS_DOMAIN_ID", domain.to_string())
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .expect("play");
+    std::thread::sleep(Duration::from_secs(2));
+    assert!(play.try_wait().expect("poll").is_none(), "play waits for the second message");
+    let sent = Instant::now();
+    Command::new("kill").args(["-INT", &play.id().to_string()]).status().expect("kill -INT");
+    let stopped = loop {
+        if let Some(status) = play.try_wait().expect("poll") {
+            break Some(status);
+        }
+        if sent.elapsed() > Duration::from_secs(5) {
+            let _ = play.kill();
+            break None;
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    };
+    let waited = sent.elapsed();
+    let status = stopped.expect("play ended after SIGINT");
+    assert!(waited < Duration::from_secs(1), "play took {waited:?} to stop");
+    let mut out = String::new();
+    std::io::Read::read_to_string(&mut play.stdout.take().expect("stdout"), &mut out).expect("stdout");
+    assert!(status.success(), "{out}");
+    assert!(out.contains("published 1 messages"), "{out}");
+}

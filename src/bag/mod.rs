@@ -11,5 +11,5 @@ pub mod writer;
 
 pub use error::BagError;
 pub use metadata::BagMetadata;
-pub use reader::{BagMessage, BagReader};
+pub use reader::{BagMessage, BagReader, BagStream};
 pub use writer::BagWriter;

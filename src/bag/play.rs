@@ -45,7 +45,11 @@ pub fn play(
     if !(options.rate.is_finite() && options.rate > 0.0) {
         return Err(BagError::Dds(format!("rate must be > 0, got {}", options.rate)));
     }
-    let messages = reader.messages()?;
+    let mut stream = reader.stream()?;
+    let Some(first) = stream.next().transpose()? else {
+        return Ok(0);
+    };
+    let bag_start = first.log_time_ns;
     let participant = context.domain_participant();
     let publisher =
         participant.create_publisher(&QosPolicyBuilder::new().build()).map_err(|e| BagError::Dds(e.to_string()))?;
@@ -94,10 +98,6 @@ pub fn play(
     };
     std::thread::sleep(options.discovery_wait);
 
-    let Some(first) = messages.first() else {
-        return Ok(0);
-    };
-    let bag_start = first.log_time_ns;
     let wall_start = Instant::now();
     let clock_period_ns = options.clock_hz.map(|hz| (1e9 / hz.max(1e-3)) as u64);
     let mut last_clock_ns: Option<u64> = None;
@@ -112,24 +112,29 @@ pub fn play(
             }
         }
     };
-    for m in &messages {
+    for m in std::iter::once(Ok(first)).chain(stream) {
+        let m = m?;
         if shutdown.requested() {
             break;
         }
-        let offset = Duration::from_nanos(((m.log_time_ns - bag_start) as f64 / options.rate) as u64);
-        // Sleep in slices so that /clock keeps ticking between sparse messages.
+        let offset = Duration::from_nanos((m.log_time_ns.saturating_sub(bag_start) as f64 / options.rate) as u64);
+        // Sleep in slices so that /clock keeps ticking and a shutdown is heard between sparse
+        // messages.
         loop {
             let elapsed = wall_start.elapsed();
-            if elapsed >= offset {
+            if elapsed >= offset || shutdown.requested() {
                 break;
             }
             let bag_now = bag_start + (elapsed.as_nanos() as f64 * options.rate) as u64;
             publish_clock(bag_now, &mut last_clock_ns);
             std::thread::sleep((offset - elapsed).min(Duration::from_millis(5)));
         }
+        if shutdown.requested() {
+            break;
+        }
         publish_clock(m.log_time_ns, &mut last_clock_ns);
         if let Some(w) = writers.get(&m.topic) {
-            match w.write(RawCdr(m.data.clone()), None) {
+            match w.write(RawCdr(m.data), None) {
                 Ok(()) => published += 1,
                 Err(e) => tracing::warn!("{}: not published: {e:?}", m.topic),
             }
