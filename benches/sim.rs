@@ -25,7 +25,7 @@ fn main() {
     let steps = (sim_seconds / sim.timestep()) as usize;
     let t = Instant::now();
     for _ in 0..steps {
-        sim.step();
+        sim.step().expect("step");
     }
     let wall = t.elapsed().as_secs_f64();
     println!("physics only: {sim_seconds} s sim in {wall:.3} s wall = {:.1}x real time", sim_seconds / wall);
@@ -34,7 +34,7 @@ fn main() {
     let t = Instant::now();
     let cam_every = (1.0 / 30.0 / sim.timestep()).round() as usize;
     for i in 0..steps {
-        sim.step();
+        sim.step().expect("step");
         if i % cam_every == 0 {
             for eye in Side::BOTH {
                 let r = Instant::now();

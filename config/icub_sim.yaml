@@ -16,3 +16,4 @@ icub_sim:
     fovy_deg: 50.0
     renderer: raycast            # raycast (CPU) | opengl (build with --features opengl; needs EGL)
     max_duration: 0.0            # [s] of sim time; 0 = until stopped
+    bound_perturbations: true    # refuse perturbations that leave the table top (MuJoCo resets on a huge one)

@@ -159,3 +159,175 @@ fn lock_step_waits_for_the_controller() {
     let advanced = (last - t0) as f64 * 1e-9;
     assert!((0.3..=1.0).contains(&advanced), "sim advanced {advanced} s for {answered} answers");
 }
+
+/// Input an adversary would send: a perturbation metres (and 1e12 m) away, a command whose
+/// arrays disagree in length, bytes under the JointState type that are no JointState. Each
+/// is refused and named on /rosout; the physics never diverges, sim time only goes on
+/// (before: a 1e12 m displacement made MuJoCo reset itself, time went back to zero and the
+/// robot fell out of its posture), and the good part of the command is obeyed.
+#[test]
+fn huge_perturbations_wrong_length_arrays_and_undecodable_bytes_are_refused_and_time_goes_on() {
+    use cds_reach::msgs::rcl_interfaces::Log;
+    use cds_reach::ros::raw::{RawCdr, RawCdrAdapter};
+    let domain = 64;
+    let _sim = NodeProcess::spawn(
+        env!("CARGO_BIN_EXE_icub_sim"),
+        &["--ros-args", "-p", "max_duration:=60.0", "-p", "cameras:=false"],
+        domain,
+    );
+    let mut shell = NodeShell::start_on_domain(domain, "sim_adversary", vec![], Vec::<String>::new()).expect("node");
+    let mut js_in = shell.inbox::<JointState>("/icub/joint_states", QosPreset::SensorData).expect("sub");
+    let mut gt_in = shell.inbox::<SimGroundTruth>("/icub/sim/ground_truth", QosPreset::Command).expect("sub");
+    let mut log_in = shell.inbox::<Log>("/rosout", QosPreset::LatchedState).expect("sub");
+    let head = shell.publisher::<JointState>("/icub/head/command", QosPreset::Command).expect("pub");
+    let perturb = shell.publisher::<Perturbation>("/icub/sim/perturb", QosPreset::Command).expect("pub");
+    let participant = shell.context().domain_participant();
+    let qos = rustdds::QosPolicyBuilder::new()
+        .reliability(rustdds::policy::Reliability::Reliable { max_blocking_time: rustdds::Duration::from_millis(100) })
+        .history(rustdds::policy::History::KeepLast { depth: 10 })
+        .build();
+    let topic = participant
+        .create_topic(
+            "rt/icub/torso/command".into(),
+            "sensor_msgs::msg::dds_::JointState_".into(),
+            &qos,
+            rustdds::TopicKind::NoKey,
+        )
+        .expect("topic");
+    let garbage = participant
+        .create_publisher(&qos)
+        .expect("publisher")
+        .create_datawriter_no_key::<RawCdr, RawCdrAdapter>(&topic, None)
+        .expect("writer");
+
+    let mut seen = Seen::default();
+    // The sim runs and the target stands where the scene put it.
+    let start = Instant::now();
+    while start.elapsed() < Duration::from_secs(30) && seen.truths.is_empty() {
+        seen.collect(&mut js_in, &mut gt_in, &mut log_in);
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let target_before = seen.truths.last().expect("ground truth").object_poses[0].position.clone();
+    // Four seconds of bad input, five times a second.
+    let start = Instant::now();
+    while start.elapsed() < Duration::from_secs(4) {
+        for d in [1e12, 3.0] {
+            let _ = perturb.publish(Perturbation {
+                object: "target".into(),
+                displacement: Vector3 { x: 0.0, y: d, z: 0.0 },
+                ..Default::default()
+            });
+        }
+        // three names, one position: only neck_yaw has one
+        let _ = head.publish(JointState {
+            name: vec!["neck_yaw".into(), "neck_pitch".into(), "eyes_tilt".into()],
+            position: vec![0.25],
+            ..Default::default()
+        });
+        let _ = garbage.write(RawCdr(vec![0, 1, 0, 0, 0xff, 0xff, 0xff, 0x7f, 1, 2]), None);
+        seen.collect(&mut js_in, &mut gt_in, &mut log_in);
+        std::thread::sleep(Duration::from_millis(200));
+    }
+    std::thread::sleep(Duration::from_millis(500));
+    seen.collect(&mut js_in, &mut gt_in, &mut log_in);
+
+    assert!(seen.stamps.len() > 100, "joint states kept coming: {}", seen.stamps.len());
+    assert!(seen.stamps.windows(2).all(|w| w[1] > w[0]), "sim time went back");
+    let last = seen.truths.last().expect("ground truth");
+    assert!(!last.diverged && last.divergence.is_empty(), "{}", last.divergence);
+    assert_eq!(last.perturbations, 0, "no perturbation was made");
+    let p = &last.object_poses[0].position;
+    let moved = ((p.x - target_before.x).powi(2) + (p.y - target_before.y).powi(2)).sqrt();
+    assert!(moved < 0.005, "the target moved {moved} m");
+    let refusals = seen.logs.iter().filter(|l| l.contains("outside the workspace")).count();
+    assert_eq!(refusals, 1, "one refusal line for the kind, not one per message: {:#?}", seen.logs);
+    assert!(
+        seen.logs.iter().any(|l| l.contains("without a position")),
+        "the names without positions are named: {:#?}",
+        seen.logs
+    );
+    let undecodable = seen.logs.iter().filter(|l| l.contains("/icub/torso/command: ignoring a message")).count();
+    assert_eq!(undecodable, 1, "the undecodable samples are named once: {:#?}", seen.logs);
+    let js = seen.last_js.expect("joint state");
+    assert!((position(&js, "neck_yaw") - 0.25).abs() < 0.02, "the good part of the command is obeyed");
+}
+
+/// What the adversary test saw.
+#[derive(Default)]
+struct Seen {
+    stamps: Vec<i64>,
+    truths: Vec<SimGroundTruth>,
+    logs: Vec<String>,
+    last_js: Option<JointState>,
+}
+
+impl Seen {
+    fn collect(
+        &mut self,
+        js_in: &mut cds_reach::ros::Inbox<JointState>,
+        gt_in: &mut cds_reach::ros::Inbox<SimGroundTruth>,
+        log_in: &mut cds_reach::ros::Inbox<cds_reach::msgs::rcl_interfaces::Log>,
+    ) {
+        js_in.drain(|m, _| {
+            self.stamps.push(m.header.stamp.to_nanos());
+            self.last_js = Some(m);
+        });
+        gt_in.drain(|m, _| self.truths.push(m));
+        log_in.drain(|m, _| self.logs.push(m.msg));
+    }
+}
+
+/// When the physics diverges (here: the workspace bound taken off and an object moved
+/// 1e12 m) the simulator says so on /rosout and in the ground truth, holds the last good
+/// state (sim time stops, it does not jump back) and stays up; a timed run ends with an
+/// error (before: MuJoCo reset itself silently and the run went on from time zero).
+#[test]
+fn a_diverged_physics_is_reported_and_held_not_reset() {
+    use cds_reach::msgs::rcl_interfaces::Log;
+    let domain = 65;
+    let mut sim = NodeProcess::spawn(
+        env!("CARGO_BIN_EXE_icub_sim"),
+        &["--ros-args", "-p", "cameras:=false", "-p", "bound_perturbations:=false"],
+        domain,
+    );
+    let mut shell = NodeShell::start_on_domain(domain, "sim_diverger", vec![], Vec::<String>::new()).expect("node");
+    let mut js_in = shell.inbox::<JointState>("/icub/joint_states", QosPreset::SensorData).expect("sub");
+    let mut gt_in = shell.inbox::<SimGroundTruth>("/icub/sim/ground_truth", QosPreset::Command).expect("sub");
+    let mut log_in = shell.inbox::<Log>("/rosout", QosPreset::LatchedState).expect("sub");
+    let perturb = shell.publisher::<Perturbation>("/icub/sim/perturb", QosPreset::Command).expect("pub");
+    let mut seen = Seen::default();
+    let start = Instant::now();
+    while start.elapsed() < Duration::from_secs(30) && seen.stamps.len() < 100 {
+        seen.collect(&mut js_in, &mut gt_in, &mut log_in);
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    assert!(seen.stamps.len() >= 100, "the sim runs");
+    let start = Instant::now();
+    while start.elapsed() < Duration::from_secs(10) && !seen.truths.last().is_some_and(|g| g.diverged) {
+        let _ = perturb.publish(Perturbation {
+            object: "target".into(),
+            displacement: Vector3 { x: 1e12, y: 0.0, z: 0.0 },
+            ..Default::default()
+        });
+        seen.collect(&mut js_in, &mut gt_in, &mut log_in);
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    let diverged = seen.truths.iter().find(|g| g.diverged).expect("the ground truth reports the divergence").clone();
+    assert!(diverged.divergence.contains("bad qpos"), "{}", diverged.divergence);
+    // Held: three more seconds, no joint state beyond the divergence, ground truth still
+    // coming once a second with the same stamp; the process is up.
+    let n = seen.stamps.len();
+    seen.truths.clear();
+    std::thread::sleep(Duration::from_secs(3));
+    seen.collect(&mut js_in, &mut gt_in, &mut log_in);
+    assert!(seen.stamps.windows(2).all(|w| w[1] > w[0]), "sim time went back");
+    assert!(seen.stamps.len() <= n + 2, "joint states went on after the divergence: {}", seen.stamps.len() - n);
+    assert!(seen.truths.len() >= 2, "the held ground truth is republished: {}", seen.truths.len());
+    assert!(seen.truths.iter().all(|g| g.diverged && g.header.stamp == diverged.header.stamp));
+    assert!(
+        seen.logs.iter().any(|l| l.contains("the physics diverged") && l.contains("holds the last good state")),
+        "{:#?}",
+        seen.logs
+    );
+    assert!(sim.0.try_wait().expect("poll").is_none(), "icub_sim is still up");
+}

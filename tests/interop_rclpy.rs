@@ -330,6 +330,8 @@ fn every_type_crosses_both_ways_field_by_field() {
                 obstacle_contact_steps: 12,
                 arm_obstacle_distance: 0.0375,
                 perturbations: 1,
+                diverged: true,
+                divergence: "the physics diverged after sim time 2.100 s: bad qpos".into(),
             },
             &mut spec,
         ),

@@ -31,7 +31,7 @@ fn position(s: &IcubSim, joint: &str) -> f64 {
 fn holds_posture_without_a_controller() {
     let (mut s, scene) = sim("default.yaml");
     for _ in 0..2000 {
-        s.step();
+        s.step().expect("step");
     }
     for (joint, q) in &scene.posture {
         let got = position(&s, joint);
@@ -44,7 +44,7 @@ fn holds_posture_without_a_controller() {
     assert!(truth.target_upright && !truth.target_grasped && !truth.target_held, "resting on the table");
     // lifted off the table by no hand is not held either
     s.perturb("target", Vector3::new(0.0, 0.0, 0.03)).expect("perturb");
-    s.step();
+    s.step().expect("step");
     assert!(!s.ground_truth().target_held, "off the table but in no hand");
 }
 
@@ -61,7 +61,7 @@ fn tracks_commands_within_limits_and_refuses_bad_ones() {
     s.command("eyes_version", 0.1).expect("command");
     s.command("eyes_vergence", 0.2).expect("command");
     for _ in 0..3000 {
-        s.step();
+        s.step().expect("step");
     }
     for (joint, want) in [("r_wrist_prosup", 0.4), ("neck_yaw", 0.3), ("r_elbow", 0.7628)] {
         assert!((position(&s, joint) - want).abs() < 0.02, "{joint} {}", position(&s, joint));
@@ -76,7 +76,7 @@ fn tracks_commands_within_limits_and_refuses_bad_ones() {
 #[test]
 fn cameras_see_the_objects_where_the_kinematics_put_them() {
     let (mut s, _) = sim("default.yaml");
-    s.step();
+    s.step().expect("step");
     let k = s.intrinsics();
     for eye in Side::BOTH {
         let camera = s.intrinsics();
@@ -134,7 +134,7 @@ fn perturbations_by_request_and_by_trigger() {
             s.command(j, q0[k] + a * (q[k] - q0[k])).expect("cmd");
         }
         let before = s.palm_pose().translation.vector;
-        s.step();
+        s.step().expect("step");
         if (s.object_pose("target").expect("target").translation.vector - start).norm() > 0.03 {
             moved = true;
             palm_at_jump = (before.x - start.x).hypot(before.y - start.y);
@@ -164,4 +164,51 @@ fn the_arm_obstacle_distance_is_the_gap_between_collision_shapes_and_negative_in
     assert!(inside < 0.0, "obstacle on the palm: {inside:.3} m");
     let (mut s, _) = sim("no_obstacle.yaml");
     assert_eq!(s.arm_obstacle_distance(), None);
+}
+
+/// A perturbation that would carry an object off the table (or 1e12 m away) is refused
+/// with the workspace named, and the object stays; within the table it is made.
+#[test]
+fn perturbations_outside_the_workspace_are_refused_and_the_object_stays() {
+    let (mut s, _) = sim("default.yaml");
+    for _ in 0..50 {
+        s.step().expect("step");
+    }
+    let before = s.object_pose("target").expect("target").translation.vector;
+    for d in [Vector3::new(1e12, 0.0, 0.0), Vector3::new(0.0, 3.0, 0.0), Vector3::new(0.0, 0.0, -0.5)] {
+        let e = s.perturb("target", d).err().expect("refused");
+        assert!(matches!(e, SimError::OutsideWorkspace { .. }), "{e}");
+        assert!(e.to_string().contains("outside the workspace (x "), "{e}");
+    }
+    s.step().expect("step");
+    let after = s.object_pose("target").expect("target").translation.vector;
+    assert!((after - before).norm() < 1e-3, "moved {}", (after - before).norm());
+    assert_eq!(s.ground_truth().perturbations, 0);
+    s.perturb("target", Vector3::new(0.0, -0.04, 0.0)).expect("on the table");
+    assert_eq!(s.ground_truth().perturbations, 1);
+}
+
+/// A step MuJoCo cannot take (here: an object moved 1e12 m, with the workspace bound off)
+/// is undone and reported, and the physics holds the last good state: time and posture do
+/// not jump back (before: MuJoCo reset itself to time 0 and the default posture, silently).
+#[test]
+fn a_diverging_step_is_undone_and_reported_and_the_physics_holds() {
+    let scene = Scene::load(&repo().join("config/scenes/default.yaml")).expect("scene");
+    let config = SimConfig { bound_perturbations: false, ..SimConfig::default() };
+    let mut s = IcubSim::new(&repo().join("urdf/icub.urdf"), &scene, &config).expect("sim");
+    for _ in 0..100 {
+        s.step().expect("step");
+    }
+    let (t, elbow, palm) = (s.time_ns(), position(&s, "r_elbow"), s.palm_pose().translation.vector);
+    s.perturb("target", Vector3::new(1e12, 0.0, 0.0)).expect("unbounded");
+    let e = s.step().err().expect("the step diverges");
+    assert!(matches!(e, SimError::Diverged(_)), "{e}");
+    assert!(e.to_string().contains("bad qpos") && e.to_string().contains("after sim time 0.100 s"), "{e}");
+    assert_eq!(s.time_ns(), t, "time held");
+    assert!((position(&s, "r_elbow") - elbow).abs() < 1e-9, "posture held");
+    assert!((s.palm_pose().translation.vector - palm).norm() < 1e-4, "the palm where it was");
+    assert!(s.step().is_err(), "further steps are refused");
+    assert_eq!(s.time_ns(), t);
+    let gt = s.ground_truth();
+    assert!(gt.divergence.as_deref().is_some_and(|d| d.contains("bad qpos")), "{:?}", gt.divergence);
 }

@@ -20,3 +20,7 @@ uint32 obstacle_contact_steps
 float64 arm_obstacle_distance
 # Perturbations that have happened so far.
 uint32 perturbations
+# The physics diverged (MuJoCo found a non-finite or huge state): the simulator holds the last
+# good state, sim time stops; what happened and when, empty while the physics is sound.
+bool diverged
+string divergence

@@ -5,25 +5,14 @@
 use cds_reach::msgs::cds_reach_msgs::{DsState, TaskSegment};
 use cds_reach::msgs::sensor_msgs::JointState;
 use cds_reach::nodes::control_clock::ControlClock;
-use cds_reach::nodes::ds_node::arm::{hand_orientation, ArmCommand, ArmCore, ArmInputs, GRASP_HAND_ORIENTATION};
+use cds_reach::nodes::ds_node::arm::{hand_orientation, ArmCommand, ArmCore, ArmInputs};
 use cds_reach::nodes::ds_node::{adapter, params};
 use cds_reach::nodes::watchdog::Watchdog;
 use cds_reach::robot::{names, rest_posture::default_rest, Icub, IkSettings, IkSolver};
-use cds_reach::ros::{spin::spin_every, NodeShell, ParamSpec, QosPreset};
+use cds_reach::ros::{spin::spin_every, NodeShell, QosPreset};
 
 fn run() -> anyhow::Result<()> {
-    let mut specs = params::specs("config/models/arm_ds.yaml", 0.003);
-    specs.push(ParamSpec::string(
-        "rest_posture",
-        "start",
-        "IK rest posture: `start` (the reach's first posture) or `home`",
-    ));
-    specs.push(ParamSpec::f64_array(
-        "hand_orientation",
-        &GRASP_HAND_ORIENTATION,
-        "palm frame the IK turns the hand toward, quaternion [w, x, y, z] in root_link ([] = free)",
-    ));
-    let mut shell = NodeShell::start("arm_ds", specs)?;
+    let mut shell = NodeShell::start("arm_ds", params::arm_specs())?;
     let mut solver = IkSolver::new(Icub::load_default()?.right_reach_chain()?, IkSettings::default());
     solver.orientation = hand_orientation(&shell.param_f64_array("hand_orientation")).map_err(anyhow::Error::msg)?;
     let rest = match shell.param_string("rest_posture").as_str() {

@@ -9,14 +9,11 @@ use cds_reach::nodes::ds_node::{adapter, gaze::GazeCore, gaze::GazeInputs, param
 use cds_reach::nodes::vision_segmentation::adapter::head_reading;
 use cds_reach::nodes::watchdog::{Watchdog, WatchdogEvent};
 use cds_reach::robot::{solve::gaze::GazeKinematics, Icub};
-use cds_reach::ros::{spin::spin_every, NodeShell, ParamSpec, QosPreset};
+use cds_reach::ros::{spin::spin_every, NodeShell, QosPreset};
 use cds_reach::types::PinholeCamera;
 
 fn run() -> anyhow::Result<()> {
-    let mut specs = params::specs("config/models/gaze_ds.yaml", 2.0);
-    specs.push(ParamSpec::string("initial_target", "target", "object fixated before the first segment"));
-    specs.push(ParamSpec::f64("fovy_deg", 50.0, "right camera field of view [deg]"));
-    let mut shell = NodeShell::start("gaze_ds", specs)?;
+    let mut shell = NodeShell::start("gaze_ds", params::gaze_specs())?;
     let camera = PinholeCamera::from_fovy(320, 240, shell.param_f64("fovy_deg").to_radians());
     let mut core = GazeCore::new(params::level(&shell)?, GazeKinematics::new(&Icub::load_default()?)?, camera);
     let mut objects_in = shell.inbox::<ObjectEstimates>("/vision/objects", QosPreset::Command)?;

@@ -13,7 +13,7 @@ use cds_reach::ros::{spin::spin_every, NodeShell, QosPreset};
 use nalgebra::SVector;
 
 fn run() -> anyhow::Result<()> {
-    let mut shell = NodeShell::start("hand_ds", params::specs("config/models/hand_ds.yaml", 0.02))?;
+    let mut shell = NodeShell::start("hand_ds", params::hand_specs())?;
     let icub = Icub::load_default()?;
     let limit = |upper: bool| -> anyhow::Result<SVector<f64, 9>> {
         let mut v = SVector::zeros();

@@ -73,14 +73,17 @@ fn run() -> anyhow::Result<()> {
             match sim.perturb(object, d) {
                 Ok(()) => tracing::info!("perturbed {object} by {:?}", d.as_slice()),
                 Err(e) => {
-                    if faults.first(&format!("perturb/{object}")) {
-                        tracing::warn!("perturbation refused: {e} (further refusals for `{object}` not logged)");
+                    if faults.first(&format!("perturb/{object}/{}", e.kind())) {
+                        tracing::warn!("perturbation refused: {e} (further refusals like it not logged)");
                     }
                 }
             }
         });
 
-        sim.step();
+        if let Err(e) = sim.step() {
+            tracing::error!("{e}; the simulator holds the last good state and sim time stops");
+            return hold_after_divergence(&shell, &mut sim, &gt_pub, max_ns > 0, e);
+        }
         steps += 1;
         let t = sim.time_ns();
         let due = schedule.due(t);
@@ -112,6 +115,32 @@ fn run() -> anyhow::Result<()> {
         }
     }
     tracing::info!("icub_sim stopping at sim time {:.3} s", sim.time_ns() as f64 * 1e-9);
+    Ok(())
+}
+
+/// After a divergence: publishes the ground truth (with the divergence) once a second and
+/// keeps the node up until shut down; a run with a `max_duration` ends at once with the error.
+fn hold_after_divergence(
+    shell: &NodeShell,
+    sim: &mut IcubSim,
+    gt_pub: &ros2_client::Publisher<SimGroundTruth>,
+    timed_run: bool,
+    error: cds_reach::sim::SimError,
+) -> anyhow::Result<()> {
+    let t = sim.time_ns();
+    let mut last: Option<Instant> = None;
+    while !shell.shutdown.requested() {
+        if last.is_none_or(|l| l.elapsed() >= Duration::from_secs(1)) {
+            let _ = gt_pub.publish(adapter::ground_truth(sim.ground_truth(), t));
+            last = Some(Instant::now());
+            if timed_run {
+                // Let the last ground truth leave before the process ends.
+                std::thread::sleep(Duration::from_millis(300));
+                return Err(error.into());
+            }
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
     Ok(())
 }
 

@@ -127,6 +127,8 @@ pub struct SimGroundTruth {
     pub obstacle_contact_steps: u32,
     pub arm_obstacle_distance: f64,
     pub perturbations: u32,
+    pub diverged: bool,
+    pub divergence: String,
 }
 
 /// `cds_reach_msgs/msg/Perturbation`: move a scene object at once.

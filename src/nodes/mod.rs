@@ -9,3 +9,51 @@ pub mod forward_planner;
 pub mod icub_sim;
 pub mod vision_segmentation;
 pub mod watchdog;
+
+#[cfg(test)]
+mod tests {
+    use crate::ros::{ParamSpec, ParamType};
+
+    /// Every node's parameters, by node.
+    fn all_specs() -> Vec<(&'static str, Vec<ParamSpec>)> {
+        vec![
+            ("icub_sim", super::icub_sim::params::specs()),
+            ("vision_segmentation", super::vision_segmentation::params::specs()),
+            ("forward_planner", super::forward_planner::params::specs()),
+            ("gaze_ds", super::ds_node::params::gaze_specs()),
+            ("arm_ds", super::ds_node::params::arm_specs()),
+            ("hand_ds", super::ds_node::params::hand_specs()),
+        ]
+    }
+
+    #[test]
+    fn every_numeric_parameter_of_every_node_has_a_range_its_default_meets() {
+        for (node, specs) in all_specs() {
+            for s in specs {
+                let numeric =
+                    matches!(s.param_type(), Some(ParamType::Double | ParamType::Integer | ParamType::DoubleArray));
+                if numeric {
+                    assert!(s.range.is_some() || s.check.is_some(), "{node}: `{}` has no range", s.name);
+                }
+                assert!(
+                    s.accept(&s.default).is_ok(),
+                    "{node}: `{}`'s default is refused: {:?}",
+                    s.name,
+                    s.accept(&s.default)
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn every_node_accepts_its_parameter_file_under_config() {
+        let repo = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        for (node, specs) in all_specs() {
+            let file = repo.join("config").join(format!("{node}.yaml"));
+            let args = crate::ros::RosArgs::parse(["--ros-args", "--params-file", &file.display().to_string()])
+                .expect("arguments");
+            let resolved = crate::ros::shell::resolve_parameters(&specs, &args, "/", node);
+            assert!(resolved.is_ok(), "{node}: {:?}", resolved.err());
+        }
+    }
+}

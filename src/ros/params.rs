@@ -46,8 +46,8 @@ pub struct ParamSpec {
     pub default: ParameterValue,
     pub doc: &'static str,
     pub check: Option<ParamCheck>,
-    /// The closed range of a double (or of each element of a double array), as rclcpp's
-    /// `FloatingPointRange` descriptor.
+    /// The closed range of a number (or of each element of a double array), as rclcpp's
+    /// `FloatingPointRange` / `IntegerRange` descriptors.
     pub range: Option<(f64, f64)>,
     /// The node reads it again while running, so a set over the parameter services takes
     /// effect; otherwise it is read-only (it applies at start) and a set is refused.
@@ -133,6 +133,7 @@ impl ParamSpec {
         if let Some((lo, hi)) = self.range {
             let outside = match &value {
                 ParameterValue::Double(x) => !(lo..=hi).contains(x),
+                ParameterValue::Integer(i) => !(lo..=hi).contains(&(*i as f64)),
                 ParameterValue::DoubleArray(xs) => xs.iter().any(|x| !(lo..=hi).contains(x)),
                 _ => false,
             };
@@ -197,6 +198,15 @@ impl ParamValueExt for ParameterValue {
     }
 }
 
+/// A `[lo, hi]` pair with `lo <= hi` (a colour range, a size interval).
+pub fn interval(v: &ParameterValue) -> Result<(), String> {
+    match v.as_f64_slice() {
+        Some([lo, hi]) if lo <= hi => Ok(()),
+        Some([lo, hi]) => Err(format!("expected [lo, hi] with lo <= hi, got [{lo}, {hi}]")),
+        _ => Err("expected two numbers [lo, hi]".into()),
+    }
+}
+
 /// Positive number check.
 pub fn positive(v: &ParameterValue) -> Result<(), String> {
     match v.as_f64() {
@@ -218,5 +228,17 @@ mod tests {
         assert!(s.accept(&ParameterValue::Double(f64::NAN)).unwrap_err().contains("finite"));
         let b = ParamSpec::bool("on", true, "");
         assert!(b.accept(&ParameterValue::Integer(1)).is_err());
+    }
+
+    #[test]
+    fn ranges_hold_for_integers_and_array_elements_and_intervals_are_ordered() {
+        let w = ParamSpec::i64("width", 320, "").with_range(8.0, 4096.0);
+        assert!(w.accept(&ParameterValue::Integer(5000)).unwrap_err().contains("[8, 4096]"));
+        assert!(w.accept(&ParameterValue::Integer(64)).is_ok());
+        let c = ParamSpec::f64_array("chroma", &[0.2, 0.4], "").with_range(0.0, 1.0).with_check(interval);
+        assert!(c.accept(&ParameterValue::DoubleArray(vec![0.2, 1.5])).unwrap_err().contains("[0, 1]"));
+        assert!(c.accept(&ParameterValue::DoubleArray(vec![0.6, 0.4])).unwrap_err().contains("lo <= hi"));
+        assert!(c.accept(&ParameterValue::DoubleArray(vec![0.6])).unwrap_err().contains("two numbers"));
+        assert!(c.accept(&ParameterValue::DoubleArray(vec![0.1, 0.4])).is_ok());
     }
 }

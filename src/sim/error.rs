@@ -4,6 +4,9 @@ use std::path::PathBuf;
 
 use thiserror::Error;
 
+use super::divergence::Divergence;
+use super::workspace::Workspace;
+
 #[derive(Debug, Error)]
 pub enum SimError {
     #[error("cannot read scene {file}: {source}")]
@@ -20,4 +23,25 @@ pub enum SimError {
     NotFinite { joint: String, value: f64 },
     #[error("unknown object `{object}`; the scene has {known:?}")]
     UnknownObject { object: String, known: Vec<String> },
+    #[error("`{object}` would move to ({:.3}, {:.3}, {:.3}) m, outside the workspace ({workspace})", to[0], to[1], to[2])]
+    OutsideWorkspace { object: String, to: [f64; 3], workspace: Workspace },
+    #[error("{0}")]
+    Diverged(Divergence),
+}
+
+impl SimError {
+    /// The kind of error, for logging each kind once.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            SimError::SceneIo { .. } => "scene_io",
+            SimError::Scene { .. } => "scene",
+            SimError::Urdf { .. } => "urdf",
+            SimError::Model(_) => "model",
+            SimError::UnknownJoint(_) => "unknown_joint",
+            SimError::NotFinite { .. } => "not_finite",
+            SimError::UnknownObject { .. } => "unknown_object",
+            SimError::OutsideWorkspace { .. } => "outside_workspace",
+            SimError::Diverged(_) => "diverged",
+        }
+    }
 }

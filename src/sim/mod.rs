@@ -2,6 +2,7 @@
 //! built from `urdf/icub.urdf` plus the scene, the physics core and its cameras. The ROS
 //! shell around it is `src/bin/icub_sim.rs`.
 
+pub mod divergence;
 pub mod error;
 pub mod grasp;
 pub mod model_builder;
@@ -11,7 +12,10 @@ pub mod primitive_raycast;
 pub mod raycast_camera;
 pub mod scene;
 pub mod sim_core;
+pub mod workspace;
 
+pub use divergence::Divergence;
 pub use error::SimError;
 pub use scene::Scene;
 pub use sim_core::{BodyContact, GroundTruth, IcubSim, JointReadings, RendererKind, SimConfig};
+pub use workspace::Workspace;

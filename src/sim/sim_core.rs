@@ -9,11 +9,13 @@ use mujoco_rs::prelude::*;
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
 
+use super::divergence::{Divergence, StateGuard};
 use super::error::SimError;
 use super::grasp::{self, HandPart};
 use super::model_builder::{self, SCENE_GROUP};
 use super::raycast_camera::RaycastCamera;
 use super::scene::{Role, Scene};
+use super::workspace::Workspace;
 use crate::robot::names;
 use crate::types::PinholeCamera;
 use crate::types::{Side, Stereo};
@@ -46,6 +48,9 @@ pub struct SimConfig {
     pub image_height: u32,
     pub fovy_deg: f64,
     pub renderer: RendererKind,
+    /// Perturbations may move an object only within [`Workspace::above`] the table. Off only
+    /// for experiments off the table and for tests of the divergence handling.
+    pub bound_perturbations: bool,
 }
 
 impl Default for SimConfig {
@@ -56,6 +61,7 @@ impl Default for SimConfig {
             image_height: 240,
             fovy_deg: 50.0,
             renderer: RendererKind::RayCast,
+            bound_perturbations: true,
         }
     }
 }
@@ -101,6 +107,8 @@ pub struct GroundTruth {
     /// (negative: interpenetration; at most [`ARM_DISTANCE_MAX`]); `None` without obstacles.
     pub arm_obstacle_distance: Option<f64>,
     pub perturbations: u32,
+    /// What stopped the physics, if it diverged.
+    pub divergence: Option<String>,
 }
 
 /// A grasped target whose base is this far above the table top is held off it [m].
@@ -162,6 +170,12 @@ pub struct IcubSim {
     perturbation: Option<ScenePerturbation>,
     perturbations: u32,
     obstacle_contact_steps: u32,
+    /// Where perturbations may move objects; `None`: anywhere.
+    workspace: Option<Workspace>,
+    /// The state before the current step, to undo a diverged one.
+    guard: StateGuard,
+    /// Set by the step that diverged; the physics stays where it was before it.
+    divergence: Option<Divergence>,
 }
 
 impl IcubSim {
@@ -269,6 +283,7 @@ impl IcubSim {
             }
         };
         let data = MjData::new(model.clone());
+        let guard = StateGuard::new(&data);
         let mut sim = IcubSim {
             data,
             joints,
@@ -290,6 +305,9 @@ impl IcubSim {
             perturbation,
             perturbations: 0,
             obstacle_contact_steps: 0,
+            workspace: config.bound_perturbations.then(|| Workspace::above(&scene.table)),
+            guard,
+            divergence: None,
         };
         for (name, q) in &scene.posture {
             sim.command(name, *q)
@@ -340,8 +358,20 @@ impl IcubSim {
     }
 
     /// One physics step, then the scene's perturbation check and contact accounting.
-    pub fn step(&mut self) {
+    ///
+    /// A step that diverges (see [`super::divergence`]) is undone and refused with
+    /// [`SimError::Diverged`]; from then on the physics holds the last good state and every
+    /// further step is refused the same way.
+    pub fn step(&mut self) -> Result<(), SimError> {
+        if let Some(d) = &self.divergence {
+            return Err(SimError::Diverged(d.clone()));
+        }
+        self.guard.before(&self.data);
         self.data.step();
+        if let Some(d) = self.guard.after(&mut self.data) {
+            self.divergence = Some(d.clone());
+            return Err(SimError::Diverged(d));
+        }
         if self.obstacle_contact() {
             self.obstacle_contact_steps += 1;
         }
@@ -351,13 +381,26 @@ impl IcubSim {
                 let offset = self.body_position(self.palm_body) - self.body_position(self.objects[p.object].body);
                 if offset.x.hypot(offset.y) < p.trigger_distance {
                     let name = self.objects[p.object].name.clone();
-                    let _ = self.perturb(&name, p.displacement);
+                    if let Err(e) = self.perturb(&name, p.displacement) {
+                        tracing::warn!("the scene's perturbation was not made: {e}");
+                    }
                     if let Some(pp) = self.perturbation.as_mut() {
                         pp.fired = true;
                     }
                 }
             }
         }
+        Ok(())
+    }
+
+    /// The divergence that stopped the physics, if one did.
+    pub fn divergence(&self) -> Option<&Divergence> {
+        self.divergence.as_ref()
+    }
+
+    /// Where perturbations may move objects (`None`: unbounded).
+    pub fn workspace(&self) -> Option<Workspace> {
+        self.workspace
     }
 
     /// Simulated time [ns].
@@ -369,7 +412,8 @@ impl IcubSim {
         self.data.model().ffi().opt.timestep
     }
 
-    /// Moves a scene object by `displacement` at once (seed 002 §4.2).
+    /// Moves a scene object by `displacement` at once (seed 002 §4.2); refused when the
+    /// object would leave the [`Workspace`] (its origin is checked).
     pub fn perturb(&mut self, object: &str, displacement: Vector3<f64>) -> Result<(), SimError> {
         let Some(o) = self.objects.iter().find(|o| o.name == object).cloned() else {
             return Err(SimError::UnknownObject {
@@ -379,6 +423,10 @@ impl IcubSim {
         };
         if !displacement.iter().all(|x| x.is_finite()) {
             return Err(SimError::NotFinite { joint: format!("{object} displacement"), value: f64::NAN });
+        }
+        let to = self.body_position(o.body) + displacement;
+        if let Some(w) = self.workspace.filter(|w| !w.contains(&to)) {
+            return Err(SimError::OutsideWorkspace { object: object.to_string(), to: to.into(), workspace: w });
         }
         let q = self.data.qpos_mut();
         for k in 0..3 {
@@ -556,6 +604,7 @@ impl IcubSim {
             obstacle_contact_steps: self.obstacle_contact_steps,
             arm_obstacle_distance,
             perturbations: self.perturbations,
+            divergence: self.divergence.as_ref().map(|d| d.to_string()),
         }
     }
 

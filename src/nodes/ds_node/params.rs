@@ -4,20 +4,51 @@ use std::time::Duration;
 
 use crate::data::model_file::load_dynamics;
 use crate::ds::dynamics::FixedDynamics;
-use crate::ros::params::positive;
 use crate::ros::{NodeShell, ParamSpec};
 use crate::types::Gains;
 
 use super::level::DsLevel;
 
+/// `gaze_ds`'s parameters: the shared ones, the object fixated first, the camera's field of view.
+pub fn gaze_specs() -> Vec<ParamSpec> {
+    let mut specs = specs("config/models/gaze_ds.yaml", 2.0);
+    specs.push(ParamSpec::string("initial_target", "target", "object fixated before the first segment"));
+    specs.push(ParamSpec::f64("fovy_deg", 50.0, "right camera field of view [deg]").with_range(1.0, 170.0));
+    specs
+}
+
+/// `arm_ds`'s parameters: the shared ones, the IK's rest posture and hand orientation.
+pub fn arm_specs() -> Vec<ParamSpec> {
+    let mut specs = specs("config/models/arm_ds.yaml", 0.003);
+    specs.push(ParamSpec::string(
+        "rest_posture",
+        "start",
+        "IK rest posture: `start` (the reach's first posture) or `home`",
+    ));
+    specs.push(
+        ParamSpec::f64_array(
+            "hand_orientation",
+            &super::arm::GRASP_HAND_ORIENTATION,
+            "palm frame the IK turns the hand toward, quaternion [w, x, y, z] in root_link ([] = free)",
+        )
+        .with_range(-1.0, 1.0),
+    );
+    specs
+}
+
+/// `hand_ds`'s parameters: the shared ones.
+pub fn hand_specs() -> Vec<ParamSpec> {
+    specs("config/models/hand_ds.yaml", 0.02)
+}
+
 /// `model`, `alpha`, `beta`, `tolerance`, `control_rate_hz`, `input_timeout`.
 pub fn specs(default_model: &str, default_tolerance: f64) -> Vec<ParamSpec> {
     vec![
         ParamSpec::string("model", default_model, "the DS model file (config/models/, docs/model_format.md)"),
-        ParamSpec::f64("alpha", 1.0, "speed gain α of Algorithm 1").with_check(positive),
-        ParamSpec::f64("beta", 1.0, "coupling gain β of Algorithm 1").with_check(positive),
+        ParamSpec::f64("alpha", 1.0, "speed gain α of Algorithm 1").with_range(1e-3, 100.0),
+        ParamSpec::f64("beta", 1.0, "coupling gain β of Algorithm 1").with_range(1e-3, 100.0),
         ParamSpec::f64("tolerance", default_tolerance, "|ξ| below which the DS is at its attractor")
-            .with_check(positive),
+            .with_range(1e-9, 100.0),
         ParamSpec::f64("control_rate_hz", 100.0, "control rate on the node's clock [Hz]").with_range(1.0, 1000.0),
         ParamSpec::f64("input_timeout", 0.5, "silence of an input after which the node holds [s, wall]")
             .with_range(0.01, 10.0),

@@ -7,68 +7,61 @@ use super::geometry::TaggingParams;
 use super::grasp_choice::{GraspChoiceParams, GRASP_AZIMUTHS_DEG};
 use crate::data::starter_models::{HAND_GRASP, HAND_OPEN};
 use crate::robot::grasp::{unit_quaternion, Grasp, GRASP_HAND_ORIENTATION, GRASP_OFFSET};
-use crate::ros::params::positive;
 use crate::ros::{NodeShell, ParamSpec};
 
 pub fn specs() -> Vec<ParamSpec> {
     vec![
-        ParamSpec::f64("margin", 0.05, "cylinder expansion in radius and height (the hand around the palm point) [m]"),
-        ParamSpec::f64("safety_distance", 0.071, "via point: palm centre to obstacle centre along x [m]")
-            .with_check(positive),
+        ParamSpec::f64("margin", 0.05, "cylinder expansion in radius and height (the hand around the palm point) [m]").with_range(0.0, 0.3),
+        ParamSpec::f64("safety_distance", 0.071, "via point: palm centre to obstacle centre along x [m]").with_range(0.001, 0.5),
         ParamSpec::f64(
             "pass_height",
             0.04,
             "via point height above the obstacle's top (the forearm passes over it) [m]",
-        ),
-        ParamSpec::f64("tie_band", 0.005, "|obstacle x − path x| counted as on the line (passed anterior) [m]"),
+        ).with_range(0.0, 0.3),
+        ParamSpec::f64("tie_band", 0.005, "|obstacle x − path x| counted as on the line (passed anterior) [m]").with_range(0.0, 0.1),
         ParamSpec::string("target_label", "target", "the object to grasp (never tagged)"),
         ParamSpec::f64_array(
             "grasp_offset",
             &GRASP_OFFSET,
             "palm goal minus the target's volume centre, grasped from its preferred side (palm to -y, fingers to -x) [m]",
-        ),
+        ).with_range(-0.3, 0.3),
         ParamSpec::f64_array(
             "grasp_orientation",
             &GRASP_HAND_ORIENTATION,
             "palm frame of the grasp from its preferred side, quaternion [w, x, y, z] in root_link",
-        ),
+        ).with_range(-1.0, 1.0),
         ParamSpec::f64_array(
             "grasp_azimuths_deg",
             &GRASP_AZIMUTHS_DEG,
             "sides to grasp from, turned about the target's vertical axis, in order of preference [deg]",
-        ),
+        ).with_range(-180.0, 180.0),
         ParamSpec::f64(
             "arm_clearance",
             0.04,
             "least distance of the arm's collision shapes from the other objects wanted in the grasp posture [m]",
-        )
-        .with_check(positive),
+        ).with_range(0.001, 0.3),
         ParamSpec::f64(
             "way_clearance",
             0.015,
             "least arm distance from the other objects wanted on the way down from a via point; nearer: by the approach point [m]",
-        )
-        .with_check(positive),
+        ).with_range(0.001, 0.3),
         ParamSpec::f64(
             "max_orientation_error_deg",
             8.0,
             "largest miss of the grasp's hand orientation by the grasp posture [deg]",
-        )
-        .with_check(positive),
-        ParamSpec::f64("lift_height", 0.05, "how far the palm lifts after the grasp [m]").with_check(positive),
-        ParamSpec::f64("switch_distance", 0.012, "a via segment ends within this distance of the via point [m]")
-            .with_check(positive),
-        ParamSpec::f64("replan_distance", 0.01, "an object estimate that moves this far re-plans [m]")
-            .with_check(positive),
-        ParamSpec::f64_array("hand_preshape", &HAND_OPEN, "hand configuration to pass an obstacle [rad]"),
-        ParamSpec::f64_array("hand_grasp", &HAND_GRASP, "hand configuration of the grasp [rad]"),
-        ParamSpec::f64("hold_distance", 0.12, "objects this near the palm keep their position ... [m]"),
-        ParamSpec::f64("jump_distance", 0.035, "... unless their estimate jumps this far in one cycle [m]"),
+        ).with_range(0.1, 90.0),
+        ParamSpec::f64("lift_height", 0.05, "how far the palm lifts after the grasp [m]").with_range(0.001, 0.5),
+        ParamSpec::f64("switch_distance", 0.012, "a via segment ends within this distance of the via point [m]").with_range(0.001, 0.2),
+        ParamSpec::f64("replan_distance", 0.01, "an object estimate that moves this far re-plans [m]").with_range(0.001, 0.2),
+        ParamSpec::f64_array("hand_preshape", &HAND_OPEN, "hand configuration to pass an obstacle [rad]").with_range(-0.5, 3.5),
+        ParamSpec::f64_array("hand_grasp", &HAND_GRASP, "hand configuration of the grasp [rad]").with_range(-0.5, 3.5),
+        ParamSpec::f64("hold_distance", 0.12, "objects this near the palm keep their position ... [m]").with_range(0.005, 0.5),
+        ParamSpec::f64("jump_distance", 0.035, "... unless their estimate jumps this far in one cycle [m]").with_range(0.001, 0.5),
         ParamSpec::f64(
             "grasp_distance",
             0.06,
             "objects this near the palm keep their position even when they jump [m]",
-        ),
+        ).with_range(0.001, 0.5),
         ParamSpec::f64(
             "target_timeout",
             3.0,
@@ -85,9 +78,9 @@ pub fn specs() -> Vec<ParamSpec> {
             "silhouette_offset",
             -0.005,
             "vision's point lies this far above the volume centre [m] (champagne glass: 5 mm below)",
-        ),
-        ParamSpec::f64_array("target_size", &[0.02, 0.12], "target cylinder radius, height [m]"),
-        ParamSpec::f64_array("obstacle_size", &[0.02, 0.12], "obstacle cylinder radius, height [m]"),
+        ).with_range(-0.2, 0.2),
+        ParamSpec::f64_array("target_size", &[0.02, 0.12], "target cylinder radius, height [m]").with_range(0.001, 1.0),
+        ParamSpec::f64_array("obstacle_size", &[0.02, 0.12], "obstacle cylinder radius, height [m]").with_range(0.001, 1.0),
         ParamSpec::string("gaze_model", "config/models/gaze_ds.yaml", "gaze DS of the forward model"),
         ParamSpec::string(
             "eye_arm_model",

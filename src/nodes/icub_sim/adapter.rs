@@ -77,6 +77,8 @@ pub fn ground_truth(g: GroundTruth, t_ns: i64) -> SimGroundTruth {
         obstacle_contact_steps: g.obstacle_contact_steps,
         arm_obstacle_distance: g.arm_obstacle_distance.unwrap_or(f64::NAN),
         perturbations: g.perturbations,
+        diverged: g.divergence.is_some(),
+        divergence: g.divergence.unwrap_or_default(),
     }
 }
 

@@ -13,11 +13,13 @@ pub struct Pacer {
     real_time_factor: f64,
     wall_start: Duration,
     sim_start_ns: i64,
+    /// The latest sim time asked about.
+    last_sim_ns: i64,
 }
 
 impl Pacer {
     pub fn new(real_time_factor: f64, wall_now: Duration, sim_ns: i64) -> Self {
-        Pacer { real_time_factor, wall_start: wall_now, sim_start_ns: sim_ns }
+        Pacer { real_time_factor, wall_start: wall_now, sim_start_ns: sim_ns, last_sim_ns: sim_ns }
     }
 
     pub fn real_time_factor(&self) -> f64 {
@@ -39,10 +41,16 @@ impl Pacer {
     }
 
     /// How long to sleep before simulating past `sim_ns`; None when running free or late.
-    pub fn wait(&self, wall_now: Duration, sim_ns: i64) -> Option<Duration> {
+    /// Sim time earlier than the last asked about (a reset simulation) restarts the pacing from
+    /// now, so it neither runs free until the old time is reached again nor stalls.
+    pub fn wait(&mut self, wall_now: Duration, sim_ns: i64) -> Option<Duration> {
         if !(self.real_time_factor > 0.0) {
             return None;
         }
+        if sim_ns < self.last_sim_ns {
+            self.restart(wall_now, sim_ns);
+        }
+        self.last_sim_ns = sim_ns;
         let due_s = (sim_ns - self.sim_start_ns) as f64 * 1e-9 / self.real_time_factor;
         let due = Duration::try_from_secs_f64(due_s).ok()?;
         (self.wall_start + due).checked_sub(wall_now).filter(|w| !w.is_zero())
@@ -57,10 +65,10 @@ mod tests {
 
     #[test]
     fn sleeps_until_the_step_is_due_and_not_when_late_or_free() {
-        let p = Pacer::new(1.0, Duration::ZERO, 0);
+        let mut p = Pacer::new(1.0, Duration::ZERO, 0);
         assert_eq!(p.wait(2 * MS, 5_000_000), Some(3 * MS));
         assert_eq!(p.wait(9 * MS, 5_000_000), None, "late: no sleep, no catch-up burst either");
-        let half = Pacer::new(0.5, Duration::ZERO, 0);
+        let mut half = Pacer::new(0.5, Duration::ZERO, 0);
         assert_eq!(half.wait(Duration::ZERO, 5_000_000), Some(10 * MS));
         assert_eq!(Pacer::new(0.0, Duration::ZERO, 0).wait(Duration::ZERO, 5_000_000), None);
     }
@@ -72,5 +80,14 @@ mod tests {
         assert_eq!(p.wait(100 * MS, 60_000_000), Some(5 * MS));
         p.set_real_time_factor(2.0, 500 * MS, 90_000_000);
         assert_eq!(p.wait(100 * MS, 60_000_000), Some(5 * MS), "same factor: no restart");
+    }
+
+    #[test]
+    fn sim_time_that_jumps_back_restarts_the_pacing_from_now() {
+        let mut p = Pacer::new(1.0, Duration::ZERO, 0);
+        assert_eq!(p.wait(4000 * MS, 4_000_000_000), None, "on time");
+        // Reset to 1 ms: without a restart it would run free for 4 s of wall time.
+        assert_eq!(p.wait(4000 * MS, 1_000_000), None, "the restart step itself");
+        assert_eq!(p.wait(4000 * MS, 6_000_000), Some(5 * MS), "paced from the new reference");
     }
 }

@@ -22,8 +22,8 @@ pub fn specs() -> Vec<ParamSpec> {
         ParamSpec::f64("clock_rate_hz", 200.0, "/clock rate [Hz, sim time]").with_range(1.0, 1000.0),
         ParamSpec::f64("ground_truth_rate_hz", 30.0, "ground truth rate [Hz, sim time]").with_range(1.0, 1000.0),
         ParamSpec::bool("cameras", true, "render and publish the eye cameras"),
-        ParamSpec::i64("image_width", 320, "camera width [px]"),
-        ParamSpec::i64("image_height", 240, "camera height [px]"),
+        ParamSpec::i64("image_width", 320, "camera width [px]").with_range(8.0, 4096.0),
+        ParamSpec::i64("image_height", 240, "camera height [px]").with_range(8.0, 4096.0),
         ParamSpec::f64("fovy_deg", 50.0, "camera vertical field of view [deg]").with_range(1.0, 170.0),
         ParamSpec::string(
             "renderer",
@@ -43,6 +43,11 @@ pub fn specs() -> Vec<ParamSpec> {
         ),
         ParamSpec::f64("lock_step_timeout", 0.5, "longest wait for a controller in lock-step [s, wall]")
             .with_range(1e-3, 10.0),
+        ParamSpec::bool(
+            "bound_perturbations",
+            true,
+            "refuse perturbations that would move an object off the table top (false: anywhere; MuJoCo may diverge)",
+        ),
     ]
 }
 
@@ -63,6 +68,7 @@ pub fn sim_config(shell: &NodeShell) -> anyhow::Result<SimConfig> {
         image_height: shell.param_i64("image_height").clamp(8, 4096) as u32,
         fovy_deg: shell.param_f64("fovy_deg"),
         renderer: shell.param_string("renderer").parse().map_err(anyhow::Error::msg)?,
+        bound_perturbations: shell.param_bool("bound_perturbations"),
     })
 }
 

@@ -16,8 +16,11 @@ impl Every {
     }
 
     /// Whether the stream is due at sim time `now_ns`; if so the next is one period on.
+    /// Time that went back by more than a period (a reset simulation, a replayed clock)
+    /// starts the schedule again from `now_ns`, so the stream does not fall silent until
+    /// time has caught up.
     pub fn due(&mut self, now_ns: i64) -> bool {
-        if now_ns >= self.next_ns {
+        if now_ns >= self.next_ns || now_ns < self.next_ns - 2 * self.period_ns {
             self.next_ns = now_ns - now_ns.rem_euclid(self.period_ns) + self.period_ns;
             true
         } else {
@@ -104,5 +107,15 @@ mod tests {
         assert!(e.due(55_000_000));
         assert!(!e.due(56_000_000));
         assert!(e.due(60_000_000));
+    }
+
+    #[test]
+    fn time_that_goes_back_starts_the_schedule_again() {
+        let mut e = Every::hz(100.0);
+        assert!(e.due(5_000_000_000));
+        assert!(e.due(1_000_000), "5 s back: fires at once, not in 5 s");
+        assert!(!e.due(2_000_000));
+        assert!(e.due(10_000_000));
+        assert!(!e.due(9_500_000), "back by less than a period: waits for the next one");
     }
 }

@@ -1,7 +1,7 @@
 //! The node's ROS parameters (`config/vision_segmentation.yaml`) and the pipeline settings
 //! they make, with the object classes' colours and sizes taken from them.
 
-use crate::ros::params::positive;
+use crate::ros::params::interval;
 use crate::ros::{NodeShell, ParamSpec};
 use crate::vision::pipeline::StereoPipelineConfig;
 
@@ -11,20 +11,28 @@ const CLASS_KEYS: [&str; 2] = ["target", "obstacle"];
 pub fn specs() -> Vec<ParamSpec> {
     vec![
         ParamSpec::string("pipeline_config", "config/vision_pipeline.yaml", "log-polar, morphology, thresholds"),
-        ParamSpec::f64("fovy_deg", 50.0, "camera field of view until camera_info arrives [deg]").with_check(positive),
+        ParamSpec::f64("fovy_deg", 50.0, "camera field of view until camera_info arrives [deg]").with_range(1.0, 170.0),
         ParamSpec::f64("pose_tolerance", 0.05, "largest image–joint-state stamp gap [s]").with_range(1e-4, 1.0),
         ParamSpec::f64("image_timeout", 1.0, "silence after which every class is reported not seen [s]")
             .with_range(0.01, 60.0),
-        ParamSpec::f64_array("target.chroma_r", &[0.55, 1.0], "target: normalised r range"),
-        ParamSpec::f64_array("target.chroma_g", &[0.0, 0.3], "target: normalised g range"),
-        ParamSpec::f64("target.min_brightness", 12.0, "target: least R+G+B/3"),
-        ParamSpec::f64("target.width_m", 0.04, "target: width for the size cue [m]"),
-        ParamSpec::f64("target.height_m", 0.12, "target: height for the size cue [m]"),
-        ParamSpec::f64_array("obstacle.chroma_r", &[0.0, 0.3], "obstacle: normalised r range"),
-        ParamSpec::f64_array("obstacle.chroma_g", &[0.5, 1.0], "obstacle: normalised g range"),
-        ParamSpec::f64("obstacle.min_brightness", 12.0, "obstacle: least R+G+B/3"),
-        ParamSpec::f64("obstacle.width_m", 0.04, "obstacle: width for the size cue [m]"),
-        ParamSpec::f64("obstacle.height_m", 0.12, "obstacle: height for the size cue [m]"),
+        ParamSpec::f64_array("target.chroma_r", &[0.55, 1.0], "target: normalised r range")
+            .with_range(0.0, 1.0)
+            .with_check(interval),
+        ParamSpec::f64_array("target.chroma_g", &[0.0, 0.3], "target: normalised g range")
+            .with_range(0.0, 1.0)
+            .with_check(interval),
+        ParamSpec::f64("target.min_brightness", 12.0, "target: least R+G+B/3").with_range(0.0, 255.0),
+        ParamSpec::f64("target.width_m", 0.04, "target: width for the size cue [m]").with_range(0.001, 1.0),
+        ParamSpec::f64("target.height_m", 0.12, "target: height for the size cue [m]").with_range(0.001, 1.0),
+        ParamSpec::f64_array("obstacle.chroma_r", &[0.0, 0.3], "obstacle: normalised r range")
+            .with_range(0.0, 1.0)
+            .with_check(interval),
+        ParamSpec::f64_array("obstacle.chroma_g", &[0.5, 1.0], "obstacle: normalised g range")
+            .with_range(0.0, 1.0)
+            .with_check(interval),
+        ParamSpec::f64("obstacle.min_brightness", 12.0, "obstacle: least R+G+B/3").with_range(0.0, 255.0),
+        ParamSpec::f64("obstacle.width_m", 0.04, "obstacle: width for the size cue [m]").with_range(0.001, 1.0),
+        ParamSpec::f64("obstacle.height_m", 0.12, "obstacle: height for the size cue [m]").with_range(0.001, 1.0),
     ]
 }
 
