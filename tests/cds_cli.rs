@@ -5,6 +5,9 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+#[path = "png_check/mod.rs"]
+mod png_check;
+
 fn bin() -> &'static str {
     env!("CARGO_BIN_EXE_cds_reach")
 }
@@ -147,7 +150,13 @@ fn train_simulate_eval_and_python_reads_the_model() {
         png.to_str().unwrap(),
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(std::fs::metadata(&png).unwrap().len() > 10_000);
+    // the streamlines (blue), the demonstrations (red) and the attractor (black) are drawn
+    let plot = png_check::Plot::open(&png);
+    assert_eq!(plot.size(), (800, 800));
+    assert!(plot.pixels_of([60, 90, 200]) > 5_000, "streamlines: {} px", plot.pixels_of([60, 90, 200]));
+    assert!(plot.pixels_of([255, 0, 0]) > 100, "demonstrations: {} px", plot.pixels_of([255, 0, 0]));
+    assert!(plot.pixels_of([0, 0, 0]) > 20, "attractor cross and axes");
+    assert!((0.02..0.9).contains(&plot.inked_share()), "inked {:.2}", plot.inked_share());
 }
 
 #[test]

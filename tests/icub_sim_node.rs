@@ -21,9 +21,12 @@ fn position(js: &JointState, joint: &str) -> f64 {
 fn icub_sim_publishes_obeys_and_survives_bad_input() {
     let domain = 62;
     let _sim = NodeProcess::spawn(env!("CARGO_BIN_EXE_icub_sim"), &["--ros-args", "-p", "max_duration:=60.0"], domain);
-    let images_py = Peer::spawn(
+    // rclpy with the Fast DDS profile the README gives for camera images.
+    let profile = common::repo().join("config/fastdds_large_messages.xml");
+    let images_py = Peer::spawn_with_env(
         domain,
         &["listen", "/icub/cam/right/image_raw", "sensor_msgs/msg/Image", "--qos", "sensor", "--duration", "8"],
+        &[("FASTRTPS_DEFAULT_PROFILES_FILE", &profile)],
     );
     let mut shell = NodeShell::start_on_domain(domain, "sim_test", vec![], Vec::<String>::new()).expect("node");
     let mut js_in = shell.inbox::<JointState>("/icub/joint_states", QosPreset::SensorData).expect("sub");
@@ -118,8 +121,19 @@ fn icub_sim_publishes_obeys_and_survives_bad_input() {
     let now = now.expect("a joint state");
     let tilt = (position(&first, "eyes_tilt"), position(&now, "eyes_tilt"));
     assert!((tilt.0 - tilt.1).abs() < 0.01, "eyes_tilt moved from {} to {} on a NaN command", tilt.0, tilt.1);
+    // The README's claim: with the profile rclpy receives every image (≥ 99 % of those the
+    // 30 Hz sim-time schedule published between the first and the last it received).
     let r = images_py.result(Duration::from_secs(30));
-    assert!(r["count"].as_u64().unwrap_or(0) > 0, "rclpy received no image: {r}");
+    let mut stamps: Vec<i64> =
+        r["stamps_ns"].as_array().map_or(vec![], |a| a.iter().filter_map(|v| v.as_i64()).collect());
+    stamps.sort_unstable();
+    stamps.dedup();
+    assert!(stamps.len() >= 30, "rclpy received {} images", stamps.len());
+    let span = (stamps[stamps.len() - 1] - stamps[0]) as f64 * 1e-9;
+    let published = (span * 30.0).round() + 1.0;
+    let share = stamps.len() as f64 / published;
+    eprintln!("rclpy received {} of {published} images ({:.1} %)", stamps.len(), 100.0 * share);
+    assert!(share >= 0.99, "rclpy received {} of {published} images", stamps.len());
 }
 
 #[test]

@@ -1,6 +1,7 @@
 //! Accuracy of the stereo pipeline on the MuJoCo-rendered set (tests/data/stereo):
-//! a fixated object's 3-D error ≤ 1 cm at 0.2–0.5 m, and how the error grows with the
-//! eccentricity (printed as markdown; plotted to target/vision/accuracy_vs_eccentricity.png).
+//! a fixated object's 3-D error ≤ 1 mm of its silhouette point at 0.2–0.45 m, and the error
+//! growing with the eccentricity (rank correlation; printed as markdown; plotted to
+//! target/vision/accuracy_vs_eccentricity.png).
 //!
 //! Two references: the object's volume centroid, and the "silhouette point" (exact
 //! silhouette centroids from MuJoCo's segmentation rendering, triangulated), which is what
@@ -10,6 +11,8 @@
 
 #[path = "common_vision/mod.rs"]
 mod common;
+#[path = "png_check/mod.rs"]
+mod png_check;
 
 use cds_reach::vision::{ObjectStatus, PositionEstimate};
 
@@ -74,7 +77,7 @@ fn fmt_opt(v: Option<f64>, digits: usize) -> String {
 }
 
 #[test]
-fn fixated_objects_within_one_centimetre_and_error_grows_with_eccentricity() {
+fn fixated_objects_within_one_millimetre_of_the_silhouette_point_and_error_grows_with_eccentricity() {
     let rows = rows();
     println!("\n| pair | object | fixated | distance m | eccentricity px | status | error vs silhouette point mm | error vs volume centroid mm | (reference bias mm) | centroid error px | ray gap mm | cue fill / conc. | confidence |");
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|");
@@ -100,18 +103,31 @@ fn fixated_objects_within_one_centimetre_and_error_grows_with_eccentricity() {
     for r in &rows {
         assert!(r.status.is_ok(), "{} {}: {}", r.pair, r.label, r.status);
     }
-    // fixated objects at 0.2-0.5 m: ≤ 1 cm
+    // the README's claim: a fixated object at 0.2-0.45 m within 1 mm of its silhouette point
+    // (the target, a champagne glass, within 1 cm of its volume centroid too)
     let fixated: Vec<_> = rows.iter().filter(|r| r.fixated).collect();
     assert!(fixated.len() >= 4, "the set has fixated objects");
     for r in &fixated {
-        assert!((0.19..=0.55).contains(&r.distance_m), "{} at {} m", r.pair, r.distance_m);
+        assert!((0.19..=0.46).contains(&r.distance_m), "{} at {} m", r.pair, r.distance_m);
         let e = r.silhouette_error_mm.expect("fresh");
-        assert!(e <= 10.0, "{} {}: fixated error {e:.1} mm > 10 mm (vs silhouette point)", r.pair, r.label);
+        assert!(e <= 1.0, "{} {}: fixated error {e:.2} mm > 1 mm (vs silhouette point)", r.pair, r.label);
         if r.label == "target" {
             let e = r.error_mm.expect("fresh");
             assert!(e <= 10.0, "{} target: fixated error {e:.1} mm > 10 mm (vs volume centroid)", r.pair);
         }
     }
+    // the error grows with the eccentricity: rank correlation over every object, and the
+    // objects beyond 40 px off the centre err more on average than those within
+    let (ecc, err): (Vec<f64>, Vec<f64>) =
+        rows.iter().filter_map(|r| r.silhouette_error_mm.map(|e| (r.eccentricity_px, e))).unzip();
+    let rho = spearman(&ecc, &err);
+    let mean = |far: bool| {
+        let v: Vec<f64> = ecc.iter().zip(&err).filter(|(e, _)| (**e >= 40.0) == far).map(|(_, x)| *x).collect();
+        v.iter().sum::<f64>() / v.len().max(1) as f64
+    };
+    println!("\nSpearman rank correlation of error and eccentricity: {rho:.2} over {} objects; mean error within 40 px {:.2} mm, beyond {:.2} mm", ecc.len(), mean(false), mean(true));
+    assert!(rho >= 0.5, "the error does not grow with the eccentricity: Spearman {rho:.2}");
+    assert!(mean(true) > 2.0 * mean(false), "beyond 40 px {:.2} mm vs within {:.2} mm", mean(true), mean(false));
     // binned by eccentricity
     let bins = [(0.0, 10.0), (10.0, 40.0), (40.0, 70.0), (70.0, 100.0), (100.0, 200.0)];
     println!("\nError vs the silhouette point, binned by the right-camera eccentricity:\n");
@@ -136,6 +152,34 @@ fn fixated_objects_within_one_centimetre_and_error_grows_with_eccentricity() {
         );
     }
     plot(&rows);
+}
+
+/// Spearman's rank correlation of two equally long samples (ties get their mean rank).
+fn spearman(a: &[f64], b: &[f64]) -> f64 {
+    fn ranks(v: &[f64]) -> Vec<f64> {
+        let mut idx: Vec<usize> = (0..v.len()).collect();
+        idx.sort_by(|&i, &j| v[i].total_cmp(&v[j]));
+        let mut r = vec![0.0; v.len()];
+        let mut k = 0;
+        while k < idx.len() {
+            let mut m = k;
+            while m + 1 < idx.len() && v[idx[m + 1]] == v[idx[k]] {
+                m += 1;
+            }
+            for &i in &idx[k..=m] {
+                r[i] = (k + m) as f64 / 2.0;
+            }
+            k = m + 1;
+        }
+        r
+    }
+    let (ra, rb) = (ranks(a), ranks(b));
+    let n = ra.len() as f64;
+    let (ma, mb) = (ra.iter().sum::<f64>() / n, rb.iter().sum::<f64>() / n);
+    let cov: f64 = ra.iter().zip(&rb).map(|(x, y)| (x - ma) * (y - mb)).sum();
+    let sa: f64 = ra.iter().map(|x| (x - ma).powi(2)).sum::<f64>().sqrt();
+    let sb: f64 = rb.iter().map(|y| (y - mb).powi(2)).sum::<f64>().sqrt();
+    cov / (sa * sb)
 }
 
 /// Registers a system sans-serif font for the plot's text, if one is installed.
@@ -205,6 +249,16 @@ fn plot(rows: &[Row]) {
             .expect("legend");
     }
     root.present().expect("png");
+    drop(chart);
+    drop(root);
+    // both series are drawn: each object a filled circle of its class's colour
+    let png = png_check::Plot::open(&path);
+    assert_eq!(png.size(), (720, 460));
+    for (label, RGBColor(r, g, b)) in series {
+        let n = rows.iter().filter(|row| row.label == label && row.silhouette_error_mm.is_some()).count();
+        let px = png.pixels_of([r, g, b]);
+        assert!(px >= 20 * n, "{label}: {px} px for {n} points");
+    }
     println!(
         "\nplot: {} ({})",
         path.display(),
@@ -236,7 +290,12 @@ fn writes_debug_drawings_of_the_log_polar_stage() {
             strip.put_pixel(rings + x, y, image::Rgb([t, 0, 0]));
             strip.put_pixel(2 * rings + x, y, image::Rgb([0, o, 0]));
         }
-        strip.save(dir.join(format!("{name}_right_log_polar_and_masks.png"))).expect("save");
+        let strip_path = dir.join(format!("{name}_right_log_polar_and_masks.png"));
+        strip.save(&strip_path).expect("save");
+        // both masks hold their object (red: target, green: obstacle)
+        let saved = png_check::Plot::open(&strip_path);
+        assert_eq!(saved.size(), (3 * rings, wedges));
+        assert!(saved.pixels_of([255, 0, 0]) > 0 && saved.pixels_of([0, 255, 0]) > 0, "{name}: an empty mask");
         let mut cart = image::RgbImage::from_raw(320, 240, pair.right.clone()).expect("image");
         for (est, colour) in p.result().classes.iter().zip([[255u8, 255, 0], [0, 255, 255]]) {
             if let Some(blob) = est.right {
@@ -252,6 +311,11 @@ fn writes_debug_drawings_of_the_log_polar_stage() {
         }
         let path = dir.join(format!("{name}_right_centroids.png"));
         cart.save(&path).expect("save");
-        assert!(std::fs::metadata(&path).is_ok_and(|m| m.len() > 1000));
+        // the saved drawing holds both crosses (13 px per diagonal, 25 with the shared centre)
+        let saved = png_check::Plot::open(&path);
+        assert_eq!(saved.size(), (320, 240));
+        for colour in [[255u8, 255, 0], [0, 255, 255]] {
+            assert!(saved.pixels_of(colour) >= 20, "{name}: cross {colour:?} has {} px", saved.pixels_of(colour));
+        }
     }
 }

@@ -67,7 +67,9 @@ fn fixated_target_is_triangulated_within_a_centimetre() {
         ..Default::default()
     };
 
-    let mut best: Option<(f64, ObjectEstimate)> = None;
+    // Every fixated, fresh estimate counts (the worst must meet the claim, not the best).
+    let mut worst: Option<(f64, ObjectEstimate)> = None;
+    let mut errors: Vec<f64> = Vec::new();
     let mut truth: Option<Point3<f64>> = None;
     let start = Instant::now();
     let mut fresh_fixated = 0;
@@ -88,8 +90,9 @@ fn fixated_target_is_triangulated_within_a_centimetre() {
                     let p = Point3::new(target.position.x, target.position.y, target.position.z);
                     let e = (p - gt).norm();
                     fresh_fixated += 1;
-                    if best.as_ref().is_none_or(|(b, _)| e < *b) {
-                        best = Some((e, target.clone()));
+                    errors.push(e);
+                    if worst.as_ref().is_none_or(|(w, _)| e > *w) {
+                        worst = Some((e, target.clone()));
                     }
                 }
             } else {
@@ -99,15 +102,17 @@ fn fixated_target_is_triangulated_within_a_centimetre() {
         });
         std::thread::sleep(Duration::from_millis(50));
     }
-    let (err, est) = best.expect("no fixated, fresh target estimate");
+    let (err, est) = worst.expect("no fixated, fresh target estimate");
+    errors.sort_by(f64::total_cmp);
     eprintln!("target statuses: {statuses:?}");
     eprintln!(
-        "fixated target: best error {:.2} mm over {fresh_fixated} estimates, after {:.1} s",
+        "fixated target: error median {:.2} mm, worst {:.2} mm over {fresh_fixated} estimates, after {:.1} s",
+        errors[errors.len() / 2] * 1e3,
         err * 1e3,
         start.elapsed().as_secs_f64()
     );
     assert!(fresh_fixated >= 10, "only {fresh_fixated} fixated estimates");
-    assert!(err <= 0.01, "target error {:.1} mm: {est:?} vs {truth:?}", err * 1e3);
+    assert!(err <= 0.01, "worst target error {:.1} mm: {est:?} vs {truth:?}", err * 1e3);
     assert!(est.retinal_error[0].abs() <= 5.0 && est.retinal_error[1].abs() <= 5.0, "{est:?}");
 
     // The cameras fall silent: every class is reported not seen, no stale position.

@@ -32,6 +32,13 @@ pub fn plot_streamlines(model: &DynamicsModel, demos: Option<&DemoSet>, out: &Pa
     if model.dim() != 2 {
         return Err(CdsError::Dimension { what: "streamline plot state".into(), expected: 2, got: model.dim() });
     }
+    if let Some(d) = demos.filter(|d| d.dim != 2) {
+        return Err(CdsError::Dimension {
+            what: format!("streamline plot demonstrations ({})", d.source),
+            expected: 2,
+            got: d.dim,
+        });
+    }
     let att = model.attractor();
     let (lo, hi) = match demos {
         Some(d) => d.bounding_box(),

@@ -29,9 +29,16 @@ pub struct Peer {
 impl Peer {
     /// `tests/peers/rclpy_peer.py <args>` on `domain`.
     pub fn spawn(domain: u16, args: &[&str]) -> Peer {
+        Self::spawn_with_env(domain, args, &[])
+    }
+
+    /// As [`Peer::spawn`], with extra environment variables (a Fast DDS profile file).
+    #[allow(dead_code)]
+    pub fn spawn_with_env(domain: u16, args: &[&str], env: &[(&str, &std::path::Path)]) -> Peer {
         let mut child = Command::new(venv_python())
             .arg(repo().join("tests/peers/rclpy_peer.py"))
             .args(args)
+            .envs(env.iter().map(|(k, v)| (*k, *v)))
             .env("ROS_DOMAIN_ID", domain.to_string())
             .stdout(Stdio::piped())
             .stderr(Stdio::inherit())

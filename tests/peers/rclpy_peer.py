@@ -200,10 +200,13 @@ def mode_listen(node, args):
     lat = []
     seqs = []
     texts = []
+    stamps = []
     count = [0]
 
     def cb(msg):
         count[0] += 1
+        if hasattr(msg, 'header'):
+            stamps.append(msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec)
         if hasattr(msg, 'msg') and hasattr(msg, 'level'):
             texts.append(msg.msg)
         l = stamp_latency_ms(node, msg)
@@ -216,7 +219,8 @@ def mode_listen(node, args):
     end = time.time() + args.duration
     while time.time() < end:
         rclpy.spin_once(node, timeout_sec=0.01)
-    emit({'result': {'received': len(lat), 'count': count[0], 'latency_ms': lat, 'seqs': seqs, 'texts': texts}})
+    emit({'result': {'received': len(lat), 'count': count[0], 'latency_ms': lat, 'seqs': seqs, 'texts': texts,
+                     'stamps_ns': stamps}})
 
 
 def mode_talk(node, args):
