@@ -198,3 +198,111 @@ fn a_dead_camera_or_stamps_that_never_pair_are_reported_not_seen() {
     );
     assert!(unpaired >= Duration::from_millis(900), "not before image_timeout (1 s): {unpaired:?}");
 }
+
+/// Bad input at the node: images of a wrong encoding or truncated, camera_info that is no
+/// calibration, joint states with NaN or fewer positions than names. Each kind is named once
+/// on /rosout, bad images are reported as such (no position), and the node goes on: good
+/// images after it are processed (before: bad camera_info and joint states were dropped
+/// without a word).
+#[test]
+fn bad_images_camera_info_and_joint_states_are_named_once_and_the_node_goes_on() {
+    use cds_reach::msgs::builtin_interfaces::Time;
+    use cds_reach::msgs::rcl_interfaces::Log;
+    use cds_reach::msgs::sensor_msgs::{CameraInfo, Image};
+    use cds_reach::msgs::std_msgs::Header;
+    let domain = 73;
+    let params = common::repo().join("config/vision_segmentation.yaml");
+    let mut vision = NodeProcess::spawn(
+        env!("CARGO_BIN_EXE_vision_segmentation"),
+        &["--ros-args", "--params-file", params.to_str().expect("utf8")],
+        domain,
+    );
+    let mut shell = NodeShell::start_on_domain(domain, "vision_adversary", vec![], Vec::<String>::new()).expect("node");
+    let left = shell.publisher::<Image>("/icub/cam/left/image_raw", QosPreset::SensorData).expect("pub");
+    let right = shell.publisher::<Image>("/icub/cam/right/image_raw", QosPreset::SensorData).expect("pub");
+    let info = shell.publisher::<CameraInfo>("/icub/cam/left/camera_info", QosPreset::SensorData).expect("pub");
+    let joints = shell.publisher::<JointState>("/icub/joint_states", QosPreset::SensorData).expect("pub");
+    let mut objects_in = shell.inbox::<ObjectEstimates>("/vision/objects", QosPreset::Command).expect("sub");
+    let mut log_in = shell.inbox::<Log>("/rosout", QosPreset::LatchedState).expect("sub");
+    let image = |k: u32, encoding: &str, bytes: usize| Image {
+        header: Header::new(Time { sec: (k / 30) as i32, nanosec: (k % 30) * 33_000_000 }, "camera"),
+        height: 240,
+        width: 320,
+        encoding: encoding.into(),
+        is_bigendian: 0,
+        step: 960,
+        data: vec![40; bytes],
+    };
+    let head_names: Vec<String> = [
+        "torso_pitch",
+        "torso_roll",
+        "torso_yaw",
+        "neck_pitch",
+        "neck_roll",
+        "neck_yaw",
+        "eyes_tilt",
+        "eyes_version",
+        "eyes_vergence",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    let mut logs: Vec<String> = Vec::new();
+    let full = 320 * 240 * 3;
+    let mut k = 0u32;
+    // Sends `frames` pairs (and bad camera_info and joint states), returns the statuses seen.
+    let mut run = |frames: u32, encoding: &str, bytes: usize, bad_side_input: bool| {
+        let mut statuses = std::collections::BTreeMap::<u8, u32>::new();
+        for _ in 0..frames {
+            let _ = left.publish(image(k, encoding, bytes));
+            let _ = right.publish(image(k, encoding, bytes));
+            if bad_side_input {
+                let mut bad_k = CameraInfo { width: 320, height: 240, ..Default::default() };
+                bad_k.k = [0.0, 0.0, 160.0, 0.0, f64::NAN, 120.0, 0.0, 0.0, 1.0];
+                let _ = info.publish(bad_k);
+                let stamp = Time { sec: (k / 30) as i32, nanosec: (k % 30) * 33_000_000 };
+                let mut nan = vec![0.0; 9];
+                nan[3] = f64::NAN;
+                let _ = joints.publish(JointState {
+                    header: Header::new(stamp, ""),
+                    name: head_names.clone(),
+                    position: if k % 2 == 0 { nan } else { vec![0.0; 4] },
+                    ..Default::default()
+                });
+            }
+            k += 1;
+            objects_in.drain(|m, _| {
+                if let Some(o) = m.objects.first() {
+                    *statuses.entry(o.status).or_insert(0) += 1;
+                }
+            });
+            log_in.drain(|m, _| logs.push(m.msg));
+            std::thread::sleep(Duration::from_millis(33));
+        }
+        statuses
+    };
+    let bad_status = |s: &std::collections::BTreeMap<u8, u32>| s.get(&ObjectEstimate::STATUS_BAD_IMAGE).copied();
+    let wrong_encoding = run(45, "mono16", full, true);
+    let truncated = run(45, "rgb8", full / 2, true);
+    let bad = bad_status(&wrong_encoding).unwrap_or(0) + bad_status(&truncated).unwrap_or(0);
+    let statuses = run(45, "rgb8", full, false); // good images, no joint state near them
+    std::thread::sleep(Duration::from_millis(300));
+    drop(run);
+    log_in.drain(|m, _| logs.push(m.msg));
+
+    assert!(bad >= 30, "bad images reported as such: {bad} of 90");
+    let good = statuses.get(&ObjectEstimate::STATUS_NO_CAMERA_POSE).copied().unwrap_or(0);
+    assert!(good >= 20, "good images after the bad ones are processed: {statuses:?}");
+    let count = |needle: &str| logs.iter().filter(|l| l.contains(needle)).count();
+    assert_eq!(count("not used for the camera poses"), 1, "bad joint states named once: {logs:#?}");
+    // whichever bad joint state came first: its joint named, with the value or the lengths
+    assert!(
+        logs.iter()
+            .any(|l| l.contains("`neck_pitch` = NaN") || l.contains("9 names but 4 positions (none for `neck_roll`)")),
+        "the joint and what is wrong with it named: {logs:#?}"
+    );
+    assert_eq!(count("camera_info 320×240 with fx 0"), 1, "bad camera_info named once: {logs:#?}");
+    let image_lines = count("further images with this kind of fault not logged");
+    assert!((2..=4).contains(&image_lines), "each kind of bad image named once per camera: {logs:#?}");
+    assert!(vision.0.try_wait().expect("poll").is_none(), "vision_segmentation is still up");
+}

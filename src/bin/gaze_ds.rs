@@ -42,7 +42,7 @@ fn run() -> anyhow::Result<()> {
                 tracing::info!("object estimates are back");
             }
         }
-        joints_in.drain(|js, _| inputs.head = head_reading(&js).or(inputs.head));
+        joints_in.drain(|js, _| inputs.head = head_reading(&js).ok().or(inputs.head));
         if let (_, Some(WatchdogEvent::Expired { .. })) = vision.check(wall_ns) {
             tracing::warn!("no object estimates: the gaze holds");
         }

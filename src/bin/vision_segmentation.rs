@@ -14,7 +14,9 @@ use std::time::{Duration, Instant};
 use cds_reach::msgs::cds_reach_msgs::{ObjectEstimate, ObjectEstimates};
 use cds_reach::msgs::sensor_msgs::{CameraInfo, Image, JointState};
 use cds_reach::msgs::std_msgs::Header;
-use cds_reach::nodes::vision_segmentation::{adapter, core::VisionCore, params};
+use cds_reach::nodes::fault_log::FaultLog;
+use cds_reach::nodes::vision_segmentation::core::{VisionCore, VisionReport};
+use cds_reach::nodes::vision_segmentation::{adapter, params};
 use cds_reach::nodes::watchdog::{Watchdog, WatchdogEvent};
 use cds_reach::robot::{names, solve::gaze::GazeKinematics, Icub};
 use cds_reach::ros::{spin::spin_every, NodeShell, QosPreset};
@@ -49,17 +51,36 @@ fn run() -> anyhow::Result<()> {
     let wall_ns = || wall_start.elapsed().as_nanos() as i64;
     let mut last_silence_report = Instant::now();
     let mut pairs: u64 = 0;
+    let mut faults = FaultLog::default();
 
     spin_every(&mut shell, Duration::from_micros(500), |shell| {
-        joint_states.drain(|js, _| adapter::head_reading(&js).into_iter().for_each(|r| core.on_head_reading(r)));
+        joint_states.drain(|js, _| match adapter::head_reading(&js) {
+            Ok(r) => core.on_head_reading(r),
+            Err(why) => {
+                if faults.first("joint_state") {
+                    tracing::warn!("{why}: not used for the camera poses (further bad joint states not logged)");
+                }
+            }
+        });
         for side in Side::BOTH {
             if let Some(info) = infos[side].latest() {
-                core.on_camera(side, adapter::camera(&info));
+                if let Err(why) = core.on_camera(side, adapter::camera(&info)) {
+                    if faults.first(&format!("camera_info/{side}")) {
+                        tracing::warn!("{why} (further bad camera_info of this camera not logged)");
+                    }
+                }
             }
         }
         let mut reports = Vec::new();
         for side in Side::BOTH {
             images[side].drain(|img, _| reports.extend(core.on_frame(side, adapter::frame(img))));
+        }
+        for r in &reports {
+            if let Some((kind, bad)) = bad_image(r) {
+                if faults.first(&kind) {
+                    tracing::warn!("{bad} (further images with this kind of fault not logged)");
+                }
+            }
         }
         if !reports.is_empty() && watchdog.feed(wall_ns()) == Some(WatchdogEvent::Recovered) {
             tracing::info!("stereo pairs are back");
@@ -91,6 +112,15 @@ fn run() -> anyhow::Result<()> {
     })?;
     tracing::info!("vision_segmentation stopping after {pairs} stereo pairs ({} unmatched images)", core.unmatched());
     Ok(())
+}
+
+/// The fault of a pair whose images the pipeline refused (wrong encoding, size, step,
+/// truncated data), if it did: its kind (camera and error, for logging once) and text.
+fn bad_image(report: &VisionReport) -> Option<(String, String)> {
+    let VisionReport::BadImage { camera, error, .. } = report else {
+        return None;
+    };
+    Some((format!("image/{camera}/{:?}", std::mem::discriminant(error)), format!("bad {camera} image: {error}")))
 }
 
 fn main() {

@@ -307,6 +307,11 @@ impl StereoPipeline {
     pub fn config(&self) -> &StereoPipelineConfig {
         &self.config
     }
+
+    /// Whether an image is one this pipeline can take (encoding, step, length, size).
+    pub fn check_image(&self, image: Result<ImageView<'_>, ImageError>) -> Result<(), ImageError> {
+        checked_size(image, self.config.image_width, self.config.image_height).map(|_| ())
+    }
     pub fn log_polar_map(&self) -> &LogPolarMap {
         &self.map
     }

@@ -29,12 +29,21 @@ pub fn camera(info: &CameraInfo) -> PinholeCamera {
     PinholeCamera::from_k(info.width, info.height, &info.k)
 }
 
-fn joint(js: &JointState, name: &str) -> Option<f64> {
-    js.name.iter().position(|n| n == name).and_then(|i| js.position.get(i).copied()).filter(|v| v.is_finite())
+fn joint(js: &JointState, name: &str) -> Result<f64, String> {
+    let i = js.name.iter().position(|n| n == name).ok_or_else(|| format!("a joint state without `{name}`"))?;
+    let q = js.position.get(i).copied().ok_or_else(|| {
+        format!("a joint state with {} names but {} positions (none for `{name}`)", js.name.len(), js.position.len())
+    })?;
+    if q.is_finite() {
+        Ok(q)
+    } else {
+        Err(format!("a joint state with `{name}` = {q}"))
+    }
 }
 
-/// The torso and head joints of a joint state; None when it lacks any of them.
-pub fn head_reading(js: &JointState) -> Option<HeadReading> {
+/// The torso and head joints of a joint state; the reason when it lacks any of them (a
+/// missing name, a shorter position array, a value that is not finite).
+pub fn head_reading(js: &JointState) -> Result<HeadReading, String> {
     let get = |n| joint(js, n);
     let torso = [get(names::TORSO[0])?, get(names::TORSO[1])?, get(names::TORSO[2])?];
     let head = HeadJoints {
@@ -45,7 +54,7 @@ pub fn head_reading(js: &JointState) -> Option<HeadReading> {
         eyes_version: get(names::EYES_VERSION)?,
         eyes_vergence: get(names::EYES_VERGENCE)?,
     };
-    Some(HeadReading { stamp_ns: js.header.stamp.to_nanos(), torso, head })
+    Ok(HeadReading { stamp_ns: js.header.stamp.to_nanos(), torso, head })
 }
 
 fn header(stamp_ns: i64) -> Header {
@@ -65,6 +74,12 @@ pub fn estimates<'a>(report: &VisionReport, labels: impl Iterator<Item = &'a str
             header(*stamp_ns),
             ObjectEstimate::STATUS_NO_CAMERA_POSE,
             "no joint state near the images' stamp",
+        ),
+        VisionReport::BadImage { stamp_ns, camera, error } => all_with_status(
+            labels,
+            header(*stamp_ns),
+            ObjectEstimate::STATUS_BAD_IMAGE,
+            &format!("bad {camera} image: {error}"),
         ),
     }
 }

@@ -48,6 +48,8 @@ pub enum VisionReport {
     Estimates { stamp_ns: i64, classes: Vec<ClassEstimate> },
     /// No head reading near the pair's stamp: no camera poses, nothing triangulated.
     NoCameraPose { stamp_ns: i64 },
+    /// An image of the pair the pipeline cannot take (checked before the camera poses).
+    BadImage { stamp_ns: i64, camera: Side, error: crate::vision::error::ImageError },
 }
 
 /// The node's state between messages.
@@ -80,11 +82,17 @@ impl VisionCore {
         }
     }
 
-    /// Uses the calibration of a camera when it is valid.
-    pub fn on_camera(&mut self, side: Side, camera: PinholeCamera) {
-        if camera.is_valid() {
-            self.intrinsics[side] = camera;
+    /// Uses the calibration of a camera when it is valid; otherwise keeps the one before
+    /// and says why.
+    pub fn on_camera(&mut self, side: Side, camera: PinholeCamera) -> Result<(), String> {
+        if !camera.is_valid() {
+            return Err(format!(
+                "{side} camera_info {}×{} with fx {}, fy {}, cx {}, cy {} is no calibration; the one before is kept",
+                camera.width, camera.height, camera.fx, camera.fy, camera.cx, camera.cy
+            ));
         }
+        self.intrinsics[side] = camera;
+        Ok(())
     }
 
     /// Camera poses (camera → root) at `stamp_ns`, from the head reading nearest in time;
@@ -98,6 +106,11 @@ impl VisionCore {
     pub fn on_frame(&mut self, side: Side, frame: Frame) -> Option<VisionReport> {
         let pair = self.pairing.push(side, frame)?;
         let stamp_ns = pair.left.stamp_ns;
+        for (camera, frame) in [(Side::Left, &pair.left), (Side::Right, &pair.right)] {
+            if let Err(error) = self.pipeline.check_image(frame.view()) {
+                return Some(VisionReport::BadImage { stamp_ns, camera, error });
+            }
+        }
         let Some(poses) = self.camera_poses(stamp_ns) else {
             return Some(VisionReport::NoCameraPose { stamp_ns });
         };
