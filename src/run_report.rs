@@ -178,7 +178,8 @@ pub fn analyse(messages: &[BagMessage]) -> (RunReport, RunSeries) {
     for m in &msgs {
         match m.topic.as_str() {
             "/icub/sim/ground_truth" => {
-                if let Some(g) = decode::<SimGroundTruth>(m) {
+                // names and poses side by side, as the simulator publishes them
+                if let Some(g) = decode::<SimGroundTruth>(m).filter(|g| g.object_poses.len() == g.object_names.len()) {
                     truth.push((t(m), g));
                 }
             }

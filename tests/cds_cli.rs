@@ -336,6 +336,12 @@ fn numeric_options_out_of_range_are_refused_with_the_option_named() {
         (&["probe", "talk", "/t", "joint-state", "--rate", "0"], "--rate"),
         (&["probe", "listen", "/t", "joint-state", "--duration", "1e300"], "--duration"),
         (&["train", "ds", "--demos", "/nonexistent.csv", "--out", "/nonexistent.yaml", "--k", "0"], "--k"),
+        // sizes that overflowed the optimisers' parameter counts
+        (&["train", "ds", "--demos", "/x.csv", "--out", "/x.yaml", "--k", "18446744073709551615"], "--k"),
+        (&["train", "ds", "--demos", "/x.csv", "--out", "/x.yaml", "--max-iter", "10000000000000000000"], "--max-iter"),
+        (&["train", "ds", "--demos", "/x.csv", "--out", "/x.yaml", "--cv-k", "3,5000"], "--cv-k"),
+        (&["lasa", "--k", "100000", "--python", "none"], "--k"),
+        (&["lasa", "--stride", "0", "--python", "none"], "--stride"),
     ];
     for (args, option) in cases {
         let out = run(args);

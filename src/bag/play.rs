@@ -104,7 +104,7 @@ pub fn play(
     let mut published = 0;
     let publish_clock = |t_ns: u64, last: &mut Option<u64>| {
         if let (Some(w), Some(period)) = (&clock_writer, clock_period_ns) {
-            if last.is_none_or(|l| t_ns >= l + period) {
+            if last.is_none_or(|l| t_ns >= l.saturating_add(period)) {
                 *last = Some(t_ns);
                 if let Ok(raw) = to_raw(&Clock { clock: Time::from_nanos(t_ns as i64) }) {
                     let _ = w.write(raw, None);
@@ -125,7 +125,7 @@ pub fn play(
             if elapsed >= offset || shutdown.requested() {
                 break;
             }
-            let bag_now = bag_start + (elapsed.as_nanos() as f64 * options.rate) as u64;
+            let bag_now = bag_start.saturating_add((elapsed.as_nanos() as f64 * options.rate) as u64);
             publish_clock(bag_now, &mut last_clock_ns);
             std::thread::sleep((offset - elapsed).min(Duration::from_millis(5)));
         }

@@ -45,7 +45,7 @@ pub struct TrainDsArgs {
     /// Output model file (.yaml or .json).
     #[arg(long)]
     pub out: PathBuf,
-    #[arg(long, default_value_t = 7, value_parser = values::count)]
+    #[arg(long, default_value_t = 7, value_parser = values::components)]
     pub k: usize,
     /// likelihood | mse
     #[arg(long, default_value = "mse")]
@@ -53,7 +53,7 @@ pub struct TrainDsArgs {
     /// Grid search with cross-validation over --cv-k × --cv-objectives (seed 002 §4.1); the best is saved.
     #[arg(long)]
     pub cv: bool,
-    #[arg(long, value_delimiter = ',', default_value = "3,5,7,9")]
+    #[arg(long, value_delimiter = ',', default_value = "3,5,7,9", value_parser = values::components)]
     pub cv_k: Vec<usize>,
     #[arg(long, value_delimiter = ',', default_value = "mse,likelihood")]
     pub cv_objectives: Vec<Objective>,
@@ -62,7 +62,7 @@ pub struct TrainDsArgs {
     /// Keep every n-th sample of each demonstration.
     #[arg(long, default_value_t = 10, value_parser = values::count)]
     pub stride: usize,
-    #[arg(long, default_value_t = 500)]
+    #[arg(long, default_value_t = 500, value_parser = values::iterations)]
     pub max_iter: u64,
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
@@ -89,12 +89,12 @@ pub struct TrainCouplingArgs {
     pub psi: CouplingFn,
     #[arg(long)]
     pub out: PathBuf,
-    #[arg(long, default_value_t = 3, value_parser = values::count)]
+    #[arg(long, default_value_t = 3, value_parser = values::components)]
     pub k: usize,
     /// Cross-validated choice of K (held-out log-likelihood) over --cv-k.
     #[arg(long)]
     pub cv: bool,
-    #[arg(long, value_delimiter = ',', default_value = "1,2,3,4,5,6")]
+    #[arg(long, value_delimiter = ',', default_value = "1,2,3,4,5,6", value_parser = values::components)]
     pub cv_k: Vec<usize>,
     #[arg(long, default_value_t = 10, value_parser = values::count)]
     pub folds: usize,

@@ -96,6 +96,13 @@ impl PoseJson {
 /// object by joint name (joints not named keep `defaults`). Unknown names and NaN are errors.
 pub fn parse_configuration(text: &str, chain: &Chain, defaults: &[f64]) -> Result<Vec<f64>, KinError> {
     let trimmed = text.trim();
+    if defaults.len() != chain.dof() {
+        return Err(KinError::WrongLength {
+            what: format!("default configuration of chain {} -> {}", chain.base, chain.tip),
+            expected: chain.dof(),
+            got: defaults.len(),
+        });
+    }
     let mut q = defaults.to_vec();
     if trimmed.is_empty() {
         return Ok(q);

@@ -16,6 +16,7 @@ use anyhow::{bail, Context};
 use clap::Args;
 use nalgebra::DVector;
 
+use super::values;
 use crate::data::lasa::{lasa_shapes, load_lasa_shape};
 use crate::ds::gmm::Gmm;
 use crate::ds::gmr::Gmr;
@@ -30,13 +31,13 @@ pub struct LasaArgs {
     /// Directory written by tests/peers/lasa_to_csv.py.
     #[arg(long, default_value = "data/lasa")]
     data: PathBuf,
-    #[arg(long, default_value_t = 7)]
+    #[arg(long, default_value_t = 7, value_parser = values::components)]
     k: usize,
     #[arg(long, default_value = "mse")]
     objective: Objective,
-    #[arg(long, default_value_t = 10)]
+    #[arg(long, default_value_t = 10, value_parser = values::count)]
     stride: usize,
-    #[arg(long, default_value_t = 500)]
+    #[arg(long, default_value_t = 500, value_parser = values::iterations)]
     max_iter: u64,
     /// SEDS stability margin ε (normalised units).
     #[arg(long)]
@@ -44,14 +45,14 @@ pub struct LasaArgs {
     /// Also train the cross-validated choice (grid --cv-k × mse/likelihood, folds over demos).
     #[arg(long)]
     cv: bool,
-    #[arg(long, value_delimiter = ',', default_value = "3,5,7")]
+    #[arg(long, value_delimiter = ',', default_value = "3,5,7", value_parser = values::components)]
     cv_k: Vec<usize>,
-    #[arg(long, default_value_t = 10)]
+    #[arg(long, default_value_t = 10, value_parser = values::count)]
     folds: usize,
     /// Only these shapes (default: all 30).
     #[arg(long, value_delimiter = ',')]
     shapes: Vec<String>,
-    #[arg(long, default_value_t = 100)]
+    #[arg(long, default_value_t = 100, value_parser = values::count)]
     random_starts: usize,
     /// Python with the `gmr` package for the peer comparison; "none" skips it.
     #[arg(long)]
@@ -119,6 +120,9 @@ fn peer_difference(python: &str, gmm: &Gmm, points: &[Vec<f64>]) -> anyhow::Resu
     for (x, p) in points.iter().zip(preds) {
         let r: Vec<f64> = p.as_array().context("row")?.iter().filter_map(|x| x.as_f64()).collect();
         let ours = gmr.predict_checked(x)?;
+        if r.len() != ours.len() {
+            bail!("gmr peer: a prediction of {} numbers, expected {}", r.len(), ours.len());
+        }
         let rv = DVector::from_vec(r);
         worst = worst.max((ours - &rv).norm() / rv.norm().max(1e-300));
     }

@@ -76,6 +76,32 @@ pub fn count(s: &str) -> Result<usize, String> {
     }
 }
 
+/// Most Gaussian components a model may have (a bigger K is a typo, and its parameter
+/// count would overflow the optimiser's sizes).
+pub const MAX_COMPONENTS: usize = 1000;
+/// Most iterations an optimiser may be given.
+pub const MAX_ITERATIONS: u64 = 10_000_000;
+
+/// A number of Gaussian components: 1 to [`MAX_COMPONENTS`].
+pub fn components(s: &str) -> Result<usize, String> {
+    let v = count(s)?;
+    if v <= MAX_COMPONENTS {
+        Ok(v)
+    } else {
+        Err(format!("at most {MAX_COMPONENTS} components"))
+    }
+}
+
+/// An iteration budget: 1 to [`MAX_ITERATIONS`].
+pub fn iterations(s: &str) -> Result<u64, String> {
+    let v: u64 = s.trim().parse().map_err(|_| format!("`{s}` is not a whole number"))?;
+    if (1..=MAX_ITERATIONS).contains(&v) {
+        Ok(v)
+    } else {
+        Err(format!("must lie in 1..={MAX_ITERATIONS}"))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

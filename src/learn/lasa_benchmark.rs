@@ -160,7 +160,12 @@ fn random_starts(demos: &DemoSet, n: usize) -> Vec<Vec<f64>> {
                 .map(|j| {
                     let c = 0.5 * (lo[j] + hi[j]);
                     let h = 0.75 * (hi[j] - lo[j]);
-                    rng.random_range(c - h..c + h)
+                    // a coordinate constant over the demos has no range to draw from
+                    if h > 0.0 {
+                        rng.random_range(c - h..c + h)
+                    } else {
+                        c
+                    }
                 })
                 .collect()
         })

@@ -187,6 +187,13 @@ pub fn plot_regression(
                     reason: format!("needs a 1-D Ψ and an output below {}", c.slave_dim()),
                 });
             }
+            if let Some(m) = pairs.filter(|m| m.nrows() != 1 + c.slave_dim()) {
+                return Err(CdsError::Dimension {
+                    what: "plot pairs (Ψ and the slave's columns)".into(),
+                    expected: 1 + c.slave_dim(),
+                    got: m.nrows(),
+                });
+            }
             let data: Vec<(f64, f64)> =
                 pairs.map(|m| m.column_iter().map(|col| (col[0], col[1 + output])).collect()).unwrap_or_default();
             let g = c.gmm();

@@ -1,3 +1,4 @@
+#![allow(dead_code)] // each test file uses part of it
 //! What a plot PNG shows, read back: its size and how many pixels carry a series' colour
 //! (a plot that lost a series, or came out blank, fails; a byte count would not).
 

@@ -10,7 +10,7 @@ use nalgebra::{DVector, Point3};
 use crate::ds::cascade::{CdsChain, SlaveLevel};
 use crate::ds::coupling::Coupling;
 use crate::ds::dynamics::DynamicsModel;
-use crate::ds::error::Result;
+use crate::ds::error::{CdsError, Result};
 use crate::types::{Gains, RetinalError};
 
 /// Integration settings of the prediction.
@@ -47,6 +47,16 @@ impl ReachPredictor {
         gains: Gains,
         settings: PredictionSettings,
     ) -> Result<Self> {
+        // The prediction's states are a retinal error (2-D) and a palm offset (3-D).
+        for (what, model, expected) in [("gaze DS", &gaze, 2), ("arm DS", &arm, 3)] {
+            if model.dim() != expected {
+                return Err(CdsError::Dimension {
+                    what: format!("forward model's {what}"),
+                    expected,
+                    got: model.dim(),
+                });
+            }
+        }
         let level = SlaveLevel { coupling: eye_arm, ds: arm, gains, tolerance: settings.arm_tolerance };
         Ok(ReachPredictor { chain: CdsChain::new(gaze, 1e-3, vec![level])?, settings })
     }
@@ -105,6 +115,24 @@ pub(crate) mod tests {
             PredictionSettings::default(),
         )
         .unwrap()
+    }
+
+    #[test]
+    fn models_of_other_dimensions_than_a_retinal_error_and_a_palm_offset_are_refused() {
+        let mut models = std::collections::HashMap::new();
+        for (name, file) in starter_set().unwrap() {
+            models.insert(name, file.to_model().unwrap());
+        }
+        let (Some(LoadedModel::Dynamics(arm)), Some(LoadedModel::Coupling(c))) =
+            (models.get("arm_ds.yaml"), models.get("eye_arm_coupling.yaml"))
+        else {
+            panic!("starter models")
+        };
+        // the 3-D arm DS in the gaze's place (before: an index panic in the first step)
+        let e =
+            ReachPredictor::new(arm.clone(), c.clone(), arm.clone(), Gains::default(), PredictionSettings::default())
+                .unwrap_err();
+        assert!(e.to_string().contains("gaze DS") && e.to_string().contains('2'), "{e}");
     }
 
     #[test]

@@ -149,6 +149,21 @@ impl GazeKinematics {
         let head_lower = SVector::<f64, 4>::from([right.lower[3], right.lower[4], right.lower[5], right.lower[6]]);
         let head_upper = SVector::<f64, 4>::from([right.upper[3], right.upper[4], right.upper[5], right.upper[6]]);
         let pan_range = (right.lower[7].max(left.lower[7]), right.upper[7].min(left.upper[7]));
+        // clamping needs lower <= upper (f64::clamp panics otherwise)
+        for k in 0..4 {
+            if !(head_lower[k] <= head_upper[k]) {
+                return Err(KinError::BadInput {
+                    what: "gaze kinematics".into(),
+                    message: format!("head joint {k} has limits [{}, {}]", head_lower[k], head_upper[k]),
+                });
+            }
+        }
+        if !(pan_range.0 <= pan_range.1) {
+            return Err(KinError::BadInput {
+                what: "gaze kinematics".into(),
+                message: format!("the eyes' pan limits do not overlap ({:.3}..{:.3} rad)", pan_range.0, pan_range.1),
+            });
+        }
         Ok(Self { right, left, head_lower, head_upper, pan_range, max_vergence: 50f64.to_radians() })
     }
 
