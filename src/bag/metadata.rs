@@ -83,7 +83,13 @@ impl BagMetadata {
             path: folder.to_path_buf(),
             reason: format!("cannot read metadata.yaml: {e}"),
         })?;
-        let file: MetadataFile = serde_yaml::from_str(&text)
+        Self::parse(&text, &path)
+    }
+
+    /// Parses the text of a `metadata.yaml` (`path` names it in errors).
+    pub fn parse(text: &str, path: &Path) -> Result<Self, BagError> {
+        let path = path.to_path_buf();
+        let file: MetadataFile = serde_yaml::from_str(text)
             .map_err(|e| BagError::NotRosbag2 { path: path.clone(), reason: e.to_string() })?;
         let m = file.rosbag2_bagfile_information;
         if m.storage_identifier != "mcap" {

@@ -1,15 +1,7 @@
 //! `arm_hand_coupling`: `ξ̃h = E[ξh | Ψ(ξa)]` for every `/cds/arm_state`, on
 //! `/cds/hand_desired` (seed 002 §3.2, Algorithm 1).
 
-use cds_reach::nodes::coupling_node::shell::{run, CouplingNode};
-
-const NODE: CouplingNode = CouplingNode {
-    name: "arm_hand_coupling",
-    master_topic: "/cds/arm_state",
-    slave_topic: "/cds/hand_desired",
-    slave_name: "hand",
-    default_model: "config/models/arm_hand_coupling.yaml",
-};
+use cds_reach::nodes::coupling_node::{shell::run, ARM_HAND as NODE};
 
 fn main() {
     if let Err(e) = run(&NODE) {

@@ -1,15 +1,7 @@
 //! `eye_arm_coupling`: `ξ̃a = E[ξa | Ψ(ξe)]` for every `/cds/eye_state`, on
 //! `/cds/arm_desired` (seed 002 §3.2, Algorithm 1).
 
-use cds_reach::nodes::coupling_node::shell::{run, CouplingNode};
-
-const NODE: CouplingNode = CouplingNode {
-    name: "eye_arm_coupling",
-    master_topic: "/cds/eye_state",
-    slave_topic: "/cds/arm_desired",
-    slave_name: "arm",
-    default_model: "config/models/eye_arm_coupling.yaml",
-};
+use cds_reach::nodes::coupling_node::{shell::run, EYE_ARM as NODE};
 
 fn main() {
     if let Err(e) = run(&NODE) {

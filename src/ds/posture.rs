@@ -27,10 +27,20 @@ impl PostureModel {
         Ok(Self { gmr })
     }
 
-    /// `out ← E[q | x]`, no allocation.
+    /// `out ← E[q | x]`, no allocation; all NaN when `x` or `out` is not of the model's
+    /// size (a model file of other dimensions than the caller's).
     #[inline]
     pub fn rest_posture_into(&self, x: &[f64], out: &mut [f64]) {
+        if x.len() != self.gmr.n_in() || out.len() != self.gmr.n_out() {
+            out.fill(f64::NAN);
+            return;
+        }
         self.gmr.predict_into(x, out);
+    }
+
+    /// The size of x (the palm position).
+    pub fn position_dim(&self) -> usize {
+        self.gmr.n_in()
     }
 
     pub fn n_joints(&self) -> usize {

@@ -24,6 +24,8 @@ mod tests {
             ("gaze_ds", super::ds_node::params::gaze_specs()),
             ("arm_ds", super::ds_node::params::arm_specs()),
             ("hand_ds", super::ds_node::params::hand_specs()),
+            ("eye_arm_coupling", super::coupling_node::EYE_ARM.specs()),
+            ("arm_hand_coupling", super::coupling_node::ARM_HAND.specs()),
         ]
     }
 

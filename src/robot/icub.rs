@@ -102,6 +102,11 @@ impl Icub {
         Ok(Self { model: RobotModel::load(path)? })
     }
 
+    /// Reads a URDF from text; `file` names it in errors.
+    pub fn from_urdf_str(text: &str, file: PathBuf) -> Result<Self, KinError> {
+        Ok(Self { model: RobotModel::from_urdf_str(text, file)? })
+    }
+
     /// One of the named chains.
     pub fn chain(&self, which: NamedChain) -> Result<Chain, KinError> {
         let (base, tip) = which.links();

@@ -17,10 +17,16 @@ pub struct CouplingNode {
     pub default_model: &'static str,
 }
 
+impl CouplingNode {
+    /// The node's parameters: the model file.
+    pub fn specs(&self) -> Vec<ParamSpec> {
+        vec![ParamSpec::string("model", self.default_model, "the coupling model file (config/models/)")]
+    }
+}
+
 /// Runs the node until shutdown.
 pub fn run(node: &CouplingNode) -> anyhow::Result<()> {
-    let specs = vec![ParamSpec::string("model", node.default_model, "the coupling model file (config/models/)")];
-    let mut shell = NodeShell::start(node.name, specs)?;
+    let mut shell = NodeShell::start(node.name, node.specs())?;
     let path = crate::paths::resolve(&shell.param_string("model"));
     let (_, coupling) = load_coupling(&path)?;
     let mut core = CouplingCore::new(coupling);
