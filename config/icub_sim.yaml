@@ -17,3 +17,7 @@ icub_sim:
     renderer: raycast            # raycast (CPU) | opengl (build with --features opengl; needs EGL)
     max_duration: 0.0            # [s] of sim time; 0 = until stopped
     bound_perturbations: true    # refuse perturbations that leave the table top (MuJoCo resets on a huge one)
+    perturbation:                # live: `ros2 param set /icub_sim perturbation.displacement "[0.0, -0.05, 0.0]"`
+      object: target
+      trigger_distance: 0.12     # [m] palm to the object's axis, horizontally
+      displacement: []           # [dx, dy, dz] m arms a perturbation (replacing the scene's); [] = the scene's

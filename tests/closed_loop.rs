@@ -333,3 +333,103 @@ fn a_silent_coupling_makes_the_arm_hold_and_the_reach_resumes_when_it_is_back() 
 
 /// When the coupling is killed after the suite is up: the reach is under way by then.
 const KILL_AFTER_START_MS: u64 = 800;
+
+/// `bag record --all` beside the whole running suite (cameras, joint states, /clock, every
+/// node's topics: the traffic leaves no gaps) stops on time with `--duration` and at once on
+/// SIGINT, each with a complete bag that rosbags reads, message by message, on every topic
+/// the suite publishes (issue 11, item 1).
+#[test]
+fn bag_record_all_beside_the_suite_stops_on_time_and_on_sigint_with_readable_bags() {
+    use std::process::Command;
+    use std::time::Instant;
+    let _alone = ONE_SUITE.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    let domain = 143;
+    let dir = tempfile::tempdir().expect("tempdir");
+    let opts = SuiteOptions {
+        bin_dir: Path::new(env!("CARGO_BIN_EXE_icub_sim")).parent().expect("bin dir").to_path_buf(),
+        scene: repo().join("config/scenes/default.yaml"),
+        domain: Some(domain),
+        margin: None,
+        log_dir: Some(dir.path().join("logs")),
+        real_time_factor: 1.0,
+    };
+    let suite = Suite::start(&opts).expect("suite");
+    let recorder = |bag: &Path, duration: Option<&str>| {
+        let mut c = Command::new(env!("CARGO_BIN_EXE_cds_reach"));
+        c.args(["bag", "record", "--all", "-o"]).arg(bag).env("ROS_DOMAIN_ID", domain.to_string());
+        if let Some(d) = duration {
+            c.args(["--duration", d]);
+        }
+        c.stdout(std::process::Stdio::null()).spawn().expect("recorder")
+    };
+    let (timed_bag, stopped_bag) = (dir.path().join("timed"), dir.path().join("stopped"));
+    let started = Instant::now();
+    let mut timed = recorder(&timed_bag, Some("4"));
+    let mut stopped = recorder(&stopped_bag, None);
+    let timed_status = loop {
+        if let Some(s) = timed.try_wait().expect("poll") {
+            break Some(s);
+        }
+        if started.elapsed() > Duration::from_secs(20) {
+            let _ = timed.kill();
+            break None;
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    };
+    let timed_took = started.elapsed();
+    Command::new("kill").args(["-INT", &stopped.id().to_string()]).status().expect("kill -INT");
+    let sent = Instant::now();
+    let stopped_status = loop {
+        if let Some(s) = stopped.try_wait().expect("poll") {
+            break Some(s);
+        }
+        if sent.elapsed() > Duration::from_secs(10) {
+            let _ = stopped.kill();
+            break None;
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    };
+    let sigint_took = sent.elapsed();
+    suite.stop(Duration::from_secs(3));
+    eprintln!(
+        "--duration 4 ended {:.2} s after the start; SIGINT ended the other {:.2} s after the signal",
+        timed_took.as_secs_f64(),
+        sigint_took.as_secs_f64()
+    );
+    assert!(timed_status.is_some_and(|s| s.success()), "the timed recorder: {timed_status:?}");
+    assert!(stopped_status.is_some_and(|s| s.success()), "the interrupted recorder: {stopped_status:?}");
+    // the start-up (DDS discovery) comes before the 4 s; at most one second over
+    assert!(timed_took < Duration::from_secs(5), "--duration 4 took {timed_took:?}");
+    assert!(sigint_took < Duration::from_secs(1), "SIGINT took {sigint_took:?}");
+    for bag in [&timed_bag, &stopped_bag] {
+        let ours = BagReader::open(bag).expect("a complete bag");
+        let out = Command::new(repo().join(".venv/bin/python"))
+            .arg(repo().join("tests/peers/read_bag.py"))
+            .arg(bag)
+            .arg("--counts")
+            .output()
+            .expect("read_bag.py");
+        assert!(out.status.success(), "rosbags: {}", String::from_utf8_lossy(&out.stderr));
+        let counts: serde_json::Value = serde_json::from_slice(&out.stdout).expect("json");
+        let counts = &counts["rosbags_counts"];
+        for t in &ours.metadata.topics_with_message_count {
+            assert_eq!(
+                counts[&t.topic_metadata.name].as_u64().unwrap_or(0),
+                t.message_count,
+                "{}: rosbags reads what metadata.yaml counts",
+                t.topic_metadata.name
+            );
+        }
+        for topic in [
+            "/clock",
+            "/icub/joint_states",
+            "/icub/cam/left/image_raw",
+            "/icub/cam/right/image_raw",
+            "/vision/objects",
+            "/cds/eye_state",
+            "/planner/segment",
+        ] {
+            assert!(counts[topic].as_u64().unwrap_or(0) > 0, "{}: nothing on {topic}: {counts}", bag.display());
+        }
+    }
+}

@@ -345,3 +345,44 @@ fn a_diverged_physics_is_reported_and_held_not_reset() {
     );
     assert!(sim.0.try_wait().expect("poll").is_none(), "icub_sim is still up");
 }
+
+/// The perturbation is a live parameter: set over the parameter services (by rclpy), a
+/// displacement arms a jump of the target that fires when the palm comes within the trigger
+/// distance (here 1.5 m: at once), and the ground truth shows the target moved by it (before:
+/// perturbations came only from the scene file or a /icub/sim/perturb message).
+#[test]
+fn a_perturbation_set_while_running_fires() {
+    let domain = 66;
+    let _sim = NodeProcess::spawn(env!("CARGO_BIN_EXE_icub_sim"), &["--ros-args", "-p", "cameras:=false"], domain);
+    let mut shell =
+        NodeShell::start_on_domain(domain, "live_perturbation", vec![], Vec::<String>::new()).expect("node");
+    let mut gt_in = shell.inbox::<SimGroundTruth>("/icub/sim/ground_truth", QosPreset::Command).expect("sub");
+    let start = Instant::now();
+    let before = loop {
+        if let Some(g) = gt_in.latest() {
+            break g;
+        }
+        assert!(start.elapsed() < Duration::from_secs(30), "no ground truth");
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    assert_eq!(before.perturbations, 0);
+    let set = |name: &str, value: &str| {
+        Peer::spawn(domain, &["graph", "/icub_sim", "--duration", "20", "--set-name", name, "--set-value", value])
+            .result(Duration::from_secs(40))
+    };
+    let r = set("perturbation.trigger_distance", "1.5");
+    assert_eq!(r["set_ok"][0]["successful"], true, "{r}");
+    let r = set("perturbation.displacement", "[0.0,-0.04,0.0]");
+    assert_eq!(r["set_ok"][0]["successful"], true, "{r}");
+    let start = Instant::now();
+    let after = loop {
+        if let Some(g) = gt_in.latest().filter(|g| g.perturbations >= 1) {
+            break g;
+        }
+        assert!(start.elapsed() < Duration::from_secs(5), "the perturbation did not fire");
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    assert_eq!(after.perturbations, 1, "it fires once");
+    let dy = after.object_poses[0].position.y - before.object_poses[0].position.y;
+    assert!((dy + 0.04).abs() < 0.01, "the target moved {dy} m in y, 0.04 asked");
+}

@@ -13,7 +13,7 @@ use cds_reach::robot::solve::gaze::{GazeKinematics, HeadJoints};
 use cds_reach::robot::Icub;
 use cds_reach::ros::{NodeShell, QosPreset};
 use cds_reach::sim::Scene;
-use common::NodeProcess;
+use common::{NodeProcess, Peer};
 use nalgebra::Point3;
 
 #[test]
@@ -305,4 +305,72 @@ fn bad_images_camera_info_and_joint_states_are_named_once_and_the_node_goes_on()
     let image_lines = count("further images with this kind of fault not logged");
     assert!((2..=4).contains(&image_lines), "each kind of bad image named once per camera: {logs:#?}");
     assert!(vision.0.try_wait().expect("poll").is_none(), "vision_segmentation is still up");
+}
+
+/// The classes' thresholds are live parameters: set over the parameter services (by rclpy,
+/// as `ros2 param set` does), `target.min_brightness` = 255 makes the red target invisible
+/// within a moment, and set back it is seen again (before: read once at start; a set was
+/// refused as read-only).
+#[test]
+fn a_class_threshold_set_while_running_takes_effect() {
+    use cds_reach::msgs::rcl_interfaces::Log;
+    let domain = 74;
+    let params = common::repo().join("config/vision_segmentation.yaml");
+    let _sim = NodeProcess::spawn(env!("CARGO_BIN_EXE_icub_sim"), &[], domain);
+    let _vision = NodeProcess::spawn(
+        env!("CARGO_BIN_EXE_vision_segmentation"),
+        &["--ros-args", "--params-file", params.to_str().expect("utf8")],
+        domain,
+    );
+    let mut shell = NodeShell::start_on_domain(domain, "live_vision_test", vec![], Vec::<String>::new()).expect("node");
+    let mut objects_in = shell.inbox::<ObjectEstimates>("/vision/objects", QosPreset::Command).expect("sub");
+    let mut log_in = shell.inbox::<Log>("/rosout", QosPreset::LatchedState).expect("sub");
+    // Whether the target is seen by the right camera in the next estimates (within `wait`).
+    let mut target_seen = |want: bool, wait: Duration| -> Option<Duration> {
+        let start = Instant::now();
+        let mut streak = 0;
+        while start.elapsed() < wait {
+            objects_in.drain(|m, _| {
+                if let Some(t) = m.objects.iter().find(|o| o.label == "target") {
+                    streak = if t.seen_right == want { streak + 1 } else { 0 };
+                }
+            });
+            if streak >= 5 {
+                return Some(start.elapsed());
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        }
+        None
+    };
+    target_seen(true, Duration::from_secs(30)).expect("the target is seen at the default threshold");
+    let set = |value: &str| {
+        let peer = Peer::spawn(
+            domain,
+            &[
+                "graph",
+                "/vision_segmentation",
+                "--duration",
+                "20",
+                "--set-name",
+                "target.min_brightness",
+                "--set-value",
+                value,
+            ],
+        );
+        peer.result(Duration::from_secs(40))
+    };
+    let r = set("255.0");
+    assert_eq!(r["set_ok"][0]["successful"], true, "the set is taken: {r}");
+    let hidden = target_seen(false, Duration::from_secs(5)).expect("min_brightness 255: the target is no longer seen");
+    let r = set("12.0");
+    assert_eq!(r["set_ok"][0]["successful"], true, "{r}");
+    let back = target_seen(true, Duration::from_secs(5)).expect("min_brightness 12 again: the target is seen again");
+    eprintln!(
+        "the target vanished {:.2} s and came back {:.2} s after the sets returned",
+        hidden.as_secs_f64(),
+        back.as_secs_f64()
+    );
+    let mut logs = Vec::new();
+    log_in.drain(|m, _| logs.push(m.msg));
+    assert!(logs.iter().filter(|l| l.contains("colour classes updated")).count() >= 2, "{logs:#?}");
 }

@@ -52,6 +52,7 @@ fn run() -> anyhow::Result<()> {
     let mut lock_step =
         LockStep::new(shell.param_bool("lock_step"), Duration::from_secs_f64(shell.param_f64("lock_step_timeout")));
     let mut steps: u64 = 0;
+    let mut armed: Option<params::PerturbationParams> = None;
 
     while !shell.shutdown.requested() {
         // Lock-step: after a joint state, the controller's answer comes before the next step.
@@ -110,6 +111,22 @@ fn run() -> anyhow::Result<()> {
         }
         if steps % 100 == 0 {
             pacer.set_real_time_factor(shell.param_f64("real_time_factor"), wall.elapsed(), t);
+            // a perturbation set over the parameter services: armed once per new setting
+            let wanted = params::perturbation(&shell);
+            if wanted != armed {
+                if let Some(p) = &wanted {
+                    match sim.arm_perturbation(&p.object, p.trigger_distance, p.displacement.into()) {
+                        Ok(()) => tracing::info!(
+                            "perturbation armed: {} jumps by {:?} m when the palm comes within {} m",
+                            p.object,
+                            p.displacement,
+                            p.trigger_distance
+                        ),
+                        Err(e) => tracing::warn!("perturbation not armed: {e}"),
+                    }
+                }
+                armed = wanted;
+            }
         }
         if let Some(wait) = pacer.wait(wall.elapsed(), t) {
             std::thread::sleep(wait);

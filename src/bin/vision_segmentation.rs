@@ -52,8 +52,27 @@ fn run() -> anyhow::Result<()> {
     let mut last_silence_report = Instant::now();
     let mut pairs: u64 = 0;
     let mut faults = FaultLog::default();
+    let mut last_param_check = Instant::now();
+    let mut refused_classes = None;
 
     spin_every(&mut shell, Duration::from_micros(500), |shell| {
+        // the classes' colours, thresholds and sizes are live parameters
+        if last_param_check.elapsed() >= CLASS_PARAM_PERIOD {
+            last_param_check = Instant::now();
+            match params::classes_from_params(shell, core.classes()) {
+                Ok(classes) if classes != core.classes() && refused_classes.as_ref() != Some(&classes) => {
+                    match core.set_classes(classes.clone()) {
+                        Ok(()) => tracing::info!("colour classes updated from the parameters"),
+                        Err(e) => {
+                            tracing::warn!("colour classes not changed: {e}");
+                            refused_classes = Some(classes);
+                        }
+                    }
+                }
+                Ok(_) => {}
+                Err(e) => tracing::warn!("colour classes not changed: {e}"),
+            }
+        }
         joint_states.drain(|js, _| match adapter::head_reading(&js) {
             Ok(r) => core.on_head_reading(r),
             Err(why) => {
@@ -113,6 +132,9 @@ fn run() -> anyhow::Result<()> {
     tracing::info!("vision_segmentation stopping after {pairs} stereo pairs ({} unmatched images)", core.unmatched());
     Ok(())
 }
+
+/// How often the live class parameters are read again.
+const CLASS_PARAM_PERIOD: Duration = Duration::from_millis(200);
 
 /// The fault of a pair whose images the pipeline refused (wrong encoding, size, step,
 /// truncated data), if it did: its kind (camera and error, for logging once) and text.

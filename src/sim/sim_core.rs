@@ -393,6 +393,29 @@ impl IcubSim {
         Ok(())
     }
 
+    /// Arms a perturbation like the scene's (seed 002 §4.2), replacing the scene's own or an
+    /// earlier one: `object` jumps by `displacement` once the palm comes within
+    /// `trigger_distance` (horizontally) of its axis. The displacement is bounded to the
+    /// workspace when it fires.
+    pub fn arm_perturbation(
+        &mut self,
+        object: &str,
+        trigger_distance: f64,
+        displacement: Vector3<f64>,
+    ) -> Result<(), SimError> {
+        let Some(index) = self.objects.iter().position(|o| o.name == object) else {
+            return Err(SimError::UnknownObject {
+                object: object.to_string(),
+                known: self.objects.iter().map(|o| o.name.clone()).collect(),
+            });
+        };
+        if !(trigger_distance.is_finite() && trigger_distance >= 0.0) || !displacement.iter().all(|x| x.is_finite()) {
+            return Err(SimError::NotFinite { joint: format!("{object} perturbation"), value: trigger_distance });
+        }
+        self.perturbation = Some(ScenePerturbation { object: index, trigger_distance, displacement, fired: false });
+        Ok(())
+    }
+
     /// The divergence that stopped the physics, if one did.
     pub fn divergence(&self) -> Option<&Divergence> {
         self.divergence.as_ref()

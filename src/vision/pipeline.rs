@@ -308,6 +308,22 @@ impl StereoPipeline {
         &self.config
     }
 
+    /// New colours, brightness thresholds and sizes for the classes, while running. The labels
+    /// and their order stay (the buffers are sized by them); each class is checked as at the
+    /// start, and on an error nothing changes.
+    pub fn set_classes(&mut self, classes: Vec<ColourClassConfig>) -> Result<(), ConfigError> {
+        let same_labels = classes.len() == self.config.classes.len()
+            && classes.iter().zip(&self.config.classes).all(|(a, b)| a.label == b.label);
+        if !same_labels {
+            return Err(ConfigError::invalid("classes", "a change while running keeps the labels and their order"));
+        }
+        let classifiers =
+            classes.iter().enumerate().map(|(i, c)| ColourClassifier::new(c, i)).collect::<Result<Vec<_>, _>>()?;
+        self.classifiers = classifiers;
+        self.config.classes = classes;
+        Ok(())
+    }
+
     /// Whether an image is one this pipeline can take (encoding, step, length, size).
     pub fn check_image(&self, image: Result<ImageView<'_>, ImageError>) -> Result<(), ImageError> {
         checked_size(image, self.config.image_width, self.config.image_height).map(|_| ())

@@ -172,7 +172,11 @@ def mode_graph(node, args):
     r = call(GetParameters, 'get_parameters', GetParameters.Request(names=names))
     out['param_values'] = [to_plain(v) for v in r.values] if r else None
     if args.set_name:
-        pv = ParameterValue(type=ParameterType.PARAMETER_DOUBLE, double_value=float(args.set_value))
+        if args.set_value.startswith('['):  # a double array, e.g. [0.0,-0.04,0.0]
+            values = [float(x) for x in args.set_value.strip('[]').split(',') if x.strip()]
+            pv = ParameterValue(type=ParameterType.PARAMETER_DOUBLE_ARRAY, double_array_value=values)
+        else:
+            pv = ParameterValue(type=ParameterType.PARAMETER_DOUBLE, double_value=float(args.set_value))
         r = call(SetParameters, 'set_parameters', SetParameters.Request(parameters=[Parameter(name=args.set_name, value=pv)]))
         out['set_ok'] = [to_plain(x) for x in r.results] if r else None
         bad = ParameterValue(type=ParameterType.PARAMETER_STRING, string_value='not a number')

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Reads a rosbag2 bag with third-party readers and prints it as JSON on stdout:
 {"rosbags": [{topic, type, log_time, value}, ...], "mcap_ros2": [{topic, type, log_time, value}, ...]}
+or, with `--counts`, {"rosbags_counts": {topic: messages}} (every message deserialised).
 
 - rosbags (pure Python rosbag2 reader) with the message definitions stored in the bag;
 - mcap + mcap-ros2-support, which decode with the `ros2msg` schemas in the MCAP file.
@@ -49,6 +50,21 @@ def read_mcap(folder):
     return out
 
 
+def count_rosbags(folder):
+    """Messages per topic, each deserialised (not printed: camera bags are large)."""
+    from rosbags.highlevel import AnyReader
+    from rosbags.typesys import Stores, get_typestore
+    counts = {}
+    with AnyReader([Path(folder)], default_typestore=get_typestore(Stores.ROS2_JAZZY)) as reader:
+        for conn, t, raw in reader.messages():
+            reader.deserialize(raw, conn.msgtype)
+            counts[conn.topic] = counts.get(conn.topic, 0) + 1
+    return counts
+
+
 if __name__ == '__main__':
     folder = sys.argv[1]
-    print(json.dumps({'rosbags': read_rosbags(folder), 'mcap_ros2': read_mcap(folder)}))
+    if len(sys.argv) > 2 and sys.argv[2] == '--counts':
+        print(json.dumps({'rosbags_counts': count_rosbags(folder)}))
+    else:
+        print(json.dumps({'rosbags': read_rosbags(folder), 'mcap_ros2': read_mcap(folder)}))

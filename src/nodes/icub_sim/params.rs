@@ -43,6 +43,25 @@ pub fn specs() -> Vec<ParamSpec> {
         ),
         ParamSpec::f64("lock_step_timeout", 0.5, "longest wait for a controller in lock-step [s, wall]")
             .with_range(1e-3, 10.0),
+        ParamSpec::string("perturbation.object", "target", "the object a perturbation set here moves (live)").live(),
+        ParamSpec::f64(
+            "perturbation.trigger_distance",
+            0.12,
+            "palm-to-object horizontal distance that fires a perturbation set here [m] (live)",
+        )
+        .with_range(0.0, 2.0)
+        .live(),
+        ParamSpec::f64_array(
+            "perturbation.displacement",
+            &[],
+            "[dx, dy, dz]: arms a perturbation (replacing the scene's) that fires once [m]; [] = the scene's (live)",
+        )
+        .with_range(-1.0, 1.0)
+        .with_check(|v| match v {
+            ros2_client::ParameterValue::DoubleArray(d) if d.is_empty() || d.len() == 3 => Ok(()),
+            _ => Err("expected [] or three numbers [dx, dy, dz]".into()),
+        })
+        .live(),
         ParamSpec::bool(
             "bound_perturbations",
             true,
@@ -69,6 +88,25 @@ pub fn sim_config(shell: &NodeShell) -> anyhow::Result<SimConfig> {
         fovy_deg: shell.param_f64("fovy_deg"),
         renderer: shell.param_string("renderer").parse().map_err(anyhow::Error::msg)?,
         bound_perturbations: shell.param_bool("bound_perturbations"),
+    })
+}
+
+/// A perturbation set by the parameters: object, trigger distance [m], displacement [m].
+#[derive(Debug, Clone, PartialEq)]
+pub struct PerturbationParams {
+    pub object: String,
+    pub trigger_distance: f64,
+    pub displacement: [f64; 3],
+}
+
+/// The perturbation the live parameters ask for; `None` while `perturbation.displacement` is
+/// empty (the scene's own applies).
+pub fn perturbation(shell: &NodeShell) -> Option<PerturbationParams> {
+    let d: [f64; 3] = shell.param_f64_array("perturbation.displacement").try_into().ok()?;
+    Some(PerturbationParams {
+        object: shell.param_string("perturbation.object"),
+        trigger_distance: shell.param_f64("perturbation.trigger_distance"),
+        displacement: d,
     })
 }
 

@@ -13,6 +13,7 @@ use crate::types::{PinholeCamera, Side, Stereo};
 use crate::vision::image_view::ImageView;
 use crate::vision::pipeline::{ClassEstimate, StereoPipeline};
 use crate::vision::triangulation::StereoIntrinsics;
+use crate::vision::{ColourClassConfig, ConfigError};
 
 /// Head readings older than this (before the newest) are dropped [ns].
 const HISTORY_NS: i64 = 2_000_000_000;
@@ -117,6 +118,17 @@ impl VisionCore {
         let result =
             self.pipeline.step_frames(pair.left.view(), pair.right.view(), &poses.left, &poses.right, &self.intrinsics);
         Some(VisionReport::Estimates { stamp_ns, classes: result.classes.clone() })
+    }
+
+    /// The classes' colours, thresholds and sizes.
+    pub fn classes(&self) -> &[ColourClassConfig] {
+        &self.pipeline.config().classes
+    }
+
+    /// New colours, thresholds and sizes for the same classes (see
+    /// [`StereoPipeline::set_classes`]).
+    pub fn set_classes(&mut self, classes: Vec<ColourClassConfig>) -> Result<(), ConfigError> {
+        self.pipeline.set_classes(classes)
     }
 
     /// The configured class labels, in order.

@@ -4,12 +4,14 @@
 use crate::ros::params::interval;
 use crate::ros::{NodeShell, ParamSpec};
 use crate::vision::pipeline::StereoPipelineConfig;
+use crate::vision::ColourClassConfig;
 
 /// Classes whose colours and sizes are parameters.
 const CLASS_KEYS: [&str; 2] = ["target", "obstacle"];
 
+/// The node's parameters; the classes' colours, thresholds and sizes are live.
 pub fn specs() -> Vec<ParamSpec> {
-    vec![
+    let specs = vec![
         ParamSpec::string("pipeline_config", "config/vision_pipeline.yaml", "log-polar, morphology, thresholds"),
         ParamSpec::f64("fovy_deg", 50.0, "camera field of view until camera_info arrives [deg]").with_range(1.0, 170.0),
         ParamSpec::f64("pose_tolerance", 0.05, "largest image–joint-state stamp gap [s]").with_range(1e-4, 1.0),
@@ -33,7 +35,13 @@ pub fn specs() -> Vec<ParamSpec> {
         ParamSpec::f64("obstacle.min_brightness", 12.0, "obstacle: least R+G+B/3").with_range(0.0, 255.0),
         ParamSpec::f64("obstacle.width_m", 0.04, "obstacle: width for the size cue [m]").with_range(0.001, 1.0),
         ParamSpec::f64("obstacle.height_m", 0.12, "obstacle: height for the size cue [m]").with_range(0.001, 1.0),
-    ]
+    ];
+    specs.into_iter().map(|s| if is_class_param(s.name) { s.live() } else { s }).collect()
+}
+
+/// `<class>.<name>` of a class in [`CLASS_KEYS`].
+fn is_class_param(name: &str) -> bool {
+    CLASS_KEYS.iter().any(|k| name.strip_prefix(k).is_some_and(|rest| rest.starts_with('.')))
 }
 
 /// The pipeline file with the classes' colours and sizes taken from the ROS parameters.
@@ -41,6 +49,15 @@ pub fn pipeline_config(shell: &NodeShell) -> anyhow::Result<StereoPipelineConfig
     let file = crate::paths::resolve(&shell.param_string("pipeline_config"));
     let text = std::fs::read_to_string(&file).map_err(|e| anyhow::anyhow!("{}: {e}", file.display()))?;
     let mut config = StereoPipelineConfig::from_yaml(&text).map_err(|e| anyhow::anyhow!("{}: {e}", file.display()))?;
+    config.classes = classes_from_params(shell, &config.classes)?;
+    Ok(config)
+}
+
+/// `classes` with the colours, brightness thresholds and sizes of the ROS parameters (the
+/// classes named in [`CLASS_KEYS`]; others as they are). Read at start and again while the
+/// node runs: these parameters are live.
+pub fn classes_from_params(shell: &NodeShell, classes: &[ColourClassConfig]) -> anyhow::Result<Vec<ColourClassConfig>> {
+    let mut classes = classes.to_vec();
     for key in CLASS_KEYS {
         let range = |name: &str| -> anyhow::Result<[f64; 2]> {
             match shell.param_f64_array(&format!("{key}.{name}")).as_slice() {
@@ -48,7 +65,7 @@ pub fn pipeline_config(shell: &NodeShell) -> anyhow::Result<StereoPipelineConfig
                 other => anyhow::bail!("parameter {key}.{name}: expected [min, max], got {other:?}"),
             }
         };
-        let Some(class) = config.classes.iter_mut().find(|c| c.label == key) else { continue };
+        let Some(class) = classes.iter_mut().find(|c| c.label == key) else { continue };
         class.chroma.r = range("chroma_r")?;
         class.chroma.g = range("chroma_g")?;
         class.min_brightness = shell.param_f64(&format!("{key}.min_brightness"));
@@ -57,5 +74,5 @@ pub fn pipeline_config(shell: &NodeShell) -> anyhow::Result<StereoPipelineConfig
             size.height_m = shell.param_f64(&format!("{key}.height_m"));
         }
     }
-    Ok(config)
+    Ok(classes)
 }
