@@ -523,17 +523,8 @@ fn play_stops_promptly_on_sigint_between_sparse_messages() {
     std::thread::sleep(Duration::from_secs(2));
     assert!(play.try_wait().expect("poll").is_none(), "play waits for the second message");
     let sent = Instant::now();
-    Command::new("kill").args(["-INT", &play.id().to_string()]).status().expect("kill -INT");
-    let stopped = loop {
-        if let Some(status) = play.try_wait().expect("poll") {
-            break Some(status);
-        }
-        if sent.elapsed() > Duration::from_secs(5) {
-            let _ = play.kill();
-            break None;
-        }
-        std::thread::sleep(Duration::from_millis(10));
-    };
+    common::interrupt(&play);
+    let stopped = common::wait_for_exit(&mut play, Duration::from_secs(5));
     let waited = sent.elapsed();
     let status = stopped.expect("play ended after SIGINT");
     assert!(waited < Duration::from_secs(1), "play took {waited:?} to stop");

@@ -1,6 +1,8 @@
 //! The paper's system as separate processes against the simulated iCub (real DDS, real
 //! MuJoCo): icub_sim, vision_segmentation, forward_planner and the five CDS nodes, with a
-//! bag recorded and read back into a run report. Domains 91–97 and 100–142.
+//! bag recorded and read back into a run report. Domains 91–97 and 100–143.
+
+mod common;
 
 use std::path::{Path, PathBuf};
 use std::time::Duration;
@@ -366,29 +368,11 @@ fn bag_record_all_beside_the_suite_stops_on_time_and_on_sigint_with_readable_bag
     let started = Instant::now();
     let mut timed = recorder(&timed_bag, Some("4"));
     let mut stopped = recorder(&stopped_bag, None);
-    let timed_status = loop {
-        if let Some(s) = timed.try_wait().expect("poll") {
-            break Some(s);
-        }
-        if started.elapsed() > Duration::from_secs(20) {
-            let _ = timed.kill();
-            break None;
-        }
-        std::thread::sleep(Duration::from_millis(10));
-    };
+    let timed_status = common::wait_for_exit(&mut timed, Duration::from_secs(20));
     let timed_took = started.elapsed();
-    Command::new("kill").args(["-INT", &stopped.id().to_string()]).status().expect("kill -INT");
+    common::interrupt(&stopped);
     let sent = Instant::now();
-    let stopped_status = loop {
-        if let Some(s) = stopped.try_wait().expect("poll") {
-            break Some(s);
-        }
-        if sent.elapsed() > Duration::from_secs(10) {
-            let _ = stopped.kill();
-            break None;
-        }
-        std::thread::sleep(Duration::from_millis(10));
-    };
+    let stopped_status = common::wait_for_exit(&mut stopped, Duration::from_secs(10));
     let sigint_took = sent.elapsed();
     suite.stop(Duration::from_secs(3));
     eprintln!(

@@ -1,7 +1,8 @@
 //! Helpers for tests that run a real rclpy peer in its own process.
 //!
 //! Each test that opens DDS uses its own ROS_DOMAIN_ID, listed here so that two
-//! never share one: interop_rclpy 21–23, bag_rosbag2 31–35, node_shell 42–43, rosout 41.
+//! never share one: interop_rclpy 21–23, bag_rosbag2 31–37, node_shell 42–43, rosout 41,
+//! icub_sim_node 62–66, vision_node 71–74, closed_loop 91–97 and 100–143.
 #![allow(dead_code)]
 
 use std::io::{BufRead, BufReader};
@@ -12,6 +13,28 @@ use std::time::Duration;
 
 pub fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Waits for `child` to end, for at most `timeout` (then kills it and returns None).
+pub fn wait_for_exit(child: &mut Child, timeout: Duration) -> Option<std::process::ExitStatus> {
+    let start = std::time::Instant::now();
+    loop {
+        if let Ok(Some(status)) = child.try_wait() {
+            return Some(status);
+        }
+        if start.elapsed() > timeout {
+            let _ = child.kill();
+            let _ = child.wait();
+            return None;
+        }
+        std::thread::sleep(Duration::from_millis(10));
+    }
+}
+
+/// Sends SIGINT to `child` (as Ctrl-C does).
+pub fn interrupt(child: &Child) {
+    let status = Command::new("kill").args(["-INT", &child.id().to_string()]).status();
+    assert!(status.is_ok_and(|s| s.success()), "kill -INT {}", child.id());
 }
 
 pub fn venv_python() -> PathBuf {
