@@ -69,6 +69,8 @@ struct Totals {
     dtw: f64,
     reach: f64,
     seconds: f64,
+    /// The V = |ξ|² lower bound (shape scores only).
+    bound: f64,
 }
 
 impl Totals {
@@ -86,6 +88,7 @@ impl Totals {
             dtw: self.dtw / n,
             reach: self.reach / n,
             seconds: self.seconds / n,
+            bound: self.bound / n,
         }
     }
 }
@@ -143,9 +146,9 @@ fn settings(a: &LasaArgs) -> BenchmarkSettings {
 
 fn table_header(cv: bool) -> &'static str {
     if cv {
-        "| shape | SEDS RMSE | vel. err | DTW | reach | train [s] | CV K/obj | CV-choice RMSE | CV-choice reach | baseline RMSE | baseline vel. | baseline DTW | baseline reach | GMR vs gmr (rel.) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+        "| shape | SEDS RMSE | vel. err | DTW | reach | train [s] | CV K/obj | CV-choice RMSE | CV-choice reach | baseline RMSE | baseline vel. | baseline DTW | baseline reach | GMR vs gmr (rel.) | V = \\|ξ\\|² bound |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
     } else {
-        "| shape | SEDS RMSE | vel. err | DTW | reach | train [s] | baseline RMSE | baseline vel. | baseline DTW | baseline reach | GMR vs gmr (rel.) |\n|---|---|---|---|---|---|---|---|---|---|---|"
+        "| shape | SEDS RMSE | vel. err | DTW | reach | train [s] | baseline RMSE | baseline vel. | baseline DTW | baseline reach | GMR vs gmr (rel.) | V = \\|ξ\\|² bound |\n|---|---|---|---|---|---|---|---|---|---|---|---|"
     }
 }
 
@@ -166,12 +169,13 @@ fn shape_line(shape: &str, r: &ShapeScores, peer: f64) -> String {
         None => String::new(),
     };
     let baseline = format!(
-        " {:.2} | {:.2} | {:.2} | {:.0} % | {:.1e} |",
+        " {:.2} | {:.2} | {:.2} | {:.0} % | {:.1e} | {:.2} |",
         b.reproduction.rmse,
         b.reproduction.velocity_rms,
         b.reproduction.dtw,
         100.0 * b.reach,
-        peer
+        peer,
+        r.lyapunov_bound
     );
     seds + &cv + &baseline
 }
@@ -186,8 +190,15 @@ fn mean_line(cv: bool, s: &Totals, c: &Totals, b: &Totals, worst_peer: f64) -> S
         s.seconds
     );
     let cv = if cv { format!(" | {:.2} | {:.1} % |", c.rmse, 100.0 * c.reach) } else { String::new() };
-    let baseline =
-        format!(" {:.2} | {:.2} | {:.2} | {:.1} % | {:.1e} (max) |", b.rmse, b.vel, b.dtw, 100.0 * b.reach, worst_peer);
+    let baseline = format!(
+        " {:.2} | {:.2} | {:.2} | {:.1} % | {:.1e} (max) | {:.2} |",
+        b.rmse,
+        b.vel,
+        b.dtw,
+        100.0 * b.reach,
+        worst_peer,
+        s.bound
+    );
     seds + &cv + &baseline
 }
 
@@ -232,6 +243,7 @@ pub fn run(a: LasaArgs) -> anyhow::Result<()> {
             sum_cv.add(&c.scores);
         }
         sum_s.add(&scores.seds);
+        sum_s.bound += scores.lyapunov_bound;
         sum_b.add(&scores.baseline);
         let line = shape_line(shape, &scores, peer);
         println!("{line}");

@@ -66,6 +66,9 @@ pub struct ShapeScores {
     /// for a comparison with a reference GMR.
     pub seds_gmm: Gmm,
     pub query_points: Vec<Vec<f64>>,
+    /// The least reproduction RMSE any system with the Lyapunov function `V = |ξ − ξ*|²`
+    /// (SEDS's) can have on these demonstrations: see [`quadratic_lyapunov_bound`].
+    pub lyapunov_bound: f64,
 }
 
 /// Seed of the random starts.
@@ -133,7 +136,31 @@ pub fn benchmark_shape(demos: &DemoSet, settings: &BenchmarkSettings) -> Result<
                 .collect::<Vec<_>>()
         })
         .collect();
-    Ok(ShapeScores { seds, cv, baseline, seds_gmm: trained.model.gmm().clone(), query_points })
+    let lyapunov_bound = quadratic_lyapunov_bound(demos, attractor.as_slice());
+    Ok(ShapeScores { seds, cv, baseline, seds_gmm: trained.model.gmm().clone(), query_points, lyapunov_bound })
+}
+
+/// A lower bound on the reproduction RMSE of every dynamical system whose Lyapunov function
+/// is `V(ξ) = |ξ − ξ*|²`, as SEDS's is (Khansari-Zadeh & Billard 2011, eq. 9–10:
+/// `Aᵏ + Aᵏᵀ ≺ 0`, `bᵏ = −Aᵏξ*` make `V̇ = 2(ξ − ξ*)ᵀ ξ̇ < 0`): along any of its roll-outs
+/// the distance to the attractor never grows, so at each time the position error is at
+/// least the gap between the demonstration's distance and a non-increasing one; the mean
+/// over demonstrations of the RMS residual of the best non-increasing fit to the demo's
+/// distance (pool adjacent violators) bounds the time-aligned RMSE from below. A demo that
+/// moves away from the attractor for a while (LASA's BendedLine by 38 mm) cannot be
+/// reproduced closer than this by any SEDS model (for the continuous system; an Euler step
+/// of the roll-out can add at most `dt²|ξ̇|²/(2|ξ|)` to the distance).
+pub fn quadratic_lyapunov_bound(demos: &DemoSet, attractor: &[f64]) -> f64 {
+    let d = demos.dim;
+    let per_demo = demos.demos.iter().map(|demo| {
+        let r: Vec<f64> = demo
+            .x
+            .chunks(d)
+            .map(|p| p.iter().zip(attractor).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt())
+            .collect();
+        crate::learn::metrics::non_increasing_residual_rms(&r)
+    });
+    per_demo.sum::<f64>() / demos.demos.len().max(1) as f64
 }
 
 fn learner_scores(

@@ -22,6 +22,37 @@ pub fn rmse_resampled(a: &[f64], b: &[f64], dim: usize) -> f64 {
     (acc / na as f64).sqrt()
 }
 
+/// The RMS residual of the best non-increasing least-squares fit to `r` (pool adjacent
+/// violators): how far, at least, any non-increasing sequence stays from `r` in the RMS.
+pub fn non_increasing_residual_rms(r: &[f64]) -> f64 {
+    if r.is_empty() {
+        return 0.0;
+    }
+    // blocks of (sum, count) whose means do not increase
+    let mut blocks: Vec<(f64, usize)> = Vec::with_capacity(r.len());
+    for &v in r {
+        blocks.push((v, 1));
+        while blocks.len() > 1 {
+            let (s1, c1) = blocks[blocks.len() - 1];
+            let (s0, c0) = blocks[blocks.len() - 2];
+            if s0 / c0 as f64 >= s1 / c1 as f64 {
+                break;
+            }
+            blocks.pop();
+            let last = blocks.len() - 1;
+            blocks[last] = (s0 + s1, c0 + c1);
+        }
+    }
+    let mut acc = 0.0;
+    let mut i = 0;
+    for (s, c) in blocks {
+        let mean = s / c as f64;
+        acc += r[i..i + c].iter().map(|v| (v - mean).powi(2)).sum::<f64>();
+        i += c;
+    }
+    (acc / r.len() as f64).sqrt()
+}
+
 /// Dynamic time warping distance (sum of Euclidean point distances along the
 /// optimal alignment, divided by the alignment length), O(na·nb) time, O(nb) memory.
 pub fn dtw(a: &[f64], b: &[f64], dim: usize) -> f64 {
@@ -64,6 +95,15 @@ pub fn dtw(a: &[f64], b: &[f64], dim: usize) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_best_non_increasing_fit_leaves_the_rise_as_residual() {
+        assert_eq!(non_increasing_residual_rms(&[5.0, 4.0, 4.0, 1.0]), 0.0, "already non-increasing");
+        // 4 → 2 → 4 → 0: the best fit pools 2 and 4 at 3, residual 1 at two of four points
+        let r = non_increasing_residual_rms(&[4.0, 2.0, 4.0, 0.0]);
+        assert!((r - (2.0f64 / 4.0).sqrt()).abs() < 1e-12, "{r}");
+        assert_eq!(non_increasing_residual_rms(&[]), 0.0);
+    }
 
     #[test]
     fn rmse_is_zero_for_identical_paths_and_offset_for_shifted_ones() {
