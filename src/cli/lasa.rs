@@ -23,7 +23,7 @@ use crate::ds::gmr::Gmr;
 use crate::learn::lasa_benchmark::{benchmark_shape, BenchmarkSettings, CvGrid, LearnerScores, ShapeScores};
 use crate::learn::seds::fit::SedsConfig;
 use crate::learn::seds::objective::Objective;
-use crate::learn::train::DsTrainConfig;
+use crate::learn::train::{CandidateGrid, DsTrainConfig};
 
 /// `cds_reach lasa`: arguments.
 #[derive(Debug, Args)]
@@ -54,6 +54,10 @@ pub struct LasaArgs {
     shapes: Vec<String>,
     #[arg(long, default_value_t = 100, value_parser = values::count)]
     random_starts: usize,
+    /// Choose SEDS among both objectives × this many EM starts by the training demos'
+    /// reproduction RMSE (0: one objective, one start).
+    #[arg(long, default_value_t = 0)]
+    select_starts: u64,
     /// Python with the `gmr` package for the peer comparison; "none" skips it.
     #[arg(long)]
     python: Option<String>,
@@ -141,6 +145,10 @@ fn settings(a: &LasaArgs) -> BenchmarkSettings {
         train: DsTrainConfig { seds, stride: a.stride, ..Default::default() },
         random_starts: a.random_starts,
         cv: a.cv.then(|| CvGrid { ks: a.cv_k.clone(), folds: a.folds }),
+        select: (a.select_starts > 0).then(|| CandidateGrid {
+            objectives: vec![Objective::Mse, Objective::Likelihood],
+            seeds: (1..=a.select_starts).collect(),
+        }),
     }
 }
 

@@ -20,7 +20,7 @@ use crate::learn::cv::grid_search;
 use crate::learn::evaluate::{reach_fraction, score_reproduction, ReproductionScore};
 use crate::learn::gmm::em::{fit_em, EmConfig};
 use crate::learn::seds::objective::Objective;
-use crate::learn::train::{train_dynamics, DsTrainConfig};
+use crate::learn::train::{train_dynamics, train_dynamics_selected, CandidateGrid, DsTrainConfig};
 
 /// What to run on each shape.
 #[derive(Debug, Clone)]
@@ -31,6 +31,9 @@ pub struct BenchmarkSettings {
     pub random_starts: usize,
     /// Cross-validation grid over K (× both objectives), if wanted.
     pub cv: Option<CvGrid>,
+    /// SEDS chosen among candidates by the training demos' reproduction RMSE (None: the one
+    /// objective of `train`, one start).
+    pub select: Option<CandidateGrid>,
 }
 
 #[derive(Debug, Clone)]
@@ -99,7 +102,10 @@ pub fn benchmark_shape(demos: &DemoSet, settings: &BenchmarkSettings) -> Result<
         learner_scores(&ShiftedGmr::new(gmr, attractor.clone()), demos, &starts, &reach_cfg, seconds)
     };
 
-    let trained = train_dynamics(demos, &settings.train)?;
+    let trained = match &settings.select {
+        None => train_dynamics(demos, &settings.train)?,
+        Some(grid) => train_dynamics_selected(demos, &settings.train, grid)?.0,
+    };
     let seds = scores(trained.model.gmr(), trained.seconds)?;
 
     let cv = match &settings.cv {

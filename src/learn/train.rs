@@ -57,6 +57,46 @@ pub fn train_dynamics(demos: &DemoSet, cfg: &DsTrainConfig) -> Result<TrainedDyn
     Ok(TrainedDynamics { model, fit, seconds: start.elapsed().as_secs_f64(), n_train_points: x.ncols() })
 }
 
+/// SEDS candidates for [`train_dynamics_selected`]: each objective with each EM seed.
+#[derive(Debug, Clone)]
+pub struct CandidateGrid {
+    pub objectives: Vec<crate::learn::seds::objective::Objective>,
+    /// EM (k-means++) seeds of the starting fits.
+    pub seeds: Vec<u64>,
+}
+
+/// A SEDS model chosen among candidates (objective × starting fit) by the reproduction
+/// RMSE of the training demonstrations, the measure of seed 002 §4.1: SEDS's objective is
+/// non-convex and its two objectives (likelihood, MSE of the velocities) both differ from
+/// the reproduction error, so one optimisation from one start lands in a basin that
+/// reproduces some shapes 2–3× worse than another does. Returns the chosen model and
+/// each candidate's (objective, seed, RMSE).
+pub fn train_dynamics_selected(
+    demos: &DemoSet,
+    cfg: &DsTrainConfig,
+    grid: &CandidateGrid,
+) -> Result<(TrainedDynamics, Vec<(crate::learn::seds::objective::Objective, u64, f64)>)> {
+    let start = Instant::now();
+    let mut best: Option<(f64, TrainedDynamics)> = None;
+    let mut tried = Vec::new();
+    for &objective in &grid.objectives {
+        for &seed in &grid.seeds {
+            let mut c = cfg.clone();
+            c.seds.objective = objective;
+            c.seds.em.seed = seed;
+            let Ok(trained) = train_dynamics(demos, &c) else { continue };
+            let rmse = crate::learn::evaluate::score_reproduction(&trained.model, demos, usize::MAX)?.rmse;
+            tried.push((objective, seed, rmse));
+            if best.as_ref().is_none_or(|(b, _)| rmse < *b) {
+                best = Some((rmse, trained));
+            }
+        }
+    }
+    let (_, mut chosen) = best.ok_or_else(|| CdsError::Optimisation("no SEDS candidate could be trained".into()))?;
+    chosen.seconds = start.elapsed().as_secs_f64();
+    Ok((chosen, tried))
+}
+
 /// Joint samples `[Ψ(ξ_master); ξ_slave]` from time-aligned master and slave demos
 /// (same number of demos and samples per demo).
 pub fn coupling_data(master: &DemoSet, slave: &DemoSet, psi: &CouplingFn, stride: usize) -> Result<DMatrix<f64>> {
@@ -156,6 +196,22 @@ pub(crate) mod tests {
         let s = score_reproduction(&t.model, &demos, 5).unwrap();
         assert!(s.rmse < 1.0, "rmse {} (demo extent ~13)", s.rmse);
         assert!(s.dtw <= s.rmse * 1.5 + 1e-9);
+    }
+
+    #[test]
+    fn the_selected_candidate_reproduces_the_demos_best_of_all_tried() {
+        let demos = synthetic_demos([0.0, 0.0]);
+        let cfg = DsTrainConfig {
+            seds: SedsConfig { k: 2, max_iter: 50, ..Default::default() },
+            stride: 8,
+            ..Default::default()
+        };
+        let grid = CandidateGrid { objectives: vec![Objective::Mse, Objective::Likelihood], seeds: vec![1, 2] };
+        let (chosen, tried) = train_dynamics_selected(&demos, &cfg, &grid).unwrap();
+        assert_eq!(tried.len(), 4, "every objective with every seed");
+        let rmse = score_reproduction(&chosen.model, &demos, usize::MAX).unwrap().rmse;
+        assert!(tried.iter().all(|(_, _, r)| rmse <= *r + 1e-12), "{rmse} vs {tried:?}");
+        assert!(tried.iter().any(|(_, _, r)| (r - rmse).abs() < 1e-12), "the chosen one is among them");
     }
 
     #[test]
