@@ -304,14 +304,24 @@ impl ModelFile {
     }
 
     /// Writes YAML, or JSON when the extension is `.json`.
+    /// Writes the file, only if it loads as a model (shapes, stability, a coupling through
+    /// the origin: a file no node would accept is never written), and whole: into a temporary
+    /// file beside it, then renamed over `path`, so that a failure leaves the old file as it was.
     pub fn save(&self, path: &Path) -> Result<()> {
+        self.to_model().map_err(|e| e.in_file(path))?;
         let text = if is_json(path) {
             serde_json::to_string_pretty(self)
                 .map_err(|e| CdsError::Parse { path: path.into(), message: e.to_string() })?
         } else {
             self.to_yaml()?
         };
-        std::fs::write(path, text).map_err(|source| CdsError::Io { path: path.into(), source })
+        let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("model");
+        let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
+        std::fs::write(&tmp, text).map_err(|source| CdsError::Io { path: tmp.clone(), source })?;
+        std::fs::rename(&tmp, path).map_err(|source| {
+            let _ = std::fs::remove_file(&tmp);
+            CdsError::Io { path: path.into(), source }
+        })
     }
 
     /// Parses a file without building the model.
@@ -435,9 +445,32 @@ mod tests {
         gmm.means[0].rows_mut(2, 2).copy_from(&(&a * mx));
         f.gmm = GmmData::from_gmm(&gmm);
         let p = std::env::temp_dir().join(format!("cds_unstable_{}.yaml", std::process::id()));
-        f.save(&p).unwrap();
+        // written by hand (`save` refuses it), as a user could edit a file
+        assert!(f.save(&p).is_err(), "save refuses an unstable model");
+        std::fs::write(&p, f.to_yaml().unwrap()).unwrap();
         let err = load_model(&p).unwrap_err().to_string();
         assert!(err.contains("cds_unstable") && err.contains("component 0") && err.contains("unstable"), "{err}");
+    }
+
+    #[test]
+    fn a_file_that_would_not_load_is_not_written_and_the_old_one_stays() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("eye_arm_coupling.yaml");
+        let (_, good) = crate::data::starter_models::starter_set()
+            .unwrap()
+            .into_iter()
+            .find(|(n, _)| *n == "eye_arm_coupling.yaml")
+            .unwrap();
+        good.save(&path).unwrap();
+        let before = std::fs::read_to_string(&path).unwrap();
+        // E[slave | Ψ = 0] = 1 m with a 5 cm deviation: the arm would never reach its attractor
+        let mut bad = good.clone();
+        bad.gmm.means[0][1] = 1.0;
+        let e = bad.save(&path).unwrap_err();
+        assert!(e.to_string().contains("would never reach its attractor"), "{e}");
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), before, "the old file is untouched");
+        let names: Vec<_> = std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name()).collect();
+        assert_eq!(names.len(), 1, "no temporary file left: {names:?}");
     }
 
     #[test]
