@@ -305,21 +305,6 @@ fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()
 }
 
-/// Every node's parameters, by node (the parameter files' readers).
-fn node_specs() -> Vec<(&'static str, Vec<cds_reach::ros::ParamSpec>)> {
-    use cds_reach::nodes::{ds_node, forward_planner, icub_sim, vision_segmentation};
-    vec![
-        ("icub_sim", icub_sim::params::specs()),
-        ("vision_segmentation", vision_segmentation::params::specs()),
-        ("forward_planner", forward_planner::params::specs()),
-        ("gaze_ds", ds_node::params::gaze_specs()),
-        ("arm_ds", ds_node::params::arm_specs()),
-        ("hand_ds", ds_node::params::hand_specs()),
-        ("eye_arm_coupling", cds_reach::nodes::coupling_node::EYE_ARM.specs()),
-        ("arm_hand_coupling", cds_reach::nodes::coupling_node::ARM_HAND.specs()),
-    ]
-}
-
 fn param_seeds() -> Vec<(String, Vec<u8>)> {
     let mut paths = files_in(&repo().join("config"), &["yaml"]);
     paths.retain(|p| !p.ends_with("vision_pipeline.yaml")); // the pipeline's own format, below
@@ -344,7 +329,7 @@ proptest! {
     fn parameter_files_never_panic((seed, edits) in case(param_seeds().len())) {
         let seeds = param_seeds();
         let t = text(&mutate(&seeds[seed].1, &edits));
-        for (node, specs) in node_specs() {
+        for (node, specs) in cds_reach::nodes::parameter_specs() {
             let Ok(values) = cds_reach::ros::param_yaml::parse_for_node(&t, Path::new("fuzz.yaml"), "/", node) else {
                 continue;
             };
@@ -654,7 +639,7 @@ fn every_seed_is_valid() {
         assert!(cds_reach::data::demo_csv::parse_demo_csv(&text(&b), &name).is_ok(), "{name}");
     }
     for (name, b) in param_seeds() {
-        let ok = node_specs().iter().any(|(node, _)| {
+        let ok = cds_reach::nodes::parameter_specs().iter().any(|(node, _)| {
             cds_reach::ros::param_yaml::parse_for_node(&text(&b), Path::new(&name), "/", node)
                 .is_ok_and(|v| !v.is_empty())
         });

@@ -11,23 +11,25 @@ pub mod icub_sim;
 pub mod vision_segmentation;
 pub mod watchdog;
 
+/// Every node's declared parameters, by node name (what `--params-file` and the parameter
+/// services are checked against).
+pub fn parameter_specs() -> Vec<(&'static str, Vec<crate::ros::ParamSpec>)> {
+    vec![
+        ("icub_sim", icub_sim::params::specs()),
+        ("vision_segmentation", vision_segmentation::params::specs()),
+        ("forward_planner", forward_planner::params::specs()),
+        ("gaze_ds", ds_node::params::gaze_specs()),
+        ("arm_ds", ds_node::params::arm_specs()),
+        ("hand_ds", ds_node::params::hand_specs()),
+        ("eye_arm_coupling", coupling_node::EYE_ARM.specs()),
+        ("arm_hand_coupling", coupling_node::ARM_HAND.specs()),
+    ]
+}
+
 #[cfg(test)]
 mod tests {
-    use crate::ros::{ParamSpec, ParamType};
-
-    /// Every node's parameters, by node.
-    fn all_specs() -> Vec<(&'static str, Vec<ParamSpec>)> {
-        vec![
-            ("icub_sim", super::icub_sim::params::specs()),
-            ("vision_segmentation", super::vision_segmentation::params::specs()),
-            ("forward_planner", super::forward_planner::params::specs()),
-            ("gaze_ds", super::ds_node::params::gaze_specs()),
-            ("arm_ds", super::ds_node::params::arm_specs()),
-            ("hand_ds", super::ds_node::params::hand_specs()),
-            ("eye_arm_coupling", super::coupling_node::EYE_ARM.specs()),
-            ("arm_hand_coupling", super::coupling_node::ARM_HAND.specs()),
-        ]
-    }
+    use super::parameter_specs as all_specs;
+    use crate::ros::ParamType;
 
     #[test]
     fn every_numeric_parameter_of_every_node_has_a_range_its_default_meets() {
