@@ -1,6 +1,7 @@
-//! Data in and out of files: demonstrations (CSV), the LASA set, model files, synthetic toys.
+//! Data in and out of files: eye–arm–hand demonstrations (`demonstration`), DS demonstrations (CSV), the LASA set, model files, synthetic toys.
 
 pub mod demo_csv;
+pub mod demonstration;
 pub mod demos;
 pub mod lasa;
 pub mod model_file;
