@@ -19,6 +19,9 @@ enum Command {
     /// rosbag2 bags: record, info, play.
     #[command(subcommand)]
     Bag(cli::bag::BagCommand),
+    /// Eye–arm–hand demonstrations: synthesise, check.
+    #[command(subcommand)]
+    Demos(cli::demos::DemosCommand),
     /// Train dynamical systems (SEDS) and coupling models (EM).
     #[command(subcommand)]
     Train(cli::cds::TrainCmd),
@@ -46,6 +49,7 @@ fn main() {
     let result = match cli.command {
         Command::Bag(c) => cli::bag::run(c),
         Command::Demo(a) => cli::demo::run(a),
+        Command::Demos(c) => cli::demos::run(c),
         Command::Train(c) => cli::cds::run_train(&c),
         Command::Ds(c) => cli::cds::run_ds(&c),
         Command::Lasa(a) => cli::lasa::run(a),

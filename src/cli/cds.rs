@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use super::values;
 use anyhow::{bail, Context};
 use clap::{Args, Subcommand};
-use indicatif::{ProgressBar, ProgressStyle};
+use indicatif::ProgressBar;
 
 use crate::data::demo_csv::read_demo_files;
 use crate::data::demos::{Demo, DemoSet};
@@ -35,6 +35,8 @@ pub enum TrainCmd {
     Ds(TrainDsArgs),
     /// Learn a master → slave coupling model with EM.
     Coupling(TrainCouplingArgs),
+    /// Every model of config/models/ from eye–arm–hand demonstrations (synthesised when none are given).
+    Models(super::train_models::TrainModelsArgs),
 }
 
 #[derive(Debug, Args)]
@@ -57,6 +59,9 @@ pub struct TrainDsArgs {
     pub cv_k: Vec<usize>,
     #[arg(long, value_delimiter = ',', default_value = "mse,likelihood")]
     pub cv_objectives: Vec<Objective>,
+    /// SEDS iteration budgets of the grid (empty: --max-iter only).
+    #[arg(long, value_delimiter = ',', value_parser = values::iterations)]
+    pub cv_max_iter: Vec<u64>,
     #[arg(long, default_value_t = 10, value_parser = values::count)]
     pub folds: usize,
     /// Keep every n-th sample of each demonstration.
@@ -185,6 +190,7 @@ pub fn run_train(cmd: &TrainCmd) -> anyhow::Result<()> {
     match cmd {
         TrainCmd::Ds(a) => train_ds(a),
         TrainCmd::Coupling(a) => train_coupling_cmd(a),
+        TrainCmd::Models(a) => super::train_models::run(a),
     }
 }
 
@@ -198,12 +204,7 @@ pub fn run_ds(cmd: &DsCmd) -> anyhow::Result<()> {
 }
 
 fn progress(len: u64, msg: &str) -> ProgressBar {
-    let pb = ProgressBar::new(len);
-    if let Ok(style) = ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} {elapsed_precise}") {
-        pb.set_style(style.progress_chars("=> "));
-    }
-    pb.set_message(msg.to_string());
-    pb
+    super::progress::bar(len, msg)
 }
 
 fn train_ds(a: &TrainDsArgs) -> anyhow::Result<()> {
@@ -221,13 +222,14 @@ fn train_ds(a: &TrainDsArgs) -> anyhow::Result<()> {
     };
     let mut cv_scores: Vec<CvScore> = Vec::new();
     if a.cv {
-        let n = (a.cv_k.len() * a.cv_objectives.len() * folds(demos.demos.len(), a.folds).len()) as u64;
+        let n = (a.cv_k.len() * a.cv_objectives.len() * a.cv_max_iter.len().max(1) * folds(demos.demos.len(), a.folds).len()) as u64;
         let pb = progress(n, "cross-validation");
-        cv_scores = grid_search(&demos, &a.cv_k, &a.cv_objectives, a.folds, &cfg, || pb.inc(1))?;
+        cv_scores = grid_search(&demos, &a.cv_k, &a.cv_objectives, &a.cv_max_iter, a.folds, &cfg, || pb.inc(1))?;
         pb.finish_and_clear();
         let best = cv_scores.first().context("empty cross-validation grid")?;
         cfg.seds.k = best.k;
         cfg.seds.objective = best.objective.seds().context("SEDS cross-validation returned a non-SEDS score")?;
+        cfg.seds.max_iter = best.max_iter.unwrap_or(cfg.seds.max_iter);
     }
     let pb = progress(1, "training");
     let t = train_dynamics(&demos, &cfg)?;

@@ -3,9 +3,12 @@
 pub mod bag;
 pub mod cds;
 pub mod demo;
+pub mod demos;
 pub mod kin;
 pub mod lasa;
 pub mod models;
 pub mod plan;
 pub mod probe;
+pub mod progress;
+pub mod train_models;
 pub mod values;

@@ -6,4 +6,5 @@ pub mod demos;
 pub mod lasa;
 pub mod model_file;
 pub mod starter_models;
+pub mod synthesis;
 pub mod synthetic;

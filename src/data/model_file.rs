@@ -131,6 +131,9 @@ pub struct CvScore {
     /// over held-out demonstrations (state units); EM (`em_heldout_nll`): negative
     /// mean held-out log-likelihood per point.
     pub score: f64,
+    /// SEDS's iteration budget of this candidate (the optimiser setting of the grid).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_iter: Option<u64>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]

@@ -18,12 +18,15 @@ pub fn folds(n_demos: usize, n_folds: usize) -> Vec<Vec<usize>> {
     (0..f).map(|i| (0..n_demos).filter(|d| d % f == i).collect()).collect()
 }
 
-/// Mean held-out reproduction RMSE for every (K, objective) in the grid, sorted
-/// ascending (best first). `progress` is called after each training.
+/// Mean held-out reproduction RMSE for every (K, objective, iteration budget) in the
+/// grid (seed 002 §4.1: K and the SEDS settings, maximum iterations and criterion), sorted
+/// ascending (best first); no budgets given: the base's. `progress` is called after each
+/// training.
 pub fn grid_search(
     demos: &DemoSet,
     ks: &[usize],
     objectives: &[Objective],
+    max_iters: &[u64],
     n_folds: usize,
     base: &DsTrainConfig,
     mut progress: impl FnMut(),
@@ -38,19 +41,24 @@ pub fn grid_search(
     }
     let fs = folds(demos.demos.len(), n_folds);
     let mut scores = Vec::new();
+    let budgets: Vec<u64> = if max_iters.is_empty() { vec![base.seds.max_iter] } else { max_iters.to_vec() };
     for &k in ks {
         for &objective in objectives {
-            let mut total = 0.0;
-            for held in &fs {
-                let train_idx: Vec<usize> = (0..demos.demos.len()).filter(|i| !held.contains(i)).collect();
-                let mut cfg = base.clone();
-                cfg.seds.k = k;
-                cfg.seds.objective = objective;
-                let trained = train_dynamics(&demos.subset(&train_idx), &cfg)?;
-                total += score_reproduction(&trained.model, &demos.subset(held), 10)?.rmse;
-                progress();
+            for &max_iter in &budgets {
+                let mut total = 0.0;
+                for held in &fs {
+                    let train_idx: Vec<usize> = (0..demos.demos.len()).filter(|i| !held.contains(i)).collect();
+                    let mut cfg = base.clone();
+                    cfg.seds.k = k;
+                    cfg.seds.objective = objective;
+                    cfg.seds.max_iter = max_iter;
+                    let trained = train_dynamics(&demos.subset(&train_idx), &cfg)?;
+                    total += score_reproduction(&trained.model, &demos.subset(held), 10)?.rmse;
+                    progress();
+                }
+                let score = total / fs.len() as f64;
+                scores.push(CvScore { k, objective: objective.into(), score, max_iter: Some(max_iter) });
             }
-            scores.push(CvScore { k, objective: objective.into(), score: total / fs.len() as f64 });
         }
     }
     scores.sort_by(|a, b| a.score.total_cmp(&b.score));
@@ -98,7 +106,7 @@ pub fn coupling_grid_search(
             total += fit.gmm.log_likelihood(&test)? / test.ncols() as f64;
             progress();
         }
-        scores.push(CvScore { k, objective: FitObjective::EmHeldoutNll, score: -total / fs.len() as f64 });
+        scores.push(CvScore { k, objective: FitObjective::EmHeldoutNll, score: -total / fs.len() as f64, max_iter: None });
     }
     scores.sort_by(|a, b| a.score.total_cmp(&b.score));
     Ok(scores)

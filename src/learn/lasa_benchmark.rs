@@ -112,7 +112,7 @@ pub fn benchmark_shape(demos: &DemoSet, settings: &BenchmarkSettings) -> Result<
         None => None,
         Some(grid) => {
             let objectives = [Objective::Mse, Objective::Likelihood];
-            let ranked = grid_search(demos, &grid.ks, &objectives, grid.folds, &settings.train, || {})?;
+            let ranked = grid_search(demos, &grid.ks, &objectives, &[], grid.folds, &settings.train, || {})?;
             let best = ranked.first().ok_or_else(|| CdsError::InvalidArgument {
                 name: "cross-validation grid".into(),
                 reason: "empty".into(),

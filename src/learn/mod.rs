@@ -9,5 +9,6 @@ pub mod evaluate;
 pub mod gmm;
 pub mod lasa_benchmark;
 pub mod metrics;
+pub mod model_set;
 pub mod seds;
 pub mod train;

@@ -7,14 +7,16 @@
 //!   is taken relative to the run's last sample (the attractor ξ* = 0), and it starts where
 //!   the state is farthest from it: before that the level moves away from its goal (the hand
 //!   opening beyond the grasp before it closes, the gaze still on the previous target), which
-//!   no DS with the attractor at 0 and V = |ξ|² describes. Runs that hardly move are dropped.
+//!   no DS with the attractor at 0 and V = |ξ|² describes. It ends on arrival (within 1 % of
+//!   that distance, taken as 0): after it the level rests, or jitters about the goal.
+//!   Runs that hardly move are dropped.
 //! * The **eye→arm coupling** pairs `ξe` and `ξa` at equal *phase* of their runs toward the
 //!   same object (the gaze's run to the obstacle with the arm's via segment, the gaze's run to
 //!   the target with the arm's target segment), each run's phase being its time from the start
 //!   of the movement to the arrival over its duration: the seed finds that the coupling
 //!   "follows regular phase dependencies" (abstract, §2.6), and pairing by phase makes both
 //!   states reach 0 together, so the coupling passes through the origin although the gaze
-//!   arrives hundreds of milliseconds before the arm (§2.6.4).
+//!   arrives hundreds of milliseconds before the arm (§2.6.4); then both rest at their goals.
 //! * The **arm→hand coupling** pairs `ξa` and `ξh` of the target segment at equal time: the
 //!   preshape is coupled to the distance from the target (§3.2.1, Haggard and Wing).
 //! * The **posture model** pairs the palm position with the four posture joints (§3.3).
@@ -97,7 +99,11 @@ fn level_runs(trial: &Trial, level: Level) -> Vec<(GazeTarget, Run)> {
     }
 }
 
-/// The state of `level` relative to the run's last sample, from the sample farthest from it.
+/// Fraction of a run's largest distance from its goal within which it has arrived.
+pub const ARRIVAL: f64 = 0.01;
+
+/// The state of `level` relative to the run's last sample, from the sample farthest from it
+/// to its arrival.
 fn relative_run(trial: &Trial, level: Level, run: Run) -> Option<(Vec<f64>, Vec<f64>)> {
     let d = level.dim();
     let samples = &trial.samples[run.start..run.end];
@@ -105,11 +111,19 @@ fn relative_run(trial: &Trial, level: Level, run: Run) -> Option<(Vec<f64>, Vec<
     let rel = |s: &Sample| -> Vec<f64> { level.state(s).iter().zip(&end).map(|(x, e)| x - e).collect() };
     let norms: Vec<f64> = samples.iter().map(|s| rel(s).iter().map(|v| v * v).sum::<f64>().sqrt()).collect();
     let (far, max) = norms.iter().copied().enumerate().fold((0, 0.0), |b, (i, n)| if n > b.1 { (i, n) } else { b });
-    if max < level.still() || samples.len() - far < 3 {
+    if max < level.still() {
         return None;
     }
-    let t: Vec<f64> = samples[far..].iter().map(|s| s.t).collect();
-    let x: Vec<f64> = samples[far..].iter().flat_map(|s| rel(s)).collect();
+    // the run ends on arrival, the first sample within ARRIVAL of the farthest distance,
+    // which is taken as the attractor itself: what follows is rest, or noise about it
+    let arrival = (far..samples.len()).find(|&i| norms[i] <= ARRIVAL * max).unwrap_or(samples.len() - 1);
+    if arrival - far < 2 {
+        return None;
+    }
+    let t: Vec<f64> = samples[far..=arrival].iter().map(|s| s.t).collect();
+    let mut x: Vec<f64> = samples[far..=arrival].iter().flat_map(|s| rel(s)).collect();
+    let n = x.len();
+    x[n - d..].fill(0.0);
     debug_assert_eq!(x.len(), t.len() * d);
     Some((t, x))
 }
@@ -128,13 +142,11 @@ pub fn ds_demos(recording: &Recording, level: Level) -> Result<DemoSet> {
 }
 
 /// `n` samples of a run's relative state at equal phase steps from its farthest sample to
-/// its arrival (the first sample within `arrive` of the end), linearly interpolated.
+/// its arrival, linearly interpolated.
 fn by_phase(trial: &Trial, level: Level, run: Run, n: usize) -> Option<Vec<f64>> {
     let (t, x) = relative_run(trial, level, run)?;
     let d = level.dim();
-    let norm = |i: usize| x[i * d..(i + 1) * d].iter().map(|v| v * v).sum::<f64>().sqrt();
-    let arrive = 0.02 * norm(0);
-    let last = (0..t.len()).find(|&i| norm(i) <= arrive).unwrap_or(t.len() - 1).max(1);
+    let last = t.len() - 1;
     let (t0, t1) = (t[0], t[last]);
     let mut out = Vec::with_capacity(n * d);
     let mut j = 0;
@@ -162,11 +174,14 @@ pub struct CouplingDemos {
 
 /// Phase samples per run pair of the eye→arm coupling.
 pub const PHASE_SAMPLES: usize = 100;
+/// Samples at rest after the arrival (phase beyond 1) per run pair.
+pub const REST_SAMPLES: usize = 10;
 
 /// The eye→arm coupling's demonstrations (see the module doc).
 pub fn eye_arm_demos(recording: &Recording) -> Result<CouplingDemos> {
     let (mut master, mut slave) = (Vec::new(), Vec::new());
-    let t: Vec<f64> = (0..PHASE_SAMPLES).map(|k| k as f64 / (PHASE_SAMPLES - 1) as f64).collect();
+    let step = 1.0 / (PHASE_SAMPLES - 1) as f64;
+    let t: Vec<f64> = (0..PHASE_SAMPLES + REST_SAMPLES).map(|k| k as f64 * step).collect();
     for trial in &recording.trials {
         let gaze = level_runs(trial, Level::Gaze);
         for (goal, arm_run) in level_runs(trial, Level::Arm) {
@@ -176,6 +191,10 @@ pub fn eye_arm_demos(recording: &Recording) -> Result<CouplingDemos> {
             else {
                 continue;
             };
+            // both then rest at their goals, as the trial's last samples do
+            let (mut e, mut a) = (e, a);
+            e.extend(std::iter::repeat_n(0.0, 2 * REST_SAMPLES));
+            a.extend(std::iter::repeat_n(0.0, 3 * REST_SAMPLES));
             master.push(Demo { t: t.clone(), x: e });
             slave.push(Demo { t: t.clone(), x: a });
         }
@@ -319,8 +338,8 @@ mod tests {
         let c = eye_arm_demos(&recording()).unwrap();
         assert_eq!(c.master.demos.len(), 2);
         for (m, s) in c.master.demos.iter().zip(&c.slave.demos) {
-            assert_eq!(m.len(), PHASE_SAMPLES);
-            assert_eq!(s.len(), PHASE_SAMPLES);
+            assert_eq!(m.len(), PHASE_SAMPLES + REST_SAMPLES);
+            assert_eq!(s.len(), PHASE_SAMPLES + REST_SAMPLES);
             assert!(m.point(PHASE_SAMPLES - 1, 2).iter().chain(s.point(PHASE_SAMPLES - 1, 3)).all(|v| *v == 0.0));
             assert!(m.point(0, 2)[0] > 50.0 && s.point(0, 3).iter().map(|v| v.abs()).sum::<f64>() > 0.04);
         }

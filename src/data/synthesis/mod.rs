@@ -1,0 +1,123 @@
+//! Human-like eye–arm–hand demonstrations for the iCub scene, for training the CDS models
+//! when no recordings of people are at hand (issue: demonstrations and learned models).
+//!
+//! Each simulated subject has a speed, a safety distance, a grasp and a preferred posture
+//! of their own; each trial of a scene:
+//! * predicts the straight reach and tags the obstacle with the forward planner's geometry
+//!   (seed 002 §3.2: the obstacle becomes an intermediary target, passed at the subject's
+//!   safety distance on the planner's side);
+//! * moves the palm with one minimum-jerk movement (bell-shaped speed, seed 002 Fig. 4), or
+//!   two superposed ones through the via point (a speed minimum at the obstacle; seed 000's
+//!   via-posture detour superimposed on the reach);
+//! * moves the gaze first: on the hand at the start (§2.2), a saccade to the obstacle when
+//!   the person fixates it (Fig. 3b), held there until it leaves ahead of the arm (§2.6.4),
+//!   then a saccade to the target; the retinal error is the new target seen in the right
+//!   camera from the old fixation, closed along the main sequence;
+//! * opens the hand for passing, peaks the aperture before contact and closes on the target
+//!   as the palm arrives;
+//! * takes every posture from the iCub's own palm IK (the URDF of the simulator), pulled to
+//!   the subject's preferred posture: every recorded configuration is reachable.
+//!
+//! Every number's source is in `human`. Seeded: the same seed gives the same recording.
+
+pub mod human;
+pub mod scene_setup;
+pub mod trial;
+
+use std::path::PathBuf;
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+use crate::data::demonstration::Recording;
+use crate::robot::solve::gaze::GazeKinematics;
+use crate::robot::{HandOrientation, Icub, IkSettings, IkSolver, KinError};
+use crate::types::PinholeCamera;
+use scene_setup::SceneSetup;
+use trial::{synthesise_trial, Body, Subject};
+
+/// What can stop a synthesis.
+#[derive(Debug, thiserror::Error)]
+pub enum SynthesisError {
+    #[error(transparent)]
+    Scene(#[from] crate::sim::error::SimError),
+    #[error(transparent)]
+    Kinematics(#[from] KinError),
+    #[error("scene {scene} has no object with the target role")]
+    NoTarget { scene: String },
+    #[error("planner geometry: {0}")]
+    Geometry(#[from] crate::nodes::forward_planner::geometry::TaggingError),
+    #[error("trial {trial}: the palm way leaves the iCub's reach by {distance:.3} m")]
+    Unreachable { trial: String, distance: f64 },
+    #[error("trial {trial}: a gaze target is behind the right camera")]
+    OutOfView { trial: String },
+    #[error("{what}: {reason}")]
+    Invalid { what: String, reason: String },
+}
+
+/// What to synthesise.
+#[derive(Debug, Clone)]
+pub struct SynthesisConfig {
+    pub scenes: Vec<PathBuf>,
+    /// Simulated people (the human study had eight).
+    pub subjects: usize,
+    /// Trials per subject and scene.
+    pub trials: usize,
+    pub seed: u64,
+    /// Samples per second (the control rate of the nodes).
+    pub rate_hz: f64,
+}
+
+impl SynthesisConfig {
+    /// The human study's eight obstacle positions and the scene without obstacle, 8 people.
+    pub fn human_study() -> Self {
+        let mut scenes: Vec<PathBuf> =
+            (1..=8).map(|n| crate::paths::resolve(&format!("config/scenes/human_obs{n}.yaml"))).collect();
+        scenes.push(crate::paths::resolve("config/scenes/no_obstacle.yaml"));
+        SynthesisConfig { scenes, subjects: 8, trials: 1, seed: 1, rate_hz: 100.0 }
+    }
+
+    pub fn n_trials(&self) -> usize {
+        self.scenes.len() * self.subjects * self.trials
+    }
+}
+
+/// The camera the retinal errors are measured in: the simulator's right eye (320×240, 50°).
+pub fn right_camera() -> PinholeCamera {
+    PinholeCamera::from_fovy(320, 240, 50f64.to_radians())
+}
+
+/// Synthesises the recording; `progress` is called after each trial.
+pub fn synthesise(config: &SynthesisConfig, mut progress: impl FnMut()) -> Result<Recording, SynthesisError> {
+    if config.subjects == 0 || config.trials == 0 || config.scenes.is_empty() {
+        return Err(SynthesisError::Invalid {
+            what: "synthesis".into(),
+            reason: "needs at least one scene, one subject and one trial".into(),
+        });
+    }
+    if !(config.rate_hz.is_finite() && (10.0..=1000.0).contains(&config.rate_hz)) {
+        return Err(SynthesisError::Invalid { what: "rate".into(), reason: format!("{} Hz is not in 10–1000", config.rate_hz) });
+    }
+    let icub = Icub::load_default()?;
+    let mut ik = IkSolver::new(icub.right_reach_chain()?, IkSettings::default());
+    let [w, x, y, z] = crate::robot::grasp::GRASP_HAND_ORIENTATION;
+    ik.orientation = Some(HandOrientation::new(nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w, x, y, z))));
+    let body = Body { ik, gaze: GazeKinematics::new(&icub)?, camera: right_camera(), rate_hz: config.rate_hz };
+    let scenes: Vec<SceneSetup> = config.scenes.iter().map(|f| SceneSetup::load(f)).collect::<Result<_, _>>()?;
+    let mut subject_rng = ChaCha8Rng::seed_from_u64(config.seed);
+    let subjects: Vec<Subject> = (0..config.subjects).map(|i| Subject::draw(i + 1, &mut subject_rng)).collect();
+    let mut recording = Recording { source: format!("synthesised (seed {})", config.seed), trials: Vec::new() };
+    for subject in &subjects {
+        for (si, scene) in scenes.iter().enumerate() {
+            for k in 0..config.trials {
+                let stream = ((subject.id as u64) << 32) | ((si as u64) << 16) | k as u64;
+                let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
+                rng.set_stream(stream);
+                let name = format!("s{}_{}_{}", subject.id, scene.name, k + 1);
+                recording.trials.push(synthesise_trial(&body, scene, subject, &mut rng, name)?);
+                progress();
+            }
+        }
+    }
+    Ok(recording)
+}

@@ -1,0 +1,61 @@
+//! What a trial needs of a scene file: the target and the obstacle as the planner's
+//! cylinders, the grasp's reference point, the robot's first posture.
+
+use std::path::Path;
+
+use nalgebra::{Point3, SVector};
+
+use super::trial::reach_posture;
+use super::SynthesisError;
+use crate::nodes::forward_planner::geometry::ObjectCylinder;
+use crate::robot::icub::REACH_DOF;
+use crate::sim::scene::{Role, Scene, SceneObject};
+
+/// The planner's cylinder margin when a scene gives none [m] (forward_planner's default).
+const DEFAULT_MARGIN: f64 = 0.05;
+
+#[derive(Debug, Clone)]
+pub struct SceneSetup {
+    pub name: String,
+    pub target: ObjectCylinder,
+    /// Where the target's volume centre is (the grasp is defined from it).
+    pub target_volume_centre: Point3<f64>,
+    /// The first object with the obstacle role.
+    pub obstacle: Option<ObjectCylinder>,
+    /// The human study's obstacle position 1–8 of a `human_obsN` scene.
+    pub human_position: Option<usize>,
+    pub margin: f64,
+    pub start_posture: SVector<f64, REACH_DOF>,
+}
+
+impl SceneSetup {
+    pub fn load(file: &Path) -> Result<SceneSetup, SynthesisError> {
+        let scene = Scene::load(file)?;
+        let top = scene.table.top_z();
+        let cylinder = |o: &SceneObject| ObjectCylinder {
+            centre: Point3::new(o.xy[0], o.xy[1], top + 0.5 * o.shape.height()),
+            radius: o.shape.radius(),
+            height: o.shape.height(),
+        };
+        let target = scene
+            .objects
+            .iter()
+            .find(|o| o.role == Role::Target)
+            .ok_or_else(|| SynthesisError::NoTarget { scene: file.display().to_string() })?;
+        let obstacle = scene.objects.iter().find(|o| o.role == Role::Obstacle).map(cylinder);
+        let name = if scene.name.is_empty() {
+            file.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default()
+        } else {
+            scene.name.clone()
+        };
+        Ok(SceneSetup {
+            human_position: super::human::human_position(&name),
+            name,
+            target: cylinder(target),
+            target_volume_centre: Point3::new(target.xy[0], target.xy[1], top + target.shape.volume_centroid_height()),
+            obstacle,
+            margin: scene.planner_margin.unwrap_or(DEFAULT_MARGIN),
+            start_posture: reach_posture(&scene.posture),
+        })
+    }
+}

@@ -1,0 +1,291 @@
+//! Every model of `config/models/` from one recording (seed 002 §3.2.1, §3.3, §4.1): the
+//! gaze, arm and hand DS with SEDS, each chosen by a 10-fold cross-validated grid over K and
+//! the optimiser's settings (criterion, iteration budget) on the reproduction RMSE; the
+//! eye→arm and arm→hand couplings with EM, K by held-out likelihood, Ψ = ‖·‖; the
+//! rest-posture model P(x, q) with EM, K by BIC; and the hand configurations of passing and
+//! grasping. Deterministic: the same recording and settings give the same files.
+
+use std::time::Instant;
+
+use crate::data::demonstration::extract::{self, CouplingDemos, Level};
+use crate::data::demonstration::Recording;
+use crate::data::demos::DemoSet;
+use crate::data::model_file::{
+    dynamics_state, CouplingSpec, CvScore, FitObjective, GmmData, ModelFile, ModelKind, StateDefinition, StatePart,
+    TrainingMetadata, FORMAT, VERSION,
+};
+use crate::ds::coupling::CouplingFn;
+use crate::ds::error::{CdsError, Result};
+use crate::learn::cv::{coupling_grid_search, grid_search, CouplingData};
+use crate::learn::evaluate::score_reproduction;
+use crate::learn::gmm::em::{fit_em, EmConfig};
+use crate::learn::seds::fit::SedsConfig;
+use crate::learn::seds::objective::Objective;
+use crate::learn::train::{coupling_data, train_dynamics, DsTrainConfig};
+
+const TOOL: &str = concat!("cds_reach ", env!("CARGO_PKG_VERSION"), " (train models)");
+
+/// The grids and settings of a training run.
+#[derive(Debug, Clone)]
+pub struct ModelSetConfig {
+    pub ds_ks: Vec<usize>,
+    pub objectives: Vec<Objective>,
+    pub max_iters: Vec<u64>,
+    pub folds: usize,
+    /// Every n-th sample of a DS demonstration, gaze, arm, hand (100 Hz recordings: a
+    /// saccade lasts 4–6 samples and keeps them all; a reach of 2 s keeps 10 Hz).
+    pub strides: [usize; 3],
+    pub coupling_ks: Vec<usize>,
+    pub coupling_stride: usize,
+    pub posture_ks: Vec<usize>,
+    pub seed: u64,
+}
+
+impl Default for ModelSetConfig {
+    fn default() -> Self {
+        ModelSetConfig {
+            ds_ks: vec![2, 3, 4],
+            objectives: vec![Objective::Mse, Objective::Likelihood],
+            max_iters: vec![100, 300],
+            folds: 10,
+            strides: [1, 10, 10],
+            coupling_ks: vec![2, 3, 4, 5],
+            coupling_stride: 2,
+            posture_ks: vec![1, 2, 3, 4, 5],
+            seed: 1,
+        }
+    }
+}
+
+/// What was learned for one model, for the report.
+#[derive(Debug, Clone)]
+pub struct ModelReport {
+    pub file: &'static str,
+    pub n_demos: usize,
+    pub n_points: usize,
+    pub k: usize,
+    /// The chosen setting (objective and budget for a DS, `em` otherwise).
+    pub setting: String,
+    /// Reproduction RMSE of the training demonstrations (DS), mean absolute error of the
+    /// regression (couplings, posture), in the model's units.
+    pub error: f64,
+    pub seconds: f64,
+}
+
+/// The trained set.
+#[derive(Debug, Clone)]
+pub struct ModelSet {
+    pub files: Vec<(&'static str, ModelFile)>,
+    pub reports: Vec<ModelReport>,
+    /// Mean hand at the end of the via segments (None: no trial passes an obstacle).
+    pub hand_passing: Option<[f64; 9]>,
+    pub hand_grasp: Option<[f64; 9]>,
+}
+
+/// What the training steps are, for a progress bar: one per cross-validation fit and one per
+/// final fit.
+pub fn n_steps(cfg: &ModelSetConfig, recording: &Recording) -> u64 {
+    let folds = cfg.folds.min(recording.trials.len().max(2)) as u64;
+    let ds = (cfg.ds_ks.len() * cfg.objectives.len() * cfg.max_iters.len().max(1)) as u64 * folds + 1;
+    let coupling = cfg.coupling_ks.len() as u64 * folds + 1;
+    3 * ds + 2 * coupling + 1
+}
+
+fn unit(level: Level) -> &'static str {
+    match level {
+        Level::Gaze => "px",
+        Level::Arm => "m",
+        Level::Hand => "rad",
+    }
+}
+
+fn metadata(source: &DemoSet, n_points: usize, k: usize, objective: FitObjective, cv: Vec<CvScore>, seconds: f64) -> TrainingMetadata {
+    TrainingMetadata {
+        data_hash: source.data_hash(),
+        data_source: source.source.clone(),
+        n_demos: source.demos.len(),
+        n_points,
+        k,
+        objective,
+        cv_scores: cv,
+        stability_margin: None,
+        train_seconds: seconds,
+        tool: TOOL.into(),
+    }
+}
+
+fn train_level(
+    recording: &Recording,
+    level: Level,
+    cfg: &ModelSetConfig,
+    progress: &mut dyn FnMut(&str),
+) -> Result<(ModelFile, ModelReport)> {
+    let start = Instant::now();
+    let demos = extract::ds_demos(recording, level)?;
+    let base = DsTrainConfig {
+        seds: SedsConfig { em: EmConfig { seed: cfg.seed, ..Default::default() }, ..Default::default() },
+        stride: cfg.strides[level as usize],
+        ..Default::default()
+    };
+    let label = format!("{} DS", level.as_str());
+    let scores =
+        grid_search(&demos, &cfg.ds_ks, &cfg.objectives, &cfg.max_iters, cfg.folds, &base, || progress(&label))?;
+    let best = scores.first().ok_or_else(|| CdsError::Optimisation(format!("{label}: empty grid")))?;
+    let mut chosen = base.clone();
+    chosen.seds.k = best.k;
+    chosen.seds.objective = best.objective.seds().unwrap_or(Objective::Mse);
+    chosen.seds.max_iter = best.max_iter.unwrap_or(chosen.seds.max_iter);
+    let trained = train_dynamics(&demos, &chosen)?;
+    progress(&label);
+    let error = score_reproduction(&trained.model, &demos, 10)?.rmse;
+    let file_name = match level {
+        Level::Gaze => "gaze_ds.yaml",
+        Level::Arm => "arm_ds.yaml",
+        Level::Hand => "hand_ds.yaml",
+    };
+    let seconds = start.elapsed().as_secs_f64();
+    let mut training = metadata(&demos, trained.n_train_points, best.k, chosen.seds.objective.into(), scores.clone(), seconds);
+    training.stability_margin = Some(trained.model.margin().0);
+    let file = ModelFile {
+        format: FORMAT.into(),
+        version: VERSION,
+        kind: ModelKind::Dynamics,
+        name: file_name.trim_end_matches(".yaml").into(),
+        state: dynamics_state(level.dim(), unit(level), &format!("{} state relative to its goal (seed 002 §3.2.1)", level.as_str())),
+        attractor: Some(trained.model.attractor().iter().copied().collect()),
+        coupling: None,
+        gmm: GmmData::from_gmm(trained.model.gmm()),
+        training,
+    };
+    let report = ModelReport {
+        file: file_name,
+        n_demos: demos.demos.len(),
+        n_points: trained.n_train_points,
+        k: best.k,
+        setting: format!("{} × {} iterations", chosen.seds.objective, chosen.seds.max_iter),
+        error,
+        seconds,
+    };
+    Ok((file, report))
+}
+
+fn train_coupling(
+    demos: &CouplingDemos,
+    file_name: &'static str,
+    units: (&str, &str),
+    cfg: &ModelSetConfig,
+    progress: &mut dyn FnMut(&str),
+) -> Result<(ModelFile, ModelReport)> {
+    let start = Instant::now();
+    let psi = CouplingFn::Norm;
+    let data = CouplingData { master: &demos.master, slave: &demos.slave, psi, stride: cfg.coupling_stride };
+    let em = EmConfig { seed: cfg.seed, ..Default::default() };
+    let label = file_name.trim_end_matches(".yaml").replace('_', " ");
+    let scores = coupling_grid_search(&data, &cfg.coupling_ks, cfg.folds, &em, || progress(&label))?;
+    let k = scores.first().ok_or_else(|| CdsError::Optimisation(format!("{label}: empty grid")))?.k;
+    let joint = coupling_data(&demos.master, &demos.slave, &psi, cfg.coupling_stride)?;
+    let fit = fit_em(&joint, &EmConfig { k, ..em })?;
+    progress(&label);
+    let slave_dim = demos.slave.dim;
+    let file = ModelFile {
+        format: FORMAT.into(),
+        version: VERSION,
+        kind: ModelKind::Coupling,
+        name: file_name.trim_end_matches(".yaml").into(),
+        state: StateDefinition {
+            description: "P(|master|, slave), both relative to their goals (seed 002 §3.2.1)".into(),
+            input: StatePart { names: vec!["psi1".into()], unit: units.0.into() },
+            output: StatePart { names: (1..=slave_dim).map(|i| format!("slave{i}")).collect(), unit: units.1.into() },
+        },
+        attractor: None,
+        coupling: Some(CouplingSpec { psi, master_dim: demos.master.dim }),
+        gmm: GmmData::from_gmm(&fit.gmm),
+        training: metadata(&demos.slave, joint.ncols(), k, FitObjective::Em, scores, start.elapsed().as_secs_f64()),
+    };
+    let error = regression_error(&fit.gmm, &joint, 1)?;
+    let report = ModelReport {
+        file: file_name,
+        n_demos: demos.master.demos.len(),
+        n_points: joint.ncols(),
+        k,
+        setting: "em".into(),
+        error,
+        seconds: start.elapsed().as_secs_f64(),
+    };
+    Ok((file, report))
+}
+
+/// Mean absolute difference between E[out | in] and the data's outputs (the first `n_in`
+/// rows are inputs): the point-to-point measure of seed 002 §4.1.
+pub fn regression_error(gmm: &crate::ds::gmm::Gmm, data: &nalgebra::DMatrix<f64>, n_in: usize) -> Result<f64> {
+    let gmr = crate::ds::gmr::Gmr::new(gmm, &(0..n_in).collect::<Vec<_>>(), &(n_in..gmm.dim()).collect::<Vec<_>>())?;
+    let n_out = gmm.dim() - n_in;
+    let mut out = vec![0.0; n_out];
+    let mut total = 0.0;
+    for c in 0..data.ncols() {
+        let col: Vec<f64> = data.column(c).iter().copied().collect();
+        gmr.predict_into(&col[..n_in], &mut out);
+        total += out.iter().zip(&col[n_in..]).map(|(p, d)| (p - d).abs()).sum::<f64>() / n_out as f64;
+    }
+    Ok(total / data.ncols().max(1) as f64)
+}
+
+fn train_posture(recording: &Recording, cfg: &ModelSetConfig) -> Result<(ModelFile, ModelReport)> {
+    let start = Instant::now();
+    let data = extract::posture_data(recording, 5)?;
+    let mut best: Option<(f64, usize, crate::ds::gmm::Gmm)> = None;
+    for &k in &cfg.posture_ks {
+        let Ok(fit) = fit_em(&data, &EmConfig { k, seed: cfg.seed, ..Default::default() }) else { continue };
+        let bic = fit.gmm.bic(&data)?;
+        if best.as_ref().is_none_or(|(b, _, _)| bic < *b) {
+            best = Some((bic, k, fit.gmm));
+        }
+    }
+    let (_, k, gmm) = best.ok_or_else(|| CdsError::EmFailed("no posture model could be fitted".into()))?;
+    let error = regression_error(&gmm, &data, 3)?;
+    let seconds = start.elapsed().as_secs_f64();
+    let source = DemoSet::new(7, vec![crate::data::demos::Demo { t: (0..data.ncols()).map(|i| i as f64).collect(), x: data.as_slice().to_vec() }], recording.source.clone())?;
+    let file = ModelFile {
+        format: FORMAT.into(),
+        version: VERSION,
+        kind: ModelKind::Posture,
+        name: "rest_posture".into(),
+        state: StateDefinition {
+            description: "P(x, q): palm position, then torso pitch, torso yaw, shoulder abduction, shoulder flexion (seed 002 §3.3)".into(),
+            input: StatePart { names: vec!["palm_x".into(), "palm_y".into(), "palm_z".into()], unit: "m".into() },
+            output: StatePart {
+                names: ["torso_pitch", "torso_yaw", "r_shoulder_roll", "r_shoulder_pitch"].map(String::from).to_vec(),
+                unit: "rad".into(),
+            },
+        },
+        attractor: None,
+        coupling: None,
+        gmm: GmmData::from_gmm(&gmm),
+        training: metadata(&source, data.ncols(), k, FitObjective::Em, Vec::new(), seconds),
+    };
+    let report = ModelReport { file: "rest_posture.yaml", n_demos: recording.trials.len(), n_points: data.ncols(), k, setting: "em, K by BIC".into(), error, seconds };
+    Ok((file, report))
+}
+
+/// Trains the whole set; `progress` is called after every fit with what is being trained.
+pub fn train_model_set(recording: &Recording, cfg: &ModelSetConfig, progress: &mut dyn FnMut(&str)) -> Result<ModelSet> {
+    let mut files = Vec::new();
+    let mut reports = Vec::new();
+    for level in [Level::Gaze, Level::Arm, Level::Hand] {
+        let (f, r) = train_level(recording, level, cfg, progress)?;
+        files.push((r.file, f));
+        reports.push(r);
+    }
+    let (f, r) = train_coupling(&extract::eye_arm_demos(recording)?, "eye_arm_coupling.yaml", ("px", "m"), cfg, progress)?;
+    files.push((r.file, f));
+    reports.push(r);
+    let (f, r) = train_coupling(&extract::arm_hand_demos(recording)?, "arm_hand_coupling.yaml", ("m", "rad"), cfg, progress)?;
+    files.push((r.file, f));
+    reports.push(r);
+    let (f, r) = train_posture(recording, cfg)?;
+    progress("rest posture");
+    files.push((r.file, f));
+    reports.push(r);
+    let (hand_passing, hand_grasp) = extract::hand_configurations(recording);
+    Ok(ModelSet { files, reports, hand_passing, hand_grasp })
+}
