@@ -52,8 +52,12 @@ pub fn grid_search(
                     cfg.seds.k = k;
                     cfg.seds.objective = objective;
                     cfg.seds.max_iter = max_iter;
-                    let trained = train_dynamics(&demos.subset(&train_idx), &cfg)?;
-                    total += score_reproduction(&trained.model, &demos.subset(held), 10)?.rmse;
+                    // a candidate that cannot be fitted on a fold (a covariance SEDS drives
+                    // singular) ranks last instead of ending the search
+                    total += match train_dynamics(&demos.subset(&train_idx), &cfg) {
+                        Ok(trained) => score_reproduction(&trained.model, &demos.subset(held), 10)?.rmse,
+                        Err(_) => f64::INFINITY,
+                    };
                     progress();
                 }
                 let score = total / fs.len() as f64;
@@ -62,6 +66,9 @@ pub fn grid_search(
         }
     }
     scores.sort_by(|a, b| a.score.total_cmp(&b.score));
+    if scores.first().is_none_or(|s| !s.score.is_finite()) {
+        return Err(CdsError::Optimisation(format!("{}: no candidate of the grid could be fitted", demos.source)));
+    }
     Ok(scores)
 }
 

@@ -130,12 +130,25 @@ fn train_level(
     let label = format!("{} DS", level.as_str());
     let scores =
         grid_search(&demos, &cfg.ds_ks, &cfg.objectives, &cfg.max_iters, cfg.folds, &base, || progress(&label))?;
-    let best = scores.first().ok_or_else(|| CdsError::Optimisation(format!("{label}: empty grid")))?;
-    let mut chosen = base.clone();
-    chosen.seds.k = best.k;
-    chosen.seds.objective = best.objective.seds().unwrap_or(Objective::Mse);
-    chosen.seds.max_iter = best.max_iter.unwrap_or(chosen.seds.max_iter);
-    let trained = train_dynamics(&demos, &chosen)?;
+    // the best-ranked candidate that trains on all demonstrations (SEDS can drive a
+    // covariance singular on one data set and not on its folds)
+    let mut last_error = CdsError::Optimisation(format!("{label}: empty grid"));
+    let mut found = None;
+    for candidate in scores.iter().filter(|s| s.score.is_finite()) {
+        let mut c = base.clone();
+        c.seds.k = candidate.k;
+        c.seds.objective = candidate.objective.seds().unwrap_or(Objective::Mse);
+        c.seds.max_iter = candidate.max_iter.unwrap_or(c.seds.max_iter);
+        match train_dynamics(&demos, &c) {
+            Ok(t) => {
+                found = Some((candidate.clone(), c, t));
+                break;
+            }
+            Err(e) => last_error = e,
+        }
+    }
+    let (best, chosen, trained) = found.ok_or(last_error)?;
+    let best = &best;
     progress(&label);
     let error = score_reproduction(&trained.model, &demos, 10)?.rmse;
     let file_name = match level {
@@ -182,12 +195,57 @@ fn train_coupling(
     let em = EmConfig { seed: cfg.seed, ..Default::default() };
     let label = file_name.trim_end_matches(".yaml").replace('_', " ");
     let scores = coupling_grid_search(&data, &cfg.coupling_ks, cfg.folds, &em, || progress(&label))?;
-    let k = scores.first().ok_or_else(|| CdsError::Optimisation(format!("{label}: empty grid")))?.k;
     let joint = coupling_data(&demos.master, &demos.slave, &psi, cfg.coupling_stride)?;
-    let fit = fit_em(&joint, &EmConfig { k, ..em })?;
-    progress(&label);
     let slave_dim = demos.slave.dim;
-    let file = ModelFile {
+    // the best-ranked K whose fit passes through the origin (the check of every load)
+    let mut last_error = CdsError::Optimisation(format!("{label}: empty grid"));
+    let mut chosen = None;
+    for k in scores.iter().map(|s| s.k) {
+        let file = match fit_em(&joint, &EmConfig { k, ..em.clone() }) {
+            Ok(fit) => coupling_file(&fit.gmm, k, file_name, units, slave_dim, demos, &joint, &scores, start),
+            Err(e) => {
+                last_error = e;
+                continue;
+            }
+        };
+        match file.to_model() {
+            Ok(_) => {
+                chosen = Some((k, file));
+                break;
+            }
+            Err(e) => last_error = e,
+        }
+    }
+    let (k, file) = chosen.ok_or(last_error)?;
+    progress(&label);
+    let gmm = file.gmm.to_gmm()?;
+    let error = regression_error(&gmm, &joint, 1)?;
+    let report = ModelReport {
+        file: file_name,
+        n_demos: demos.master.demos.len(),
+        n_points: joint.ncols(),
+        k,
+        setting: "em".into(),
+        error,
+        seconds: start.elapsed().as_secs_f64(),
+    };
+    Ok((file, report))
+}
+
+#[allow(clippy::too_many_arguments)]
+fn coupling_file(
+    gmm: &crate::ds::gmm::Gmm,
+    k: usize,
+    file_name: &str,
+    units: (&str, &str),
+    slave_dim: usize,
+    demos: &CouplingDemos,
+    joint: &nalgebra::DMatrix<f64>,
+    scores: &[CvScore],
+    start: Instant,
+) -> ModelFile {
+    let psi = CouplingFn::Norm;
+    ModelFile {
         format: FORMAT.into(),
         version: VERSION,
         kind: ModelKind::Coupling,
@@ -199,20 +257,9 @@ fn train_coupling(
         },
         attractor: None,
         coupling: Some(CouplingSpec { psi, master_dim: demos.master.dim }),
-        gmm: GmmData::from_gmm(&fit.gmm),
-        training: metadata(&demos.slave, joint.ncols(), k, FitObjective::Em, scores, start.elapsed().as_secs_f64()),
-    };
-    let error = regression_error(&fit.gmm, &joint, 1)?;
-    let report = ModelReport {
-        file: file_name,
-        n_demos: demos.master.demos.len(),
-        n_points: joint.ncols(),
-        k,
-        setting: "em".into(),
-        error,
-        seconds: start.elapsed().as_secs_f64(),
-    };
-    Ok((file, report))
+        gmm: GmmData::from_gmm(gmm),
+        training: metadata(&demos.slave, joint.ncols(), k, FitObjective::Em, scores.to_vec(), start.elapsed().as_secs_f64()),
+    }
 }
 
 /// Mean absolute difference between E[out | in] and the data's outputs (the first `n_in`
@@ -288,4 +335,40 @@ pub fn train_model_set(recording: &Recording, cfg: &ModelSetConfig, progress: &m
     reports.push(r);
     let (hand_passing, hand_grasp) = extract::hand_configurations(recording);
     Ok(ModelSet { files, reports, hand_passing, hand_grasp })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::data::synthesis::{synthesise, SynthesisConfig};
+
+    #[test]
+    fn a_small_set_trains_loads_and_its_couplings_pass_through_the_origin() {
+        // the human study's scenes and people: on a third of them the eye→arm coupling
+        // missed the origin (0.29–0.58 SD at K 2–3), see the note of the issue
+        let rec = synthesise(&SynthesisConfig::human_study(), || {}).unwrap();
+        let cfg = ModelSetConfig {
+            ds_ks: vec![1, 2],
+            objectives: vec![Objective::Mse],
+            max_iters: vec![60],
+            folds: 2,
+            posture_ks: vec![1, 2],
+            ..Default::default()
+        };
+        let mut calls = 0u64;
+        let set = train_model_set(&rec, &cfg, &mut |_| calls += 1).unwrap();
+        assert_eq!(calls, n_steps(&cfg, &rec), "the progress bar's length is the number of fits");
+        let names: Vec<&str> = set.files.iter().map(|(f, _)| *f).collect();
+        assert_eq!(
+            names,
+            ["gaze_ds.yaml", "arm_ds.yaml", "hand_ds.yaml", "eye_arm_coupling.yaml", "arm_hand_coupling.yaml", "rest_posture.yaml"]
+        );
+        for (file, model) in &set.files {
+            // to_model checks stability and, for a coupling, E[slave | Ψ = 0] ≈ 0
+            model.to_model().unwrap_or_else(|e| panic!("{file}: {e}"));
+        }
+        let arm = set.reports.iter().find(|r| r.file == "arm_ds.yaml").unwrap();
+        assert!(arm.error < 0.05, "arm reproduction RMSE {} m", arm.error);
+        assert!(set.hand_passing.is_some() && set.hand_grasp.is_some());
+    }
 }

@@ -121,3 +121,85 @@ pub fn synthesise(config: &SynthesisConfig, mut progress: impl FnMut()) -> Resul
     }
     Ok(recording)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::data::demonstration::{GazeTarget, Segment, Trial};
+
+    fn config() -> SynthesisConfig {
+        let scenes = ["human_obs3", "human_obs7", "no_obstacle"]
+            .iter()
+            .map(|s| crate::paths::resolve(&format!("config/scenes/{s}.yaml")))
+            .collect();
+        SynthesisConfig { scenes, subjects: 3, trials: 1, seed: 7, rate_hz: 100.0 }
+    }
+
+    fn speeds(trial: &Trial) -> Vec<f64> {
+        trial
+            .samples
+            .windows(2)
+            .map(|w| {
+                let d: f64 = (0..3).map(|j| (w[1].palm[j] - w[0].palm[j]).powi(2)).sum::<f64>().sqrt();
+                d / (w[1].t - w[0].t)
+            })
+            .collect()
+    }
+
+    fn local_maxima(v: &[f64], floor: f64) -> usize {
+        v.windows(3).filter(|w| w[1] > w[0] && w[1] >= w[2] && w[1] > floor).count()
+    }
+
+    #[test]
+    fn the_same_seed_gives_the_same_recording_and_another_seed_another() {
+        let a = synthesise(&config(), || {}).unwrap();
+        let b = synthesise(&config(), || {}).unwrap();
+        assert_eq!(a, b);
+        let c = synthesise(&SynthesisConfig { seed: 8, ..config() }, || {}).unwrap();
+        assert_ne!(a.trials[0].samples, c.trials[0].samples);
+    }
+
+    #[test]
+    fn the_gaze_leads_the_arm_and_an_obstructing_obstacle_is_an_intermediary_target() {
+        let rec = synthesise(&config(), || {}).unwrap();
+        assert_eq!(rec.trials.len(), 9);
+        for trial in &rec.trials {
+            let s = &trial.samples;
+            let gaze_moves = s.iter().position(|x| x.gaze_target != GazeTarget::Hand).unwrap();
+            let start = s[0].palm;
+            let arm_moves =
+                s.iter().position(|x| (0..3).map(|j| (x.palm[j] - start[j]).powi(2)).sum::<f64>().sqrt() > 1e-3).unwrap();
+            assert!(s[arm_moves].t - s[gaze_moves].t >= 0.1, "{}: the gaze starts ≥ 100 ms before the arm", trial.name);
+            let v = speeds(trial);
+            let vmax = v.iter().copied().fold(0.0, f64::max);
+            match s.iter().position(|x| x.segment == Segment::Target) {
+                Some(switch) if switch > 0 => {
+                    // the speed has a minimum where the palm passes the obstacle
+                    assert!(trial.name.contains("obs3"), "{}: only obs3 is in the way", trial.name);
+                    assert!(v[switch - 1] < 0.5 * vmax, "{}: {} vs peak {vmax}", trial.name, v[switch - 1]);
+                    assert_eq!(local_maxima(&v, 0.1 * vmax), 2, "{}: two peaks", trial.name);
+                }
+                _ => assert_eq!(local_maxima(&v, 0.1 * vmax), 1, "{}: one bell", trial.name),
+            }
+            // the obstacle of obs3 is always fixated (Fig. 3b), that of obs7 never
+            let fixated = s.iter().any(|x| x.gaze_target == GazeTarget::Obstacle);
+            assert_eq!(fixated, trial.name.contains("obs3"), "{}", trial.name);
+        }
+    }
+
+    #[test]
+    fn the_hand_is_widest_open_before_contact_and_closes_on_arrival() {
+        let rec = synthesise(&config(), || {}).unwrap();
+        for trial in &rec.trials {
+            let s = &trial.samples;
+            let grasp = s.last().unwrap().hand;
+            let opening = |h: &[f64; 9]| (0..9).map(|j| (h[j] - grasp[j]).abs()).sum::<f64>();
+            let widest = (0..s.len()).max_by(|a, b| opening(&s[*a].hand).total_cmp(&opening(&s[*b].hand))).unwrap();
+            let goal = s.last().unwrap().palm;
+            let dist = |i: usize| (0..3).map(|j| (s[i].palm[j] - goal[j]).powi(2)).sum::<f64>().sqrt();
+            assert!(dist(widest) > 0.005, "{}: widest open {:.4} m before the goal", trial.name, dist(widest));
+            let closed = (0..s.len()).find(|&i| opening(&s[i].hand) < 1e-6).unwrap();
+            assert!(dist(closed) < 0.01, "{}: closed {:.4} m from the goal", trial.name, dist(closed));
+        }
+    }
+}
