@@ -22,6 +22,9 @@ pub struct SuiteOptions {
     pub log_dir: Option<PathBuf>,
     /// Simulator real-time factor.
     pub real_time_factor: f64,
+    /// Folder of the five CDS model files (None: each node's `model` parameter default,
+    /// config/models/).
+    pub models: Option<PathBuf>,
 }
 
 /// The running processes; stopped (SIGINT, then kill) on [`Suite::stop`] or drop.
@@ -39,6 +42,16 @@ fn nodes(opts: &SuiteOptions) -> Vec<(&'static str, Vec<String>)> {
     }
     let mut vision = sim_time();
     vision.extend(["--params-file".into(), config.join("vision_segmentation.yaml").display().to_string()]);
+    // `-p model:=<folder>/<node>.yaml` for a CDS node when a model folder is given
+    let cds = |node: &str, mut args: Vec<String>| {
+        if let Some(dir) = &opts.models {
+            if args.is_empty() {
+                args.push("--ros-args".into());
+            }
+            args.extend(["-p".into(), format!("model:={}", dir.join(format!("{node}.yaml")).display())]);
+        }
+        args
+    };
     vec![
         (
             "icub_sim",
@@ -52,11 +65,11 @@ fn nodes(opts: &SuiteOptions) -> Vec<(&'static str, Vec<String>)> {
         ),
         ("vision_segmentation", vision),
         ("forward_planner", planner),
-        ("gaze_ds", sim_time()),
-        ("eye_arm_coupling", vec![]),
-        ("arm_ds", sim_time()),
-        ("arm_hand_coupling", vec![]),
-        ("hand_ds", sim_time()),
+        ("gaze_ds", cds("gaze_ds", sim_time())),
+        ("eye_arm_coupling", cds("eye_arm_coupling", vec![])),
+        ("arm_ds", cds("arm_ds", sim_time())),
+        ("arm_hand_coupling", cds("arm_hand_coupling", vec![])),
+        ("hand_ds", cds("hand_ds", sim_time())),
     ]
 }
 

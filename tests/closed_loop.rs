@@ -52,6 +52,7 @@ fn run_with(
         margin: loaded.planner_margin,
         log_dir: Some(dir.join("logs")),
         real_time_factor: 1.0,
+        models: None,
     };
     let ctx = context_on(domain).expect("context");
     let bag = dir.join("bag");
@@ -354,6 +355,7 @@ fn bag_record_all_beside_the_suite_stops_on_time_and_on_sigint_with_readable_bag
         margin: None,
         log_dir: Some(dir.path().join("logs")),
         real_time_factor: 1.0,
+        models: None,
     };
     let suite = Suite::start(&opts).expect("suite");
     let recorder = |bag: &Path, duration: Option<&str>| {

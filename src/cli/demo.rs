@@ -48,6 +48,9 @@ pub struct DemoArgs {
     /// reseeded scene is written into the run folder and run from there.
     #[arg(long)]
     pub seed: Option<u64>,
+    /// Folder of the five CDS model files (default: config/models/), e.g. from `train models --out`.
+    #[arg(long)]
+    pub models: Option<PathBuf>,
 }
 
 /// How long the hold is watched after the lift begins (s).
@@ -75,6 +78,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         margin: args.margin.or(scene.planner_margin),
         log_dir: Some(run_dir.join("logs")),
         real_time_factor: 1.0,
+        models: args.models.clone(),
     };
     let mut shell = NodeShell::start_with_args("cds_reach_demo", vec![], Vec::<String>::new())?;
     let mut truth_in = shell.inbox::<SimGroundTruth>("/icub/sim/ground_truth", QosPreset::Command)?;

@@ -71,7 +71,15 @@ impl std::fmt::Display for CouplingFn {
 }
 
 /// A coupling block: GMM over `[Ψ(ξ_m); ξ_s]` conditioned on Ψ (eq. 5–6 with
-/// Ψ as input and ξ_s as output).
+/// Ψ as input and ξ_s as output), anchored at the origin:
+///
+///   ξ̃_s = E[ξ_s | Ψ(ξ_m)] − E[ξ_s | Ψ = 0]
+///
+/// A learned GMR passes near the origin, not through it (model files more than 0.25 slave
+/// standard deviations off are refused on load); the remainder, millimetres for the arm,
+/// would hold the slave that far from its attractor for good once the master has arrived
+/// (measured: the eye→arm coupling's 4–5 mm kept the arm, and through it the hand, short
+/// of their goals, so the grasp never closed). Subtracting it makes ξ_m = 0 ask ξ_s = 0.
 #[derive(Debug, Clone)]
 pub struct Coupling {
     psi: CouplingFn,
@@ -79,6 +87,8 @@ pub struct Coupling {
     slave_dim: usize,
     gmm: Gmm,
     gmr: Gmr,
+    /// `E[ξ_s | Ψ = 0]`.
+    anchor: [f64; MAX_STATE_DIM],
 }
 
 impl Coupling {
@@ -100,7 +110,12 @@ impl Coupling {
         }
         let slave_dim = gmm.dim() - p;
         let gmr = Gmr::new(&gmm, &(0..p).collect::<Vec<_>>(), &(p..p + slave_dim).collect::<Vec<_>>())?;
-        Ok(Self { psi, master_dim, slave_dim, gmm, gmr })
+        let mut anchor = [0.0; MAX_STATE_DIM];
+        gmr.predict_into(&[0.0; MAX_STATE_DIM][..p], &mut anchor[..slave_dim]);
+        if anchor.iter().any(|v| !v.is_finite()) {
+            anchor = [0.0; MAX_STATE_DIM];
+        }
+        Ok(Self { psi, master_dim, slave_dim, gmm, gmr, anchor })
     }
 
     pub fn psi(&self) -> CouplingFn {
@@ -119,16 +134,17 @@ impl Coupling {
         &self.gmr
     }
 
-    /// `out ← E[ξ_slave | Ψ(master)]`; no allocation.
+    /// `out ← E[ξ_slave | Ψ(master)] − E[ξ_slave | Ψ = 0]`; no allocation.
     #[inline]
     pub fn desired_into(&self, master: &[f64], out: &mut [f64]) {
         let p = self.gmr.n_in();
         let mut psi = [0.0; MAX_STATE_DIM];
         self.psi.apply(master, &mut psi[..p]);
         self.gmr.predict_into(&psi[..p], out);
+        out.iter_mut().zip(&self.anchor).for_each(|(o, a)| *o -= a);
     }
 
-    /// `‖E[ξ_slave | Ψ = 0]‖` relative to the slave's spread in the model (RMS of the
+    /// `‖E[ξ_slave | Ψ = 0]‖` of the GMM (before anchoring) relative to the slave's spread in the model (RMS of the
     /// slave standard deviations over the components): 0 for a coupling through the origin.
     pub fn relative_offset_at_origin(&self) -> f64 {
         let p = self.gmr.n_in();
@@ -151,7 +167,11 @@ impl Coupling {
                 got: self.master_dim,
             });
         }
-        Ok(FixedCoupling { psi: self.psi, gmr: FixedGmr::from_gmr(&self.gmr)? })
+        if self.slave_dim != S {
+            return Err(CdsError::Dimension { what: "fixed coupling slave".into(), expected: S, got: self.slave_dim });
+        }
+        let anchor = SVector::<f64, S>::from_fn(|i, _| self.anchor[i]);
+        Ok(FixedCoupling { psi: self.psi, gmr: FixedGmr::from_gmr(&self.gmr)?, anchor })
     }
 }
 
@@ -160,6 +180,7 @@ impl Coupling {
 pub struct FixedCoupling<const M: usize, const P: usize, const S: usize> {
     psi: CouplingFn,
     gmr: FixedGmr<P, S>,
+    anchor: SVector<f64, S>,
 }
 
 impl<const M: usize, const P: usize, const S: usize> FixedCoupling<M, P, S> {
@@ -167,7 +188,7 @@ impl<const M: usize, const P: usize, const S: usize> FixedCoupling<M, P, S> {
     pub fn desired(&self, master: &SVector<f64, M>) -> SVector<f64, S> {
         let mut psi = SVector::<f64, P>::zeros();
         self.psi.apply(master.as_slice(), psi.as_mut_slice());
-        self.gmr.predict(&psi)
+        self.gmr.predict(&psi) - self.anchor
     }
 }
 
@@ -195,11 +216,14 @@ mod tests {
     fn norm_coupling_conditions_on_the_master_distance() {
         let c = Coupling::new(linear_coupling(), CouplingFn::Norm, 2, "c").unwrap();
         let mut out = [0.0; 2];
-        c.desired_into(&[3.0, 4.0], &mut out); // Ψ = 5
-        assert!((out[0] - 11.0).abs() < 1e-9 && (out[1] + 4.0).abs() < 1e-9, "{out:?}");
+        c.desired_into(&[3.0, 4.0], &mut out); // Ψ = 5: E = (11, −4), anchored at E[· | 0] = (1, 1)
+        assert!((out[0] - 10.0).abs() < 1e-9 && (out[1] + 5.0).abs() < 1e-9, "{out:?}");
         let fixed = c.to_fixed::<2, 1, 2>().unwrap();
         let f = fixed.desired(&SVector::from([3.0, 4.0]));
         assert!((f[0] - out[0]).abs() < 1e-12 && (f[1] - out[1]).abs() < 1e-12);
+        c.desired_into(&[0.0, 0.0], &mut out);
+        assert!(out.iter().all(|v| v.abs() < 1e-12), "the master at its attractor asks the slave to be at its own");
+        assert!(fixed.desired(&SVector::zeros()).norm() < 1e-12);
     }
 
     #[test]
@@ -207,7 +231,7 @@ mod tests {
         let c = Coupling::new(linear_coupling(), CouplingFn::Component(1), 2, "c").unwrap();
         let mut out = [0.0; 2];
         c.desired_into(&[100.0, 2.0], &mut out);
-        assert!((out[0] - 5.0).abs() < 1e-9);
+        assert!((out[0] - 4.0).abs() < 1e-9, "2·Ψ + 1 − 1 at Ψ = 2: {out:?}");
         assert!(Coupling::new(linear_coupling(), CouplingFn::Component(2), 2, "c").is_err());
     }
 

@@ -16,7 +16,8 @@
 //!   of the movement to the arrival over its duration: the seed finds that the coupling
 //!   "follows regular phase dependencies" (abstract, §2.6), and pairing by phase makes both
 //!   states reach 0 together, so the coupling passes through the origin although the gaze
-//!   arrives hundreds of milliseconds before the arm (§2.6.4); then both rest at their goals.
+//!   arrives hundreds of milliseconds before the arm (§2.6.4); then the arm rests at its goal
+//!   while the fixated gaze jitters about its own.
 //! * The **arm→hand coupling** pairs `ξa` and `ξh` of the target segment at equal time: the
 //!   preshape is coupled to the distance from the target (§3.2.1, Haggard and Wing).
 //! * The **posture model** pairs the palm position with the four posture joints (§3.3).
@@ -165,6 +166,22 @@ fn by_phase(trial: &Trial, level: Level, run: Run, n: usize) -> Option<Vec<f64>>
     Some(out)
 }
 
+/// `n` states of a run after its arrival, relative to the run's last sample (the last
+/// sample repeated when the run ends sooner; zeros when it does not move).
+fn after_arrival(trial: &Trial, level: Level, run: Run, n: usize) -> Vec<f64> {
+    let d = level.dim();
+    let samples = &trial.samples[run.start..run.end];
+    let Some((t, _)) = relative_run(trial, level, run) else { return vec![0.0; n * d] };
+    let end = level.state(&samples[samples.len() - 1]).to_vec();
+    let arrival = samples.iter().position(|s| s.t == t[t.len() - 1]).unwrap_or(samples.len() - 1);
+    (1..=n)
+        .flat_map(|i| {
+            let s = &samples[(arrival + i).min(samples.len() - 1)];
+            level.state(s).iter().zip(&end).map(|(x, e)| x - e).collect::<Vec<_>>()
+        })
+        .collect()
+}
+
 /// Master and slave demonstrations of a coupling, sample for sample.
 #[derive(Debug, Clone)]
 pub struct CouplingDemos {
@@ -191,9 +208,11 @@ pub fn eye_arm_demos(recording: &Recording) -> Result<CouplingDemos> {
             else {
                 continue;
             };
-            // both then rest at their goals, as the trial's last samples do
+            // then the arm rests at its goal while the gaze, fixated, jitters about its own:
+            // the coupling learns that a retinal error of a pixel or two asks nothing of the
+            // arm (without it the arm stopped millimetres short of its goal in the loop)
             let (mut e, mut a) = (e, a);
-            e.extend(std::iter::repeat_n(0.0, 2 * REST_SAMPLES));
+            e.extend(after_arrival(trial, Level::Gaze, *gaze_run, REST_SAMPLES));
             a.extend(std::iter::repeat_n(0.0, 3 * REST_SAMPLES));
             master.push(Demo { t: t.clone(), x: e });
             slave.push(Demo { t: t.clone(), x: a });
@@ -341,6 +360,7 @@ mod tests {
             assert_eq!(m.len(), PHASE_SAMPLES + REST_SAMPLES);
             assert_eq!(s.len(), PHASE_SAMPLES + REST_SAMPLES);
             assert!(m.point(PHASE_SAMPLES - 1, 2).iter().chain(s.point(PHASE_SAMPLES - 1, 3)).all(|v| *v == 0.0));
+            assert!(s.point(PHASE_SAMPLES + 3, 3).iter().all(|v| *v == 0.0), "the arm rests");
             assert!(m.point(0, 2)[0] > 50.0 && s.point(0, 3).iter().map(|v| v.abs()).sum::<f64>() > 0.04);
         }
         let h = arm_hand_demos(&recording()).unwrap();
