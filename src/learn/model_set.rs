@@ -48,7 +48,7 @@ impl Default for ModelSetConfig {
             objectives: vec![Objective::Mse, Objective::Likelihood],
             max_iters: vec![100, 300],
             folds: 10,
-            strides: [1, 10, 10],
+            strides: [1, 10, 2],
             coupling_ks: vec![2, 3, 4, 5],
             coupling_stride: 2,
             posture_ks: vec![1, 2, 3, 4, 5],

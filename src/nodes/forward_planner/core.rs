@@ -627,7 +627,9 @@ impl<A: ArmModel> PlannerCore<A> {
                     .as_ref()
                     .filter(|c| c.kind == SegmentKind::Lift)
                     .map(|c| c.palm_goal)
-                    .unwrap_or(grasp + Vector3::z() * self.settings.lift_height),
+                    // lift_height above where the hand holds the target, which is within
+                    // the switch distance of the grasp pose, not on it
+                    .unwrap_or(inputs.palm.unwrap_or(grasp) + Vector3::z() * self.settings.lift_height),
                 hand_configuration: self.settings.hand_grasp,
                 hand_orientation: chosen.hand,
                 reason: String::new(),
