@@ -20,7 +20,7 @@ fn run() -> anyhow::Result<()> {
         "home" => Some(default_rest()),
         other => anyhow::bail!("parameter rest_posture: `{other}` is neither `start` nor `home`"),
     };
-    let mut core = ArmCore::new(params::level(&shell)?, solver, rest, None);
+    let mut core = ArmCore::new(params::level(&shell)?, solver, rest, params::posture_model(&shell)?);
     let mut desired_in = shell.inbox::<DsState>("/cds/arm_desired", QosPreset::Command)?;
     let mut segment_in = shell.inbox::<TaskSegment>("/planner/segment", QosPreset::LatchedState)?;
     let mut joints_in = shell.inbox::<JointState>("/icub/joint_states", QosPreset::SensorData)?;

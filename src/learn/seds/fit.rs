@@ -269,8 +269,9 @@ fn residual_covariances(problem: &SedsProblem, theta: &[f64], priors: &[f64]) ->
         comps
             .iter()
             .map(|c| {
-                let l = DMatrix::from_row_slice(d, d, &c.l);
-                let s = &l * l.transpose();
+                // Σ_ξξ = L Lᵀ + δI with its floor: the MSE objective leaves L free to
+                // collapse (it scores velocities only), and L Lᵀ alone was then singular
+                let s = DMatrix::from_row_slice(d, d, &c.sigma);
                 (&s + s.transpose()) * 0.5
             })
             .collect(),

@@ -25,6 +25,11 @@ pub fn arm_specs() -> Vec<ParamSpec> {
         "start",
         "IK rest posture: `start` (the reach's first posture) or `home`",
     ));
+    specs.push(ParamSpec::string(
+        "posture_model",
+        "",
+        "rest-posture model P(x, q) file (seed 002 §3.3, `train models`); empty: none",
+    ));
     specs.push(
         ParamSpec::f64_array(
             "hand_orientation",
@@ -67,4 +72,17 @@ pub fn level<const D: usize>(shell: &NodeShell) -> anyhow::Result<DsLevel<D>> {
 /// The input deadline.
 pub fn input_timeout(shell: &NodeShell) -> Duration {
     Duration::from_secs_f64(shell.param_f64("input_timeout"))
+}
+
+/// The `posture_model` parameter's model, if one is named (it must load and be a posture model).
+pub fn posture_model(shell: &NodeShell) -> anyhow::Result<Option<crate::ds::posture::PostureModel>> {
+    let name = shell.param_string("posture_model");
+    if name.is_empty() {
+        return Ok(None);
+    }
+    let path = crate::paths::resolve(&name);
+    match crate::data::model_file::load_model(&path)? {
+        (_, crate::data::model_file::LoadedModel::Posture(p)) => Ok(Some(p)),
+        _ => anyhow::bail!("parameter posture_model: {} is not a posture model", path.display()),
+    }
 }
