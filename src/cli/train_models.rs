@@ -32,6 +32,9 @@ pub struct TrainModelsArgs {
     /// SEDS iteration budgets of the DS grid.
     #[arg(long, value_delimiter = ',', default_value = "100,300", value_parser = values::iterations)]
     pub max_iter: Vec<u64>,
+    /// Also write the validation report (report.md and regression plots) into this folder.
+    #[arg(long)]
+    pub report: Option<PathBuf>,
 }
 
 pub fn run(a: &TrainModelsArgs) -> anyhow::Result<()> {
@@ -72,5 +75,85 @@ pub fn run(a: &TrainModelsArgs) -> anyhow::Result<()> {
     let fmt = |h: &Option<[f64; 9]>| h.map(|h| format!("{:.3?}", h)).unwrap_or_else(|| "none".into());
     println!("\nhand configuration passing an obstacle: {}\nhand configuration of the grasp:        {}", fmt(&set.hand_passing), fmt(&set.hand_grasp));
     println!("\nwrote {} models to {}", set.files.len(), a.out.display());
+    if let Some(dir) = &a.report {
+        write_report(dir, &recording, &set, a.seed)?;
+        println!("wrote {}", dir.join("report.md").display());
+    }
+    Ok(())
+}
+
+/// The coordinate along which a demonstration set spreads most (the projection plotted).
+fn widest(set: &crate::data::demos::DemoSet) -> usize {
+    let (lo, hi) = set.bounding_box();
+    (0..set.dim).max_by(|a, b| (hi[*a] - lo[*a]).total_cmp(&(hi[*b] - lo[*b]))).unwrap_or(0)
+}
+
+/// report.md: the models, their errors, the four eye→arm coupling functions of §4.1, and a
+/// regression plot per model (Fig. 10), the 3-D and 9-D ones projected on their widest
+/// coordinate.
+fn write_report(
+    dir: &std::path::Path,
+    recording: &crate::data::demonstration::Recording,
+    set: &crate::learn::model_set::ModelSet,
+    seed: u64,
+) -> anyhow::Result<()> {
+    use crate::data::demonstration::extract::{self, Level};
+    use crate::data::model_file::LoadedModel;
+    use crate::learn::model_set::{compare_eye_arm_psi, retrieval_error};
+    use crate::plot::dynamics::{plot_regression, RegressionSource};
+    use std::fmt::Write as _;
+
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    let mut md = String::new();
+    writeln!(md, "# Learned CDS models: validation report\n")?;
+    writeln!(md, "Demonstrations: {} ({} trials, {} samples). Regenerate: `cds_reach train models --report <dir>`.\n", recording.source, recording.trials.len(), recording.n_samples())?;
+    writeln!(md, "| model | demonstrations | points | K | setting | error | unit |\n|---|---|---|---|---|---|---|")?;
+    for r in &set.reports {
+        // a DS's error is in its state's unit, a regression's in its output's
+        let unit = set
+            .files
+            .iter()
+            .find(|(f, _)| *f == r.file)
+            .map(|(_, m)| if m.kind == crate::data::model_file::ModelKind::Dynamics { m.state.input.unit.clone() } else { m.state.output.unit.clone() })
+            .unwrap_or_default();
+        writeln!(md, "| {} | {} | {} | {} | {} | {:.4} | {} |", r.file, r.n_demos, r.n_points, r.k, r.setting, r.error, unit)?;
+    }
+    writeln!(md, "\nError: DS, reproduction RMSE of the training demonstrations (roll-out from each start); couplings and posture, mean absolute difference between the regression and the data.\n")?;
+    let eye_arm = set.files.iter().find(|(f, _)| *f == "eye_arm_coupling.yaml").map(|(_, m)| m.training.k).unwrap_or(3);
+    let psis = compare_eye_arm_psi(recording, eye_arm, seed)?;
+    writeln!(md, "## Eye→arm coupling function (seed 002 §4.1)\n\nMean absolute point-to-point difference between the demonstrated arm states and those retrieved along the demonstrations' gaze states, K = {eye_arm}:\n")?;
+    writeln!(md, "| Ψe | difference [m] |\n|---|---|")?;
+    for (psi, e) in &psis {
+        writeln!(md, "| {psi} | {e:.4} |")?;
+    }
+    if let Some((best, _)) = psis.iter().min_by(|a, b| a.1.total_cmp(&b.1)) {
+        writeln!(md, "\nLowest: {best}; the models use norm (the paper's choice).\n")?;
+    }
+    writeln!(md, "## Regression plots (Fig. 10)\n")?;
+    for (file, model) in &set.files {
+        let png = dir.join(file.replace(".yaml", ".png"));
+        match model.to_model()? {
+            LoadedModel::Dynamics(d) => {
+                let level = match *file {
+                    "gaze_ds.yaml" => Level::Gaze,
+                    "arm_ds.yaml" => Level::Arm,
+                    _ => Level::Hand,
+                };
+                let demos = extract::ds_demos(recording, level)?;
+                let c = widest(&demos);
+                plot_regression(RegressionSource::Dynamics(&d), Some(&demos), c, c, &png)?;
+                writeln!(md, "![{file}]({}) {file}: ξ{} against ξ̇{}\n", png.file_name().unwrap_or_default().to_string_lossy(), c + 1, c + 1)?;
+            }
+            LoadedModel::Coupling(cp) => {
+                let demos = if *file == "eye_arm_coupling.yaml" { extract::eye_arm_demos(recording)? } else { extract::arm_hand_demos(recording)? };
+                let joint = crate::learn::train::coupling_data(&demos.master, &demos.slave, &cp.psi(), 2)?;
+                let c = widest(&demos.slave);
+                plot_regression(RegressionSource::Coupling(&cp, Some(&joint)), None, 0, c, &png)?;
+                writeln!(md, "![{file}]({}) {file}: Ψ against slave {} (retrieval difference {:.4})\n", png.file_name().unwrap_or_default().to_string_lossy(), c + 1, retrieval_error(&cp, &demos))?;
+            }
+            LoadedModel::Posture(_) => {}
+        }
+    }
+    std::fs::write(dir.join("report.md"), md).with_context(|| format!("cannot write {}", dir.join("report.md").display()))?;
     Ok(())
 }

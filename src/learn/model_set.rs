@@ -337,6 +337,38 @@ pub fn train_model_set(recording: &Recording, cfg: &ModelSetConfig, progress: &m
     Ok(ModelSet { files, reports, hand_passing, hand_grasp })
 }
 
+/// The four eye→arm coupling functions of seed 002 §4.1 scored by its measure: the mean
+/// absolute point-to-point difference between the demonstrated arm states and those the
+/// coupling retrieves along each demonstration's gaze states (all with the same K).
+pub fn compare_eye_arm_psi(recording: &Recording, k: usize, seed: u64) -> Result<Vec<(CouplingFn, f64)>> {
+    let demos = extract::eye_arm_demos(recording)?;
+    let candidates = [CouplingFn::Component(1), CouplingFn::Component(0), CouplingFn::Identity, CouplingFn::Norm];
+    let mut out = Vec::new();
+    for psi in candidates {
+        let joint = coupling_data(&demos.master, &demos.slave, &psi, 2)?;
+        let fit = fit_em(&joint, &EmConfig { k, seed, ..Default::default() })?;
+        let coupling = crate::ds::coupling::Coupling::new(fit.gmm, psi, 2, "eye→arm")?;
+        out.push((psi, retrieval_error(&coupling, &demos)));
+    }
+    Ok(out)
+}
+
+/// Mean absolute difference between the slave states of `demos` and the coupling's
+/// `ξ̃_s(ξ_m)` along them (seed 002 §4.1's measure), in slave units.
+pub fn retrieval_error(coupling: &crate::ds::coupling::Coupling, demos: &CouplingDemos) -> f64 {
+    let (dm, ds) = (demos.master.dim, demos.slave.dim);
+    let mut out = vec![0.0; ds];
+    let (mut total, mut n) = (0.0, 0usize);
+    for (m, s) in demos.master.demos.iter().zip(&demos.slave.demos) {
+        for i in 0..m.len() {
+            coupling.desired_into(m.point(i, dm), &mut out);
+            total += out.iter().zip(s.point(i, ds)).map(|(a, b)| (a - b).abs()).sum::<f64>() / ds as f64;
+            n += 1;
+        }
+    }
+    total / n.max(1) as f64
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
