@@ -8,5 +8,6 @@ arm_ds:
     control_rate_hz: 100.0
     input_timeout: 0.5    # [s] silence of an input after which the node holds
     rest_posture: start   # IK rest posture: start (the reach's first posture) or home
+    posture_model: ''     # rest-posture model P(x, q) file from `cds_reach train models` ('' = none)
     hand_orientation: [0.2088, -0.0609, 0.7089, -0.6709]  # palm frame of the grasp, [w,x,y,z]; [] = free
     use_sim_time: true
