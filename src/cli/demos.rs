@@ -24,7 +24,8 @@ pub struct SynthArgs {
     /// Output CSV file.
     #[arg(long)]
     pub out: PathBuf,
-    /// Scene files (default: the human study's obs1–8 and the scene without obstacle).
+    /// Scene files (default: the human study's obs1–8, the scene without obstacle and the
+    /// random-target scenes).
     #[arg(long, num_args = 1..)]
     pub scenes: Vec<PathBuf>,
     #[arg(long, default_value_t = 8, value_parser = values::count)]
@@ -32,6 +33,9 @@ pub struct SynthArgs {
     /// Trials per subject and scene.
     #[arg(long, default_value_t = 1, value_parser = values::count)]
     pub trials: usize,
+    /// Trials per subject in a random-target scene (each its own target).
+    #[arg(long, default_value_t = 2, value_parser = values::count)]
+    pub random_trials: usize,
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
 }
@@ -39,11 +43,11 @@ pub struct SynthArgs {
 pub fn run(cmd: DemosCommand) -> anyhow::Result<()> {
     match cmd {
         DemosCommand::Synth(a) => {
-            let mut cfg = SynthesisConfig::human_study();
+            let mut cfg = SynthesisConfig::human_study_and_random_targets();
             if !a.scenes.is_empty() {
                 cfg.scenes = a.scenes;
             }
-            (cfg.subjects, cfg.trials, cfg.seed) = (a.subjects, a.trials, a.seed);
+            (cfg.subjects, cfg.trials, cfg.random_trials, cfg.seed) = (a.subjects, a.trials, a.random_trials, a.seed);
             let pb = super::progress::bar(cfg.n_trials() as u64, "synthesising trials");
             let recording = synthesise(&cfg, || pb.inc(1))?;
             pb.finish_and_clear();

@@ -13,7 +13,7 @@ use crate::learn::model_set::{n_steps, train_model_set, ModelSetConfig};
 #[derive(Debug, Args)]
 pub struct TrainModelsArgs {
     /// Demonstration files or directories (docs/demonstration_format.md); none: the human
-    /// study's scenes synthesised with --seed.
+    /// study's scenes and the random-target scenes synthesised with --seed.
     #[arg(long, num_args = 1..)]
     pub demos: Vec<PathBuf>,
     #[arg(long, default_value = "config/models")]
@@ -39,7 +39,7 @@ pub struct TrainModelsArgs {
 
 pub fn run(a: &TrainModelsArgs) -> anyhow::Result<()> {
     let recording = if a.demos.is_empty() {
-        let cfg = SynthesisConfig { seed: a.seed, ..SynthesisConfig::human_study() };
+        let cfg = SynthesisConfig { seed: a.seed, ..SynthesisConfig::human_study_and_random_targets() };
         let pb = super::progress::bar(cfg.n_trials() as u64, "synthesising demonstrations");
         let r = synthesise(&cfg, || pb.inc(1))?;
         pb.finish_and_clear();

@@ -26,14 +26,14 @@ pub mod trial;
 
 use std::path::PathBuf;
 
-use rand::SeedableRng;
+use rand::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use crate::data::demonstration::Recording;
 use crate::robot::solve::gaze::GazeKinematics;
 use crate::robot::{HandOrientation, Icub, IkSettings, IkSolver, KinError};
 use crate::types::PinholeCamera;
-use scene_setup::SceneSetup;
+use scene_setup::SceneSource;
 use trial::{synthesise_trial, Body, Subject};
 
 /// What can stop a synthesis.
@@ -63,22 +63,48 @@ pub struct SynthesisConfig {
     pub subjects: usize,
     /// Trials per subject and scene.
     pub trials: usize,
+    /// Trials per subject in a scene with a random target, each with its own target: the
+    /// reach in every direction of the 15 cm cube (seed 002 §4.2), not only the study's.
+    pub random_trials: usize,
     pub seed: u64,
     /// Samples per second (the control rate of the nodes).
     pub rate_hz: f64,
 }
 
 impl SynthesisConfig {
-    /// The human study's eight obstacle positions and the scene without obstacle, 8 people.
+    /// The human study's eight obstacle positions and the scene without obstacle, 8 people;
+    /// with `random`, also the random-target scenes with and without an obstacle.
     pub fn human_study() -> Self {
         let mut scenes: Vec<PathBuf> =
             (1..=8).map(|n| crate::paths::resolve(&format!("config/scenes/human_obs{n}.yaml"))).collect();
         scenes.push(crate::paths::resolve("config/scenes/no_obstacle.yaml"));
-        SynthesisConfig { scenes, subjects: 8, trials: 1, seed: 1, rate_hz: 100.0 }
+        SynthesisConfig { scenes, subjects: 8, trials: 1, random_trials: 2, seed: 1, rate_hz: 100.0 }
     }
 
+    /// [`Self::human_study`] and the random-target scenes: what `train models` learns from.
+    pub fn human_study_and_random_targets() -> Self {
+        let mut c = Self::human_study();
+        c.scenes.push(crate::paths::resolve("config/scenes/random.yaml"));
+        c.scenes.push(crate::paths::resolve("config/scenes/random_no_obstacle.yaml"));
+        c
+    }
+
+    /// Trials per subject in `scene` (the random ones have their own count).
+    fn trials_of(&self, scene: &SceneSource) -> usize {
+        if scene.random {
+            self.random_trials
+        } else {
+            self.trials
+        }
+    }
+
+    /// Number of trials (reads the scene files to tell the random ones).
     pub fn n_trials(&self) -> usize {
-        self.scenes.len() * self.subjects * self.trials
+        self.scenes
+            .iter()
+            .map(|f| SceneSource::read(f).map_or(self.trials, |s| self.trials_of(&s)))
+            .sum::<usize>()
+            * self.subjects
     }
 }
 
@@ -103,18 +129,20 @@ pub fn synthesise(config: &SynthesisConfig, mut progress: impl FnMut()) -> Resul
     let [w, x, y, z] = crate::robot::grasp::GRASP_HAND_ORIENTATION;
     ik.orientation = Some(HandOrientation::new(nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w, x, y, z))));
     let body = Body { ik, gaze: GazeKinematics::new(&icub)?, camera: right_camera(), rate_hz: config.rate_hz };
-    let scenes: Vec<SceneSetup> = config.scenes.iter().map(|f| SceneSetup::load(f)).collect::<Result<_, _>>()?;
+    let scenes: Vec<SceneSource> = config.scenes.iter().map(|f| SceneSource::read(f)).collect::<Result<_, _>>()?;
     let mut subject_rng = ChaCha8Rng::seed_from_u64(config.seed);
     let subjects: Vec<Subject> = (0..config.subjects).map(|i| Subject::draw(i + 1, &mut subject_rng)).collect();
     let mut recording = Recording { source: format!("synthesised (seed {})", config.seed), trials: Vec::new() };
     for subject in &subjects {
-        for (si, scene) in scenes.iter().enumerate() {
-            for k in 0..config.trials {
+        for (si, source) in scenes.iter().enumerate() {
+            for k in 0..config.trials_of(source) {
                 let stream = ((subject.id as u64) << 32) | ((si as u64) << 16) | k as u64;
                 let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
                 rng.set_stream(stream);
+                // a random target of its own per trial, drawn from the trial's stream
+                let scene = source.setup(rng.next_u64())?;
                 let name = format!("s{}_{}_{}", subject.id, scene.name, k + 1);
-                recording.trials.push(synthesise_trial(&body, scene, subject, &mut rng, name)?);
+                recording.trials.push(synthesise_trial(&body, &scene, subject, &mut rng, name)?);
                 progress();
             }
         }
@@ -132,7 +160,7 @@ mod tests {
             .iter()
             .map(|s| crate::paths::resolve(&format!("config/scenes/{s}.yaml")))
             .collect();
-        SynthesisConfig { scenes, subjects: 3, trials: 1, seed: 7, rate_hz: 100.0 }
+        SynthesisConfig { scenes, subjects: 3, trials: 1, random_trials: 1, seed: 7, rate_hz: 100.0 }
     }
 
     fn speeds(trial: &Trial) -> Vec<f64> {

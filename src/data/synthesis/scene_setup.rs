@@ -28,9 +28,40 @@ pub struct SceneSetup {
     pub start_posture: SVector<f64, REACH_DOF>,
 }
 
+/// A scene file, read once; a scene with a random target gives another target per seed.
+#[derive(Debug, Clone)]
+pub struct SceneSource {
+    pub file: std::path::PathBuf,
+    text: String,
+    /// The file places its target at random (`random_target`).
+    pub random: bool,
+}
+
+impl SceneSource {
+    pub fn read(file: &Path) -> Result<SceneSource, SynthesisError> {
+        let text = std::fs::read_to_string(file)
+            .map_err(|source| crate::sim::error::SimError::SceneIo { file: file.to_path_buf(), source })?;
+        let random = Scene::parse(&text, file)?.random_target.is_some();
+        Ok(SceneSource { file: file.to_path_buf(), text, random })
+    }
+
+    /// The scene, its random target (if any) drawn with `seed`.
+    pub fn setup(&self, seed: u64) -> Result<SceneSetup, SynthesisError> {
+        let scene = if self.random {
+            Scene::parse(&Scene::reseeded(&self.text, &self.file, seed)?, &self.file)?
+        } else {
+            Scene::parse(&self.text, &self.file)?
+        };
+        SceneSetup::from_scene(&scene, &self.file)
+    }
+}
+
 impl SceneSetup {
     pub fn load(file: &Path) -> Result<SceneSetup, SynthesisError> {
-        let scene = Scene::load(file)?;
+        SceneSetup::from_scene(&Scene::load(file)?, file)
+    }
+
+    pub fn from_scene(scene: &Scene, file: &Path) -> Result<SceneSetup, SynthesisError> {
         let top = scene.table.top_z();
         let cylinder = |o: &SceneObject| ObjectCylinder {
             centre: Point3::new(o.xy[0], o.xy[1], top + 0.5 * o.shape.height()),
