@@ -17,6 +17,7 @@
 //! - [`vision`]: log-polar stereo colour segmentation, blobs, retinal error, triangulation (seed 002 §3.4).
 //! - [`launch`]: the suite's processes, started and stopped together.
 //! - [`run_report`]: what a run did, read back from its bag (report.json, plot series).
+//! - [`recorded_demonstration`]: a bag of the running suite as an eye–arm–hand demonstration.
 //! - [`paths`]: where the checkout's config, models and venv are.
 
 pub mod bag;
@@ -31,6 +32,7 @@ pub mod paths;
 pub mod plot;
 pub mod robot;
 pub mod ros;
+pub mod recorded_demonstration;
 pub mod run_report;
 pub mod sim;
 pub mod types;

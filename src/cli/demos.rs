@@ -12,6 +12,14 @@ use crate::data::synthesis::{synthesise, SynthesisConfig};
 pub enum DemosCommand {
     /// Human-like demonstrations of the iCub scene (seeded; every number's source in the code).
     Synth(SynthArgs),
+    /// Bags recorded from the running suite as demonstrations (one trial per bag).
+    Import {
+        /// Bag folders (`bag record`, or the `bag/` of a `cds_reach demo` run).
+        #[arg(long = "bag", num_args = 1.., required = true)]
+        bags: Vec<PathBuf>,
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Checks demonstration files and prints what each model would learn from them.
     Check {
         #[arg(num_args = 1.., required = true)]
@@ -53,6 +61,19 @@ pub fn run(cmd: DemosCommand) -> anyhow::Result<()> {
             pb.finish_and_clear();
             write_recording(&recording, &a.out)?;
             println!("wrote {} ({} trials, {} samples)", a.out.display(), recording.trials.len(), recording.n_samples());
+            Ok(())
+        }
+        DemosCommand::Import { bags, out } => {
+            let icub = crate::robot::Icub::load_default()?;
+            let chain = icub.right_reach_chain()?;
+            let mut recording = crate::data::demonstration::Recording::default();
+            for bag in &bags {
+                let r = crate::recorded_demonstration::import_bag(bag, &chain)?;
+                println!("{}: {} samples", bag.display(), r.n_samples());
+                recording.extend(r);
+            }
+            write_recording(&recording, &out)?;
+            println!("wrote {} ({} trials, {} samples)", out.display(), recording.trials.len(), recording.n_samples());
             Ok(())
         }
         DemosCommand::Check { files } => {

@@ -220,7 +220,7 @@ pub fn format_recording(recording: &Recording) -> String {
     out.push('\n');
     for trial in &recording.trials {
         for s in &trial.samples {
-            let _ = write!(out, "{},{:.4},{},{}", trial.name, s.t, s.segment, s.gaze_target);
+            let _ = write!(out, "{},{:.6},{},{}", trial.name, s.t, s.segment, s.gaze_target);
             let numbers = s.gaze.iter().chain(&s.palm).chain(&s.hand).chain(&s.posture).chain(&s.target);
             for v in numbers {
                 let _ = write!(out, ",{v:.6}");
@@ -312,7 +312,7 @@ mod tests {
     #[test]
     fn time_going_back_names_the_row() {
         let mut lines: Vec<String> = text().lines().map(String::from).collect();
-        lines[3] = lines[3].replacen("0.0200", "0.0050", 1);
+        lines[3] = lines[3].replacen("0.020000", "0.005000", 1);
         let e = err(&lines.join("\n"));
         assert!(e.contains("row 4, column t") && e.contains("not after"), "{e}");
     }
