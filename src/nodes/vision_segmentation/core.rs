@@ -17,6 +17,10 @@ use crate::vision::{ColourClassConfig, ConfigError};
 
 /// Head readings older than this (before the newest) are dropped [ns].
 const HISTORY_NS: i64 = 2_000_000_000;
+/// How long the gaze must have been still for a fixation (seed 002 §2.5: 80 ms).
+const FIXATION_STEADY_NS: i64 = 80_000_000;
+/// How far a torso or head joint may move during it (seed 002 §2.5: 1° of gaze).
+const FIXATION_STEADY_RAD: f64 = std::f64::consts::PI / 180.0;
 
 /// One camera image as it arrived (any encoding; the pipeline checks it).
 #[derive(Debug, Clone, PartialEq)]
@@ -117,7 +121,15 @@ impl VisionCore {
         };
         let result =
             self.pipeline.step_frames(pair.left.view(), pair.right.view(), &poses.left, &poses.right, &self.intrinsics);
-        Some(VisionReport::Estimates { stamp_ns, classes: result.classes.clone() })
+        // fixated: on the fovea with the gaze steady (seed 002 §2.5: ≥ 80 ms, < 1°); while
+        // the head moves, an image and the joint reading paired with it are up to a frame
+        // apart and the estimate is off by up to a centimetre (measured 9.4 mm)
+        let steady = self.history.steady(stamp_ns, FIXATION_STEADY_NS, FIXATION_STEADY_RAD);
+        let mut classes = result.classes.clone();
+        for c in &mut classes {
+            c.fixated &= steady;
+        }
+        Some(VisionReport::Estimates { stamp_ns, classes })
     }
 
     /// The classes' colours, thresholds and sizes.

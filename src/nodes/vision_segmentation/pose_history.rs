@@ -48,6 +48,25 @@ impl PoseHistory {
         ((s.stamp_ns - stamp_ns).abs() <= tolerance_ns).then_some(s)
     }
 
+    /// Whether torso and head held still over the `window_ns` before `stamp_ns`: the
+    /// readings cover the window and no joint moved more than `max_rad` from its value at
+    /// `stamp_ns` (the reading nearest it).
+    pub fn steady(&self, stamp_ns: i64, window_ns: i64, max_rad: f64) -> bool {
+        let Some(now) = self.nearest(stamp_ns, window_ns) else { return false };
+        let joints = |r: &HeadReading| {
+            let h = r.head;
+            [r.torso[0], r.torso[1], r.torso[2], h.neck_pitch, h.neck_roll, h.neck_yaw, h.eyes_tilt, h.eyes_version, h.eyes_vergence]
+        };
+        let reference = joints(now);
+        let covered = self.readings.front().is_some_and(|r| r.stamp_ns <= stamp_ns - window_ns);
+        covered
+            && self
+                .readings
+                .iter()
+                .filter(|r| r.stamp_ns >= stamp_ns - window_ns && r.stamp_ns <= stamp_ns)
+                .all(|r| joints(r).iter().zip(&reference).all(|(a, b)| (a - b).abs() <= max_rad))
+    }
+
     pub fn len(&self) -> usize {
         self.readings.len()
     }
@@ -64,6 +83,22 @@ mod tests {
 
     fn at(stamp_ns: i64) -> HeadReading {
         HeadReading { stamp_ns, torso: [0.0; 3], head: HeadJoints::default() }
+    }
+
+    #[test]
+    fn steady_needs_the_whole_window_still_within_the_angle() {
+        let ms = 1_000_000;
+        let mut h = PoseHistory::new(2_000 * ms);
+        for i in 0..20 {
+            let mut r = at(i * 10 * ms);
+            // the eyes turn 2 rad/s until 100 ms, then hold
+            r.head.eyes_version = 2.0 * (i.min(10) as f64 * 0.01);
+            h.push(r);
+        }
+        let deg = std::f64::consts::PI / 180.0;
+        assert!(!h.steady(50 * ms, 80 * ms, deg), "the window reaches before the first reading");
+        assert!(!h.steady(150 * ms, 80 * ms, deg), "moved 3.4° within the 80 ms before 150 ms");
+        assert!(h.steady(190 * ms, 80 * ms, deg), "still since 100 ms");
     }
 
     #[test]
