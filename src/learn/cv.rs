@@ -45,19 +45,23 @@ pub fn grid_search(
     for &k in ks {
         for &objective in objectives {
             for &max_iter in &budgets {
-                let mut total = 0.0;
-                for held in &fs {
+                let mut cfg = base.clone();
+                cfg.seds.k = k;
+                cfg.seds.objective = objective;
+                cfg.seds.max_iter = max_iter;
+                // the folds on every core: each fit is independent and deterministic
+                let fold_score = |held: &Vec<usize>| -> Result<f64> {
                     let train_idx: Vec<usize> = (0..demos.demos.len()).filter(|i| !held.contains(i)).collect();
-                    let mut cfg = base.clone();
-                    cfg.seds.k = k;
-                    cfg.seds.objective = objective;
-                    cfg.seds.max_iter = max_iter;
                     // a candidate that cannot be fitted on a fold (a covariance SEDS drives
                     // singular) ranks last instead of ending the search
-                    total += match train_dynamics(&demos.subset(&train_idx), &cfg) {
+                    Ok(match train_dynamics(&demos.subset(&train_idx), &cfg) {
                         Ok(trained) => score_reproduction(&trained.model, &demos.subset(held), 10)?.rmse,
                         Err(_) => f64::INFINITY,
-                    };
+                    })
+                };
+                let mut total = 0.0;
+                for r in on_all_cores(&fs, &fold_score) {
+                    total += r?;
                     progress();
                 }
                 let score = total / fs.len() as f64;
@@ -133,4 +137,15 @@ mod tests {
         all.sort();
         assert_eq!(all, (0..25).collect::<Vec<_>>());
     }
+}
+
+/// `f` of every item, in order, the items split over the machine's cores.
+fn on_all_cores<T: Sync, R: Send>(items: &[T], f: &(dyn Fn(&T) -> R + Sync)) -> Vec<R> {
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get()).min(items.len()).max(1);
+    let chunk = items.len().div_ceil(cores);
+    std::thread::scope(|scope| {
+        let handles: Vec<_> =
+            items.chunks(chunk.max(1)).map(|part| scope.spawn(move || part.iter().map(f).collect::<Vec<R>>())).collect();
+        handles.into_iter().flat_map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e))).collect()
+    })
 }
