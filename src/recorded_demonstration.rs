@@ -108,7 +108,7 @@ pub fn import_bag(folder: &Path, chain: &FixedChain<REACH_DOF>) -> Result<Record
                     continue;
                 }
                 let t0 = *t0.get_or_insert(m.log_time_ns);
-                if let Some(s) = sample(&latest, chain, (m.log_time_ns - t0) as f64 * 1e-9) {
+                if let Some(s) = sample(&latest, chain, m.log_time_ns.saturating_sub(t0) as f64 * 1e-9) {
                     // messages that arrive together are one sample (1 ms apart at least)
                     if samples.last().is_none_or(|l| s.t >= l.t + MIN_SAMPLE_STEP) {
                         samples.push(s);
