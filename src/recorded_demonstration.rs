@@ -191,8 +191,8 @@ mod tests {
     use crate::bag::metadata::qos_entry;
     use crate::bag::writer::BagWriter;
     use crate::msgs::geometry_msgs::Point;
-    use crate::ros::raw::to_raw;
     use crate::robot::Icub;
+    use crate::ros::raw::to_raw;
 
     fn write_bag(folder: &Path, with_joints: bool) {
         let mut w = BagWriter::create(folder).unwrap();
@@ -205,21 +205,36 @@ mod tests {
             w.add_topic(topic, ty, qos_entry(true, false, 10)).unwrap();
         }
         let ms = 1_000_000u64;
-        let joints: Vec<String> =
-            names::TORSO.iter().chain(names::RIGHT_ARM.iter()).chain(names::RIGHT_HAND.iter()).map(|s| s.to_string()).collect();
+        let joints: Vec<String> = names::TORSO
+            .iter()
+            .chain(names::RIGHT_ARM.iter())
+            .chain(names::RIGHT_HAND.iter())
+            .map(|s| s.to_string())
+            .collect();
         let segment = |kind: u8, label: &str, last: bool| TaskSegment {
             kind,
             visual_target_label: label.into(),
             final_segment: last,
             ..Default::default()
         };
-        w.write("/planner/segment", 5 * ms, &to_raw(&segment(TaskSegment::KIND_VIA_POINT, "obstacle", false)).unwrap().0).unwrap();
-        w.write("/planner/segment", 300 * ms, &to_raw(&segment(TaskSegment::KIND_TARGET, "target", false)).unwrap().0).unwrap();
-        w.write("/planner/segment", 450 * ms, &to_raw(&segment(TaskSegment::KIND_TARGET, "target", true)).unwrap().0).unwrap();
+        w.write(
+            "/planner/segment",
+            5 * ms,
+            &to_raw(&segment(TaskSegment::KIND_VIA_POINT, "obstacle", false)).unwrap().0,
+        )
+        .unwrap();
+        w.write("/planner/segment", 300 * ms, &to_raw(&segment(TaskSegment::KIND_TARGET, "target", false)).unwrap().0)
+            .unwrap();
+        w.write("/planner/segment", 450 * ms, &to_raw(&segment(TaskSegment::KIND_TARGET, "target", true)).unwrap().0)
+            .unwrap();
         for i in 0..60u64 {
             let t = i * 10 * ms;
             if with_joints {
-                let js = JointState { name: joints.clone(), position: vec![0.1 + 0.001 * i as f64; joints.len()], ..Default::default() };
+                let js = JointState {
+                    name: joints.clone(),
+                    position: vec![0.1 + 0.001 * i as f64; joints.len()],
+                    ..Default::default()
+                };
                 w.write("/icub/joint_states", t + 1, &to_raw(&js).unwrap().0).unwrap();
             }
             let estimate = |label: &str, x: f64, err: [f64; 2]| ObjectEstimate {

@@ -222,7 +222,10 @@ fn train_ds(a: &TrainDsArgs) -> anyhow::Result<()> {
     };
     let mut cv_scores: Vec<CvScore> = Vec::new();
     if a.cv {
-        let n = (a.cv_k.len() * a.cv_objectives.len() * a.cv_max_iter.len().max(1) * folds(demos.demos.len(), a.folds).len()) as u64;
+        let n = (a.cv_k.len()
+            * a.cv_objectives.len()
+            * a.cv_max_iter.len().max(1)
+            * folds(demos.demos.len(), a.folds).len()) as u64;
         let pb = progress(n, "cross-validation");
         cv_scores = grid_search(&demos, &a.cv_k, &a.cv_objectives, &a.cv_max_iter, a.folds, &cfg, || pb.inc(1))?;
         pb.finish_and_clear();

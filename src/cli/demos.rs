@@ -60,7 +60,12 @@ pub fn run(cmd: DemosCommand) -> anyhow::Result<()> {
             let recording = synthesise(&cfg, || pb.inc(1))?;
             pb.finish_and_clear();
             write_recording(&recording, &a.out)?;
-            println!("wrote {} ({} trials, {} samples)", a.out.display(), recording.trials.len(), recording.n_samples());
+            println!(
+                "wrote {} ({} trials, {} samples)",
+                a.out.display(),
+                recording.trials.len(),
+                recording.n_samples()
+            );
             Ok(())
         }
         DemosCommand::Import { bags, out } => {

@@ -51,7 +51,13 @@ pub fn run(a: &TrainModelsArgs) -> anyhow::Result<()> {
         write_recording(&recording, path)?;
         println!("wrote {}", path.display());
     }
-    let cfg = ModelSetConfig { ds_ks: a.k.clone(), max_iters: a.max_iter.clone(), folds: a.folds, seed: a.seed, ..Default::default() };
+    let cfg = ModelSetConfig {
+        ds_ks: a.k.clone(),
+        max_iters: a.max_iter.clone(),
+        folds: a.folds,
+        seed: a.seed,
+        ..Default::default()
+    };
     let pb = super::progress::bar(n_steps(&cfg, &recording), "training");
     let set = train_model_set(&recording, &cfg, &mut |what| {
         pb.set_message(format!("training {what}"));
@@ -70,10 +76,17 @@ pub fn run(a: &TrainModelsArgs) -> anyhow::Result<()> {
     println!("| model | demonstrations | points | K | setting | error | time [s] |");
     println!("|---|---|---|---|---|---|---|");
     for r in &set.reports {
-        println!("| {} | {} | {} | {} | {} | {:.4} | {:.1} |", r.file, r.n_demos, r.n_points, r.k, r.setting, r.error, r.seconds);
+        println!(
+            "| {} | {} | {} | {} | {} | {:.4} | {:.1} |",
+            r.file, r.n_demos, r.n_points, r.k, r.setting, r.error, r.seconds
+        );
     }
     let fmt = |h: &Option<[f64; 9]>| h.map(|h| format!("{:.3?}", h)).unwrap_or_else(|| "none".into());
-    println!("\nhand configuration passing an obstacle: {}\nhand configuration of the grasp:        {}", fmt(&set.hand_passing), fmt(&set.hand_grasp));
+    println!(
+        "\nhand configuration passing an obstacle: {}\nhand configuration of the grasp:        {}",
+        fmt(&set.hand_passing),
+        fmt(&set.hand_grasp)
+    );
     println!("\nwrote {} models to {}", set.files.len(), a.out.display());
     if let Some(dir) = &a.report {
         write_report(dir, &recording, &set, a.seed)?;
@@ -106,7 +119,13 @@ fn write_report(
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let mut md = String::new();
     writeln!(md, "# Learned CDS models: validation report\n")?;
-    writeln!(md, "Demonstrations: {} ({} trials, {} samples). Regenerate: `cds_reach train models --report <dir>`.\n", recording.source, recording.trials.len(), recording.n_samples())?;
+    writeln!(
+        md,
+        "Demonstrations: {} ({} trials, {} samples). Regenerate: `cds_reach train models --report <dir>`.\n",
+        recording.source,
+        recording.trials.len(),
+        recording.n_samples()
+    )?;
     writeln!(md, "| model | demonstrations | points | K | setting | error | unit |\n|---|---|---|---|---|---|---|")?;
     for r in &set.reports {
         // a DS's error is in its state's unit, a regression's in its output's
@@ -114,9 +133,19 @@ fn write_report(
             .files
             .iter()
             .find(|(f, _)| *f == r.file)
-            .map(|(_, m)| if m.kind == crate::data::model_file::ModelKind::Dynamics { m.state.input.unit.clone() } else { m.state.output.unit.clone() })
+            .map(|(_, m)| {
+                if m.kind == crate::data::model_file::ModelKind::Dynamics {
+                    m.state.input.unit.clone()
+                } else {
+                    m.state.output.unit.clone()
+                }
+            })
             .unwrap_or_default();
-        writeln!(md, "| {} | {} | {} | {} | {} | {:.4} | {} |", r.file, r.n_demos, r.n_points, r.k, r.setting, r.error, unit)?;
+        writeln!(
+            md,
+            "| {} | {} | {} | {} | {} | {:.4} | {} |",
+            r.file, r.n_demos, r.n_points, r.k, r.setting, r.error, unit
+        )?;
     }
     writeln!(md, "\nError: DS, reproduction RMSE of the training demonstrations (roll-out from each start); couplings and posture, mean absolute difference between the regression and the data.\n")?;
     let eye_arm = set.files.iter().find(|(f, _)| *f == "eye_arm_coupling.yaml").map(|(_, m)| m.training.k).unwrap_or(3);
@@ -142,18 +171,35 @@ fn write_report(
                 let demos = extract::ds_demos(recording, level)?;
                 let c = widest(&demos);
                 plot_regression(RegressionSource::Dynamics(&d), Some(&demos), c, c, &png)?;
-                writeln!(md, "![{file}]({}) {file}: ξ{} against ξ̇{}\n", png.file_name().unwrap_or_default().to_string_lossy(), c + 1, c + 1)?;
+                writeln!(
+                    md,
+                    "![{file}]({}) {file}: ξ{} against ξ̇{}\n",
+                    png.file_name().unwrap_or_default().to_string_lossy(),
+                    c + 1,
+                    c + 1
+                )?;
             }
             LoadedModel::Coupling(cp) => {
-                let demos = if *file == "eye_arm_coupling.yaml" { extract::eye_arm_demos(recording)? } else { extract::arm_hand_demos(recording)? };
+                let demos = if *file == "eye_arm_coupling.yaml" {
+                    extract::eye_arm_demos(recording)?
+                } else {
+                    extract::arm_hand_demos(recording)?
+                };
                 let joint = crate::learn::train::coupling_data(&demos.master, &demos.slave, &cp.psi(), 2)?;
                 let c = widest(&demos.slave);
                 plot_regression(RegressionSource::Coupling(&cp, Some(&joint)), None, 0, c, &png)?;
-                writeln!(md, "![{file}]({}) {file}: Ψ against slave {} (retrieval difference {:.4})\n", png.file_name().unwrap_or_default().to_string_lossy(), c + 1, retrieval_error(&cp, &demos))?;
+                writeln!(
+                    md,
+                    "![{file}]({}) {file}: Ψ against slave {} (retrieval difference {:.4})\n",
+                    png.file_name().unwrap_or_default().to_string_lossy(),
+                    c + 1,
+                    retrieval_error(&cp, &demos)
+                )?;
             }
             LoadedModel::Posture(_) => {}
         }
     }
-    std::fs::write(dir.join("report.md"), md).with_context(|| format!("cannot write {}", dir.join("report.md").display()))?;
+    std::fs::write(dir.join("report.md"), md)
+        .with_context(|| format!("cannot write {}", dir.join("report.md").display()))?;
     Ok(())
 }

@@ -117,7 +117,12 @@ pub fn coupling_grid_search(
             total += fit.gmm.log_likelihood(&test)? / test.ncols() as f64;
             progress();
         }
-        scores.push(CvScore { k, objective: FitObjective::EmHeldoutNll, score: -total / fs.len() as f64, max_iter: None });
+        scores.push(CvScore {
+            k,
+            objective: FitObjective::EmHeldoutNll,
+            score: -total / fs.len() as f64,
+            max_iter: None,
+        });
     }
     scores.sort_by(|a, b| a.score.total_cmp(&b.score));
     Ok(scores)
@@ -144,8 +149,10 @@ fn on_all_cores<T: Sync, R: Send>(items: &[T], f: &(dyn Fn(&T) -> R + Sync)) -> 
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get()).min(items.len()).max(1);
     let chunk = items.len().div_ceil(cores);
     std::thread::scope(|scope| {
-        let handles: Vec<_> =
-            items.chunks(chunk.max(1)).map(|part| scope.spawn(move || part.iter().map(f).collect::<Vec<R>>())).collect();
+        let handles: Vec<_> = items
+            .chunks(chunk.max(1))
+            .map(|part| scope.spawn(move || part.iter().map(f).collect::<Vec<R>>()))
+            .collect();
         handles.into_iter().flat_map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e))).collect()
     })
 }

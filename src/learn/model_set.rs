@@ -99,7 +99,14 @@ fn unit(level: Level) -> &'static str {
     }
 }
 
-fn metadata(source: &DemoSet, n_points: usize, k: usize, objective: FitObjective, cv: Vec<CvScore>, seconds: f64) -> TrainingMetadata {
+fn metadata(
+    source: &DemoSet,
+    n_points: usize,
+    k: usize,
+    objective: FitObjective,
+    cv: Vec<CvScore>,
+    seconds: f64,
+) -> TrainingMetadata {
     TrainingMetadata {
         data_hash: source.data_hash(),
         data_source: source.source.clone(),
@@ -157,14 +164,19 @@ fn train_level(
         Level::Hand => "hand_ds.yaml",
     };
     let seconds = start.elapsed().as_secs_f64();
-    let mut training = metadata(&demos, trained.n_train_points, best.k, chosen.seds.objective.into(), scores.clone(), seconds);
+    let mut training =
+        metadata(&demos, trained.n_train_points, best.k, chosen.seds.objective.into(), scores.clone(), seconds);
     training.stability_margin = Some(trained.model.margin().0);
     let file = ModelFile {
         format: FORMAT.into(),
         version: VERSION,
         kind: ModelKind::Dynamics,
         name: file_name.trim_end_matches(".yaml").into(),
-        state: dynamics_state(level.dim(), unit(level), &format!("{} state relative to its goal (seed 002 §3.2.1)", level.as_str())),
+        state: dynamics_state(
+            level.dim(),
+            unit(level),
+            &format!("{} state relative to its goal (seed 002 §3.2.1)", level.as_str()),
+        ),
         attractor: Some(trained.model.attractor().iter().copied().collect()),
         coupling: None,
         gmm: GmmData::from_gmm(trained.model.gmm()),
@@ -258,7 +270,14 @@ fn coupling_file(
         attractor: None,
         coupling: Some(CouplingSpec { psi, master_dim: demos.master.dim }),
         gmm: GmmData::from_gmm(gmm),
-        training: metadata(&demos.slave, joint.ncols(), k, FitObjective::Em, scores.to_vec(), start.elapsed().as_secs_f64()),
+        training: metadata(
+            &demos.slave,
+            joint.ncols(),
+            k,
+            FitObjective::Em,
+            scores.to_vec(),
+            start.elapsed().as_secs_f64(),
+        ),
     }
 }
 
@@ -291,7 +310,14 @@ fn train_posture(recording: &Recording, cfg: &ModelSetConfig) -> Result<(ModelFi
     let (_, k, gmm) = best.ok_or_else(|| CdsError::EmFailed("no posture model could be fitted".into()))?;
     let error = regression_error(&gmm, &data, 3)?;
     let seconds = start.elapsed().as_secs_f64();
-    let source = DemoSet::new(7, vec![crate::data::demos::Demo { t: (0..data.ncols()).map(|i| i as f64).collect(), x: data.as_slice().to_vec() }], recording.source.clone())?;
+    let source = DemoSet::new(
+        7,
+        vec![crate::data::demos::Demo {
+            t: (0..data.ncols()).map(|i| i as f64).collect(),
+            x: data.as_slice().to_vec(),
+        }],
+        recording.source.clone(),
+    )?;
     let file = ModelFile {
         format: FORMAT.into(),
         version: VERSION,
@@ -310,12 +336,24 @@ fn train_posture(recording: &Recording, cfg: &ModelSetConfig) -> Result<(ModelFi
         gmm: GmmData::from_gmm(&gmm),
         training: metadata(&source, data.ncols(), k, FitObjective::Em, Vec::new(), seconds),
     };
-    let report = ModelReport { file: "rest_posture.yaml", n_demos: recording.trials.len(), n_points: data.ncols(), k, setting: "em, K by BIC".into(), error, seconds };
+    let report = ModelReport {
+        file: "rest_posture.yaml",
+        n_demos: recording.trials.len(),
+        n_points: data.ncols(),
+        k,
+        setting: "em, K by BIC".into(),
+        error,
+        seconds,
+    };
     Ok((file, report))
 }
 
 /// Trains the whole set; `progress` is called after every fit with what is being trained.
-pub fn train_model_set(recording: &Recording, cfg: &ModelSetConfig, progress: &mut dyn FnMut(&str)) -> Result<ModelSet> {
+pub fn train_model_set(
+    recording: &Recording,
+    cfg: &ModelSetConfig,
+    progress: &mut dyn FnMut(&str),
+) -> Result<ModelSet> {
     let mut files = Vec::new();
     let mut reports = Vec::new();
     for level in [Level::Gaze, Level::Arm, Level::Hand] {
@@ -323,10 +361,12 @@ pub fn train_model_set(recording: &Recording, cfg: &ModelSetConfig, progress: &m
         files.push((r.file, f));
         reports.push(r);
     }
-    let (f, r) = train_coupling(&extract::eye_arm_demos(recording)?, "eye_arm_coupling.yaml", ("px", "m"), cfg, progress)?;
+    let (f, r) =
+        train_coupling(&extract::eye_arm_demos(recording)?, "eye_arm_coupling.yaml", ("px", "m"), cfg, progress)?;
     files.push((r.file, f));
     reports.push(r);
-    let (f, r) = train_coupling(&extract::arm_hand_demos(recording)?, "arm_hand_coupling.yaml", ("m", "rad"), cfg, progress)?;
+    let (f, r) =
+        train_coupling(&extract::arm_hand_demos(recording)?, "arm_hand_coupling.yaml", ("m", "rad"), cfg, progress)?;
     files.push((r.file, f));
     reports.push(r);
     let (f, r) = train_posture(recording, cfg)?;
@@ -393,7 +433,14 @@ mod tests {
         let names: Vec<&str> = set.files.iter().map(|(f, _)| *f).collect();
         assert_eq!(
             names,
-            ["gaze_ds.yaml", "arm_ds.yaml", "hand_ds.yaml", "eye_arm_coupling.yaml", "arm_hand_coupling.yaml", "rest_posture.yaml"]
+            [
+                "gaze_ds.yaml",
+                "arm_ds.yaml",
+                "hand_ds.yaml",
+                "eye_arm_coupling.yaml",
+                "arm_hand_coupling.yaml",
+                "rest_posture.yaml"
+            ]
         );
         for (file, model) in &set.files {
             // to_model checks stability and, for a coupling, E[slave | Ψ = 0] ≈ 0

@@ -221,7 +221,8 @@ pub(crate) mod tests {
             DsTrainConfig { seds: SedsConfig { max_iter: 50, ..Default::default() }, stride: 8, ..Default::default() };
         let mut calls = 0;
         let scores =
-            grid_search(&demos, &[1, 2], &[Objective::Mse, Objective::Likelihood], &[20, 50], 10, &cfg, || calls += 1).unwrap();
+            grid_search(&demos, &[1, 2], &[Objective::Mse, Objective::Likelihood], &[20, 50], 10, &cfg, || calls += 1)
+                .unwrap();
         assert_eq!(scores.len(), 8, "K × objective × iteration budget");
         assert_eq!(calls, 8 * 4);
         assert!(scores.iter().any(|s| s.max_iter == Some(20)) && scores.iter().any(|s| s.max_iter == Some(50)));

@@ -46,16 +46,17 @@ impl Layout {
                 continue;
             };
             let (_, unit) = columns::split_header(field);
-            let header = |reason: String| DemonstrationError::Header {
-                file: file.into(),
-                column: c.name.into(),
-                reason,
-            };
+            let header =
+                |reason: String| DemonstrationError::Header { file: file.into(), column: c.name.into(), reason };
             let factor = match (c.quantity, unit) {
                 (Quantity::Label, None) => 1.0,
                 (Quantity::Label, Some(u)) => return Err(header(format!("a label column has no unit, got [{u}]"))),
                 (q, None) => {
-                    return Err(header(format!("no unit: write {}[{}] (or another unit of the kind)", c.name, q.canonical())))
+                    return Err(header(format!(
+                        "no unit: write {}[{}] (or another unit of the kind)",
+                        c.name,
+                        q.canonical()
+                    )))
                 }
                 (q, Some(u)) => q.factor(u).ok_or_else(|| {
                     header(format!("unit [{u}] is not one of a {:?} (canonical [{}])", q, q.canonical()))
@@ -70,7 +71,8 @@ impl Layout {
     }
 
     fn field<'a>(&self, fields: &[&'a str], name: &str) -> (&'a str, f64, Column) {
-        let (c, i, f) = self.index.iter().find(|(c, _, _)| c.name == name).copied().expect("every column is in the layout");
+        let (c, i, f) =
+            self.index.iter().find(|(c, _, _)| c.name == name).copied().expect("every column is in the layout");
         (fields.get(i).copied().unwrap_or("").trim(), f, c)
     }
 }
@@ -159,7 +161,10 @@ pub fn parse_recording(text: &str, file: &Path) -> Result<Recording, Demonstrati
             }
             _ => {
                 if trials.iter().any(|tr| tr.name == trial_name) {
-                    return Err(value_err(columns::TRIAL.name, format!("rows of trial `{trial_name}` are not contiguous")));
+                    return Err(value_err(
+                        columns::TRIAL.name,
+                        format!("rows of trial `{trial_name}` are not contiguous"),
+                    ));
                 }
                 trials.push(Trial { name: trial_name.to_string(), samples: vec![sample] });
             }
@@ -179,8 +184,7 @@ fn to_array<const N: usize>(v: Vec<f64>) -> [f64; N] {
 
 /// Reads one demonstration file.
 pub fn read_recording(path: &Path) -> Result<Recording, DemonstrationError> {
-    let text =
-        std::fs::read_to_string(path).map_err(|source| DemonstrationError::Io { file: path.into(), source })?;
+    let text = std::fs::read_to_string(path).map_err(|source| DemonstrationError::Io { file: path.into(), source })?;
     parse_recording(&text, path)
 }
 

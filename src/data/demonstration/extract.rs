@@ -203,9 +203,10 @@ pub fn eye_arm_demos(recording: &Recording) -> Result<CouplingDemos> {
         let gaze = level_runs(trial, Level::Gaze);
         for (goal, arm_run) in level_runs(trial, Level::Arm) {
             let Some((_, gaze_run)) = gaze.iter().find(|(g, r)| *g == goal && r.start <= arm_run.end) else { continue };
-            let (Some(e), Some(a)) =
-                (by_phase(trial, Level::Gaze, *gaze_run, PHASE_SAMPLES), by_phase(trial, Level::Arm, arm_run, PHASE_SAMPLES))
-            else {
+            let (Some(e), Some(a)) = (
+                by_phase(trial, Level::Gaze, *gaze_run, PHASE_SAMPLES),
+                by_phase(trial, Level::Arm, arm_run, PHASE_SAMPLES),
+            ) else {
                 continue;
             };
             // then the arm rests at its goal while the gaze, fixated, jitters about its own:
@@ -237,7 +238,10 @@ pub fn arm_hand_demos(recording: &Recording) -> Result<CouplingDemos> {
                 continue;
             }
             let t: Vec<f64> = samples.iter().map(|s| s.t).collect();
-            master.push(Demo { t: t.clone(), x: samples.iter().flat_map(|s| (0..3).map(|j| s.palm[j] - last.palm[j])).collect() });
+            master.push(Demo {
+                t: t.clone(),
+                x: samples.iter().flat_map(|s| (0..3).map(|j| s.palm[j] - last.palm[j])).collect(),
+            });
             slave.push(Demo { t, x: samples.iter().flat_map(|s| (0..9).map(|j| s.hand[j] - last.hand[j])).collect() });
         }
     }

@@ -100,10 +100,7 @@ impl SynthesisConfig {
 
     /// Number of trials (reads the scene files to tell the random ones).
     pub fn n_trials(&self) -> usize {
-        self.scenes
-            .iter()
-            .map(|f| SceneSource::read(f).map_or(self.trials, |s| self.trials_of(&s)))
-            .sum::<usize>()
+        self.scenes.iter().map(|f| SceneSource::read(f).map_or(self.trials, |s| self.trials_of(&s))).sum::<usize>()
             * self.subjects
     }
 }
@@ -122,12 +119,16 @@ pub fn synthesise(config: &SynthesisConfig, mut progress: impl FnMut()) -> Resul
         });
     }
     if !(config.rate_hz.is_finite() && (10.0..=1000.0).contains(&config.rate_hz)) {
-        return Err(SynthesisError::Invalid { what: "rate".into(), reason: format!("{} Hz is not in 10–1000", config.rate_hz) });
+        return Err(SynthesisError::Invalid {
+            what: "rate".into(),
+            reason: format!("{} Hz is not in 10–1000", config.rate_hz),
+        });
     }
     let icub = Icub::load_default()?;
     let mut ik = IkSolver::new(icub.right_reach_chain()?, IkSettings::default());
     let [w, x, y, z] = crate::robot::grasp::GRASP_HAND_ORIENTATION;
-    ik.orientation = Some(HandOrientation::new(nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w, x, y, z))));
+    ik.orientation =
+        Some(HandOrientation::new(nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w, x, y, z))));
     let body = Body { ik, gaze: GazeKinematics::new(&icub)?, camera: right_camera(), rate_hz: config.rate_hz };
     let scenes: Vec<SceneSource> = config.scenes.iter().map(|f| SceneSource::read(f)).collect::<Result<_, _>>()?;
     let mut subject_rng = ChaCha8Rng::seed_from_u64(config.seed);
@@ -195,8 +196,10 @@ mod tests {
             let s = &trial.samples;
             let gaze_moves = s.iter().position(|x| x.gaze_target != GazeTarget::Hand).unwrap();
             let start = s[0].palm;
-            let arm_moves =
-                s.iter().position(|x| (0..3).map(|j| (x.palm[j] - start[j]).powi(2)).sum::<f64>().sqrt() > 1e-3).unwrap();
+            let arm_moves = s
+                .iter()
+                .position(|x| (0..3).map(|j| (x.palm[j] - start[j]).powi(2)).sum::<f64>().sqrt() > 1e-3)
+                .unwrap();
             assert!(s[arm_moves].t - s[gaze_moves].t >= 0.1, "{}: the gaze starts ≥ 100 ms before the arm", trial.name);
             let v = speeds(trial);
             let vmax = v.iter().copied().fold(0.0, f64::max);

@@ -143,7 +143,11 @@ pub fn synthesise_trial(
     let times: Vec<f64> = (0..n).map(|i| i as f64 * dt).collect();
     // the palm passes the obstacle where it comes nearest its via point
     let pass_time = via.map(|(v, _, _)| {
-        times.iter().copied().min_by(|a, b| (plan.at(*a) - v).norm().total_cmp(&(plan.at(*b) - v).norm())).unwrap_or(0.0)
+        times
+            .iter()
+            .copied()
+            .min_by(|a, b| (plan.at(*a) - v).norm().total_cmp(&(plan.at(*b) - v).norm()))
+            .unwrap_or(0.0)
     });
 
     // the hand: relaxed → open for passing (or up to the aperture peak) → the grasp on arrival
@@ -183,7 +187,10 @@ pub fn synthesise_trial(
     let mut saccades: Vec<(Saccade, Point3<f64>)> = Vec::new();
     let mut leave = gaze_onset;
     if let (true, Some(o)) = (fixates_obstacle, &scene.obstacle) {
-        saccades.push((Saccade { t0: gaze_onset, duration: 0.0, e0: Vector2::zeros(), to: GazeTarget::Obstacle }, o.centre));
+        saccades.push((
+            Saccade { t0: gaze_onset, duration: 0.0, e0: Vector2::zeros(), to: GazeTarget::Obstacle },
+            o.centre,
+        ));
         let lead = human::GAZE_EXIT_LEAD.draw(rng, 0.0);
         let first_fixation = human::OBSTACLE_FIXATION.draw(rng, human::MIN_FIXATION);
         leave = pass_time.map_or(onset + 0.3 * duration, |p| p - lead).max(gaze_onset + 0.05 + first_fixation);
@@ -229,7 +236,8 @@ pub fn synthesise_trial(
             None => (GazeTarget::Hand, Vector2::zeros()),
             Some(s) => (s.to, s.e0 * (1.0 - minimum_jerk((t - s.t0) / s.duration))),
         };
-        let noise = Vector2::new(normal(rng, 0.0, human::FIXATION_NOISE_PX), normal(rng, 0.0, human::FIXATION_NOISE_PX));
+        let noise =
+            Vector2::new(normal(rng, 0.0, human::FIXATION_NOISE_PX), normal(rng, 0.0, human::FIXATION_NOISE_PX));
         let gaze = gaze + noise;
         let segment = match pass_time {
             Some(p) if t < p => Segment::Via,

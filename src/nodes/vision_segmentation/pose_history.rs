@@ -55,7 +55,17 @@ impl PoseHistory {
         let Some(now) = self.nearest(stamp_ns, window_ns) else { return false };
         let joints = |r: &HeadReading| {
             let h = r.head;
-            [r.torso[0], r.torso[1], r.torso[2], h.neck_pitch, h.neck_roll, h.neck_yaw, h.eyes_tilt, h.eyes_version, h.eyes_vergence]
+            [
+                r.torso[0],
+                r.torso[1],
+                r.torso[2],
+                h.neck_pitch,
+                h.neck_roll,
+                h.neck_yaw,
+                h.eyes_tilt,
+                h.eyes_version,
+                h.eyes_vergence,
+            ]
         };
         let reference = joints(now);
         let covered = self.readings.front().is_some_and(|r| r.stamp_ns <= stamp_ns - window_ns);
