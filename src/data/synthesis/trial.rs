@@ -9,16 +9,13 @@ use super::scene_setup::SceneSetup;
 use super::SynthesisError;
 use crate::data::demonstration::{GazeTarget, Sample, Segment, Trial};
 use crate::data::starter_models::{HAND_GRASP, HAND_OPEN};
+use crate::nodes::ds_node::arm::POSTURE_JOINTS;
 use crate::nodes::forward_planner::geometry::{tag_objects, CollisionKind, TaggingParams};
 use crate::robot::grasp::Grasp;
 use crate::robot::icub::REACH_DOF;
 use crate::robot::solve::gaze::{GazeKinematics, HeadJoints};
 use crate::robot::IkSolver;
 use crate::types::PinholeCamera;
-
-/// Reach-chain indices of the posture model's joints (torso pitch, torso yaw, shoulder
-/// abduction, shoulder flexion).
-const POSTURE_JOINTS: [usize; 4] = [0, 2, 4, 3];
 
 /// What stays the same across one simulated person's trials.
 #[derive(Debug, Clone, PartialEq)]
