@@ -11,6 +11,9 @@ icub_sim:
     clock_rate_hz: 200.0
     ground_truth_rate_hz: 30.0
     cameras: true
+    compressed_images: true      # also /icub/cam/{left,right}/image_raw/compressed (a default rclpy subscriber gets them all)
+    compressed_format: png       # png (lossless) | jpeg
+    jpeg_quality: 90
     image_width: 320
     image_height: 240
     fovy_deg: 50.0

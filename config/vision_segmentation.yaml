@@ -6,6 +6,7 @@ vision_segmentation:
   ros__parameters:
     pipeline_config: config/vision_pipeline.yaml
     fovy_deg: 50.0            # until camera_info arrives
+    image_transport: raw      # raw (image_raw) | compressed (image_raw/compressed, PNG)
     pose_tolerance: 0.05      # [s] image vs joint state stamp
     image_timeout: 1.0        # [s]
     target:                   # red champagne glass (the paper's iCub target, Fig. 12)

@@ -533,3 +533,55 @@ fn play_stops_promptly_on_sigint_between_sparse_messages() {
     assert!(status.success(), "{out}");
     assert!(out.contains("published 1 messages"), "{out}");
 }
+
+/// Issue 12, item 2: the simulator's `image_raw/compressed` recorded by `bag record` reads
+/// back with rosbags and mcap-ros2 as PNG frames of the camera, and `bag play` delivers
+/// them to an rclpy subscriber with Fast DDS's default settings, which decodes each with
+/// OpenCV.
+#[test]
+fn compressed_images_of_the_simulator_are_recorded_read_by_third_parties_and_played_to_rclpy() {
+    let domain = 38;
+    let dir = tempfile::tempdir().expect("tempdir");
+    let bag = dir.path().join("compressed_bag");
+    let topic = "/icub/cam/left/image_raw/compressed";
+    let mut recorder = start_recorder(domain, &[topic], &bag, 8);
+    let _sim =
+        common::NodeProcess::spawn(env!("CARGO_BIN_EXE_icub_sim"), &["--ros-args", "-p", "max_duration:=30.0"], domain);
+    assert!(recorder.wait().expect("recorder").success());
+    let read = read_with_third_party(&bag);
+    for reader in ["rosbags", "mcap_ros2"] {
+        let frames: Vec<&serde_json::Value> =
+            read[reader].as_array().expect(reader).iter().filter(|m| m["topic"] == topic).collect();
+        assert!(frames.len() > 30, "{reader}: {} frames", frames.len());
+        for f in &frames {
+            assert_eq!(f["type"], "sensor_msgs/msg/CompressedImage", "{reader}");
+            let v = &f["value"];
+            let msg = cds_reach::msgs::sensor_msgs::CompressedImage {
+                format: v["format"].as_str().expect("format").into(),
+                data: v["data"].as_array().expect("data").iter().filter_map(|b| b.as_u64()).map(|b| b as u8).collect(),
+                ..Default::default()
+            };
+            let image = cds_reach::ros::compressed_image::decompress_png(&msg).expect("a PNG frame");
+            assert_eq!((image.width, image.height, image.encoding.as_str()), (320, 240, "rgb8"), "{reader}");
+        }
+    }
+    let recorded = read["rosbags"].as_array().expect("rosbags").iter().filter(|m| m["topic"] == topic).count();
+
+    let listener = Peer::spawn(
+        domain + 1,
+        &["listen", topic, "sensor_msgs/msg/CompressedImage", "--duration", "14", "--qos", "sensor", "--decode"],
+    );
+    listener.wait_ready(Duration::from_secs(30));
+    let status = Command::new(env!("CARGO_BIN_EXE_cds_reach"))
+        .args(["bag", "play"])
+        .arg(&bag)
+        .args(["--wait", "2"])
+        .env("ROS_DOMAIN_ID", (domain + 1).to_string())
+        .status()
+        .expect("play");
+    assert!(status.success());
+    let r = listener.result(Duration::from_secs(30));
+    let decoded = r["shapes"]["240x320x3"].as_u64().unwrap_or(0) as usize;
+    assert_eq!(r["decode_failures"], 0, "{r}");
+    assert!(decoded as f64 >= 0.99 * recorded as f64, "played {recorded}, rclpy decoded {decoded}");
+}

@@ -386,3 +386,59 @@ fn a_perturbation_set_while_running_fires() {
     let dy = after.object_poses[0].position.y - before.object_poses[0].position.y;
     assert!((dy + 0.04).abs() < 0.01, "the target moved {dy} m in y, 0.04 asked");
 }
+
+/// Issue 12, item 2: beside each `image_raw`, `image_raw/compressed` (lossless PNG in
+/// image_transport's format) reaches an rclpy subscriber with Fast DDS's default settings
+/// (no profile file, where most raw 230 kB frames are lost): ≥ 99 % of the 30 Hz frames of
+/// the stamps' span, each decoded by OpenCV to 240×320×3.
+#[test]
+fn a_default_rclpy_subscriber_receives_the_compressed_images() {
+    receives_compressed_images(67, "png");
+}
+
+/// As above with `compressed_format: jpeg`.
+#[test]
+fn a_default_rclpy_subscriber_receives_the_jpeg_compressed_images() {
+    receives_compressed_images(68, "jpeg");
+}
+
+fn receives_compressed_images(domain: u16, format: &str) {
+    let format = format!("compressed_format:={format}");
+    let _sim = NodeProcess::spawn(
+        env!("CARGO_BIN_EXE_icub_sim"),
+        &["--ros-args", "-p", "max_duration:=60.0", "-p", &format],
+        domain,
+    );
+    let peer = Peer::spawn(
+        domain,
+        &[
+            "listen",
+            "/icub/cam/left/image_raw/compressed",
+            "sensor_msgs/msg/CompressedImage",
+            "--qos",
+            "sensor",
+            "--duration",
+            "12",
+            "--decode",
+        ],
+    );
+    peer.wait_ready(Duration::from_secs(30));
+    let r = peer.result(Duration::from_secs(60));
+    let mut stamps: Vec<i64> = r["stamps_ns"].as_array().expect("stamps").iter().filter_map(|s| s.as_i64()).collect();
+    stamps.sort_unstable();
+    stamps.dedup();
+    assert!(stamps.len() > 100, "only {} compressed frames in 12 s", stamps.len());
+    // the frames published between the first and the last one received, 30 Hz of sim time
+    let span_s = (stamps[stamps.len() - 1] - stamps[0]) as f64 * 1e-9;
+    let published = (span_s * 30.0).round() + 1.0;
+    let share = stamps.len() as f64 / published;
+    assert!(
+        share >= 0.99,
+        "{format}: received {} of {published} compressed frames ({:.1} %)",
+        stamps.len(),
+        100.0 * share
+    );
+    assert_eq!(r["decode_failures"], 0, "{}", r["shapes"]);
+    let decoded = r["shapes"]["240x320x3"].as_u64().unwrap_or(0);
+    assert_eq!(decoded, r["count"].as_u64().unwrap_or(u64::MAX), "every frame 240×320×3: {}", r["shapes"]);
+}

@@ -1,6 +1,7 @@
 //! `vision_segmentation` and `icub_sim` as separate processes over real DDS: with the
 //! gaze on the target (gaze kinematics), the triangulated target lies within 1 cm of the
-//! simulator's truth (the red volume's centroid); when the cameras fall silent, every
+//! simulator's truth (the red volume's centroid), over raw or PNG-compressed images; when
+//! the cameras fall silent, every
 //! class is reported not seen instead of a stale position.
 
 mod common;
@@ -18,13 +19,25 @@ use nalgebra::Point3;
 
 #[test]
 fn fixated_target_is_triangulated_within_a_centimetre() {
-    let domain = 71;
+    triangulates_the_fixated_target_within_a_centimetre(71, "raw");
+}
+
+/// The same over `image_raw/compressed` (issue 12, item 2): lossless PNG, the same claim.
+#[test]
+fn over_compressed_images_the_fixated_target_is_triangulated_within_a_centimetre() {
+    triangulates_the_fixated_target_within_a_centimetre(75, "compressed");
+}
+
+/// Fixates the scene's target, checks ten fixated estimates from `image_transport`
+/// (raw | compressed) against the truth, then silences the cameras.
+fn triangulates_the_fixated_target_within_a_centimetre(domain: u16, image_transport: &str) {
     let repo = common::repo();
     let mut sim = Some(NodeProcess::spawn(env!("CARGO_BIN_EXE_icub_sim"), &[], domain));
     let params = repo.join("config/vision_segmentation.yaml");
+    let transport = format!("image_transport:={image_transport}");
     let _vision = NodeProcess::spawn(
         env!("CARGO_BIN_EXE_vision_segmentation"),
-        &["--ros-args", "--params-file", params.to_str().expect("utf8")],
+        &["--ros-args", "--params-file", params.to_str().expect("utf8"), "-p", &transport],
         domain,
     );
     let mut shell = NodeShell::start_on_domain(domain, "vision_test", vec![], Vec::<String>::new()).expect("node");

@@ -1,7 +1,7 @@
 //! `icub_sim`: the MuJoCo iCub as a ROS 2 node.
 //!
-//! Publishes `/clock`, `/icub/joint_states`, `/icub/cam/{left,right}/image_raw` and
-//! `camera_info`, `/icub/sim/ground_truth` (tests and reports only); takes
+//! Publishes `/clock`, `/icub/joint_states`, `/icub/cam/{left,right}/image_raw`,
+//! `image_raw/compressed` (PNG or JPEG, off the step thread) and `camera_info`, `/icub/sim/ground_truth` (tests and reports only); takes
 //! `/icub/{head,torso,right_arm,right_hand}/command` (JointState positions by name) and
 //! `/icub/sim/perturb`. Started with no arguments it runs `config/scenes/default.yaml` in
 //! real time and, with no controller, holds its posture. Parameters: `config/icub_sim.yaml`.
@@ -10,11 +10,13 @@ use std::time::{Duration, Instant};
 
 use cds_reach::msgs::cds_reach_msgs::{Perturbation, SimGroundTruth};
 use cds_reach::msgs::rosgraph_msgs::Clock;
-use cds_reach::msgs::sensor_msgs::{CameraInfo, Image, JointState};
+use cds_reach::msgs::sensor_msgs::{CameraInfo, CompressedImage, Image, JointState};
 use cds_reach::nodes::fault_log::FaultLog;
 use cds_reach::nodes::icub_sim::commands::apply_command;
+use cds_reach::nodes::icub_sim::compressor::Compressor;
 use cds_reach::nodes::icub_sim::{adapter, lock_step::LockStep, pacing::Pacer, params, schedule::PublishSchedule};
 use cds_reach::robot::Part;
+use cds_reach::ros::compressed_image::Codec;
 use cds_reach::ros::{Inbox, NodeShell, QosPreset};
 use cds_reach::sim::{IcubSim, Scene};
 use cds_reach::types::{Side, Stereo};
@@ -32,6 +34,21 @@ fn run() -> anyhow::Result<()> {
     let img_pubs = Stereo {
         left: shell.publisher::<Image>(&cam(Side::Left, "image_raw"), QosPreset::SensorData)?,
         right: shell.publisher::<Image>(&cam(Side::Right, "image_raw"), QosPreset::SensorData)?,
+    };
+    let compressor = if shell.param_bool("cameras") && shell.param_bool("compressed_images") {
+        let codec = Codec::parse(&shell.param_string("compressed_format"), shell.param_i64("jpeg_quality"))
+            .map_err(|e| anyhow::anyhow!("compressed_format: {e}"))?;
+        Some(Compressor::start(
+            Stereo {
+                left: shell
+                    .publisher::<CompressedImage>(&cam(Side::Left, "image_raw/compressed"), QosPreset::SensorData)?,
+                right: shell
+                    .publisher::<CompressedImage>(&cam(Side::Right, "image_raw/compressed"), QosPreset::SensorData)?,
+            },
+            codec,
+        )?)
+    } else {
+        None
     };
     let info_pubs = Stereo {
         left: shell.publisher::<CameraInfo>(&cam(Side::Left, "camera_info"), QosPreset::SensorData)?,
@@ -99,7 +116,11 @@ fn run() -> anyhow::Result<()> {
         if due.cameras {
             let camera = sim.intrinsics();
             for eye in Side::BOTH {
-                let _ = img_pubs[eye].publish(adapter::image(&camera, eye, sim.render(eye), t));
+                let image = adapter::image(&camera, eye, sim.render(eye), t);
+                if let Some(c) = &compressor {
+                    c.submit(eye, &image);
+                }
+                let _ = img_pubs[eye].publish(image);
                 let _ = info_pubs[eye].publish(adapter::camera_info(&camera, eye, t));
             }
         }
@@ -133,6 +154,16 @@ fn run() -> anyhow::Result<()> {
         }
     }
     tracing::info!("icub_sim stopping at sim time {:.3} s", sim.time_ns() as f64 * 1e-9);
+    if let Some(c) = compressor {
+        let n = c.counts();
+        let load = |a: &std::sync::atomic::AtomicU64| a.load(std::sync::atomic::Ordering::Relaxed);
+        tracing::info!(
+            "compressed images: {} published, {} dropped (encoder behind), {} failed",
+            load(&n.published),
+            load(&n.dropped),
+            load(&n.failed)
+        );
+    }
     Ok(())
 }
 

@@ -1,7 +1,8 @@
 //! `vision_segmentation`: stereo colour segmentation of the iCub's eye cameras (seed 002
 //! §3.4) as a ROS 2 node. The controller's only source of object positions.
 //!
-//! Takes `/icub/cam/{left,right}/image_raw` (+ `camera_info`) and `/icub/joint_states`
+//! Takes `/icub/cam/{left,right}/image_raw` (or, with `image_transport: compressed`,
+//! `image_raw/compressed`) (+ `camera_info`) and `/icub/joint_states`
 //! (camera poses from the head kinematics at the images' stamp); publishes
 //! `/vision/objects` (cds_reach_msgs/ObjectEstimates) once per stereo pair. Object classes
 //! and colours are ROS parameters (`config/vision_segmentation.yaml`); the pipeline's
@@ -12,16 +13,32 @@
 use std::time::{Duration, Instant};
 
 use cds_reach::msgs::cds_reach_msgs::{ObjectEstimate, ObjectEstimates};
-use cds_reach::msgs::sensor_msgs::{CameraInfo, Image, JointState};
+use cds_reach::msgs::sensor_msgs::{CameraInfo, CompressedImage, Image, JointState};
 use cds_reach::msgs::std_msgs::Header;
 use cds_reach::nodes::fault_log::FaultLog;
 use cds_reach::nodes::vision_segmentation::core::{VisionCore, VisionReport};
 use cds_reach::nodes::vision_segmentation::{adapter, params};
 use cds_reach::nodes::watchdog::{Watchdog, WatchdogEvent};
 use cds_reach::robot::{names, solve::gaze::GazeKinematics, Icub};
-use cds_reach::ros::{spin::spin_every, NodeShell, QosPreset};
+use cds_reach::ros::compressed_image::{decompress, CompressedImageError};
+use cds_reach::ros::{spin::spin_every, Inbox, NodeShell, QosPreset};
 use cds_reach::types::{PinholeCamera, Side, Stereo};
 use cds_reach::vision::pipeline::StereoPipeline;
+
+/// A camera's images, raw or compressed (PNG or JPEG, decoded here).
+enum CameraInbox {
+    Raw(Inbox<Image>),
+    Compressed(Inbox<CompressedImage>),
+}
+
+impl CameraInbox {
+    fn drain(&mut self, mut f: impl FnMut(Result<Image, CompressedImageError>)) -> usize {
+        match self {
+            CameraInbox::Raw(inbox) => inbox.drain(|m, _| f(Ok(m))),
+            CameraInbox::Compressed(inbox) => inbox.drain(|m, _| f(decompress(&m))),
+        }
+    }
+}
 
 fn run() -> anyhow::Result<()> {
     let mut shell = NodeShell::start("vision_segmentation", params::specs())?;
@@ -33,9 +50,20 @@ fn run() -> anyhow::Result<()> {
     core.pose_tolerance_ns = (shell.param_f64("pose_tolerance") * 1e9) as i64;
 
     let topic = |side: Side, what: &str| format!("/icub/cam/{side}/{what}");
-    let mut images = Stereo {
-        left: shell.inbox::<Image>(&topic(Side::Left, "image_raw"), QosPreset::SensorData)?,
-        right: shell.inbox::<Image>(&topic(Side::Right, "image_raw"), QosPreset::SensorData)?,
+    let mut images = match shell.param_string("image_transport").as_str() {
+        "raw" => Stereo {
+            left: CameraInbox::Raw(shell.inbox(&topic(Side::Left, "image_raw"), QosPreset::SensorData)?),
+            right: CameraInbox::Raw(shell.inbox(&topic(Side::Right, "image_raw"), QosPreset::SensorData)?),
+        },
+        "compressed" => Stereo {
+            left: CameraInbox::Compressed(
+                shell.inbox(&topic(Side::Left, "image_raw/compressed"), QosPreset::SensorData)?,
+            ),
+            right: CameraInbox::Compressed(
+                shell.inbox(&topic(Side::Right, "image_raw/compressed"), QosPreset::SensorData)?,
+            ),
+        },
+        other => anyhow::bail!("image_transport '{other}' is neither raw nor compressed"),
     };
     let mut infos = Stereo {
         left: shell.inbox::<CameraInfo>(&topic(Side::Left, "camera_info"), QosPreset::SensorData)?,
@@ -92,7 +120,14 @@ fn run() -> anyhow::Result<()> {
         }
         let mut reports = Vec::new();
         for side in Side::BOTH {
-            images[side].drain(|img, _| reports.extend(core.on_frame(side, adapter::frame(img))));
+            images[side].drain(|img| match img {
+                Ok(img) => reports.extend(core.on_frame(side, adapter::frame(img))),
+                Err(e) => {
+                    if faults.first(&format!("compressed/{side}")) {
+                        tracing::warn!("{side} compressed image not decoded: {e} (further failures not logged)");
+                    }
+                }
+            });
         }
         for r in &reports {
             if let Some((kind, bad)) = bad_image(r) {

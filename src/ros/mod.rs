@@ -1,6 +1,7 @@
 //! The thin ROS 2 shell every node shares: `--ros-args`, parameters, QoS presets,
 //! sim time, rosout logging, shutdown, and the spin loop. Node cores never see it.
 
+pub mod compressed_image;
 pub mod domain;
 pub mod inbox;
 pub mod param_yaml;

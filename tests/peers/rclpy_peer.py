@@ -8,7 +8,9 @@ is the result. Modes:
                       compare every message received on topic_in with `value` field by field.
   graph NODE          Wait for NODE in the graph; report its topics with types and exercise
                       its parameters (list, get, set, a wrong-type set) with the parameter client.
-  listen TOPIC TYPE   Count messages (and their stamps' latency) for --duration seconds.
+  listen TOPIC TYPE   Count messages (and their stamps' latency) for --duration seconds;
+                      with --decode, decode each sensor_msgs/CompressedImage with OpenCV
+                      (as image_transport's compressed plugin does) and report the shapes.
   talk TOPIC TYPE     Publish test messages at --rate for --duration seconds (stamp = now).
 """
 import argparse
@@ -206,9 +208,23 @@ def mode_listen(node, args):
     texts = []
     stamps = []
     count = [0]
+    shapes = {}
+    decode_failures = [0]
+
+    def decode(msg):
+        import cv2
+        import numpy as np
+        img = cv2.imdecode(np.frombuffer(bytes(msg.data), dtype=np.uint8), cv2.IMREAD_UNCHANGED)
+        if img is None:
+            decode_failures[0] += 1
+            return
+        key = 'x'.join(str(n) for n in img.shape)
+        shapes[key] = shapes.get(key, 0) + 1
 
     def cb(msg):
         count[0] += 1
+        if args.decode:
+            decode(msg)
         if hasattr(msg, 'header'):
             stamps.append(msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec)
         if hasattr(msg, 'msg') and hasattr(msg, 'level'):
@@ -224,7 +240,7 @@ def mode_listen(node, args):
     while time.time() < end:
         rclpy.spin_once(node, timeout_sec=0.01)
     emit({'result': {'received': len(lat), 'count': count[0], 'latency_ms': lat, 'seqs': seqs, 'texts': texts,
-                     'stamps_ns': stamps}})
+                     'stamps_ns': stamps, 'shapes': shapes, 'decode_failures': decode_failures[0]}})
 
 
 def mode_talk(node, args):
@@ -275,6 +291,7 @@ def main():
     ap.add_argument('--readonly-name', default='')
     ap.add_argument('--stop-when-done', action='store_true')
     ap.add_argument('--node-name', default='rclpy_peer')
+    ap.add_argument('--decode', action='store_true')
     args = ap.parse_args()
     rclpy.init()
     node = Node(args.node_name)

@@ -3,6 +3,7 @@
 
 pub mod adapter;
 pub mod commands;
+pub mod compressor;
 pub mod lock_step;
 pub mod pacing;
 pub mod params;

@@ -22,6 +22,13 @@ pub fn specs() -> Vec<ParamSpec> {
         ParamSpec::f64("clock_rate_hz", 200.0, "/clock rate [Hz, sim time]").with_range(1.0, 1000.0),
         ParamSpec::f64("ground_truth_rate_hz", 30.0, "ground truth rate [Hz, sim time]").with_range(1.0, 1000.0),
         ParamSpec::bool("cameras", true, "render and publish the eye cameras"),
+        ParamSpec::bool(
+            "compressed_images",
+            true,
+            "also publish each camera's image_raw/compressed (image_transport's format), encoded off the step thread",
+        ),
+        ParamSpec::string("compressed_format", "png", "png (lossless) | jpeg"),
+        ParamSpec::i64("jpeg_quality", 90, "JPEG quality of compressed_format: jpeg").with_range(1.0, 100.0),
         ParamSpec::i64("image_width", 320, "camera width [px]").with_range(8.0, 4096.0),
         ParamSpec::i64("image_height", 240, "camera height [px]").with_range(8.0, 4096.0),
         ParamSpec::f64("fovy_deg", 50.0, "camera vertical field of view [deg]").with_range(1.0, 170.0),

@@ -14,6 +14,11 @@ pub fn specs() -> Vec<ParamSpec> {
     let specs = vec![
         ParamSpec::string("pipeline_config", "config/vision_pipeline.yaml", "log-polar, morphology, thresholds"),
         ParamSpec::f64("fovy_deg", 50.0, "camera field of view until camera_info arrives [deg]").with_range(1.0, 170.0),
+        ParamSpec::string(
+            "image_transport",
+            "raw",
+            "raw: image_raw (sensor_msgs/Image); compressed: image_raw/compressed (PNG or JPEG, sensor_msgs/CompressedImage)",
+        ),
         ParamSpec::f64("pose_tolerance", 0.05, "largest image–joint-state stamp gap [s]").with_range(1e-4, 1.0),
         ParamSpec::f64("image_timeout", 1.0, "silence after which every class is reported not seen [s]")
             .with_range(0.01, 60.0),
