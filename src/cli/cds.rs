@@ -13,8 +13,8 @@ use indicatif::ProgressBar;
 use crate::data::demo_csv::read_demo_files;
 use crate::data::demos::{Demo, DemoSet};
 use crate::data::model_file::{
-    dynamics_state, load_dynamics, load_model, CouplingSpec, CvScore, FitObjective, GmmData, LoadedModel, ModelFile,
-    ModelKind, StateDefinition, StatePart, TrainingMetadata, FORMAT, VERSION,
+    dynamics_state, load_dynamics, load_model, CouplingSpec, CvScore, FitObjective, GmmData, LoadedModel, LyapunovRows,
+    ModelFile, ModelKind, StateDefinition, StatePart, TrainingMetadata, FORMAT, VERSION,
 };
 use crate::ds::coupling::CouplingFn;
 use crate::ds::rollout::{rollout, RolloutConfig};
@@ -245,6 +245,7 @@ fn train_ds(a: &TrainDsArgs) -> anyhow::Result<()> {
         name: a.name.clone(),
         state: dynamics_state(demos.dim, &a.unit, "state relative to the attractor; velocities per second"),
         attractor: Some(t.model.attractor().iter().copied().collect()),
+        lyapunov: LyapunovRows::of(t.model.lyapunov()),
         coupling: None,
         gmm: GmmData::from_gmm(t.model.gmm()),
         training: TrainingMetadata {
@@ -354,6 +355,7 @@ fn train_coupling_cmd(a: &TrainCouplingArgs) -> anyhow::Result<()> {
             },
         },
         attractor: None,
+        lyapunov: None,
         coupling: Some(CouplingSpec { psi: a.psi, master_dim: master.dim }),
         gmm: GmmData::from_gmm(&fit.gmm),
         training: TrainingMetadata {

@@ -22,8 +22,9 @@ use crate::ds::gmm::Gmm;
 use crate::ds::gmr::Gmr;
 use crate::learn::lasa_benchmark::{benchmark_shape, BenchmarkSettings, CvGrid, LearnerScores, ShapeScores};
 use crate::learn::seds::fit::SedsConfig;
+use crate::learn::seds::lyapunov::MetricConfig;
 use crate::learn::seds::objective::Objective;
-use crate::learn::train::{CandidateGrid, DsTrainConfig};
+use crate::learn::train::{CandidateGrid, DsTrainConfig, LyapunovChoice};
 
 /// `cds_reach lasa`: arguments.
 #[derive(Debug, Args)]
@@ -58,6 +59,13 @@ pub struct LasaArgs {
     /// reproduction RMSE (0: one objective, one start).
     #[arg(long, default_value_t = 0)]
     select_starts: u64,
+    /// Make SEDS stable under `V = ξᵀPξ` with P estimated from the demonstrations
+    /// (default: SEDS's `V = |ξ|²`).
+    #[arg(long)]
+    weighted_lyapunov: bool,
+    /// λ of the P estimation (src/learn/seds/lyapunov.rs).
+    #[arg(long, default_value_t = MetricConfig::default().regularisation)]
+    lyapunov_regularisation: f64,
     /// Python with the `gmr` package for the peer comparison; "none" skips it.
     #[arg(long)]
     python: Option<String>,
@@ -142,7 +150,19 @@ fn settings(a: &LasaArgs) -> BenchmarkSettings {
         seds.epsilon = e;
     }
     BenchmarkSettings {
-        train: DsTrainConfig { seds, stride: a.stride, ..Default::default() },
+        train: DsTrainConfig {
+            seds,
+            stride: a.stride,
+            lyapunov: if a.weighted_lyapunov {
+                LyapunovChoice::Estimated(MetricConfig {
+                    regularisation: a.lyapunov_regularisation,
+                    ..Default::default()
+                })
+            } else {
+                LyapunovChoice::Euclidean
+            },
+            ..Default::default()
+        },
         random_starts: a.random_starts,
         cv: a.cv.then(|| CvGrid { ks: a.cv_k.clone(), folds: a.folds }),
         select: (a.select_starts > 0).then(|| CandidateGrid {
@@ -154,9 +174,9 @@ fn settings(a: &LasaArgs) -> BenchmarkSettings {
 
 fn table_header(cv: bool) -> &'static str {
     if cv {
-        "| shape | SEDS RMSE | vel. err | DTW | reach | train [s] | CV K/obj | CV-choice RMSE | CV-choice reach | baseline RMSE | baseline vel. | baseline DTW | baseline reach | GMR vs gmr (rel.) | V = \\|ξ\\|² bound |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+        "| shape | SEDS RMSE | vel. err | DTW | reach | train [s] | CV K/obj | CV-choice RMSE | CV-choice reach | baseline RMSE | baseline vel. | baseline DTW | baseline reach | GMR vs gmr (rel.) | Lyapunov bound |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
     } else {
-        "| shape | SEDS RMSE | vel. err | DTW | reach | train [s] | baseline RMSE | baseline vel. | baseline DTW | baseline reach | GMR vs gmr (rel.) | V = \\|ξ\\|² bound |\n|---|---|---|---|---|---|---|---|---|---|---|---|"
+        "| shape | SEDS RMSE | vel. err | DTW | reach | train [s] | baseline RMSE | baseline vel. | baseline DTW | baseline reach | GMR vs gmr (rel.) | Lyapunov bound |\n|---|---|---|---|---|---|---|---|---|---|---|---|"
     }
 }
 
@@ -219,6 +239,7 @@ pub fn run(a: LasaArgs) -> anyhow::Result<()> {
     let (mut sum_s, mut sum_cv, mut sum_b) = (Totals::default(), Totals::default(), Totals::default());
     let mut worst_peer = 0.0f64;
     let mut min_reach = 1.0f64;
+    let mut over_one_and_a_half: Vec<String> = Vec::new();
     let total = Instant::now();
     let mut failures = Vec::new();
     for shape in &shapes {
@@ -252,6 +273,9 @@ pub fn run(a: LasaArgs) -> anyhow::Result<()> {
         }
         sum_s.add(&scores.seds);
         sum_s.bound += scores.lyapunov_bound;
+        if scores.seds.reproduction.rmse > 1.5 * scores.baseline.reproduction.rmse {
+            over_one_and_a_half.push(shape.clone());
+        }
         sum_b.add(&scores.baseline);
         let line = shape_line(shape, &scores, peer);
         println!("{line}");
@@ -263,10 +287,12 @@ pub fn run(a: LasaArgs) -> anyhow::Result<()> {
     println!("{mean}");
     lines.push(mean);
     let summary = format!(
-        "\nRatios SEDS / baseline (means): RMSE {:.2}, velocity error {:.2}, DTW {:.2}; random starts reaching the attractor: SEDS {:.1} % (minimum over shapes {:.0} %), baseline {:.1} % ({:.1} % failed).\n\
-         Settings: K = {}, objective {}, stride {} (every {}th sample, 100 of 1000 per demo), L-BFGS ≤ {} iterations; {} random starts per shape in the demos' bounding box ×1.5, tolerance 1 % of the box diagonal, Euler step = duration/1000, ≤ 30 durations. Units: mm, mm/s. Total wall time {:.0} s.",
-        ms.rmse / mb.rmse, ms.vel / mb.vel, ms.dtw / mb.dtw, 100.0 * ms.reach, 100.0 * min_reach, 100.0 * mb.reach, 100.0 * (1.0 - mb.reach),
-        a.k, a.objective, a.stride, a.stride, a.max_iter, a.random_starts, total.elapsed().as_secs_f64()
+        "\nRatios SEDS / baseline (means): RMSE {:.2}, velocity error {:.2}, DTW {:.2}; shapes with SEDS RMSE over 1.5× the baseline's: {} {:?}; random starts reaching the attractor: SEDS {:.1} % (minimum over shapes {:.0} %), baseline {:.1} % ({:.1} % failed).\n\
+         Settings: K = {}, objective {}, stride {} (every {}th sample, 100 of 1000 per demo), L-BFGS ≤ {} iterations; {} random starts per shape in the demos' bounding box ×1.5, tolerance 1 % of the box diagonal, Euler step = duration/1000, ≤ 30 durations; Lyapunov function of SEDS (and of the bound): {}. Units: mm, mm/s. Total wall time {:.0} s.",
+        ms.rmse / mb.rmse, ms.vel / mb.vel, ms.dtw / mb.dtw, over_one_and_a_half.len(), over_one_and_a_half, 100.0 * ms.reach, 100.0 * min_reach, 100.0 * mb.reach, 100.0 * (1.0 - mb.reach),
+        a.k, a.objective, a.stride, a.stride, a.max_iter, a.random_starts,
+        if a.weighted_lyapunov { "V = ξᵀPξ, P estimated per shape from its demonstrations (--weighted-lyapunov)" } else { "V = |ξ|²" },
+        total.elapsed().as_secs_f64()
     );
     println!("{summary}");
     lines.push(summary);

@@ -9,6 +9,8 @@ use super::values;
 use crate::data::demonstration::{read_recordings, write_recording};
 use crate::data::synthesis::{synthesise, SynthesisConfig};
 use crate::learn::model_set::{n_steps, train_model_set, ModelSetConfig};
+use crate::learn::seds::lyapunov::MetricConfig;
+use crate::learn::train::LyapunovChoice;
 
 #[derive(Debug, Args)]
 pub struct TrainModelsArgs {
@@ -35,6 +37,10 @@ pub struct TrainModelsArgs {
     /// Also write the validation report (report.md and regression plots) into this folder.
     #[arg(long)]
     pub report: Option<PathBuf>,
+    /// Make the gaze, arm and hand DS stable under SEDS's `V = |ξ|²` (default: `V = ξᵀPξ`
+    /// with P estimated from the demonstrations).
+    #[arg(long)]
+    pub euclidean_lyapunov: bool,
 }
 
 pub fn run(a: &TrainModelsArgs) -> anyhow::Result<()> {
@@ -56,6 +62,11 @@ pub fn run(a: &TrainModelsArgs) -> anyhow::Result<()> {
         max_iters: a.max_iter.clone(),
         folds: a.folds,
         seed: a.seed,
+        lyapunov: if a.euclidean_lyapunov {
+            LyapunovChoice::Euclidean
+        } else {
+            LyapunovChoice::Estimated(MetricConfig::default())
+        },
         ..Default::default()
     };
     let pb = super::progress::bar(n_steps(&cfg, &recording), "training");

@@ -11,6 +11,7 @@ use crate::ds::coupling::{Coupling, CouplingFn};
 use crate::ds::dynamics::DynamicsModel;
 use crate::ds::error::{CdsError, Result};
 use crate::ds::gmm::Gmm;
+use crate::ds::lyapunov::LyapunovMetric;
 use crate::ds::posture::PostureModel;
 use crate::learn::seds::objective::Objective;
 
@@ -164,10 +165,38 @@ pub struct ModelFile {
     pub state: StateDefinition,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub attractor: Option<Vec<f64>>,
+    /// Dynamics only, optional: P of the model's Lyapunov function `V = ξᵀPξ`, d rows of d
+    /// (absent: P = I, SEDS's own).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lyapunov: Option<Vec<Vec<f64>>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub coupling: Option<CouplingSpec>,
     pub gmm: GmmData,
     pub training: TrainingMetadata,
+}
+
+/// The `lyapunov` field of a dynamics model's file.
+pub struct LyapunovRows;
+
+impl LyapunovRows {
+    /// P's rows; none for P = I (the field is then left out).
+    pub fn of(metric: &LyapunovMetric) -> Option<Vec<Vec<f64>>> {
+        let p = metric.matrix();
+        (!metric.is_euclidean()).then(|| p.row_iter().map(|r| r.iter().copied().collect()).collect())
+    }
+
+    /// The metric of the rows (d of d), checked.
+    pub fn parse(rows: &[Vec<f64>], d: usize) -> Result<LyapunovMetric> {
+        if rows.len() != d {
+            return Err(CdsError::Dimension { what: "lyapunov (rows of P)".into(), expected: d, got: rows.len() });
+        }
+        for (r, row) in rows.iter().enumerate() {
+            if row.len() != d {
+                return Err(CdsError::Dimension { what: format!("lyapunov[{r}]"), expected: d, got: row.len() });
+            }
+        }
+        LyapunovMetric::from_matrix(&DMatrix::from_fn(d, d, |r, c| rows[r][c]), "lyapunov")
+    }
 }
 
 /// A loaded and checked model.
@@ -268,7 +297,16 @@ impl ModelFile {
                         got: a.len(),
                     });
                 }
-                Ok(LoadedModel::Dynamics(DynamicsModel::new(gmm, DVector::from_column_slice(a), "gmm")?))
+                let lyapunov = match &self.lyapunov {
+                    Some(rows) => LyapunovRows::parse(rows, ni)?,
+                    None => LyapunovMetric::euclidean(ni),
+                };
+                Ok(LoadedModel::Dynamics(DynamicsModel::with_lyapunov(
+                    gmm,
+                    DVector::from_column_slice(a),
+                    lyapunov,
+                    "gmm",
+                )?))
             }
             ModelKind::Coupling => {
                 let spec = self.coupling.as_ref().ok_or_else(|| CdsError::InvalidArgument {
@@ -403,6 +441,7 @@ mod tests {
             name: "test".into(),
             state: dynamics_state(2, "mm", "test state"),
             attractor: Some(vec![0.5, -1.0]),
+            lyapunov: None,
             coupling: None,
             gmm: GmmData::from_gmm(&gmm),
             training: TrainingMetadata {
@@ -432,11 +471,11 @@ mod tests {
         }
     }
 
-    #[test]
-    fn unstable_model_file_is_refused_naming_file_and_component() {
+    /// [`dynamics_file`] with A = [[−1, 5], [0, −1]]: eigenvalues −1, −1 but A + Aᵀ
+    /// indefinite, so unstable under V = |ξ|² and stable under the P of AᵀP + PA = −I.
+    fn sheared_file() -> ModelFile {
         let mut f = dynamics_file();
         let mut gmm = f.gmm.to_gmm().unwrap();
-        // Make A = [[-1, 5], [0, -1]]-like: Σ_ξ̇ξ = A Σ_ξξ for a non-dissipative A.
         let sxx = gmm.covariances[0].view((0, 0), (2, 2)).into_owned();
         let a = DMatrix::from_row_slice(2, 2, &[-1.0, 5.0, 0.0, -1.0]);
         let svx = &a * &sxx;
@@ -447,12 +486,38 @@ mod tests {
         let mx = gmm.means[0].rows(0, 2).into_owned();
         gmm.means[0].rows_mut(2, 2).copy_from(&(&a * mx));
         f.gmm = GmmData::from_gmm(&gmm);
+        f
+    }
+
+    #[test]
+    fn unstable_model_file_is_refused_naming_file_and_component() {
+        let f = sheared_file();
         let p = std::env::temp_dir().join(format!("cds_unstable_{}.yaml", std::process::id()));
         // written by hand (`save` refuses it), as a user could edit a file
         assert!(f.save(&p).is_err(), "save refuses an unstable model");
         std::fs::write(&p, f.to_yaml().unwrap()).unwrap();
         let err = load_model(&p).unwrap_err().to_string();
         assert!(err.contains("cds_unstable") && err.contains("component 0") && err.contains("unstable"), "{err}");
+    }
+
+    #[test]
+    fn a_model_stable_under_its_lyapunov_matrix_loads_and_a_matrix_that_is_not_positive_definite_is_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("weighted.yaml");
+        let mut f = sheared_file();
+        f.lyapunov = Some(vec![vec![0.5, 1.25], vec![1.25, 6.75]]);
+        f.save(&p).unwrap();
+        let (back, model) = load_model(&p).unwrap();
+        assert_eq!(back, f);
+        let LoadedModel::Dynamics(m) = model else { panic!("kind") };
+        assert!((m.margin().0 - 1.0).abs() < 1e-9, "AᵀP + PA = −I: margin 1, got {:?}", m.margin());
+        f.lyapunov = Some(vec![vec![0.5, 1.25], vec![1.25, 1.0]]);
+        std::fs::write(&p, f.to_yaml().unwrap()).unwrap();
+        let err = load_model(&p).unwrap_err().to_string();
+        assert!(
+            err.contains("weighted.yaml") && err.contains("lyapunov") && err.contains("positive definite"),
+            "{err}"
+        );
     }
 
     #[test]

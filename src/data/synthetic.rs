@@ -63,7 +63,10 @@ mod tests {
     fn random_dynamics_pass_the_stability_check() {
         for (d, seed) in [(2, 1), (3, 2), (9, 3)] {
             let g = random_stable_dynamics(d, 7, seed).unwrap();
-            assert!(check_dynamics_stability(&g, d, "random").unwrap().0 >= 0.2 - 1e-9);
+            assert!(
+                check_dynamics_stability(&g, &crate::ds::lyapunov::LyapunovMetric::euclidean(d), "random").unwrap().0
+                    >= 0.2 - 1e-9
+            );
         }
         assert_eq!(random_gmm(4, 7, 1).unwrap().n_components(), 7);
     }

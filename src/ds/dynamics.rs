@@ -5,6 +5,7 @@ use nalgebra::{DVector, SVector};
 use crate::ds::error::{CdsError, Result};
 use crate::ds::gmm::Gmm;
 use crate::ds::gmr::{FixedGmr, Gmr};
+use crate::ds::lyapunov::LyapunovMetric;
 use crate::ds::stability::{check_dynamics_stability, StabilityMargin};
 
 /// Largest state dimension of the allocation-free dynamic path.
@@ -12,18 +13,27 @@ pub const MAX_STATE_DIM: usize = 64;
 
 /// A SEDS model over `[ξ; ξ̇]` with its attractor ξ* (in the coordinates of the
 /// data; 0 when the state is already expressed relative to the target, as in
-/// seed 002 §3.2.1). Construction refuses an unstable model.
+/// seed 002 §3.2.1) and its Lyapunov function `V = (ξ − ξ*)ᵀP(ξ − ξ*)`. Construction
+/// refuses a model that is not stable under it.
 #[derive(Debug, Clone)]
 pub struct DynamicsModel {
     gmm: Gmm,
     attractor: DVector<f64>,
+    lyapunov: LyapunovMetric,
     gmr: Gmr,
     margin: StabilityMargin,
 }
 
 impl DynamicsModel {
-    /// `what` names the model (e.g. its file) in errors.
+    /// A model stable under SEDS's `V = |ξ − ξ*|²`; `what` names the model (e.g. its
+    /// file) in errors.
     pub fn new(gmm: Gmm, attractor: DVector<f64>, what: &str) -> Result<Self> {
+        let d = attractor.len();
+        Self::with_lyapunov(gmm, attractor, LyapunovMetric::euclidean(d), what)
+    }
+
+    /// A model stable under `V = (ξ − ξ*)ᵀP(ξ − ξ*)` of `lyapunov`.
+    pub fn with_lyapunov(gmm: Gmm, attractor: DVector<f64>, lyapunov: LyapunovMetric, what: &str) -> Result<Self> {
         let d = attractor.len();
         if d == 0 || d > MAX_STATE_DIM {
             return Err(CdsError::Dimension { what: format!("{what}: attractor"), expected: gmm.dim() / 2, got: d });
@@ -31,11 +41,18 @@ impl DynamicsModel {
         if attractor.iter().any(|v| !v.is_finite()) {
             return Err(CdsError::NonFinite { what: what.into(), location: "attractor".into() });
         }
-        let margin = check_dynamics_stability(&gmm, d, what)?;
+        if lyapunov.dim() != d {
+            return Err(CdsError::Dimension {
+                what: format!("{what}: Lyapunov matrix P"),
+                expected: d,
+                got: lyapunov.dim(),
+            });
+        }
+        let margin = check_dynamics_stability(&gmm, &lyapunov, what)?;
         let inputs: Vec<usize> = (0..d).collect();
         let outputs: Vec<usize> = (d..2 * d).collect();
         let gmr = Gmr::new(&gmm, &inputs, &outputs)?;
-        Ok(Self { gmm, attractor, gmr, margin })
+        Ok(Self { gmm, attractor, lyapunov, gmr, margin })
     }
 
     pub fn dim(&self) -> usize {
@@ -46,6 +63,9 @@ impl DynamicsModel {
     }
     pub fn attractor(&self) -> &DVector<f64> {
         &self.attractor
+    }
+    pub fn lyapunov(&self) -> &LyapunovMetric {
+        &self.lyapunov
     }
     pub fn margin(&self) -> StabilityMargin {
         self.margin

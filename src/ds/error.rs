@@ -24,7 +24,7 @@ pub enum CdsError {
     InvalidPriors { what: String, reason: String },
 
     #[error(
-        "{what}: component {component} is unstable: largest eigenvalue of A+A^T is {max_eigenvalue:.3e} (must be < 0)"
+        "{what}: component {component} is unstable: largest eigenvalue of A^T P + P A (P = I: A + A^T) is {max_eigenvalue:.3e} (must be < 0)"
     )]
     UnstableComponent { what: String, component: usize, max_eigenvalue: f64 },
 

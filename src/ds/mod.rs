@@ -14,6 +14,7 @@ pub mod gaussian;
 pub mod gmm;
 pub mod gmr;
 pub mod logsumexp;
+pub mod lyapunov;
 pub mod posture;
 pub mod rollout;
 pub mod stability;

@@ -9,7 +9,7 @@ use crate::ds::error::{CdsError, Result};
 use crate::learn::evaluate::score_reproduction;
 use crate::learn::gmm::em::{fit_em, EmConfig};
 use crate::learn::seds::objective::Objective;
-use crate::learn::train::{coupling_data, train_dynamics, DsTrainConfig};
+use crate::learn::train::{coupling_data, train_dynamics_at, DsTrainConfig};
 
 /// Demo indices held out in each fold (round-robin). With fewer demos than
 /// folds, every fold holds out one demo (leave-one-out).
@@ -20,8 +20,9 @@ pub fn folds(n_demos: usize, n_folds: usize) -> Vec<Vec<usize>> {
 
 /// Mean held-out reproduction RMSE for every (K, objective, iteration budget) in the
 /// grid (seed 002 §4.1: K and the SEDS settings, maximum iterations and criterion), sorted
-/// ascending (best first); no budgets given: the base's. `progress` is called after each
-/// training.
+/// ascending (best first); no budgets given: the base's. The budgets of one (K, objective)
+/// are read off one optimisation per fold ([`train_dynamics_at`]). `progress` is called once
+/// per (candidate, fold).
 pub fn grid_search(
     demos: &DemoSet,
     ks: &[usize],
@@ -44,26 +45,36 @@ pub fn grid_search(
     let budgets: Vec<u64> = if max_iters.is_empty() { vec![base.seds.max_iter] } else { max_iters.to_vec() };
     for &k in ks {
         for &objective in objectives {
-            for &max_iter in &budgets {
-                let mut cfg = base.clone();
-                cfg.seds.k = k;
-                cfg.seds.objective = objective;
-                cfg.seds.max_iter = max_iter;
-                // the folds on every core: each fit is independent and deterministic
-                let fold_score = |held: &Vec<usize>| -> Result<f64> {
-                    let train_idx: Vec<usize> = (0..demos.demos.len()).filter(|i| !held.contains(i)).collect();
-                    // a candidate that cannot be fitted on a fold (a covariance SEDS drives
-                    // singular) ranks last instead of ending the search
-                    Ok(match train_dynamics(&demos.subset(&train_idx), &cfg) {
-                        Ok(trained) => score_reproduction(&trained.model, &demos.subset(held), 10)?.rmse,
-                        Err(_) => f64::INFINITY,
-                    })
+            let mut cfg = base.clone();
+            cfg.seds.k = k;
+            cfg.seds.objective = objective;
+            // the folds on every core: each fit is independent and deterministic; one
+            // optimisation per fold serves every budget (they are nested)
+            let fold_scores = |held: &Vec<usize>| -> Result<Vec<f64>> {
+                let train_idx: Vec<usize> = (0..demos.demos.len()).filter(|i| !held.contains(i)).collect();
+                let test = demos.subset(held);
+                // a candidate that cannot be fitted on a fold (a covariance SEDS drives
+                // singular) ranks last instead of ending the search
+                let Ok(fits) = train_dynamics_at(&demos.subset(&train_idx), &cfg, &budgets) else {
+                    return Ok(vec![f64::INFINITY; budgets.len()]);
                 };
-                let mut total = 0.0;
-                for r in on_all_cores(&fs, &fold_score) {
-                    total += r?;
+                fits.into_iter()
+                    .map(|fit| match fit {
+                        Ok(trained) => Ok(score_reproduction(&trained.model, &test, 10)?.rmse),
+                        Err(_) => Ok(f64::INFINITY),
+                    })
+                    .collect()
+            };
+            let mut totals = vec![0.0; budgets.len()];
+            for r in on_all_cores(&fs, &fold_scores) {
+                for (total, score) in totals.iter_mut().zip(r?) {
+                    *total += score;
+                }
+                for _ in &budgets {
                     progress();
                 }
+            }
+            for (&max_iter, total) in budgets.iter().zip(totals) {
                 let score = total / fs.len() as f64;
                 scores.push(CvScore { k, objective: objective.into(), score, max_iter: Some(max_iter) });
             }

@@ -15,6 +15,7 @@ use crate::data::model_file::FitObjective;
 use crate::ds::error::{CdsError, Result};
 use crate::ds::gmm::Gmm;
 use crate::ds::gmr::Gmr;
+use crate::ds::lyapunov::LyapunovMetric;
 use crate::ds::rollout::{RolloutConfig, ShiftedGmr, VelocityField};
 use crate::learn::cv::grid_search;
 use crate::learn::evaluate::{reach_fraction, score_reproduction, ReproductionScore};
@@ -69,8 +70,9 @@ pub struct ShapeScores {
     /// for a comparison with a reference GMR.
     pub seds_gmm: Gmm,
     pub query_points: Vec<Vec<f64>>,
-    /// The least reproduction RMSE any system with the Lyapunov function `V = |ξ − ξ*|²`
-    /// (SEDS's) can have on these demonstrations: see [`quadratic_lyapunov_bound`].
+    /// The least reproduction RMSE any system with the SEDS model's Lyapunov function
+    /// (`V = |ξ − ξ*|²`, or `(ξ − ξ*)ᵀP(ξ − ξ*)`) can have on these demonstrations: see
+    /// [`quadratic_lyapunov_bound`].
     pub lyapunov_bound: f64,
 }
 
@@ -142,29 +144,33 @@ pub fn benchmark_shape(demos: &DemoSet, settings: &BenchmarkSettings) -> Result<
                 .collect::<Vec<_>>()
         })
         .collect();
-    let lyapunov_bound = quadratic_lyapunov_bound(demos, attractor.as_slice());
+    let lyapunov_bound = quadratic_lyapunov_bound(demos, attractor.as_slice(), trained.model.lyapunov());
     Ok(ShapeScores { seds, cv, baseline, seds_gmm: trained.model.gmm().clone(), query_points, lyapunov_bound })
 }
 
 /// A lower bound on the reproduction RMSE of every dynamical system whose Lyapunov function
-/// is `V(ξ) = |ξ − ξ*|²`, as SEDS's is (Khansari-Zadeh & Billard 2011, eq. 9–10:
-/// `Aᵏ + Aᵏᵀ ≺ 0`, `bᵏ = −Aᵏξ*` make `V̇ = 2(ξ − ξ*)ᵀ ξ̇ < 0`): along any of its roll-outs
-/// the distance to the attractor never grows, so at each time the position error is at
-/// least the gap between the demonstration's distance and a non-increasing one; the mean
-/// over demonstrations of the RMS residual of the best non-increasing fit to the demo's
-/// distance (pool adjacent violators) bounds the time-aligned RMSE from below. A demo that
-/// moves away from the attractor for a while (LASA's BendedLine by 38 mm) cannot be
-/// reproduced closer than this by any SEDS model (for the continuous system; an Euler step
-/// of the roll-out can add at most `dt²|ξ̇|²/(2|ξ|)` to the distance).
-pub fn quadratic_lyapunov_bound(demos: &DemoSet, attractor: &[f64]) -> f64 {
+/// is `V(ξ) = (ξ − ξ*)ᵀP(ξ − ξ*)`, as SEDS's is with P = I (Khansari-Zadeh & Billard 2011,
+/// eq. 9–10: `Aᵏ + Aᵏᵀ ≺ 0`, `bᵏ = −Aᵏξ*` make `V̇ = 2(ξ − ξ*)ᵀ ξ̇ < 0`; with P see
+/// [`crate::ds::lyapunov`]): along any of its roll-outs the P-distance `r = |Lᵀ(ξ − ξ*)|`
+/// to the attractor never grows, so at each time the gap between the demonstration's `r`
+/// and a non-increasing one is at most `σ_max(L)` times the position error; the mean over
+/// demonstrations of the RMS residual of the best non-increasing fit to the demo's `r`
+/// (pool adjacent violators), divided by `σ_max(L)`, bounds the time-aligned RMSE from
+/// below. A demo that moves away from the attractor for a while (LASA's BendedLine by 38 mm
+/// in Euclidean distance) cannot be reproduced closer than this by any SEDS model under that
+/// V (for the continuous system; an Euler step of the roll-out can add at most
+/// `dt²|ξ̇|²/(2|ξ|)` to the distance).
+pub fn quadratic_lyapunov_bound(demos: &DemoSet, attractor: &[f64], metric: &LyapunovMetric) -> f64 {
     let d = demos.dim;
+    let goal = DMatrix::from_column_slice(d, 1, attractor);
+    let gain = metric.to_metric_coordinates(&DMatrix::identity(d, d)).singular_values().max();
     let per_demo = demos.demos.iter().map(|demo| {
         let r: Vec<f64> = demo
             .x
             .chunks(d)
-            .map(|p| p.iter().zip(attractor).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt())
+            .map(|p| metric.to_metric_coordinates(&(DMatrix::from_column_slice(d, 1, p) - &goal)).norm())
             .collect();
-        crate::learn::metrics::non_increasing_residual_rms(&r)
+        crate::learn::metrics::non_increasing_residual_rms(&r) / gain
     });
     per_demo.sum::<f64>() / demos.demos.len().max(1) as f64
 }

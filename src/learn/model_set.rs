@@ -11,8 +11,8 @@ use crate::data::demonstration::extract::{self, CouplingDemos, Level};
 use crate::data::demonstration::Recording;
 use crate::data::demos::DemoSet;
 use crate::data::model_file::{
-    dynamics_state, CouplingSpec, CvScore, FitObjective, GmmData, ModelFile, ModelKind, StateDefinition, StatePart,
-    TrainingMetadata, FORMAT, VERSION,
+    dynamics_state, CouplingSpec, CvScore, FitObjective, GmmData, LyapunovRows, ModelFile, ModelKind, StateDefinition,
+    StatePart, TrainingMetadata, FORMAT, VERSION,
 };
 use crate::ds::coupling::CouplingFn;
 use crate::ds::error::{CdsError, Result};
@@ -20,8 +20,9 @@ use crate::learn::cv::{coupling_grid_search, grid_search, CouplingData};
 use crate::learn::evaluate::score_reproduction;
 use crate::learn::gmm::em::{fit_em, EmConfig};
 use crate::learn::seds::fit::SedsConfig;
+use crate::learn::seds::lyapunov::MetricConfig;
 use crate::learn::seds::objective::Objective;
-use crate::learn::train::{coupling_data, train_dynamics, DsTrainConfig};
+use crate::learn::train::{coupling_data, train_dynamics, DsTrainConfig, LyapunovChoice};
 
 const TOOL: &str = concat!("cds_reach ", env!("CARGO_PKG_VERSION"), " (train models)");
 
@@ -33,12 +34,19 @@ pub struct ModelSetConfig {
     pub max_iters: Vec<u64>,
     pub folds: usize,
     /// Every n-th sample of a DS demonstration, gaze, arm, hand (100 Hz recordings: a
-    /// saccade lasts 4–6 samples and keeps them all; a reach of 2 s keeps 10 Hz).
+    /// saccade lasts 4–6 samples and keeps them all; a reach and the hand's preshape over
+    /// 1–2 s keep 10 Hz: the hand DS at every 2nd sample fitted no better, 0.59 vs 0.57 rad,
+    /// in 5× the time).
     pub strides: [usize; 3],
     pub coupling_ks: Vec<usize>,
+    /// Every n-th pair of a coupling's demonstrations (25 Hz).
     pub coupling_stride: usize,
     pub posture_ks: Vec<usize>,
     pub seed: u64,
+    /// The Lyapunov function the gaze, arm and hand DS are made stable under (default: P
+    /// estimated; for demonstrations that never move away from their goal, as the
+    /// synthesised reaches, the estimate is P = I, SEDS's own).
+    pub lyapunov: LyapunovChoice,
 }
 
 impl Default for ModelSetConfig {
@@ -48,11 +56,12 @@ impl Default for ModelSetConfig {
             objectives: vec![Objective::Mse, Objective::Likelihood],
             max_iters: vec![100, 300],
             folds: 10,
-            strides: [1, 10, 2],
+            strides: [1, 10, 10],
             coupling_ks: vec![2, 3, 4, 5],
-            coupling_stride: 2,
+            coupling_stride: 4,
             posture_ks: vec![1, 2, 3, 4, 5],
             seed: 1,
+            lyapunov: LyapunovChoice::Estimated(MetricConfig::default()),
         }
     }
 }
@@ -132,6 +141,7 @@ fn train_level(
     let base = DsTrainConfig {
         seds: SedsConfig { em: EmConfig { seed: cfg.seed, ..Default::default() }, ..Default::default() },
         stride: cfg.strides[level as usize],
+        lyapunov: cfg.lyapunov,
         ..Default::default()
     };
     let label = format!("{} DS", level.as_str());
@@ -178,6 +188,7 @@ fn train_level(
             &format!("{} state relative to its goal (seed 002 §3.2.1)", level.as_str()),
         ),
         attractor: Some(trained.model.attractor().iter().copied().collect()),
+        lyapunov: LyapunovRows::of(trained.model.lyapunov()),
         coupling: None,
         gmm: GmmData::from_gmm(trained.model.gmm()),
         training,
@@ -228,7 +239,7 @@ fn train_coupling(
             Err(e) => last_error = e,
         }
     }
-    let (k, file) = chosen.ok_or(last_error)?;
+    let (k, file) = chosen.ok_or_else(|| last_error.in_file(file_name))?;
     progress(&label);
     let gmm = file.gmm.to_gmm()?;
     let error = regression_error(&gmm, &joint, 1)?;
@@ -268,6 +279,7 @@ fn coupling_file(
             output: StatePart { names: (1..=slave_dim).map(|i| format!("slave{i}")).collect(), unit: units.1.into() },
         },
         attractor: None,
+        lyapunov: None,
         coupling: Some(CouplingSpec { psi, master_dim: demos.master.dim }),
         gmm: GmmData::from_gmm(gmm),
         training: metadata(
@@ -332,6 +344,7 @@ fn train_posture(recording: &Recording, cfg: &ModelSetConfig) -> Result<(ModelFi
             },
         },
         attractor: None,
+        lyapunov: None,
         coupling: None,
         gmm: GmmData::from_gmm(&gmm),
         training: metadata(&source, data.ncols(), k, FitObjective::Em, Vec::new(), seconds),

@@ -10,8 +10,20 @@ use crate::ds::coupling::CouplingFn;
 use crate::ds::dynamics::DynamicsModel;
 use crate::ds::error::{CdsError, Result};
 use crate::ds::gmm::Gmm;
+use crate::ds::lyapunov::LyapunovMetric;
 use crate::learn::gmm::em::{fit_em, EmConfig};
-use crate::learn::seds::fit::{fit_seds, SedsConfig, SedsFit};
+use crate::learn::seds::fit::{fit_seds_at, SedsConfig, SedsFit};
+use crate::learn::seds::lyapunov::{estimate_metric, MetricConfig};
+
+/// Which Lyapunov function the trained model is made stable under.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum LyapunovChoice {
+    /// `V = |ξ|²`, SEDS as published.
+    #[default]
+    Euclidean,
+    /// `V = ξᵀPξ` with P estimated from the demonstrations ([`crate::learn::seds::lyapunov`]).
+    Estimated(MetricConfig),
+}
 
 /// Settings for [`train_dynamics`].
 #[derive(Debug, Clone)]
@@ -21,11 +33,12 @@ pub struct DsTrainConfig {
     pub stride: usize,
     /// End points must lie within this fraction of the bounding-box diagonal of their mean.
     pub attractor_tolerance: f64,
+    pub lyapunov: LyapunovChoice,
 }
 
 impl Default for DsTrainConfig {
     fn default() -> Self {
-        Self { seds: SedsConfig::default(), stride: 10, attractor_tolerance: 0.05 }
+        Self { seds: SedsConfig::default(), stride: 10, attractor_tolerance: 0.05, lyapunov: LyapunovChoice::Euclidean }
     }
 }
 
@@ -33,6 +46,8 @@ impl Default for DsTrainConfig {
 #[derive(Debug, Clone)]
 pub struct TrainedDynamics {
     pub model: DynamicsModel,
+    /// The SEDS fit, in the coordinates `z = Lᵀξ` of the model's Lyapunov function (ξ for
+    /// P = I); `model` holds its mixture in ξ.
     pub fit: SedsFit,
     pub seconds: f64,
     pub n_train_points: usize,
@@ -40,6 +55,18 @@ pub struct TrainedDynamics {
 
 /// Checks the demonstrations, shifts them to their common attractor and fits SEDS.
 pub fn train_dynamics(demos: &DemoSet, cfg: &DsTrainConfig) -> Result<TrainedDynamics> {
+    let mut one = train_dynamics_at(demos, cfg, &[cfg.seds.max_iter])?;
+    one.pop().unwrap_or_else(|| Err(CdsError::Optimisation("no iteration budget".into())))
+}
+
+/// [`train_dynamics`] read at several iteration budgets of one optimisation
+/// ([`fit_seds_at`]); `cfg.seds.max_iter` is ignored. The outer error is the data's, an
+/// inner one a budget's model's.
+pub fn train_dynamics_at(
+    demos: &DemoSet,
+    cfg: &DsTrainConfig,
+    budgets: &[u64],
+) -> Result<Vec<Result<TrainedDynamics>>> {
     let start = Instant::now();
     let attractor = demos.common_attractor(cfg.attractor_tolerance)?;
     let (x, v) = demos.training_data(&attractor, cfg.stride);
@@ -52,9 +79,22 @@ pub fn train_dynamics(demos: &DemoSet, cfg: &DsTrainConfig) -> Result<TrainedDyn
             reason: format!("K·(2d+1) training points for K = {} after stride {}", cfg.seds.k, cfg.stride),
         });
     }
-    let fit = fit_seds(&x, &v, &cfg.seds).map_err(|e| e.in_file(&demos.source))?;
-    let model = DynamicsModel::new(fit.gmm.clone(), attractor, "trained model")?;
-    Ok(TrainedDynamics { model, fit, seconds: start.elapsed().as_secs_f64(), n_train_points: x.ncols() })
+    let metric = match cfg.lyapunov {
+        LyapunovChoice::Euclidean => LyapunovMetric::euclidean(demos.dim),
+        LyapunovChoice::Estimated(m) => estimate_metric(&x, &v, &m).map_err(|e| e.in_file(&demos.source))?,
+    };
+    let (xz, vz) = (metric.to_metric_coordinates(&x), metric.to_metric_coordinates(&v));
+    let fits = fit_seds_at(&xz, &vz, &cfg.seds, budgets).map_err(|e| e.in_file(&demos.source))?;
+    let seconds = start.elapsed().as_secs_f64();
+    Ok(fits
+        .into_iter()
+        .map(|fit| {
+            let fit = fit.map_err(|e| e.in_file(&demos.source))?;
+            let gmm = metric.mixture_from_metric_coordinates(&fit.gmm)?;
+            let model = DynamicsModel::with_lyapunov(gmm, attractor.clone(), metric.clone(), "trained model")?;
+            Ok(TrainedDynamics { model, fit, seconds, n_train_points: x.ncols() })
+        })
+        .collect())
 }
 
 /// SEDS candidates for [`train_dynamics_selected`]: each objective with each EM seed.

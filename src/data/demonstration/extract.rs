@@ -7,8 +7,10 @@
 //!   is taken relative to the run's last sample (the attractor ξ* = 0), and it starts where
 //!   the state is farthest from it: before that the level moves away from its goal (the hand
 //!   opening beyond the grasp before it closes, the gaze still on the previous target), which
-//!   no DS with the attractor at 0 and V = |ξ|² describes. It ends on arrival (within 1 % of
-//!   that distance, taken as 0): after it the level rests, or jitters about the goal.
+//!   no DS with the attractor at 0 and V = |ξ|² describes; from there it starts at the
+//!   movement's onset (5 % of the run's peak speed): the rest before it is the couplings' to
+//!   model. It ends on arrival (within 1 % of that distance, taken as 0): after it the level
+//!   rests, or jitters about the goal.
 //!   Runs that hardly move are dropped.
 //! * The **eye→arm coupling** pairs `ξe` and `ξa` at equal *phase* of their runs toward the
 //!   same object (the gaze's run to the obstacle with the arm's via segment, the gaze's run to
@@ -103,8 +105,12 @@ fn level_runs(trial: &Trial, level: Level) -> Vec<(GazeTarget, Run)> {
 /// Fraction of a run's largest distance from its goal within which it has arrived.
 pub const ARRIVAL: f64 = 0.01;
 
-/// The state of `level` relative to the run's last sample, from the sample farthest from it
-/// to its arrival.
+/// Fraction of a run's peak speed at which its movement begins (the usual kinematic onset
+/// criterion of reaching studies; not a number of the seeds).
+pub const ONSET: f64 = 0.05;
+
+/// The state of `level` relative to the run's last sample, from the movement's onset after
+/// the sample farthest from it to its arrival.
 fn relative_run(trial: &Trial, level: Level, run: Run) -> Option<(Vec<f64>, Vec<f64>)> {
     let d = level.dim();
     let samples = &trial.samples[run.start..run.end];
@@ -118,11 +124,28 @@ fn relative_run(trial: &Trial, level: Level, run: Run) -> Option<(Vec<f64>, Vec<
     // the run ends on arrival, the first sample within ARRIVAL of the farthest distance,
     // which is taken as the attractor itself: what follows is rest, or noise about it
     let arrival = (far..samples.len()).find(|&i| norms[i] <= ARRIVAL * max).unwrap_or(samples.len() - 1);
-    if arrival - far < 2 {
+    // and it starts at the movement's onset: the rest before it (the arm waiting for the
+    // gaze, a saccade's latency) is the coupling's to model, not the DS's, whose field at
+    // the start would learn to stand still
+    let speeds: Vec<f64> = samples[far..=arrival]
+        .windows(2)
+        .map(|w| {
+            let dt = w[1].t - w[0].t;
+            let step: f64 = level.state(&w[1]).iter().zip(level.state(&w[0])).map(|(a, b)| (a - b).powi(2)).sum();
+            if dt > 0.0 {
+                step.sqrt() / dt
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let peak = speeds.iter().copied().fold(0.0, f64::max);
+    let onset = far + speeds.iter().position(|&v| v >= ONSET * peak).unwrap_or(0);
+    if arrival - onset < 2 {
         return None;
     }
-    let t: Vec<f64> = samples[far..=arrival].iter().map(|s| s.t).collect();
-    let mut x: Vec<f64> = samples[far..=arrival].iter().flat_map(|s| rel(s)).collect();
+    let t: Vec<f64> = samples[onset..=arrival].iter().map(|s| s.t).collect();
+    let mut x: Vec<f64> = samples[onset..=arrival].iter().flat_map(|s| rel(s)).collect();
     let n = x.len();
     x[n - d..].fill(0.0);
     debug_assert_eq!(x.len(), t.len() * d);
@@ -341,7 +364,7 @@ mod tests {
     }
 
     #[test]
-    fn ds_demonstrations_end_at_zero_and_start_farthest_from_it() {
+    fn ds_demonstrations_end_at_zero_and_start_where_they_move_from_farthest() {
         let arm = ds_demos(&recording(), Level::Arm).unwrap();
         assert_eq!(arm.demos.len(), 2, "via and target segments");
         for d in &arm.demos {
@@ -354,6 +377,22 @@ mod tests {
         // the target segment's hand opens to 1 then closes to 0: its demo starts at the peak
         let closing = &hand.demos[1];
         assert!((closing.point(0, 9)[0] - 1.0).abs() < 0.02, "{}", closing.point(0, 9)[0]);
+    }
+
+    #[test]
+    fn a_run_that_rests_before_it_moves_starts_at_the_onset() {
+        // the arm waits 0.3 s (for the gaze), then moves at constant speed
+        let mut trial = trial();
+        for s in &mut trial.samples {
+            s.segment = Segment::Target;
+            let moving = ((s.t - 0.3) / 1.5).clamp(0.0, 1.0);
+            s.palm = [0.0, 0.2 * (1.0 - moving), 0.0];
+        }
+        let arm = ds_demos(&Recording { source: "rest".into(), trials: vec![trial] }, Level::Arm).unwrap();
+        assert_eq!(arm.demos.len(), 1);
+        let d = &arm.demos[0];
+        assert!((d.t[0] - 0.3).abs() < 0.011, "starts at the onset, t = {}", d.t[0]);
+        assert!((d.point(0, 3)[1] - 0.2).abs() < 0.002, "from the farthest place");
     }
 
     #[test]

@@ -50,8 +50,10 @@ pub const SAFETY_DISTANCE: (f64, f64) = (0.071, 0.005);
 pub const OBSTACLE_FIXATED: [f64; 8] = [1.0, 1.0, 1.0, 1.0, 0.8, 0.2, 0.0, 0.0];
 /// Phase of the movement (to the palm's arrival) at which the grip aperture peaks: about 60–80 % of the movement
 /// time (Jeannerod 1984, seed 002 §1); the late end is taken, mean and spread, because the
-/// iCub's curling fingers hook the glass when they close from farther (starter_models).
-pub const PEAK_APERTURE_PHASE: (f64, f64) = (0.75, 0.03);
+/// iCub's curling fingers hook the glass when they close from farther (starter_models): at
+/// 75 % of a minimum-jerk reach 10 % of the way is left (1.5 cm of a 15 cm reach), at 80 %
+/// 5.8 % (9 mm), and a learned arm→hand coupling closes the hand over that distance.
+pub const PEAK_APERTURE_PHASE: (f64, f64) = (0.80, 0.02);
 /// How much the second submovement (via point → target) overlaps the first, as a fraction
 /// of the first's duration: the speed then has a minimum at the obstacle but does not stop
 /// (seed 002 §2.6.1, Fig. 4; superposed submovements as in seed 000's via-posture detour).

@@ -159,7 +159,7 @@ pub fn synthesise_trial(
         .find(|&t| t > target_start && (plan.at(t) - goal).norm() <= 0.02 * way)
         .unwrap_or(plan.end());
     let peak = target_start
-        + normal(rng, human::PEAK_APERTURE_PHASE.0, human::PEAK_APERTURE_PHASE.1).clamp(0.6, 0.85)
+        + normal(rng, human::PEAK_APERTURE_PHASE.0, human::PEAK_APERTURE_PHASE.1).clamp(0.6, 0.9)
             * (arrival - target_start);
     let open_by = pass_time.unwrap_or(peak);
     // the fingers do not move in lockstep: each starts late by its own part of the movement,

@@ -7,16 +7,22 @@
 //! conditions hold by construction ([`crate::learn::seds::params`]) and are checked
 //! again on the result ([`crate::ds::stability`]).
 
-use argmin::core::{Executor, State};
+use std::cell::RefCell;
+use std::collections::BTreeMap;
+use std::rc::Rc;
+
+use argmin::core::observers::{Observe, ObserverMode};
+use argmin::core::{Executor, State, KV};
 use argmin::solver::linesearch::MoreThuenteLineSearch;
 use argmin::solver::quasinewton::LBFGS;
 use nalgebra::{DMatrix, DVector};
 
 use crate::ds::error::{CdsError, Result};
 use crate::ds::gmm::{check_data, Gmm};
+use crate::ds::lyapunov::LyapunovMetric;
 use crate::ds::stability::{check_dynamics_stability, StabilityMargin};
 use crate::learn::gmm::em::{fit_em, EmConfig};
-use crate::learn::seds::objective::{Objective, SedsProblem};
+use crate::learn::seds::objective::{BestPoint, Objective, SedsProblem};
 use crate::learn::seds::params::{decode, write_tri, Layout, SIGMA_FLOOR};
 
 /// Settings of one SEDS fit.
@@ -56,6 +62,21 @@ pub struct SedsFit {
 /// Fits a SEDS model to positions `x` and velocities `v` (both d×N), expressed
 /// relative to the attractor (the attractor is the origin).
 pub fn fit_seds(x: &DMatrix<f64>, v: &DMatrix<f64>, cfg: &SedsConfig) -> Result<SedsFit> {
+    let mut one = fit_seds_at(x, v, cfg, &[cfg.max_iter])?;
+    one.pop().unwrap_or_else(|| Err(CdsError::Optimisation("no iteration budget".into())))
+}
+
+/// [`fit_seds`] read at several iteration budgets of one optimisation (`cfg.max_iter` is
+/// ignored): the budgets of a grid search are nested, so the run to the largest passes
+/// through every smaller one, and a budget's model is the best point seen by then. One
+/// result per budget, in the order given (a budget the optimiser did not reach gets its
+/// final point).
+pub fn fit_seds_at(
+    x: &DMatrix<f64>,
+    v: &DMatrix<f64>,
+    cfg: &SedsConfig,
+    budgets: &[u64],
+) -> Result<Vec<Result<SedsFit>>> {
     let d = x.nrows();
     check_data(x, d, "SEDS positions")?;
     check_data(v, d, "SEDS velocities")?;
@@ -93,7 +114,8 @@ pub fn fit_seds(x: &DMatrix<f64>, v: &DMatrix<f64>, cfg: &SedsConfig) -> Result<
     // Column-major d×N storage is already point-major.
     let point_major = |m: &DMatrix<f64>| -> Vec<f64> { m.as_slice().to_vec() };
     let mut problem = SedsProblem::new(layout, cfg.epsilon, cfg.objective, point_major(&xs), point_major(&vs));
-    problem.max_evaluations = 20 * cfg.max_iter + 100;
+    let max_iter = budgets.iter().copied().max().unwrap_or(cfg.max_iter);
+    problem.max_evaluations = 20 * max_iter + 100;
     let initial_cost = problem.cost_grad(&theta0).0;
     if !initial_cost.is_finite() {
         return Err(CdsError::Optimisation("objective is not finite at the EM initial guess".into()));
@@ -104,19 +126,55 @@ pub fn fit_seds(x: &DMatrix<f64>, v: &DMatrix<f64>, cfg: &SedsConfig) -> Result<
         .map_err(|e| CdsError::Optimisation(e.to_string()))?;
     let assembly = problem.fresh_copy();
     let best_seen = problem.best_handle();
-    let run = Executor::new(problem, solver).configure(|s| s.param(theta0.clone()).max_iters(cfg.max_iter)).run();
+    let snapshots = Rc::new(RefCell::new(BTreeMap::new()));
+    let observer =
+        BudgetSnapshots { budgets: budgets.to_vec(), best: problem.best_handle(), taken: Rc::clone(&snapshots) };
+    let run = Executor::new(problem, solver)
+        .configure(|s| s.param(theta0.clone()).max_iters(max_iter))
+        .add_observer(observer, ObserverMode::Always)
+        .run();
     let (iterations, termination) = match &run {
         Ok(res) => (res.state().get_iter(), format!("{:?}", res.state().get_termination_status())),
         // A line search that cannot progress ends the run with an error; keep the best point.
         Err(e) => (0, format!("stopped: {e}")),
     };
-    let (final_cost, theta) = best_seen.borrow().clone().unwrap_or((initial_cost, theta0.clone()));
-    if !(final_cost <= initial_cost) {
-        return Err(CdsError::Optimisation(format!("cost increased from {initial_cost} to {final_cost}")));
+    let last = best_seen.borrow().clone().unwrap_or((initial_cost, theta0.clone()));
+    let taken = snapshots.borrow();
+    Ok(budgets
+        .iter()
+        .map(|budget| {
+            let ((final_cost, theta), iterations) = match taken.get(budget) {
+                Some(point) => (point.clone(), *budget),
+                None => (last.clone(), iterations.min(*budget)),
+            };
+            if !(final_cost <= initial_cost) {
+                return Err(CdsError::Optimisation(format!("cost increased from {initial_cost} to {final_cost}")));
+            }
+            let gmm = assemble_gmm(&assembly, &theta, sx, sv)?;
+            let margin = check_dynamics_stability(&gmm, &LyapunovMetric::euclidean(d), "fitted SEDS model")?;
+            Ok(SedsFit { gmm, margin, initial_cost, final_cost, iterations, termination: termination.clone() })
+        })
+        .collect())
+}
+
+/// Keeps the best point seen when the optimiser completes each budget's iteration.
+struct BudgetSnapshots {
+    budgets: Vec<u64>,
+    best: BestPoint,
+    taken: Rc<RefCell<BTreeMap<u64, (f64, Vec<f64>)>>>,
+}
+
+impl<I: State> Observe<I> for BudgetSnapshots {
+    fn observe_iter(&mut self, state: &I, _kv: &KV) -> std::result::Result<(), argmin::core::Error> {
+        // called before the iteration counter moves on: `get_iter() + 1` iterations are done
+        let done = state.get_iter() + 1;
+        if self.budgets.contains(&done) {
+            if let Some(point) = self.best.borrow().clone() {
+                self.taken.borrow_mut().insert(done, point);
+            }
+        }
+        Ok(())
     }
-    let gmm = assemble_gmm(&assembly, &theta, sx, sv)?;
-    let margin = check_dynamics_stability(&gmm, d, "fitted SEDS model")?;
-    Ok(SedsFit { gmm, margin, initial_cost, final_cost, iterations, termination })
 }
 
 /// Initial `Aᵏ` honouring `bᵏ = 0`: the least-squares fit of `ξ̇ ≈ Aᵏ ξ` with the
@@ -337,6 +395,22 @@ mod tests {
         }
         let n = xs.len() / 2;
         (DMatrix::from_column_slice(2, n, &xs), DMatrix::from_column_slice(2, n, &vs))
+    }
+
+    #[test]
+    fn a_budget_read_off_a_longer_run_is_the_run_with_that_budget() {
+        let (x, v) = curved_demos();
+        for objective in [Objective::Mse, Objective::Likelihood] {
+            let cfg = SedsConfig { k: 3, objective, ..Default::default() };
+            let read: Vec<SedsFit> =
+                fit_seds_at(&x, &v, &cfg, &[5, 20, 60]).unwrap().into_iter().map(|f| f.unwrap()).collect();
+            assert!(read[0].final_cost > read[2].final_cost, "{objective}: more iterations, lower cost");
+            for (fit, budget) in read.iter().zip([5, 20, 60]) {
+                let alone = fit_seds(&x, &v, &SedsConfig { max_iter: budget, ..cfg.clone() }).unwrap();
+                assert_eq!(fit.final_cost, alone.final_cost, "{objective}, {budget} iterations");
+                assert_eq!(fit.gmm.means, alone.gmm.means, "{objective}, {budget} iterations");
+            }
+        }
     }
 
     #[test]
