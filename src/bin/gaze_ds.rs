@@ -1,11 +1,15 @@
 //! `gaze_ds`: the gaze DS of the CDS (seed 002 §3.2): the right camera's retinal error of
 //! the visual target (`/planner/segment`, seen in `/vision/objects`) driven to zero, turned
-//! into neck + eye commands. Publishes `/cds/eye_state` and `/icub/head/command`.
+//! into neck + eye commands. Publishes `/cds/eye_state` and `/icub/head/command`. The target
+//! is where the planner's segment has it: vision's estimate, held where the closing hand hides
+//! it (vision's centroid then slides and jumps by centimetres, and every jump would re-measure
+//! ξe and, through the eye→arm coupling, pull the arm off the glass it is closing on). Before
+//! the first segment, vision's estimate, kept while vision cannot place it.
 
 use cds_reach::msgs::cds_reach_msgs::{DsState, ObjectEstimates, TaskSegment};
 use cds_reach::msgs::sensor_msgs::JointState;
 use cds_reach::nodes::control_clock::ControlClock;
-use cds_reach::nodes::ds_node::{adapter, gaze::GazeCore, gaze::GazeInputs, params};
+use cds_reach::nodes::ds_node::{adapter, gaze::GazeCore, gaze::GazeInputs, gaze::VisualTarget, params};
 use cds_reach::nodes::vision_segmentation::adapter::head_reading;
 use cds_reach::nodes::watchdog::{Watchdog, WatchdogEvent};
 use cds_reach::robot::{solve::gaze::GazeKinematics, Icub};
@@ -27,12 +31,16 @@ fn run() -> anyhow::Result<()> {
     let (mut label, mut segment_index) = (shell.param_string("initial_target"), 0u32);
     let (mut objects, mut inputs) = (None::<ObjectEstimates>, GazeInputs::default());
     let mut stopped = false;
+    // the planner's visual target: vision's estimate, held where the hand hides it
+    let mut planned = None::<VisualTarget>;
 
     spin_every(&mut shell, std::time::Duration::from_millis(2), |shell| {
         let wall_ns = wall.elapsed().as_nanos() as i64;
         if let Some(s) = segment_in.latest().as_ref().and_then(adapter::segment_goals) {
             stopped = adapter::stops(&s, "the gaze holds");
             if !stopped {
+                planned =
+                    s.visual_target.map(|position| VisualTarget { label: s.visual_target_label.clone(), position });
                 (label, segment_index) = (s.visual_target_label, s.index);
             }
         }
@@ -50,7 +58,8 @@ fn run() -> anyhow::Result<()> {
         if stopped || vision.must_hold(wall_ns) {
             return Ok(true);
         }
-        inputs.target = objects.as_ref().and_then(|o| adapter::visual_target(o, &label));
+        inputs.target =
+            planned.clone().or_else(|| adapter::visual_target_or_last(objects.as_ref(), &label, core.target()));
         let Some(command) = core.step(&inputs, dt) else { return Ok(true) };
         let now = shell.now();
         let _ = head_pub.publish(adapter::head_command(&command.head, now));

@@ -110,6 +110,9 @@ pub fn desired_vector<const N: usize>(s: &DsState) -> Option<SVector<f64, N>> {
 pub struct SegmentGoals {
     pub index: u32,
     pub visual_target_label: String,
+    /// Where the planner has the visual target (vision's estimate, held where the hand hides
+    /// it), if the message gives a finite point.
+    pub visual_target: Option<Point3<f64>>,
     pub palm_goal: Point3<f64>,
     pub hand_configuration: SVector<f64, 9>,
     /// The lift after the grasp.
@@ -138,6 +141,7 @@ pub fn segment_goals(s: &TaskSegment) -> Option<SegmentGoals> {
     finite.then(|| SegmentGoals {
         index: s.index,
         visual_target_label: s.visual_target_label.clone(),
+        visual_target: Some(Point3::from(s.visual_target)).filter(|p| p.coords.iter().all(|v| v.is_finite())),
         palm_goal,
         hand_configuration: hand,
         final_segment: s.final_segment,
@@ -153,7 +157,49 @@ pub fn visual_target(objects: &ObjectEstimates, label: &str) -> Option<VisualTar
     p.coords.iter().all(|v| v.is_finite()).then(|| VisualTarget { label: o.label.clone(), position: p })
 }
 
+/// The gaze's visual target `label`: vision's fresh position of it, else, while vision
+/// cannot place it (hidden by the closing hand, the cameras seeing different parts of it),
+/// the position it was `last` seen at, as the planner keeps it; only the planner declares a
+/// target lost (its stop segment makes the gaze hold).
+pub fn visual_target_or_last(
+    objects: Option<&ObjectEstimates>,
+    label: &str,
+    last: Option<&VisualTarget>,
+) -> Option<VisualTarget> {
+    objects.and_then(|o| visual_target(o, label)).or_else(|| last.filter(|t| t.label == label).cloned())
+}
+
 /// A root-frame point message.
 pub fn point(p: &Point3<f64>) -> Point {
     Point::from(*p)
+}
+
+#[cfg(test)]
+mod visual_target_tests {
+    use super::*;
+
+    fn estimates(status: u8, x: f64) -> ObjectEstimates {
+        let o = ObjectEstimate {
+            label: "target".into(),
+            status,
+            position: Point { x, y: 0.0, z: 0.0 },
+            ..Default::default()
+        };
+        ObjectEstimates { objects: vec![o], ..Default::default() }
+    }
+
+    #[test]
+    fn a_target_vision_cannot_place_keeps_its_last_position_and_a_new_label_does_not() {
+        let seen = visual_target_or_last(Some(&estimates(ObjectEstimate::STATUS_OK, 0.3)), "target", None);
+        let seen = seen.expect("seen");
+        assert_eq!(seen.position.x, 0.3);
+        let hidden = estimates(ObjectEstimate::STATUS_CAMERAS_DISAGREE, f64::NAN);
+        let kept = visual_target_or_last(Some(&hidden), "target", Some(&seen)).expect("kept");
+        assert_eq!(kept.position.x, 0.3);
+        assert_eq!(visual_target_or_last(None, "target", Some(&seen)).map(|t| t.position.x), Some(0.3));
+        assert!(visual_target_or_last(Some(&hidden), "obstacle", Some(&seen)).is_none(), "another target");
+        assert!(visual_target_or_last(Some(&hidden), "target", None).is_none(), "never seen");
+        let moved = visual_target_or_last(Some(&estimates(ObjectEstimate::STATUS_OK, 0.5)), "target", Some(&seen));
+        assert_eq!(moved.map(|t| t.position.x), Some(0.5), "a fresh position wins");
+    }
 }

@@ -43,7 +43,7 @@ pub fn arm_specs() -> Vec<ParamSpec> {
 
 /// `hand_ds`'s parameters: the shared ones.
 pub fn hand_specs() -> Vec<ParamSpec> {
-    specs("config/models/hand_ds.yaml", 0.02)
+    specs("config/models/hand_ds.yaml", 0.1)
 }
 
 /// `model`, `alpha`, `beta`, `tolerance`, `control_rate_hz`, `input_timeout`.
