@@ -30,6 +30,9 @@ pub struct SuiteOptions {
 /// The running processes; stopped (SIGINT, then kill) on [`Suite::stop`] or drop.
 pub struct Suite {
     children: Vec<(&'static str, Child)>,
+    /// The nodes that stayed silent past [`STARTUP_DEADLINE`] and were started again, once
+    /// per restart.
+    restarted: Vec<&'static str>,
 }
 
 /// The nodes in start order, with their `--ros-args`.
@@ -91,20 +94,31 @@ impl Suite {
     /// and started again (measured: about one suite start in ten had a node hang before its
     /// DDS participant came up when all eight started at once; the cause is not found yet).
     pub fn start(opts: &SuiteOptions) -> anyhow::Result<Suite> {
-        let mut suite = Suite { children: Vec::new() };
+        let mut suite = Suite { children: Vec::new(), restarted: Vec::new() };
         if let Some(d) = &opts.log_dir {
             std::fs::create_dir_all(d).with_context(|| format!("creating {}", d.display()))?;
         }
         for (name, args) in nodes(opts) {
-            let child = Self::start_node(opts, name, &args, false)?;
+            let (child, attempts) = Self::start_node(opts, name, &args, false)?;
+            suite.restarted.extend(std::iter::repeat_n(name, attempts - 1));
             suite.children.push((name, child));
         }
         Ok(suite)
     }
 
+    /// The nodes that hung at their start and were started again (once per restart).
+    pub fn restarted(&self) -> &[&'static str] {
+        &self.restarted
+    }
+
     /// Starts one node and waits for it to announce itself (see [`Suite::start`]); `again`:
-    /// its log is appended to.
-    fn start_node(opts: &SuiteOptions, name: &'static str, args: &[String], again: bool) -> anyhow::Result<Child> {
+    /// its log is appended to. Returns the child and the attempts it took.
+    fn start_node(
+        opts: &SuiteOptions,
+        name: &'static str,
+        args: &[String],
+        again: bool,
+    ) -> anyhow::Result<(Child, usize)> {
         let bin = opts.bin_dir.join(name);
         anyhow::ensure!(bin.exists(), "{} not found (cargo build --bins)", bin.display());
         let log = opts.log_dir.as_ref().map(|d| d.join(format!("{name}.log")));
@@ -116,7 +130,7 @@ impl Suite {
             let mut child = Self::spawn(&bin, args, opts.domain, log.as_deref(), append)?;
             let Some(log) = &log else {
                 std::thread::sleep(STAGGER);
-                return Ok(child);
+                return Ok((child, attempt));
             };
             let until = Instant::now() + STARTUP_DEADLINE;
             let up = loop {
@@ -130,7 +144,7 @@ impl Suite {
                 std::thread::sleep(Duration::from_millis(20));
             };
             if up {
-                return Ok(child);
+                return Ok((child, attempt));
             }
             let _ = child.kill();
             let _ = child.wait();
@@ -153,7 +167,8 @@ impl Suite {
         let (name, args) =
             nodes(opts).into_iter().find(|(n, _)| *n == name).with_context(|| format!("no node `{name}`"))?;
         self.kill(name);
-        let child = Self::start_node(opts, name, &args, true)?;
+        let (child, attempts) = Self::start_node(opts, name, &args, true)?;
+        self.restarted.extend(std::iter::repeat_n(name, attempts - 1));
         match self.children.iter_mut().find(|(n, _)| *n == name) {
             Some(slot) => slot.1 = child,
             None => self.children.push((name, child)),

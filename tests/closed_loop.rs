@@ -23,6 +23,9 @@ fn repo() -> PathBuf {
 /// One suite at a time: eight processes and a real-time simulator fill this machine's two cores.
 static ONE_SUITE: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
+/// Longest the suite may take to start (8 nodes, each restarted at most twice after 10 s).
+const SUITE_START_BOUND: Duration = Duration::from_secs(8 * 30);
+
 /// Runs the suite on `scene` (a file of config/scenes) for `seconds` and reads its bag back.
 fn run(scene: &str, domain: u16, seconds: f64) -> (RunReport, RunSeries, Scene) {
     run_file(&repo().join("config/scenes").join(scene), domain, seconds)
@@ -57,21 +60,60 @@ fn run_with(
     let ctx = context_on(domain).expect("context");
     let bag = dir.join("bag");
     let rec_bag = bag.clone();
+    let rec_stop = ShutdownFlag::manual();
+    let rec_flag = rec_stop.clone();
     let recorder = std::thread::spawn(move || {
         let options = RecordOptions {
             regex: Some(regex::Regex::new(RECORDED).unwrap()),
-            duration: Some(Duration::from_secs_f64(seconds)),
+            // a bound in case the suite never comes up (Suite::start gives up after 3 × 10 s per node)
+            duration: Some(Duration::from_secs_f64(seconds) + SUITE_START_BOUND),
             ..Default::default()
         };
-        record(&ctx, &rec_bag, &options, &ShutdownFlag::manual(), |_| {})
+        record(&ctx, &rec_bag, &options, &rec_flag, |_| {})
     });
-    let mut suite = Suite::start(&opts).expect("suite");
+    // The run's `seconds` count from the moment every node is up: a node restarted by
+    // Suite::start (one that hung before its DDS participant came up) takes 10 s of them.
+    let started = Suite::start(&opts);
+    let up = std::time::Instant::now();
+    let mut suite = started.inspect_err(|_| rec_stop.request()).expect("suite");
     meanwhile(&mut suite, &opts);
+    std::thread::sleep(Duration::from_secs_f64(seconds).saturating_sub(up.elapsed()));
+    rec_stop.request();
     recorder.join().expect("recorder thread").expect("recording");
+    let restarted = suite.restarted().to_vec();
     suite.stop(Duration::from_secs(3));
     let (report, series) = analyse(&BagReader::open(&bag).expect("bag").messages().expect("messages"));
-    eprintln!("{scene}: {}\nlogs: {}", serde_json::to_string_pretty(&report).unwrap(), dir.display());
+    eprintln!(
+        "{scene}: {}\nlogs: {}{}",
+        serde_json::to_string_pretty(&report).unwrap(),
+        dir.display(),
+        if restarted.is_empty() { String::new() } else { format!("\nhung at start, started again: {restarted:?}") }
+    );
+    if !report.success {
+        eprintln!("{}", warnings_in_logs(&dir.join("logs")));
+    }
     (report, series, loaded)
+}
+
+/// The warnings and errors of every node's log in `logs` (at most 8 lines per node), for
+/// the output of a failed run: CI keeps no temporary folder.
+fn warnings_in_logs(logs: &Path) -> String {
+    let mut files: Vec<PathBuf> =
+        std::fs::read_dir(logs).map(|d| d.filter_map(|e| e.ok().map(|e| e.path())).collect()).unwrap_or_default();
+    files.sort();
+    let mut out = String::new();
+    for f in files {
+        let text = std::fs::read_to_string(&f).unwrap_or_default();
+        let lines: Vec<&str> = text.lines().filter(|l| l.contains("WARN") || l.contains("ERROR")).collect();
+        if !lines.is_empty() {
+            let name = f.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+            out += &format!("{name}: {} warnings/errors\n", lines.len());
+            for l in lines.iter().take(8) {
+                out += &format!("  {l}\n");
+            }
+        }
+    }
+    out
 }
 
 /// Where the palm crossed the line y = `y` (first crossing), if it did.

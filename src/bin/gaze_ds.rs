@@ -10,6 +10,7 @@ use cds_reach::msgs::cds_reach_msgs::{DsState, ObjectEstimates, TaskSegment};
 use cds_reach::msgs::sensor_msgs::JointState;
 use cds_reach::nodes::control_clock::ControlClock;
 use cds_reach::nodes::ds_node::{adapter, gaze::GazeCore, gaze::GazeInputs, gaze::VisualTarget, params};
+use cds_reach::nodes::first_command::{FirstCommand, Need, FIRST_COMMAND_PATIENCE};
 use cds_reach::nodes::vision_segmentation::adapter::head_reading;
 use cds_reach::nodes::watchdog::{Watchdog, WatchdogEvent};
 use cds_reach::robot::{solve::gaze::GazeKinematics, Icub};
@@ -33,6 +34,7 @@ fn run() -> anyhow::Result<()> {
     let mut stopped = false;
     // the planner's visual target: vision's estimate, held where the hand hides it
     let mut planned = None::<VisualTarget>;
+    let (mut first, mut ticked) = (FirstCommand::new(0, FIRST_COMMAND_PATIENCE), false);
 
     spin_every(&mut shell, std::time::Duration::from_millis(2), |shell| {
         let wall_ns = wall.elapsed().as_nanos() as i64;
@@ -54,13 +56,23 @@ fn run() -> anyhow::Result<()> {
         if let (_, Some(WatchdogEvent::Expired { .. })) = vision.check(wall_ns) {
             tracing::warn!("no object estimates: the gaze holds");
         }
+        let needs = [
+            Need { what: "/clock", has: ticked },
+            Need { what: "/vision/objects", has: objects.is_some() },
+            Need { what: "/icub/joint_states (head)", has: inputs.head.is_some() },
+        ];
+        if let Some(said) = first.overdue(wall_ns, &needs) {
+            tracing::warn!("{said}");
+        }
         let Some(dt) = clock.tick(shell.now_ns()) else { return Ok(true) };
+        ticked = true;
         if stopped || vision.must_hold(wall_ns) {
             return Ok(true);
         }
         inputs.target =
             planned.clone().or_else(|| adapter::visual_target_or_last(objects.as_ref(), &label, core.target()));
         let Some(command) = core.step(&inputs, dt) else { return Ok(true) };
+        first.commanded();
         let now = shell.now();
         let _ = head_pub.publish(adapter::head_command(&command.head, now));
         let attractor = core.target().map(|t| t.position.coords).unwrap_or_default();

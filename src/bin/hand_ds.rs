@@ -7,6 +7,7 @@ use cds_reach::msgs::sensor_msgs::JointState;
 use cds_reach::nodes::control_clock::ControlClock;
 use cds_reach::nodes::ds_node::hand::{HandCore, HandInputs};
 use cds_reach::nodes::ds_node::{adapter, params};
+use cds_reach::nodes::first_command::{FirstCommand, Need, FIRST_COMMAND_PATIENCE};
 use cds_reach::nodes::watchdog::Watchdog;
 use cds_reach::robot::{names, Icub, Part};
 use cds_reach::ros::{spin::spin_every, NodeShell, QosPreset};
@@ -40,6 +41,7 @@ fn run() -> anyhow::Result<()> {
     let mut segment_index = 0u32;
     let mut holding = false;
     let mut stopped = false;
+    let (mut first, mut ticked) = (FirstCommand::new(0, FIRST_COMMAND_PATIENCE), false);
 
     spin_every(&mut shell, std::time::Duration::from_millis(2), |shell| {
         let wall_ns = wall.elapsed().as_nanos() as i64;
@@ -55,11 +57,22 @@ fn run() -> anyhow::Result<()> {
             coupling.feed(wall_ns);
         }
         joints_in.drain(|js, _| inputs.joints = adapter::joints(&js, &names::RIGHT_HAND).or(inputs.joints));
+        let needs = [
+            Need { what: "/clock", has: ticked },
+            Need { what: "/planner/segment", has: inputs.goal.is_some() },
+            Need { what: "/cds/hand_desired", has: inputs.desired.is_some() },
+            Need { what: "/icub/joint_states", has: inputs.joints.is_some() },
+        ];
+        if let Some(said) = first.overdue(wall_ns, &needs) {
+            tracing::warn!("{said}");
+        }
         let Some(dt) = clock.tick(shell.now_ns()) else { return Ok(true) };
+        ticked = true;
         if stopped || coupling.must_hold(wall_ns) {
             return Ok(true);
         }
         let Some(q) = core.step(&inputs, dt) else { return Ok(true) };
+        first.commanded();
         let now = shell.now();
         let _ = hand_pub.publish(adapter::joint_command(&names::RIGHT_HAND, q.as_slice(), now));
         let goal = core.goal().copied().unwrap_or_default();

@@ -6,6 +6,7 @@ pub mod control_clock;
 pub mod coupling_node;
 pub mod ds_node;
 pub mod fault_log;
+pub mod first_command;
 pub mod forward_planner;
 pub mod icub_sim;
 pub mod vision_segmentation;
