@@ -569,7 +569,9 @@ fn compressed_images_of_the_simulator_are_recorded_read_by_third_parties_and_pla
 
     let listener = Peer::spawn(
         domain + 1,
-        &["listen", topic, "sensor_msgs/msg/CompressedImage", "--duration", "14", "--qos", "sensor", "--decode"],
+        // rclpy's default profile (reliable, depth 10) against bag play's reliable writers: a
+        // best-effort reader (depth 5) lost 4 of 235 frames while CI loaded both cores
+        &["listen", topic, "sensor_msgs/msg/CompressedImage", "--duration", "14", "--qos", "reliable", "--decode"],
     );
     listener.wait_ready(Duration::from_secs(30));
     let status = Command::new(env!("CARGO_BIN_EXE_cds_reach"))

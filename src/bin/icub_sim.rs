@@ -12,6 +12,7 @@ use cds_reach::msgs::cds_reach_msgs::{Perturbation, SimGroundTruth};
 use cds_reach::msgs::rosgraph_msgs::Clock;
 use cds_reach::msgs::sensor_msgs::{CameraInfo, CompressedImage, Image, JointState};
 use cds_reach::nodes::fault_log::FaultLog;
+use cds_reach::nodes::icub_sim::camera_outlet::{CameraFrame, CameraOutlet};
 use cds_reach::nodes::icub_sim::commands::apply_command;
 use cds_reach::nodes::icub_sim::compressor::Compressor;
 use cds_reach::nodes::icub_sim::{adapter, lock_step::LockStep, pacing::Pacer, params, schedule::PublishSchedule};
@@ -31,7 +32,7 @@ fn run() -> anyhow::Result<()> {
     let clock_pub = shell.publisher::<Clock>("/clock", QosPreset::Clock)?;
     let js_pub = shell.publisher::<JointState>("/icub/joint_states", QosPreset::SensorData)?;
     let cam = |side: Side, what: &str| format!("/icub/cam/{side}/{what}");
-    let img_pubs = Stereo {
+    let image_pubs = Stereo {
         left: shell.publisher::<Image>(&cam(Side::Left, "image_raw"), QosPreset::SensorData)?,
         right: shell.publisher::<Image>(&cam(Side::Right, "image_raw"), QosPreset::SensorData)?,
     };
@@ -54,6 +55,7 @@ fn run() -> anyhow::Result<()> {
         left: shell.publisher::<CameraInfo>(&cam(Side::Left, "camera_info"), QosPreset::SensorData)?,
         right: shell.publisher::<CameraInfo>(&cam(Side::Right, "camera_info"), QosPreset::SensorData)?,
     };
+    let outlet = CameraOutlet::start(image_pubs, info_pubs, compressor)?;
     let gt_pub = shell.publisher::<SimGroundTruth>("/icub/sim/ground_truth", QosPreset::Command)?;
     let mut commands: Vec<(Part, Inbox<JointState>)> = Vec::new();
     for part in Part::ALL {
@@ -117,11 +119,7 @@ fn run() -> anyhow::Result<()> {
             let camera = sim.intrinsics();
             for eye in Side::BOTH {
                 let image = adapter::image(&camera, eye, sim.render(eye), t);
-                if let Some(c) = &compressor {
-                    c.submit(eye, &image);
-                }
-                let _ = img_pubs[eye].publish(image);
-                let _ = info_pubs[eye].publish(adapter::camera_info(&camera, eye, t));
+                outlet.submit(CameraFrame { eye, image, info: adapter::camera_info(&camera, eye, t) });
             }
         }
         if due.ground_truth {
@@ -154,16 +152,8 @@ fn run() -> anyhow::Result<()> {
         }
     }
     tracing::info!("icub_sim stopping at sim time {:.3} s", sim.time_ns() as f64 * 1e-9);
-    if let Some(c) = compressor {
-        let n = c.counts();
-        let load = |a: &std::sync::atomic::AtomicU64| a.load(std::sync::atomic::Ordering::Relaxed);
-        tracing::info!(
-            "compressed images: {} published, {} dropped (encoder behind), {} failed",
-            load(&n.published),
-            load(&n.dropped),
-            load(&n.failed)
-        );
-    }
+    let images = outlet.finish();
+    tracing::info!("{images} raw images published");
     Ok(())
 }
 

@@ -15,6 +15,7 @@
 use mujoco_rs::prelude::*;
 use mujoco_rs::wrappers::mj_model::traits::ModelType;
 use nalgebra::{Matrix3, Vector3};
+use rayon::prelude::*;
 
 use super::primitive_raycast::{intersect, screen_bound, BOX, CAPSULE, CYLINDER, ELLIPSOID, PLANE, SPHERE};
 
@@ -31,7 +32,28 @@ pub struct RaycastCamera {
     normals: Vec<Vector3<f64>>,
     geom_mask: [u8; 6],
     rgb: Vec<u8>,
+    /// The geoms of the current frame that can show, with their screen bounds.
+    visible: Vec<GeomView>,
 }
+
+/// A geom as one frame sees it: the pixel rectangle its bounding sphere can cover and the
+/// camera in its frame.
+#[derive(Debug, Clone, Copy)]
+struct GeomView {
+    id: usize,
+    ty: i32,
+    /// `[u0, u1, v0, v1]`, half-open.
+    rect: [usize; 4],
+    /// Geom frame → world.
+    rot: Matrix3<f64>,
+    /// The camera's position in the geom's frame.
+    origin: Vector3<f64>,
+    size: [f64; 3],
+}
+
+/// Rows of pixels one worker casts at a time (the frame is cut into bands of this many rows,
+/// shared out over the cores by rayon).
+const BAND_ROWS: usize = 16;
 
 const BACKGROUND: [f64; 3] = [0.62, 0.70, 0.80];
 
@@ -56,30 +78,28 @@ impl RaycastCamera {
             rays_camera,
             geom_mask,
             rgb: vec![0; w * h * 3],
+            visible: Vec::new(),
         }
     }
 
     /// Casts the rays of camera `cam_id` against the visible geoms (each only over the
-    /// pixels its bounding sphere can cover, see [`screen_bound`]) and returns rgb8.
+    /// pixels its bounding sphere can cover, see [`screen_bound`]) and returns rgb8. The
+    /// frame is cast in bands of rows on every core.
     pub fn render<M: ModelType>(&mut self, data: &MjData<M>, cam_id: usize) -> &[u8] {
         let model = data.model();
         let k = self.intrinsics;
         let (w, h) = (k.width as usize, k.height as usize);
         let cam_pos = Vector3::from(data.cam_xpos()[cam_id]);
         let rc = row_major(&data.cam_xmat()[cam_id]);
-        for (dw, dc) in self.rays_world.iter_mut().zip(&self.rays_camera) {
-            *dw = rc * dc;
-        }
-        self.depth.fill(f64::INFINITY);
-        self.hit.fill(-1);
         let (types, sizes, rbound, groups, rgba) =
             (model.geom_type(), model.geom_size(), model.geom_rbound(), model.geom_group(), model.geom_rgba());
         let (gpos, gmat) = (data.geom_xpos(), data.geom_xmat());
+        self.visible.clear();
         for g in 0..types.len() {
             let ty = types[g] as i32;
-            let visible =
+            let shown =
                 usize::try_from(groups[g]).ok().and_then(|grp| self.geom_mask.get(grp)).is_some_and(|m| *m != 0);
-            if !visible || rgba[g][3] <= 0.0 || !matches!(ty, PLANE | SPHERE | CAPSULE | ELLIPSOID | CYLINDER | BOX) {
+            if !shown || rgba[g][3] <= 0.0 || !matches!(ty, PLANE | SPHERE | CAPSULE | ELLIPSOID | CYLINDER | BOX) {
                 continue;
             }
             let gp = Vector3::from(gpos[g]);
@@ -89,42 +109,54 @@ impl RaycastCamera {
                 let pc = rc.transpose() * (gp - cam_pos);
                 screen_bound(&Vector3::new(pc.x, -pc.y, -pc.z), rbound[g], k.fx, k.fy, k.cx, k.cy, w, h)
             };
-            let Some([u0, u1, v0, v1]) = rect else { continue };
-            let gr = row_major(&gmat[g]);
-            let grt = gr.transpose();
-            let o = grt * (cam_pos - gp);
-            let size = sizes[g];
-            for v in v0..v1 {
-                for u in u0..u1 {
-                    let i = v * w + u;
-                    let d = grt * self.rays_world[i];
-                    if let Some((t, n)) = intersect(ty, &size, &o, &d) {
-                        if t < self.depth[i] {
-                            self.depth[i] = t;
-                            self.hit[i] = g as i32;
-                            self.normals[i] = gr * n;
+            let Some(rect) = rect else { continue };
+            let rot = row_major(&gmat[g]);
+            self.visible.push(GeomView {
+                id: g,
+                ty,
+                rect,
+                rot,
+                origin: rot.transpose() * (cam_pos - gp),
+                size: sizes[g],
+            });
+        }
+        let visible = &self.visible;
+        let rays_camera = &self.rays_camera;
+        let band = BAND_ROWS * w;
+        self.rays_world
+            .par_chunks_mut(band)
+            .zip(self.depth.par_chunks_mut(band))
+            .zip(self.hit.par_chunks_mut(band))
+            .zip(self.normals.par_chunks_mut(band))
+            .zip(self.rgb.par_chunks_mut(3 * band))
+            .enumerate()
+            .for_each(|(b, ((((rays, depth), hit), normals), rgb))| {
+                let first = b * band;
+                for (i, ray) in rays.iter_mut().enumerate() {
+                    *ray = rc * rays_camera[first + i];
+                }
+                depth.fill(f64::INFINITY);
+                hit.fill(-1);
+                let (row0, row1) = (b * BAND_ROWS, b * BAND_ROWS + rays.len() / w);
+                for geom in visible {
+                    let [u0, u1, v0, v1] = geom.rect;
+                    let rot_t = geom.rot.transpose();
+                    for v in v0.max(row0)..v1.min(row1) {
+                        for u in u0..u1 {
+                            let i = (v - row0) * w + u;
+                            let d = rot_t * rays[i];
+                            if let Some((t, n)) = intersect(geom.ty, &geom.size, &geom.origin, &d) {
+                                if t < depth[i] {
+                                    depth[i] = t;
+                                    hit[i] = geom.id as i32;
+                                    normals[i] = geom.rot * n;
+                                }
+                            }
                         }
                     }
                 }
-            }
-        }
-        let light = Vector3::new(0.5f64, -0.2, 1.0).normalize();
-        for i in 0..w * h {
-            let colour = match usize::try_from(self.hit[i]) {
-                Err(_) => BACKGROUND,
-                Ok(g) => {
-                    let c = rgba[g];
-                    let n = self.normals[i];
-                    let lambert = n.dot(&light).max(0.0);
-                    let head = n.dot(&self.rays_world[i]).abs();
-                    let s = 0.3 + 0.4 * lambert + 0.3 * head;
-                    [c[0] as f64 * s, c[1] as f64 * s, c[2] as f64 * s]
-                }
-            };
-            for (k, ch) in colour.iter().enumerate() {
-                self.rgb[3 * i + k] = (ch.clamp(0.0, 1.0) * 255.0).round() as u8;
-            }
-        }
+                shade(hit, normals, rays, rgba, rgb);
+            });
         &self.rgb
     }
 
@@ -143,6 +175,29 @@ impl RaycastCamera {
         };
         let same = geoms.iter().zip(&self.hit).filter(|(m, ours)| m.map_or(-1, |g| g as i32) == **ours).count();
         same as f64 / self.hit.len().max(1) as f64
+    }
+}
+
+/// rgb8 of a band of pixels from the geom each hit (−1: background), its world normal and
+/// its ray: the geom's colour shaded by a fixed key light (Lambert) and a head light.
+fn shade(hit: &[i32], normals: &[Vector3<f64>], rays: &[Vector3<f64>], rgba: &[[f32; 4]], rgb: &mut [u8]) {
+    let light = Vector3::new(0.5f64, -0.2, 1.0).normalize();
+    for (i, px) in rgb.chunks_exact_mut(3).enumerate() {
+        let colour = match usize::try_from(hit[i]) {
+            Err(_) => BACKGROUND,
+            Ok(g) => {
+                let c = rgba[g];
+                let n = normals[i];
+                let lambert = n.dot(&light).max(0.0);
+                let head = n.dot(&rays[i]).abs();
+                let s = 0.3 + 0.4 * lambert + 0.3 * head;
+                [c[0] as f64 * s, c[1] as f64 * s, c[2] as f64 * s]
+            }
+        };
+        for (out, ch) in px.iter_mut().zip(colour) {
+            // rounds half up, as `round` does for these non-negative values (no libm call)
+            *out = (ch.clamp(0.0, 1.0) * 255.0 + 0.5) as u8;
+        }
     }
 }
 

@@ -2,6 +2,7 @@
 //! with a controller, real-time pacing, commands per part.
 
 pub mod adapter;
+pub mod camera_outlet;
 pub mod commands;
 pub mod compressor;
 pub mod lock_step;
