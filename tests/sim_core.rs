@@ -212,3 +212,28 @@ fn a_diverging_step_is_undone_and_reported_and_the_physics_holds() {
     let gt = s.ground_truth();
     assert!(gt.divergence.as_deref().is_some_and(|d| d.contains("bad qpos")), "{:?}", gt.divergence);
 }
+
+/// The ray-cast cameras cast each geom only over the pixels its bounding sphere and its
+/// enclosing box can cover: the images are the same, byte for byte, as casting every geom
+/// over every pixel, with the arm held out in front of the eyes (long capsules near the
+/// cameras, where the bounds matter most) and at rest.
+#[test]
+fn tight_camera_bounds_give_the_images_of_casting_every_pixel() {
+    use cds_reach::sim::raycast_camera::Bounds;
+    let (mut s, _) = sim("default.yaml");
+    for (elbow, shoulder_pitch) in [(0.3, -0.2), (1.2, -1.0), (0.8, -1.4)] {
+        s.command("r_elbow", elbow).expect("command");
+        s.command("r_shoulder_pitch", shoulder_pitch).expect("command");
+        for _ in 0..600 {
+            s.step().expect("step");
+        }
+        for eye in Side::BOTH {
+            s.set_camera_bounds(Bounds::Tight);
+            let tight = s.render(eye).to_vec();
+            s.set_camera_bounds(Bounds::WholeImage);
+            let every = s.render(eye).to_vec();
+            let differ = tight.chunks_exact(3).zip(every.chunks_exact(3)).filter(|(a, b)| a != b).count();
+            assert_eq!(differ, 0, "{eye:?}, elbow {elbow}, shoulder {shoulder_pitch}: {differ} pixels differ");
+        }
+    }
+}

@@ -13,17 +13,18 @@ use cds_reach::msgs::rosgraph_msgs::Clock;
 use cds_reach::msgs::sensor_msgs::{CameraInfo, CompressedImage, Image, JointState};
 use cds_reach::nodes::fault_log::FaultLog;
 use cds_reach::nodes::icub_sim::camera_outlet::{CameraFrame, CameraOutlet};
+use cds_reach::nodes::icub_sim::command_intake::{CommandIntake, Incoming};
 use cds_reach::nodes::icub_sim::commands::apply_command;
 use cds_reach::nodes::icub_sim::compressor::Compressor;
 use cds_reach::nodes::icub_sim::{adapter, lock_step::LockStep, pacing::Pacer, params, schedule::PublishSchedule};
 use cds_reach::robot::Part;
 use cds_reach::ros::compressed_image::Codec;
-use cds_reach::ros::{Inbox, NodeShell, QosPreset};
+use cds_reach::ros::{NodeShell, QosPreset};
 use cds_reach::sim::{IcubSim, Scene};
 use cds_reach::types::{Side, Stereo};
 
 fn run() -> anyhow::Result<()> {
-    let mut shell = NodeShell::start("icub_sim", params::specs())?;
+    let mut shell = NodeShell::start_clock_source("icub_sim", params::specs())?;
     let scene = Scene::load(&cds_reach::paths::resolve(&shell.param_string("scene")))?;
     let urdf = cds_reach::paths::resolve(&shell.param_string("urdf"));
     let mut sim = IcubSim::new(&urdf, &scene, &params::sim_config(&shell)?)?;
@@ -57,11 +58,12 @@ fn run() -> anyhow::Result<()> {
     };
     let outlet = CameraOutlet::start(image_pubs, info_pubs, compressor)?;
     let gt_pub = shell.publisher::<SimGroundTruth>("/icub/sim/ground_truth", QosPreset::Command)?;
-    let mut commands: Vec<(Part, Inbox<JointState>)> = Vec::new();
+    let mut commands = Vec::new();
     for part in Part::ALL {
-        commands.push((part, shell.inbox(&part.command_topic(), QosPreset::Command)?));
+        commands.push((part, shell.subscription::<JointState>(&part.command_topic(), QosPreset::Command)?));
     }
-    let mut perturb_inbox = shell.inbox::<Perturbation>("/icub/sim/perturb", QosPreset::Command)?;
+    let intake =
+        CommandIntake::start(commands, shell.subscription::<Perturbation>("/icub/sim/perturb", QosPreset::Command)?)?;
 
     let mut schedule = PublishSchedule::new(params::rates(&shell), shell.param_bool("cameras"));
     let max_ns = (shell.param_f64("max_duration").max(0.0) * 1e9) as i64;
@@ -78,9 +80,23 @@ fn run() -> anyhow::Result<()> {
         let wait_since = Instant::now();
         loop {
             let mut received = 0;
-            for (part, inbox) in commands.iter_mut() {
-                received += inbox.drain(|cmd, _| apply_command(&mut sim, *part, &adapter::command(cmd), &mut faults));
-            }
+            intake.drain(|incoming| match incoming {
+                Incoming::Command(part, cmd) => {
+                    received += 1;
+                    apply_command(&mut sim, part, &adapter::command(cmd), &mut faults)
+                }
+                Incoming::Perturbation(p) => {
+                    let (object, d) = adapter::perturbation(&p);
+                    match sim.perturb(object, d) {
+                        Ok(()) => tracing::info!("perturbed {object} by {:?}", d.as_slice()),
+                        Err(e) => {
+                            if faults.first(&format!("perturb/{object}/{}", e.kind())) {
+                                tracing::warn!("perturbation refused: {e} (further refusals like it not logged)");
+                            }
+                        }
+                    }
+                }
+            });
             if !lock_step.keep_waiting(received, wait_since.elapsed()) {
                 break;
             }
@@ -89,17 +105,6 @@ fn run() -> anyhow::Result<()> {
         if lock_step.end_wait() {
             pacer.restart(wall.elapsed(), sim.time_ns());
         }
-        perturb_inbox.drain(|p, _| {
-            let (object, d) = adapter::perturbation(&p);
-            match sim.perturb(object, d) {
-                Ok(()) => tracing::info!("perturbed {object} by {:?}", d.as_slice()),
-                Err(e) => {
-                    if faults.first(&format!("perturb/{object}/{}", e.kind())) {
-                        tracing::warn!("perturbation refused: {e} (further refusals like it not logged)");
-                    }
-                }
-            }
-        });
 
         if let Err(e) = sim.step() {
             tracing::error!("{e}; the simulator holds the last good state and sim time stops");

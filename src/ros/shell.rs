@@ -106,12 +106,35 @@ impl NodeShell {
         Self::start_on_domain(domain::domain_id_from_env()?, default_name, specs, argv)
     }
 
+    /// Starts the node that publishes `/clock` (the simulator), from this process's command
+    /// line: it does not follow `/clock` itself (each of its clock messages would come back
+    /// to it over the network stack; its sim time is its own).
+    pub fn start_clock_source(default_name: &str, specs: Vec<ParamSpec>) -> Result<Self, ShellError> {
+        let domain = domain::domain_id_from_env()?;
+        Self::start_on_domain_with(domain, default_name, specs, std::env::args().skip(1), false)
+    }
+
     /// Starts the node on an explicit DDS domain (tests give each their own).
     pub fn start_on_domain<I, S>(
         domain: u16,
         default_name: &str,
         specs: Vec<ParamSpec>,
         argv: I,
+    ) -> Result<Self, ShellError>
+    where
+        I: IntoIterator<Item = S>,
+        S: Into<String>,
+    {
+        Self::start_on_domain_with(domain, default_name, specs, argv, true)
+    }
+
+    /// As [`NodeShell::start_on_domain`]; `follow_clock`: the node's sim time follows `/clock`.
+    fn start_on_domain_with<I, S>(
+        domain: u16,
+        default_name: &str,
+        specs: Vec<ParamSpec>,
+        argv: I,
+        follow_clock: bool,
     ) -> Result<Self, ShellError>
     where
         I: IntoIterator<Item = S>,
@@ -164,7 +187,9 @@ impl NodeShell {
             sim_time_ns: Arc::new(AtomicI64::new(0)),
             _spinner: Some(spin_thread),
         };
-        shell.follow_clock()?;
+        if follow_clock {
+            shell.follow_clock()?;
+        }
         match shell.publisher::<crate::msgs::rcl_interfaces::Log>("/rosout", QosPreset::LatchedState) {
             Ok(p) => rosout_layer::attach_rosout(&name, p),
             Err(e) => tracing::warn!("no /rosout: {e}"),

@@ -179,6 +179,50 @@ pub fn screen_bound(
     Some([u0, u1, v0, v1])
 }
 
+/// Half extents of the box that encloses a geom in its own frame (`size` as MuJoCo gives
+/// it, see the module doc), or None for a plane.
+pub fn half_extents(ty: i32, size: &[f64; 3]) -> Option<[f64; 3]> {
+    match ty {
+        SPHERE => Some([size[0]; 3]),
+        CAPSULE => Some([size[0], size[0], size[1] + size[0]]),
+        CYLINDER => Some([size[0], size[0], size[1]]),
+        ELLIPSOID | BOX => Some(*size),
+        _ => None,
+    }
+}
+
+/// Pixel rectangle `[u0, u1) × [v0, v1)` that a box can cover, from its eight corners in
+/// the optical frame (z forward): the projections' bounding rectangle, with the margins of
+/// [`screen_bound`]; None when a corner is at or behind the near distance (the caller keeps
+/// the sphere's bound then). A convex shape inside the box projects inside the corners'
+/// hull, so this bounds it; for a long capsule it is far tighter than its bounding sphere's.
+pub fn box_screen_bound(
+    corners: &[Vector3<f64>; 8],
+    fx: f64,
+    fy: f64,
+    cx: f64,
+    cy: f64,
+    w: usize,
+    h: usize,
+) -> Option<[usize; 4]> {
+    let (mut u_lo, mut u_hi, mut v_lo, mut v_hi) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+    for c in corners {
+        if c.z <= 0.02 {
+            return None;
+        }
+        let (u, v) = (cx + fx * c.x / c.z, cy + fy * c.y / c.z);
+        (u_lo, u_hi, v_lo, v_hi) = (u_lo.min(u), u_hi.max(u), v_lo.min(v), v_hi.max(v));
+    }
+    let clamp = |lo: f64, hi: f64, n: usize| -> (usize, usize) {
+        let a = (lo.floor() - 1.0).clamp(0.0, n as f64);
+        let b = (hi.ceil() + 2.0).clamp(0.0, n as f64);
+        (a as usize, b as usize)
+    };
+    let (u0, u1) = clamp(u_lo, u_hi, w);
+    let (v0, v1) = clamp(v_lo, v_hi, h);
+    Some([u0, u1.max(u0), v0, v1.max(v0)])
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

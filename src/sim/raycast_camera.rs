@@ -17,7 +17,9 @@ use mujoco_rs::wrappers::mj_model::traits::ModelType;
 use nalgebra::{Matrix3, Vector3};
 use rayon::prelude::*;
 
-use super::primitive_raycast::{intersect, screen_bound, BOX, CAPSULE, CYLINDER, ELLIPSOID, PLANE, SPHERE};
+use super::primitive_raycast::{
+    box_screen_bound, half_extents, intersect, screen_bound, BOX, CAPSULE, CYLINDER, ELLIPSOID, PLANE, SPHERE,
+};
 
 use crate::types::PinholeCamera;
 
@@ -34,7 +36,29 @@ pub struct RaycastCamera {
     rgb: Vec<u8>,
     /// The geoms of the current frame that can show, with their screen bounds.
     visible: Vec<GeomView>,
+    bounds: Bounds,
 }
+
+/// Which pixels each geom's rays are cast over.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Bounds {
+    /// Those its bounding sphere and its enclosing box can both cover.
+    Tight,
+    /// Every pixel (the reference the tight bounds are checked against).
+    WholeImage,
+}
+
+/// The corners of the unit box, as signs.
+const CORNERS: [[f64; 3]; 8] = [
+    [-1.0, -1.0, -1.0],
+    [1.0, -1.0, -1.0],
+    [-1.0, 1.0, -1.0],
+    [1.0, 1.0, -1.0],
+    [-1.0, -1.0, 1.0],
+    [1.0, -1.0, 1.0],
+    [-1.0, 1.0, 1.0],
+    [1.0, 1.0, 1.0],
+];
 
 /// A geom as one frame sees it: the pixel rectangle its bounding sphere can cover and the
 /// camera in its frame.
@@ -79,7 +103,13 @@ impl RaycastCamera {
             geom_mask,
             rgb: vec![0; w * h * 3],
             visible: Vec::new(),
+            bounds: Bounds::Tight,
         }
+    }
+
+    /// Casts each geom's rays over the pixels `bounds` gives (the default: [`Bounds::Tight`]).
+    pub fn set_bounds(&mut self, bounds: Bounds) {
+        self.bounds = bounds;
     }
 
     /// Casts the rays of camera `cam_id` against the visible geoms (each only over the
@@ -103,14 +133,25 @@ impl RaycastCamera {
                 continue;
             }
             let gp = Vector3::from(gpos[g]);
-            let rect = if ty == PLANE {
-                Some([0, w, 0, h])
-            } else {
-                let pc = rc.transpose() * (gp - cam_pos);
-                screen_bound(&Vector3::new(pc.x, -pc.y, -pc.z), rbound[g], k.fx, k.fy, k.cx, k.cy, w, h)
-            };
-            let Some(rect) = rect else { continue };
             let rot = row_major(&gmat[g]);
+            let rect = match (self.bounds, half_extents(ty, &sizes[g])) {
+                (Bounds::WholeImage, _) | (_, None) => Some([0, w, 0, h]),
+                (Bounds::Tight, Some(e)) => {
+                    // optical frame: x right, y down, z forward
+                    let optical = |p: Vector3<f64>| {
+                        let c = rc.transpose() * (p - cam_pos);
+                        Vector3::new(c.x, -c.y, -c.z)
+                    };
+                    let sphere = screen_bound(&optical(gp), rbound[g], k.fx, k.fy, k.cx, k.cy, w, h);
+                    let corners =
+                        CORNERS.map(|s| optical(gp + rot * Vector3::new(s[0] * e[0], s[1] * e[1], s[2] * e[2])));
+                    match (sphere, box_screen_bound(&corners, k.fx, k.fy, k.cx, k.cy, w, h)) {
+                        (Some(a), Some(b)) => Some([a[0].max(b[0]), a[1].min(b[1]), a[2].max(b[2]), a[3].min(b[3])]),
+                        (a, _) => a,
+                    }
+                }
+            };
+            let Some(rect) = rect.filter(|r| r[0] < r[1] && r[2] < r[3]) else { continue };
             self.visible.push(GeomView {
                 id: g,
                 ty,

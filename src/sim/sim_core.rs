@@ -555,6 +555,16 @@ impl IcubSim {
         }
     }
 
+    /// Which pixels the ray-cast cameras cast each geom over (no effect on other renderers).
+    pub fn set_camera_bounds(&mut self, bounds: super::raycast_camera::Bounds) {
+        for cam in &mut self.cams {
+            #[allow(irrefutable_let_patterns)]
+            if let CameraBackend::RayCast(c) = cam {
+                c.set_bounds(bounds);
+            }
+        }
+    }
+
     /// After [`IcubSim::render`] of `eye` with the ray-cast renderer: the share of pixels
     /// whose geom agrees with MuJoCo's `mj_multiRay` (None for other renderers).
     pub fn raycast_agreement(&mut self, eye: Side) -> Option<f64> {

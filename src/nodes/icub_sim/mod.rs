@@ -3,6 +3,7 @@
 
 pub mod adapter;
 pub mod camera_outlet;
+pub mod command_intake;
 pub mod commands;
 pub mod compressor;
 pub mod lock_step;
