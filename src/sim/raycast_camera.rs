@@ -2,7 +2,8 @@
 //!
 //! Each pixel casts one ray through its centre against the geoms' primitives (exact
 //! shapes, [`super::primitive_raycast`]), each geom tested only over the pixels its
-//! bounding sphere can cover; the nearest hit's colour is shaded by the surface normal
+//! bounding sphere and its enclosing box can both cover, the frame cut into bands of rows
+//! cast on every core; the nearest hit's colour is shaded by the surface normal
 //! (Lambert from a fixed key light plus a head-light term), so colours stay saturated for
 //! colour segmentation while shapes read as 3-D. Agrees with MuJoCo's own `mj_multiRay`
 //! pixel for pixel (tests/sim_core.rs) at a fraction of its cost with this scene's 82
@@ -60,7 +61,7 @@ const CORNERS: [[f64; 3]; 8] = [
     [1.0, 1.0, 1.0],
 ];
 
-/// A geom as one frame sees it: the pixel rectangle its bounding sphere can cover and the
+/// A geom as one frame sees it: the pixel rectangle it can cover ([`Bounds`]) and the
 /// camera in its frame.
 #[derive(Debug, Clone, Copy)]
 struct GeomView {
@@ -113,8 +114,9 @@ impl RaycastCamera {
     }
 
     /// Casts the rays of camera `cam_id` against the visible geoms (each only over the
-    /// pixels its bounding sphere can cover, see [`screen_bound`]) and returns rgb8. The
-    /// frame is cast in bands of rows on every core.
+    /// pixels its bounding sphere and its enclosing box can cover, see [`screen_bound`] and
+    /// [`box_screen_bound`]) and returns rgb8. The frame is cast in bands of rows on every
+    /// core.
     pub fn render<M: ModelType>(&mut self, data: &MjData<M>, cam_id: usize) -> &[u8] {
         let model = data.model();
         let k = self.intrinsics;
