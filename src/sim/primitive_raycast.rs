@@ -163,16 +163,13 @@ pub fn screen_bound(
         return None;
     }
     let near = p.z - r;
-    if near <= 0.02 {
+    if near <= NEAR {
         return Some([0, w, 0, h]);
     }
     let far = p.z + r;
     let span = |lo: f64, hi: f64, f: f64, c: f64, n: usize| -> Option<(usize, usize)> {
-        let a = c + f * (lo / near).min(lo / far);
-        let b = c + f * (hi / near).max(hi / far);
-        let a = (a.floor() - 1.0).max(0.0);
-        let b = (b.ceil() + 2.0).min(n as f64);
-        (a < b).then_some((a as usize, b as usize))
+        let (a, b) = pixel_span(c + f * (lo / near).min(lo / far), c + f * (hi / near).max(hi / far), n);
+        (a < b).then_some((a, b))
     };
     let (u0, u1) = span(p.x - r, p.x + r, fx, cx, w)?;
     let (v0, v1) = span(p.y - r, p.y + r, fy, cy, h)?;
@@ -207,20 +204,27 @@ pub fn box_screen_bound(
 ) -> Option<[usize; 4]> {
     let (mut u_lo, mut u_hi, mut v_lo, mut v_hi) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
     for c in corners {
-        if c.z <= 0.02 {
+        if c.z <= NEAR {
             return None;
         }
         let (u, v) = (cx + fx * c.x / c.z, cy + fy * c.y / c.z);
         (u_lo, u_hi, v_lo, v_hi) = (u_lo.min(u), u_hi.max(u), v_lo.min(v), v_hi.max(v));
     }
-    let clamp = |lo: f64, hi: f64, n: usize| -> (usize, usize) {
-        let a = (lo.floor() - 1.0).clamp(0.0, n as f64);
-        let b = (hi.ceil() + 2.0).clamp(0.0, n as f64);
-        (a as usize, b as usize)
-    };
-    let (u0, u1) = clamp(u_lo, u_hi, w);
-    let (v0, v1) = clamp(v_lo, v_hi, h);
+    let (u0, u1) = pixel_span(u_lo, u_hi, w);
+    let (v0, v1) = pixel_span(v_lo, v_hi, h);
     Some([u0, u1.max(u0), v0, v1.max(v0)])
+}
+
+/// Nearest distance in front of the camera [m] a bound is computed for; closer, a shape may
+/// cover any pixel.
+const NEAR: f64 = 0.02;
+
+/// Pixels `[a, b)` of a row or column of `n` that a projection spanning `lo..hi` (pixel
+/// coordinates) can touch, with a pixel of margin before and two after, within `0..=n`.
+fn pixel_span(lo: f64, hi: f64, n: usize) -> (usize, usize) {
+    let a = (lo.floor() - 1.0).clamp(0.0, n as f64);
+    let b = (hi.ceil() + 2.0).clamp(0.0, n as f64);
+    (a as usize, b as usize)
 }
 
 #[cfg(test)]

@@ -69,8 +69,9 @@ struct GeomView {
     ty: i32,
     /// `[u0, u1, v0, v1]`, half-open.
     rect: [usize; 4],
-    /// Geom frame → world.
+    /// Geom frame → world, and back.
     rot: Matrix3<f64>,
+    rot_t: Matrix3<f64>,
     /// The camera's position in the geom's frame.
     origin: Vector3<f64>,
     size: [f64; 3],
@@ -154,14 +155,8 @@ impl RaycastCamera {
                 }
             };
             let Some(rect) = rect.filter(|r| r[0] < r[1] && r[2] < r[3]) else { continue };
-            self.visible.push(GeomView {
-                id: g,
-                ty,
-                rect,
-                rot,
-                origin: rot.transpose() * (cam_pos - gp),
-                size: sizes[g],
-            });
+            let rot_t = rot.transpose();
+            self.visible.push(GeomView { id: g, ty, rect, rot, rot_t, origin: rot_t * (cam_pos - gp), size: sizes[g] });
         }
         let visible = &self.visible;
         let rays_camera = &self.rays_camera;
@@ -183,11 +178,10 @@ impl RaycastCamera {
                 let (row0, row1) = (b * BAND_ROWS, b * BAND_ROWS + rays.len() / w);
                 for geom in visible {
                     let [u0, u1, v0, v1] = geom.rect;
-                    let rot_t = geom.rot.transpose();
                     for v in v0.max(row0)..v1.min(row1) {
                         for u in u0..u1 {
                             let i = (v - row0) * w + u;
-                            let d = rot_t * rays[i];
+                            let d = geom.rot_t * rays[i];
                             if let Some((t, n)) = intersect(geom.ty, &geom.size, &geom.origin, &d) {
                                 if t < depth[i] {
                                     depth[i] = t;
