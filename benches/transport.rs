@@ -1,13 +1,17 @@
 //! Transport benchmark: latency, loss and throughput on loopback for JointState at
-//! 100 Hz and 320×240 rgb8 images at 30 Hz, Rust (ros2-client/RustDDS) and rclpy
-//! (Fast DDS) at either end, all in one run so that rclpy → rclpy is the reference;
-//! then the overhead of a `cds_reach bag record` running beside the traffic.
+//! 100 Hz, 320×240 rgb8 images and 19.2 KB compressed images (a PNG camera frame) at
+//! 30 Hz, Rust (ros2-client/RustDDS) and rclpy (Fast DDS) at either end, all in one run so
+//! that rclpy → rclpy is the reference; then the overhead of a `cds_reach bag record`
+//! running beside the traffic.
 //!
-//!     cargo bench --bench transport            # ~4 min
+//!     cargo bench --bench transport            # ~9 min
 //!     SECONDS_PER_RUN=4 cargo bench --bench transport
 //!
 //! rclpy peers run with the default Fast DDS settings and, in the rows marked
 //! "+profile", with config/fastdds_large_messages.xml (large socket receive buffers).
+//! Every path with a Rust end runs twice: with `ROS_AUTOMATIC_DISCOVERY_RANGE` SUBNET (the
+//! ROS 2 default: the Rust participants announce the LAN address only) and LOCALHOST
+//! (loopback only, so RustDDS sizes its datagrams by the loopback MTU).
 
 use std::io::{BufRead, BufReader};
 use std::path::PathBuf;
@@ -42,12 +46,18 @@ struct Kind {
 const JOINT_STATE: Kind =
     Kind { name: "JointState 100 Hz", rust: "joint-state", ros: "sensor_msgs/msg/JointState", rate: 100.0 };
 const IMAGE: Kind = Kind { name: "Image 320x240 30 Hz", rust: "image", ros: "sensor_msgs/msg/Image", rate: 30.0 };
+const COMPRESSED: Kind = Kind {
+    name: "CompressedImage 19.2 KB 30 Hz",
+    rust: "compressed-image",
+    ros: "sensor_msgs/msg/CompressedImage",
+    rate: 30.0,
+};
 
 fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-fn spawn(end: End, role: &str, kind: Kind, qos: &str, secs: f64, domain: u16) -> Child {
+fn spawn(end: End, role: &str, kind: Kind, qos: &str, secs: f64, domain: u16, range: &str) -> Child {
     let mut cmd = match end {
         End::Rust => {
             let mut c = Command::new(env!("CARGO_BIN_EXE_cds_reach"));
@@ -65,6 +75,7 @@ fn spawn(end: End, role: &str, kind: Kind, qos: &str, secs: f64, domain: u16) ->
     };
     cmd.args(["--duration", &format!("{secs}"), "--rate", &format!("{}", kind.rate), "--warmup", "2"])
         .env("ROS_DOMAIN_ID", domain.to_string())
+        .env("ROS_AUTOMATIC_DISCOVERY_RANGE", range)
         .env("RUST_LOG", "off")
         .stdout(Stdio::piped())
         .stderr(Stdio::null())
@@ -97,10 +108,10 @@ fn percentile(sorted: &[f64], q: f64) -> f64 {
     sorted[((q * sorted.len() as f64) as usize).min(sorted.len() - 1)]
 }
 
-fn run_pair(talker: End, listener: End, kind: Kind, qos: &str, secs: f64, domain: u16) -> Row {
-    let l = spawn(listener, "listen", kind, qos, secs + 5.0, domain);
+fn run_pair(talker: End, listener: End, kind: Kind, qos: &str, secs: f64, domain: u16, range: &str) -> Row {
+    let l = spawn(listener, "listen", kind, qos, secs + 5.0, domain, range);
     std::thread::sleep(Duration::from_millis(500));
-    let t = spawn(talker, "talk", kind, qos, secs, domain);
+    let t = spawn(talker, "talk", kind, qos, secs, domain, range);
     let sent = result(t)["sent"].as_u64().unwrap_or(0);
     let r = result(l);
     let mut lat: Vec<f64> =
@@ -131,24 +142,36 @@ fn main() {
     if std::env::args().any(|a| a == "--list") {
         return;
     }
-    let secs: f64 = std::env::var("SECONDS_PER_RUN").ok().and_then(|s| s.parse().ok()).unwrap_or(8.0);
+    let secs: f64 = std::env::var("SECONDS_PER_RUN").ok().and_then(|s| s.parse().ok()).unwrap_or(6.0);
     let mut domain = 150u16;
-    println!("loopback, {secs} s per run, first 10 % dropped; latency = receive wall time - header stamp");
-    println!("| message | QoS | path | sent | received | loss | p50 ms | p99 ms | max ms |");
-    println!("|---|---|---|---|---|---|---|---|---|");
-    let paths = [
-        (End::Rclpy, End::Rclpy),
-        (End::Rust, End::Rust),
-        (End::Rust, End::Rclpy),
-        (End::Rust, End::RclpyProfile),
-        (End::Rclpy, End::Rust),
+    println!("loopback, {secs} s per run, first 10 % dropped; latency = receive wall time - header stamp;");
+    println!("p99 / ref: the row's p99 over rclpy → rclpy's in the same block (goal ≤ 1.5)");
+    println!("| message | QoS | range | path | sent | received | loss | p50 ms | p99 ms | max ms | p99 / ref |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|");
+    let rust_paths =
+        [(End::Rust, End::Rust), (End::Rust, End::Rclpy), (End::Rust, End::RclpyProfile), (End::Rclpy, End::Rust)];
+    let blocks = [
+        (JOINT_STATE, "sensor"),
+        (JOINT_STATE, "reliable"),
+        (IMAGE, "sensor"),
+        (IMAGE, "reliable"),
+        (COMPRESSED, "sensor"),
+        (COMPRESSED, "reliable"),
     ];
-    for (kind, qos) in [(JOINT_STATE, "sensor"), (IMAGE, "sensor"), (IMAGE, "reliable")] {
-        for (t, l) in paths {
+    for (kind, qos) in blocks {
+        let mut runs = vec![(End::Rclpy, End::Rclpy, "—")];
+        for range in ["SUBNET", "LOCALHOST"] {
+            runs.extend(rust_paths.iter().map(|&(t, l)| (t, l, range)));
+        }
+        let mut reference = f64::NAN;
+        for (t, l, range) in runs {
             domain += 1;
-            let r = run_pair(t, l, kind, qos, secs, domain);
+            let r = run_pair(t, l, kind, qos, secs, domain, if range == "—" { "SUBNET" } else { range });
+            if t == End::Rclpy && l == End::Rclpy {
+                reference = r.p99;
+            }
             println!(
-                "| {} | {qos} | {} → {} | {} | {} | {:.1} % | {:.2} | {:.2} | {:.1} |",
+                "| {} | {qos} | {range} | {} → {} | {} | {} | {:.1} % | {:.2} | {:.2} | {:.1} | {:.2} |",
                 kind.name,
                 t.label(),
                 l.label(),
@@ -157,7 +180,8 @@ fn main() {
                 100.0 * (1.0 - r.received as f64 / r.sent.max(1) as f64),
                 r.p50,
                 r.p99,
-                r.max
+                r.max,
+                r.p99 / reference
             );
         }
     }
@@ -179,7 +203,7 @@ fn main() {
                 .spawn()
                 .expect("recorder")
         });
-        let js_l = spawn(End::Rust, "listen", JOINT_STATE, "sensor", secs + 5.0, domain);
+        let js_l = spawn(End::Rust, "listen", JOINT_STATE, "sensor", secs + 5.0, domain, "SUBNET");
         let img_l = {
             let mut c = Command::new(env!("CARGO_BIN_EXE_cds_reach"));
             c.args([
@@ -199,7 +223,7 @@ fn main() {
             c.spawn().expect("image listener")
         };
         std::thread::sleep(Duration::from_millis(500));
-        let js_t = spawn(End::Rust, "talk", JOINT_STATE, "sensor", secs, domain);
+        let js_t = spawn(End::Rust, "talk", JOINT_STATE, "sensor", secs, domain, "SUBNET");
         let img_t = Command::new(env!("CARGO_BIN_EXE_cds_reach"))
             .args([
                 "probe",

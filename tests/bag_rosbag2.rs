@@ -433,25 +433,41 @@ fn a_split_bag_is_read_from_all_its_files_in_log_time_order() {
     assert!(text.contains("split_0.mcap, split_1.mcap") && text.contains("Messages:          110"), "{text}");
 }
 
-/// The peak resident memory of a child process in bytes (its `ru_maxrss`, as the kernel
-/// counted it until the end) and whether it succeeded; `None` if it did not end within
-/// `timeout` (it is killed).
-fn peak_memory_until_exit(child: &mut std::process::Child, timeout: Duration) -> Option<(u64, bool)> {
-    let pid = child.id() as libc::pid_t;
-    let start = Instant::now();
-    while start.elapsed() < timeout {
-        let mut status = 0;
-        // SAFETY: plain out-parameters; the child is ours and not yet reaped.
-        let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
-        let reaped = unsafe { libc::wait4(pid, &mut status, libc::WNOHANG, &mut usage) };
-        if reaped == pid {
-            let ok = libc::WIFEXITED(status) && libc::WEXITSTATUS(status) == 0;
-            return Some((usage.ru_maxrss as u64 * 1024, ok));
-        }
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    let _ = child.kill();
-    None
+/// Runs `cds_reach <args>` on `domain` and returns its peak resident memory in bytes, whether
+/// it succeeded, and its stdout; `None` if it did not end within `timeout` (it is killed).
+///
+/// The command is started by a small Python process that reports `RUSAGE_CHILDREN`: a
+/// process forked from this test process would count the test process's own high-water
+/// mark at the fork in its `ru_maxrss` (Linux carries it across fork and exec), and other
+/// tests running beside this one make that large.
+fn peak_memory_of(args: &[&str], domain: u16, timeout: Duration) -> Option<(u64, bool, String)> {
+    const REPORT: &str = "import resource, subprocess, sys\n\
+        r = subprocess.run(sys.argv[2:])\n\
+        open(sys.argv[1], 'w').write(str(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss))\n\
+        sys.exit(r.returncode)\n";
+    let report = tempfile::NamedTempFile::new().expect("report file");
+    let mut child = Command::new(common::venv_python())
+        .args(["-c", REPORT])
+        .arg(report.path())
+        .arg(env!("CARGO_BIN_EXE_cds_reach"))
+        .args(args)
+        .env("ROS_DOMAIN_ID", domain.to_string())
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .expect("start the command");
+    let mut stdout = child.stdout.take().expect("stdout");
+    let reader = std::thread::spawn(move || {
+        let mut out = String::new();
+        let _ = std::io::Read::read_to_string(&mut stdout, &mut out);
+        out
+    });
+    let Some(status) = common::wait_for_exit(&mut child, timeout) else {
+        let _ = child.kill();
+        return None;
+    };
+    let out = reader.join().unwrap_or_default();
+    let kb: u64 = std::fs::read_to_string(report.path()).ok()?.trim().parse().ok()?;
+    Some((kb * 1024, status.success(), out))
 }
 
 /// `bag info` and `bag play` stream: on a 320 MB bag of camera images (a minute of one
@@ -476,28 +492,14 @@ fn info_and_play_stream_a_large_bag_in_bounded_memory() {
     assert!(size > 320_000_000, "the bag is {size} B");
     let limit = 96 * 1024 * 1024;
 
-    let mut info = Command::new(env!("CARGO_BIN_EXE_cds_reach"))
-        .args(["bag", "info"])
-        .arg(&bag)
-        .stdout(std::process::Stdio::null())
-        .spawn()
-        .expect("info");
-    let (peak, ok) = peak_memory_until_exit(&mut info, Duration::from_secs(30)).expect("info ends");
+    let bag_arg = bag.to_str().expect("utf-8 path");
+    let (peak, ok, _) = peak_memory_of(&["bag", "info", bag_arg], domain, Duration::from_secs(30)).expect("info ends");
     assert!(ok, "bag info failed");
     assert!(peak < limit, "bag info peaked at {} MB", peak >> 20);
     eprintln!("bag info on {} MB: peak {} MB", size >> 20, peak >> 20);
 
-    let mut play = Command::new(env!("CARGO_BIN_EXE_cds_reach"))
-        .args(["bag", "play"])
-        .arg(&bag)
-        .args(["--rate", "50", "--wait", "0", "--best-effort"])
-        .env("ROS_DOMAIN_ID", domain.to_string())
-        .stdout(std::process::Stdio::piped())
-        .spawn()
-        .expect("play");
-    let (peak, ok) = peak_memory_until_exit(&mut play, Duration::from_secs(120)).expect("play ends");
-    let mut out = String::new();
-    std::io::Read::read_to_string(&mut play.stdout.take().expect("stdout"), &mut out).expect("stdout");
+    let play = ["bag", "play", bag_arg, "--rate", "50", "--wait", "0", "--best-effort"];
+    let (peak, ok, out) = peak_memory_of(&play, domain, Duration::from_secs(120)).expect("play ends");
     assert!(ok, "{out}");
     assert!(out.contains(&format!("published {frames} messages")), "{out}");
     assert!(peak < limit, "bag play peaked at {} MB", peak >> 20);
@@ -586,4 +588,47 @@ fn compressed_images_of_the_simulator_are_recorded_read_by_third_parties_and_pla
     let decoded = r["shapes"]["240x320x3"].as_u64().unwrap_or(0) as usize;
     assert_eq!(r["decode_failures"], 0, "{r}");
     assert!(decoded as f64 >= 0.99 * recorded as f64, "played {recorded}, rclpy decoded {decoded}");
+}
+
+/// Issue 12, item 1: `bag record` reads a reliable rclpy camera reliable (rosbag2's rule)
+/// and records every image, past the 128th (before the participant announced its LAN
+/// address only, RustDDS's reliable reader took 128 fragmented images from Fast DDS and
+/// then nothing: docs/upstream/rustdds_reliable_fragment_reassembly.md). Read back by rosbags.
+#[test]
+fn a_reliable_rclpy_camera_is_recorded_whole() {
+    let domain = 39;
+    let dir = tempfile::tempdir().expect("tempdir");
+    let bag = dir.path().join("reliable_camera");
+    let talker = Peer::spawn(
+        domain,
+        &[
+            "talk",
+            "/bagrel/image_raw",
+            "sensor_msgs/msg/Image",
+            "--qos",
+            "reliable",
+            "--rate",
+            "30",
+            "--duration",
+            "8",
+            "--warmup",
+            "5",
+        ],
+    );
+    talker.wait_ready(Duration::from_secs(30));
+    // the recorder finds the topic and subscribes during the talker's 5 s warm-up
+    let mut recorder = start_recorder(domain, &["/bagrel/image_raw"], &bag, 16);
+    let sent = talker.result(Duration::from_secs(40))["sent"].as_u64().unwrap_or(0);
+    assert!(common::wait_for_exit(&mut recorder, Duration::from_secs(30)).is_some_and(|s| s.success()), "recorder");
+    assert!(sent > 200, "the talker sent {sent} images");
+    let out = Command::new(common::venv_python())
+        .arg(common::repo().join("tests/peers/read_bag.py"))
+        .arg(&bag)
+        .arg("--counts")
+        .output()
+        .expect("read_bag.py");
+    assert!(out.status.success(), "read_bag.py: {}", String::from_utf8_lossy(&out.stderr));
+    let counts: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON");
+    let recorded = counts["rosbags_counts"]["/bagrel/image_raw"].as_u64().unwrap_or(0);
+    assert_eq!(recorded, sent, "recorded {recorded} of {sent} reliable images");
 }

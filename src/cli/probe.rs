@@ -11,7 +11,7 @@ use super::values;
 use clap::{Args, Subcommand, ValueEnum};
 
 use crate::msgs::builtin_interfaces::Time;
-use crate::msgs::sensor_msgs::{Image, JointState};
+use crate::msgs::sensor_msgs::{CompressedImage, Image, JointState};
 use crate::msgs::std_msgs::Header;
 use crate::ros::{NodeShell, QosPreset};
 
@@ -19,7 +19,13 @@ use crate::ros::{NodeShell, QosPreset};
 pub enum ProbeType {
     JointState,
     Image,
+    /// sensor_msgs/CompressedImage of [`COMPRESSED_BYTES`], the size of a PNG camera frame.
+    CompressedImage,
 }
+
+/// Payload of a compressed probe image [bytes]: icub_sim's PNG frames of the default scene
+/// are ~19 KB (README, "Camera images to rclpy").
+pub const COMPRESSED_BYTES: usize = 19_200;
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
 pub enum ProbeQos {
@@ -72,10 +78,12 @@ pub fn run(cmd: ProbeCommand) -> anyhow::Result<()> {
 
 fn talk(a: ProbeArgs) -> anyhow::Result<()> {
     let mut shell = NodeShell::start_with_args("probe_talker", vec![], Vec::<String>::new())?;
-    let (js_pub, img_pub) = match a.msg_type {
-        ProbeType::JointState => (Some(shell.publisher::<JointState>(&a.topic, a.qos.preset())?), None),
-        ProbeType::Image => (None, Some(shell.publisher::<Image>(&a.topic, a.qos.preset())?)),
-    };
+    let (mut js_pub, mut img_pub, mut png_pub) = (None, None, None);
+    match a.msg_type {
+        ProbeType::JointState => js_pub = Some(shell.publisher::<JointState>(&a.topic, a.qos.preset())?),
+        ProbeType::Image => img_pub = Some(shell.publisher::<Image>(&a.topic, a.qos.preset())?),
+        ProbeType::CompressedImage => png_pub = Some(shell.publisher::<CompressedImage>(&a.topic, a.qos.preset())?),
+    }
     let mut js = JointState {
         name: (0..41).map(|i| format!("joint_{i}")).collect(),
         position: (0..41).map(|i| 0.1 * i as f64).collect(),
@@ -87,6 +95,11 @@ fn talk(a: ProbeArgs) -> anyhow::Result<()> {
         encoding: "rgb8".into(),
         step: 960,
         data: vec![0; 320 * 240 * 3],
+        ..Default::default()
+    };
+    let mut png = CompressedImage {
+        format: "rgb8; png compressed bgr8".into(),
+        data: (0..COMPRESSED_BYTES).map(|i| (i.wrapping_mul(2_654_435_761) >> 13) as u8).collect(),
         ..Default::default()
     };
     emit(serde_json::json!({"ready": true}));
@@ -107,6 +120,12 @@ fn talk(a: ProbeArgs) -> anyhow::Result<()> {
                 img.header = header;
                 if let Some(p) = &img_pub {
                     let _ = p.publish(img.clone());
+                }
+            }
+            ProbeType::CompressedImage => {
+                png.header = header;
+                if let Some(p) = &png_pub {
+                    let _ = p.publish(png.clone());
                 }
             }
         }
@@ -133,26 +152,43 @@ fn listen(a: ProbeArgs) -> anyhow::Result<()> {
     };
     emit(serde_json::json!({"ready": true}));
     let end = Instant::now() + Duration::from_secs_f64(a.duration);
-    match a.msg_type {
+    let qos = a.qos.preset();
+    let take_errors = match a.msg_type {
         ProbeType::JointState => {
-            let sub = shell.subscription::<JointState>(&a.topic, a.qos.preset())?;
-            while Instant::now() < end {
-                while let Ok(Some((m, _))) = sub.take() {
-                    record(&m.header);
-                }
-                std::thread::sleep(Duration::from_micros(200));
-            }
+            take_until(&shell.subscription::<JointState>(&a.topic, qos)?, end, |m| &m.header, &mut record)
         }
-        ProbeType::Image => {
-            let sub = shell.subscription::<Image>(&a.topic, a.qos.preset())?;
-            while Instant::now() < end {
-                while let Ok(Some((m, _))) = sub.take() {
-                    record(&m.header);
-                }
-                std::thread::sleep(Duration::from_micros(200));
-            }
+        ProbeType::Image => take_until(&shell.subscription::<Image>(&a.topic, qos)?, end, |m| &m.header, &mut record),
+        ProbeType::CompressedImage => {
+            take_until(&shell.subscription::<CompressedImage>(&a.topic, qos)?, end, |m| &m.header, &mut record)
         }
-    }
-    emit(serde_json::json!({"result": {"received": latency_ms.len(), "latency_ms": latency_ms, "seqs": seqs}}));
+    };
+    emit(serde_json::json!({"result": {
+        "received": latency_ms.len(), "latency_ms": latency_ms, "seqs": seqs, "take_errors": take_errors
+    }}));
     Ok(())
+}
+
+/// Takes every message of `sub` until `end`, polling every 0.2 ms; returns how many takes
+/// failed (a sample that did not deserialize, say), which would otherwise look like loss.
+fn take_until<M: 'static + serde::de::DeserializeOwned>(
+    sub: &ros2_client::Subscription<M>,
+    end: Instant,
+    header: fn(&M) -> &Header,
+    record: &mut impl FnMut(&Header),
+) -> u64 {
+    let mut errors = 0;
+    while Instant::now() < end {
+        loop {
+            match sub.take() {
+                Ok(Some((m, _))) => record(header(&m)),
+                Ok(None) => break,
+                Err(_) => {
+                    errors += 1;
+                    break;
+                }
+            }
+        }
+        std::thread::sleep(Duration::from_micros(200));
+    }
+    errors
 }

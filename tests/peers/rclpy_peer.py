@@ -211,9 +211,13 @@ def mode_listen(node, args):
     shapes = {}
     decode_failures = [0]
 
-    def decode(msg):
+    if args.decode:
+        # imported before the subscription exists: a first import inside the callback stalls
+        # it for up to a second on a cold machine, and a keep-last-5 reader drops frames then
         import cv2
         import numpy as np
+
+    def decode(msg):
         img = cv2.imdecode(np.frombuffer(bytes(msg.data), dtype=np.uint8), cv2.IMREAD_UNCHANGED)
         if img is None:
             decode_failures[0] += 1
@@ -247,7 +251,11 @@ def mode_talk(node, args):
     cls = msg_class(args.type)
     pub = node.create_publisher(cls, args.topic, qos_for(args.qos))
     msg = cls()
-    if args.type.endswith('Image'):
+    if args.type.endswith('CompressedImage'):
+        # the size of icub_sim's PNG camera frames (cds_reach probe: COMPRESSED_BYTES)
+        msg.format = 'rgb8; png compressed bgr8'
+        msg.data = bytes((i * 2654435761 >> 13) & 0xFF for i in range(19200))
+    elif args.type.endswith('Image'):
         msg.height, msg.width, msg.encoding, msg.step = 240, 320, 'rgb8', 960
         msg.data = bytes(320 * 240 * 3)
     elif args.type.endswith('JointState'):
