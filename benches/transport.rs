@@ -4,7 +4,7 @@
 //! that rclpy → rclpy is the reference; then the overhead of a `cds_reach bag record`
 //! running beside the traffic.
 //!
-//!     cargo bench --bench transport            # ~9 min
+//!     cargo bench --bench transport            # ~12 min
 //!     SECONDS_PER_RUN=4 cargo bench --bench transport
 //!
 //! rclpy peers run with the default Fast DDS settings and, in the rows marked
