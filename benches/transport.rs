@@ -10,8 +10,8 @@
 //! rclpy peers run with the default Fast DDS settings and, in the rows marked
 //! "+profile", with config/fastdds_large_messages.xml (large socket receive buffers).
 //! Every path with a Rust end runs twice: with `ROS_AUTOMATIC_DISCOVERY_RANGE` SUBNET (the
-//! ROS 2 default: the Rust participants announce the LAN address only) and LOCALHOST
-//! (loopback only, so RustDDS sizes its datagrams by the loopback MTU).
+//! ROS 2 default: RustDDS announces loopback and the LAN address) and LOCALHOST (loopback
+//! only: Fast DDS sends once, RustDDS sizes its datagrams by the loopback MTU).
 
 use std::io::{BufRead, BufReader};
 use std::path::PathBuf;

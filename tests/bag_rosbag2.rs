@@ -590,10 +590,11 @@ fn compressed_images_of_the_simulator_are_recorded_read_by_third_parties_and_pla
     assert!(decoded as f64 >= 0.99 * recorded as f64, "played {recorded}, rclpy decoded {decoded}");
 }
 
-/// Issue 12, item 1: `bag record` reads a reliable rclpy camera reliable (rosbag2's rule)
-/// and records every image, past the 128th (before the participant announced its LAN
-/// address only, RustDDS's reliable reader took 128 fragmented images from Fast DDS and
-/// then nothing: docs/upstream/rustdds_reliable_fragment_reassembly.md). Read back by rosbags.
+/// Issue 12, item 1: with `ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST`, `bag record` reads a
+/// reliable rclpy camera on this host reliable (rosbag2's rule) and records every image,
+/// past the 128th (with RustDDS's own announcement, its reliable reader takes 128
+/// fragmented images from Fast DDS and then nothing:
+/// docs/upstream/rustdds_reliable_fragment_reassembly.md). Read back by rosbags.
 #[test]
 fn a_reliable_rclpy_camera_is_recorded_whole() {
     let domain = 39;
@@ -617,7 +618,14 @@ fn a_reliable_rclpy_camera_is_recorded_whole() {
     );
     talker.wait_ready(Duration::from_secs(30));
     // the recorder finds the topic and subscribes during the talker's 5 s warm-up
-    let mut recorder = start_recorder(domain, &["/bagrel/image_raw"], &bag, 16);
+    let mut recorder = Command::new(env!("CARGO_BIN_EXE_cds_reach"))
+        .args(["bag", "record", "/bagrel/image_raw", "-o"])
+        .arg(&bag)
+        .args(["--duration", "16"])
+        .env("ROS_DOMAIN_ID", domain.to_string())
+        .env("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+        .spawn()
+        .expect("start recorder");
     let sent = talker.result(Duration::from_secs(40))["sent"].as_u64().unwrap_or(0);
     assert!(common::wait_for_exit(&mut recorder, Duration::from_secs(30)).is_some_and(|s| s.success()), "recorder");
     assert!(sent > 200, "the talker sent {sent} images");

@@ -31,20 +31,22 @@ pub enum DomainError {
 /// `ROS_LOCALHOST_ONLY=1`, which means [`DiscoveryRange::Localhost`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum DiscoveryRange {
-    /// The ROS 2 default: every non-loopback IPv4 address of an interface that is up, or
-    /// loopback when there is none.
+    /// The ROS 2 default, reachable from the LAN: RustDDS's own choice, every address of
+    /// the host, loopback included.
     ///
-    /// Not loopback beside them: Fast DDS sends every datagram to each unicast locator a
-    /// reader announces, so a reader announcing `127.0.0.1` and the host's LAN address gets
-    /// each fragment twice. RustDDS 0.15.1 then starts a new reassembly for the duplicate
-    /// of a sample's last fragment, which never completes; after 128 of them a reliable
-    /// reader evicts every new reassembly and receives nothing for the next ~10 s
-    /// (docs/upstream/rustdds_reliable_fragment_reassembly.md).
+    /// A Fast DDS publisher on this host then sends every datagram to both the loopback and
+    /// the LAN locator, and RustDDS 0.15.1's reliable reader of its fragmented samples
+    /// (images, > 64 KB) stops after 128 of them
+    /// (docs/upstream/rustdds_reliable_fragment_reassembly.md): use [`Self::Localhost`] for
+    /// that. Announcing the LAN addresses alone avoids the duplicates but makes RustDDS
+    /// send same-host user data by multicast on the LAN interface, which every participant
+    /// of the domain receives (measured: a bystander's CPU 0.56 → 1.05 s beside 240 images;
+    /// the closed-loop suite no longer kept up), so it is not offered.
     Subnet,
-    /// Loopback only: peers on this host. Writers then size their datagrams by the
-    /// loopback MTU (64 KiB) instead of the LAN's.
+    /// Loopback only: peers on this host. Fast DDS sends once, the datagrams are sized by
+    /// the loopback MTU (64 KiB instead of the LAN's), and there is no multicast.
     Localhost,
-    /// Whatever RustDDS announces by itself: every address, loopback included.
+    /// Whatever RustDDS announces by itself (the same as [`Self::Subnet`]).
     SystemDefault,
 }
 
@@ -67,36 +69,13 @@ impl DiscoveryRange {
         }
     }
 
-    /// The addresses to announce, from this host's interfaces; `None`: RustDDS's own choice.
+    /// The addresses to announce; `None`: RustDDS's own choice.
     pub fn addresses(self) -> Option<Vec<IpAddr>> {
-        self.addresses_among(&host_ipv4_addresses())
-    }
-
-    /// As [`Self::addresses`] among `host` (`(address, is_loopback)` of interfaces that are up).
-    fn addresses_among(self, host: &[(IpAddr, bool)]) -> Option<Vec<IpAddr>> {
-        let pick =
-            |loopback: bool| -> Vec<IpAddr> { host.iter().filter(|(_, l)| *l == loopback).map(|(a, _)| *a).collect() };
         match self {
-            Self::SystemDefault => None,
+            Self::Subnet | Self::SystemDefault => None,
             Self::Localhost => Some(vec![IpAddr::from([127, 0, 0, 1])]),
-            Self::Subnet => Some(pick(false)).filter(|a| !a.is_empty()),
         }
     }
-}
-
-/// The IPv4 addresses of this host's interfaces that are up, with whether each is loopback.
-fn host_ipv4_addresses() -> Vec<(IpAddr, bool)> {
-    use nix::net::if_::InterfaceFlags;
-    let Ok(addrs) = nix::ifaddrs::getifaddrs() else {
-        return Vec::new();
-    };
-    addrs
-        .filter(|a| a.flags.contains(InterfaceFlags::IFF_UP))
-        .filter_map(|a| {
-            let ip = a.address.as_ref()?.as_sockaddr_in()?.ip();
-            Some((IpAddr::V4(ip), a.flags.contains(InterfaceFlags::IFF_LOOPBACK)))
-        })
-        .collect()
 }
 
 /// `ROS_DOMAIN_ID`, or 0 when unset (ros2-client itself always uses 0).
@@ -136,12 +115,6 @@ pub fn context_from_env() -> Result<Context, DomainError> {
 mod tests {
     use super::*;
 
-    const HOST: [(IpAddr, bool); 3] = [
-        (IpAddr::V4(std::net::Ipv4Addr::new(127, 0, 0, 1)), true),
-        (IpAddr::V4(std::net::Ipv4Addr::new(192, 0, 2, 2)), false),
-        (IpAddr::V4(std::net::Ipv4Addr::new(10, 1, 0, 7)), false),
-    ];
-
     #[test]
     fn the_discovery_range_is_read_as_ros_2_jazzy_reads_it() {
         assert_eq!(DiscoveryRange::parse("", false).ok(), Some(DiscoveryRange::Subnet));
@@ -157,17 +130,9 @@ mod tests {
     }
 
     #[test]
-    fn the_subnet_range_announces_the_lan_addresses_and_not_loopback() {
-        let lan = DiscoveryRange::Subnet.addresses_among(&HOST).expect("a filter");
-        assert_eq!(lan, vec![HOST[1].0, HOST[2].0]);
-        // a host with loopback only keeps RustDDS's own choice (loopback)
-        assert_eq!(DiscoveryRange::Subnet.addresses_among(&HOST[..1]), None);
-        assert_eq!(DiscoveryRange::Localhost.addresses_among(&HOST), Some(vec![HOST[0].0]));
-        assert_eq!(DiscoveryRange::SystemDefault.addresses_among(&HOST), None);
-    }
-
-    #[test]
-    fn this_host_has_a_loopback_address() {
-        assert!(host_ipv4_addresses().iter().any(|(a, l)| *l && a.is_loopback()), "{:?}", host_ipv4_addresses());
+    fn localhost_announces_loopback_only_and_the_others_leave_it_to_rustdds() {
+        assert_eq!(DiscoveryRange::Localhost.addresses(), Some(vec![IpAddr::from([127, 0, 0, 1])]));
+        assert_eq!(DiscoveryRange::Subnet.addresses(), None);
+        assert_eq!(DiscoveryRange::SystemDefault.addresses(), None);
     }
 }
