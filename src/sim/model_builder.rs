@@ -56,16 +56,6 @@ pub const LEFT_CAMERA: &str = "left_eye";
 /// Geom group of scene objects (robot collision geoms are group 0, visuals group 1).
 pub const SCENE_GROUP: i32 = 2;
 
-/// Collision filter (MuJoCo: two geoms collide when `contype` of either shares a bit with
-/// `conaffinity` of the other). The robot's collision shapes take `contype` 1 and
-/// `conaffinity` 2 (the MJCF default class below), the scene's `contype` 2 and
-/// `conaffinity` 3: the robot touches the table and the objects, the objects touch each
-/// other and the table, and the robot's 28 shapes are not tested against each other (up
-/// to 378 pairs less in every step; the reaches keep the arm clear of the body, and the
-/// fingers close on an object, not on each other).
-const ROBOT_COLLISION: &str = r#"contype="1" conaffinity="2""#;
-const SCENE_COLLISION: &str = r#"contype="2" conaffinity="3""#;
-
 fn rgba(c: &[f64; 4]) -> String {
     format!("{} {} {} {}", c[0], c[1], c[2], c[3])
 }
@@ -78,7 +68,7 @@ fn object_geoms(o: &SceneObject) -> String {
         .iter()
         .map(|p| {
             format!(
-                r#"<geom name="{}_{}" type="cylinder" size="{} {}" pos="0 0 {}" rgba="{c}" group="{g}" {SCENE_COLLISION} mass="{}" friction="1.2 0.01 0.001" condim="4"/>"#,
+                r#"<geom name="{}_{}" type="cylinder" size="{} {}" pos="0 0 {}" rgba="{c}" group="{g}" mass="{}" friction="1.2 0.01 0.001" condim="4"/>"#,
                 o.name,
                 p.name,
                 p.radius,
@@ -97,10 +87,10 @@ fn scene_bodies(scene: &Scene) -> String {
         r#"<light name="key" pos="-0.6 0.3 1.2" dir="0.5 -0.2 -1" directional="true" diffuse="0.8 0.8 0.8"/>"#,
     );
     out.push_str(&format!(
-        r#"<geom name="floor" type="plane" size="2 2 0.01" pos="0 0 -0.8" rgba="0.35 0.35 0.38 1" group="{SCENE_GROUP}" {SCENE_COLLISION}/>"#
+        r#"<geom name="floor" type="plane" size="2 2 0.01" pos="0 0 -0.8" rgba="0.35 0.35 0.38 1" group="{SCENE_GROUP}"/>"#
     ));
     out.push_str(&format!(
-        r#"<body name="table" pos="{} {} {}"><geom name="table_top" type="box" size="{} {} {}" rgba="{}" group="{SCENE_GROUP}" {SCENE_COLLISION} friction="1 0.01 0.001"/></body>"#,
+        r#"<body name="table" pos="{} {} {}"><geom name="table_top" type="box" size="{} {} {}" rgba="{}" group="{SCENE_GROUP}" friction="1 0.01 0.001"/></body>"#,
         t.center[0], t.center[1], t.center[2], t.half_size[0], t.half_size[1], t.half_size[2], rgba(&t.rgba)
     ));
     for o in &scene.objects {
@@ -163,7 +153,7 @@ pub fn scene_mjcf(urdf: &Path, scene: &Scene, fovy_deg: f64, timestep: f64) -> R
     let mut mjcf = insert_camera(&robot, names::LEFT_CAMERA, LEFT_CAMERA, fovy_deg)?
         .replace("<body name=", r#"<body gravcomp="1" name="#);
     let settings = format!(
-        r#"<option timestep="{timestep}" integrator="implicitfast" cone="elliptic"/><default><joint damping="0.05" armature="0.01"/><geom {ROBOT_COLLISION}/></default><visual><global offwidth="640" offheight="480"/><map znear="0.01"/></visual>"#
+        r#"<option timestep="{timestep}" integrator="implicitfast" cone="elliptic"/><default><joint damping="0.05" armature="0.01"/></default><visual><global offwidth="640" offheight="480"/><map znear="0.01"/></visual>"#
     );
     let close_world = mjcf.rfind("</worldbody>").ok_or_else(|| SimError::Model("MJCF without </worldbody>".into()))?;
     mjcf.insert_str(close_world, &scene_bodies(scene));
@@ -183,30 +173,4 @@ pub fn build_model(urdf: &Path, scene: &Scene, fovy_deg: f64, timestep: f64) -> 
 /// Roles of the scene objects, by name.
 pub fn roles(scene: &Scene) -> Vec<(String, Role)> {
     scene.objects.iter().map(|o| (o.name.clone(), o.role)).collect()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn the_robot_collides_with_the_scene_and_not_with_itself() {
-        let repo = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-        let scene = Scene::load(&repo.join("config/scenes/default.yaml")).expect("scene");
-        let model = build_model(&repo.join("urdf/icub.urdf"), &scene, 60.0, 0.001).expect("model");
-        let (ct, ca, group) = (model.geom_contype(), model.geom_conaffinity(), model.geom_group());
-        let collides = |a: usize, b: usize| (ct[a] & ca[b]) != 0 || (ct[b] & ca[a]) != 0;
-        let colliding: Vec<usize> = (0..ct.len()).filter(|&g| ct[g] != 0 || ca[g] != 0).collect();
-        let robot: Vec<usize> = colliding.iter().copied().filter(|&g| group[g] == 0).collect();
-        let scene_geoms: Vec<usize> = colliding.iter().copied().filter(|&g| group[g] == SCENE_GROUP).collect();
-        assert_eq!(robot.len(), 28, "the URDF's collision shapes");
-        assert_eq!(robot.len() + scene_geoms.len(), colliding.len(), "every colliding geom is robot or scene");
-        for (i, &a) in robot.iter().enumerate() {
-            assert!(robot[i + 1..].iter().all(|&b| !collides(a, b)), "robot geom {a} collides with the robot");
-            assert!(scene_geoms.iter().all(|&s| collides(a, s)), "robot geom {a} misses a scene geom");
-        }
-        for (i, &a) in scene_geoms.iter().enumerate() {
-            assert!(scene_geoms[i + 1..].iter().all(|&b| collides(a, b)), "scene geom {a} misses a scene geom");
-        }
-    }
 }
