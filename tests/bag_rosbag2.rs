@@ -53,17 +53,21 @@ fn image(i: u32) -> Image {
     }
 }
 
-/// `cds_reach bag record <what> -o <bag> --duration <seconds>` on `domain`.
-fn start_recorder(domain: u16, what: &[&str], bag: &std::path::Path, seconds: u32) -> std::process::Child {
-    Command::new(env!("CARGO_BIN_EXE_cds_reach"))
-        .args(["bag", "record"])
+/// `cds_reach bag record <what> -o <bag> --duration <seconds>` on `domain`, not started.
+fn recorder(domain: u16, what: &[&str], bag: &std::path::Path, seconds: u32) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_cds_reach"));
+    c.args(["bag", "record"])
         .args(what)
         .arg("-o")
         .arg(bag)
         .args(["--duration", &seconds.to_string()])
-        .env("ROS_DOMAIN_ID", domain.to_string())
-        .spawn()
-        .expect("start recorder")
+        .env("ROS_DOMAIN_ID", domain.to_string());
+    c
+}
+
+/// [`recorder`], started.
+fn start_recorder(domain: u16, what: &[&str], bag: &std::path::Path, seconds: u32) -> std::process::Child {
+    recorder(domain, what, bag, seconds).spawn().expect("start recorder")
 }
 
 #[test]
@@ -600,29 +604,10 @@ fn a_reliable_rclpy_camera_is_recorded_whole() {
     let domain = 39;
     let dir = tempfile::tempdir().expect("tempdir");
     let bag = dir.path().join("reliable_camera");
-    let talker = Peer::spawn(
-        domain,
-        &[
-            "talk",
-            "/bagrel/image_raw",
-            "sensor_msgs/msg/Image",
-            "--qos",
-            "reliable",
-            "--rate",
-            "30",
-            "--duration",
-            "8",
-            "--warmup",
-            "5",
-        ],
-    );
+    let talker = Peer::reliable_image_talker(domain, "/bagrel/image_raw", 5);
     talker.wait_ready(Duration::from_secs(30));
     // the recorder finds the topic and subscribes during the talker's 5 s warm-up
-    let mut recorder = Command::new(env!("CARGO_BIN_EXE_cds_reach"))
-        .args(["bag", "record", "/bagrel/image_raw", "-o"])
-        .arg(&bag)
-        .args(["--duration", "16"])
-        .env("ROS_DOMAIN_ID", domain.to_string())
+    let mut recorder = recorder(domain, &["/bagrel/image_raw"], &bag, 16)
         .env("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
         .spawn()
         .expect("start recorder");

@@ -530,22 +530,7 @@ fn reliable_images_from_rclpy_reach_a_localhost_rust_subscriber_without_loss() {
         .stdout(std::process::Stdio::piped())
         .spawn()
         .expect("probe listen");
-    let talker = Peer::spawn(
-        domain,
-        &[
-            "talk",
-            "/interop/reliable_images",
-            "sensor_msgs/msg/Image",
-            "--qos",
-            "reliable",
-            "--rate",
-            "30",
-            "--duration",
-            "8",
-            "--warmup",
-            "3",
-        ],
-    );
+    let talker = Peer::reliable_image_talker(domain, "/interop/reliable_images", 3);
     let sent = talker.result(Duration::from_secs(40))["sent"].as_u64().unwrap_or(0);
     let out = listener.wait_with_output().expect("probe output");
     let result = String::from_utf8_lossy(&out.stdout)

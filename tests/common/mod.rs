@@ -81,6 +81,15 @@ impl Peer {
         Peer { child, lines: rx }
     }
 
+    /// An rclpy talker of 320×240 rgb8 images on `topic`, RELIABLE, 30 Hz for 8 s after
+    /// `warmup_s` seconds (the sequence number in each frame_id).
+    #[allow(dead_code)]
+    pub fn reliable_image_talker(domain: u16, topic: &str, warmup_s: u32) -> Peer {
+        let warmup = warmup_s.to_string();
+        let args = ["talk", topic, "sensor_msgs/msg/Image", "--qos", "reliable", "--rate", "30", "--duration", "8"];
+        Self::spawn(domain, &[&args[..], &["--warmup", &warmup]].concat())
+    }
+
     /// Waits for the peer's `{"ready": true}`.
     pub fn wait_ready(&self, timeout: Duration) {
         loop {
