@@ -192,7 +192,7 @@ fn huge_perturbations_wrong_length_arrays_and_undecodable_bytes_are_refused_and_
     let mut shell = NodeShell::start_on_domain(domain, "sim_adversary", vec![], Vec::<String>::new()).expect("node");
     let mut js_in = shell.inbox::<JointState>("/icub/joint_states", QosPreset::SensorData).expect("sub");
     let mut gt_in = shell.inbox::<SimGroundTruth>("/icub/sim/ground_truth", QosPreset::Command).expect("sub");
-    let mut log_in = shell.inbox::<Log>("/rosout", QosPreset::LatchedState).expect("sub");
+    let mut log_in = shell.inbox::<Log>("/rosout", QosPreset::Rosout).expect("sub");
     let head = shell.publisher::<JointState>("/icub/head/command", QosPreset::Command).expect("pub");
     let perturb = shell.publisher::<Perturbation>("/icub/sim/perturb", QosPreset::Command).expect("pub");
     let participant = shell.context().domain_participant();
@@ -307,7 +307,7 @@ fn a_diverged_physics_is_reported_and_held_not_reset() {
     let mut shell = NodeShell::start_on_domain(domain, "sim_diverger", vec![], Vec::<String>::new()).expect("node");
     let mut js_in = shell.inbox::<JointState>("/icub/joint_states", QosPreset::SensorData).expect("sub");
     let mut gt_in = shell.inbox::<SimGroundTruth>("/icub/sim/ground_truth", QosPreset::Command).expect("sub");
-    let mut log_in = shell.inbox::<Log>("/rosout", QosPreset::LatchedState).expect("sub");
+    let mut log_in = shell.inbox::<Log>("/rosout", QosPreset::Rosout).expect("sub");
     let perturb = shell.publisher::<Perturbation>("/icub/sim/perturb", QosPreset::Command).expect("pub");
     let mut seen = Seen::default();
     let start = Instant::now();

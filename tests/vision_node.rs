@@ -236,7 +236,7 @@ fn bad_images_camera_info_and_joint_states_are_named_once_and_the_node_goes_on()
     let info = shell.publisher::<CameraInfo>("/icub/cam/left/camera_info", QosPreset::SensorData).expect("pub");
     let joints = shell.publisher::<JointState>("/icub/joint_states", QosPreset::SensorData).expect("pub");
     let mut objects_in = shell.inbox::<ObjectEstimates>("/vision/objects", QosPreset::Command).expect("sub");
-    let mut log_in = shell.inbox::<Log>("/rosout", QosPreset::LatchedState).expect("sub");
+    let mut log_in = shell.inbox::<Log>("/rosout", QosPreset::Rosout).expect("sub");
     let image = |k: u32, encoding: &str, bytes: usize| Image {
         header: Header::new(Time { sec: (k / 30) as i32, nanosec: (k % 30) * 33_000_000 }, "camera"),
         height: 240,
@@ -337,7 +337,7 @@ fn a_class_threshold_set_while_running_takes_effect() {
     );
     let mut shell = NodeShell::start_on_domain(domain, "live_vision_test", vec![], Vec::<String>::new()).expect("node");
     let mut objects_in = shell.inbox::<ObjectEstimates>("/vision/objects", QosPreset::Command).expect("sub");
-    let mut log_in = shell.inbox::<Log>("/rosout", QosPreset::LatchedState).expect("sub");
+    let mut log_in = shell.inbox::<Log>("/rosout", QosPreset::Rosout).expect("sub");
     // Whether the target is seen by the right camera in the next estimates (within `wait`).
     let mut target_seen = |want: bool, wait: Duration| -> Option<Duration> {
         let start = Instant::now();

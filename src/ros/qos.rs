@@ -18,6 +18,10 @@ pub enum QosPreset {
     LatchedState,
     /// `/clock`: best effort, keep last 1 (as Gazebo and rosbag2 publish it).
     Clock,
+    /// `/rosout`: rcl's `rcl_qos_profile_rosout_default`: reliable, transient local, keep
+    /// last 1000, lifespan 10 s, so that a late `ros2 topic echo /rosout` gets what an rcl
+    /// node would give it.
+    Rosout,
 }
 
 impl QosPreset {
@@ -40,6 +44,11 @@ impl QosPreset {
                 .reliability(Reliability::BestEffort)
                 .durability(Durability::Volatile)
                 .history(History::KeepLast { depth: 1 }),
+            QosPreset::Rosout => base
+                .reliability(reliable)
+                .durability(Durability::TransientLocal)
+                .history(History::KeepLast { depth: 1000 })
+                .lifespan(Some(Duration::from_secs(10))),
         }
     }
 }

@@ -50,6 +50,11 @@ pub fn attach_rosout(node_name: &str, publisher: Publisher<Log>) {
 
 struct RosoutLayer;
 
+thread_local! {
+    /// This thread is inside [`RosoutLayer::on_event`], publishing a record.
+    static PUBLISHING: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
 struct MessageVisitor(String);
 
 impl Visit for MessageVisitor {
@@ -81,8 +86,16 @@ impl<S: Subscriber> Layer<S> for RosoutLayer {
         if target.starts_with("rustdds") || target.starts_with("ros2_client") || target.starts_with("mio") {
             return;
         }
-        let Ok(guard) = sink().try_lock() else { return };
+        // A record logged while this thread publishes one (the transport logging from
+        // inside `publish`) is not sent: it would wait on the lock this thread holds.
+        // Records of other threads wait for the lock (try_lock dropped a record whenever
+        // two threads logged at once: the simulator's step and command threads do).
+        if PUBLISHING.with(|p| p.get()) {
+            return;
+        }
+        let Ok(guard) = sink().lock() else { return };
         let Some(s) = guard.as_ref() else { return };
+        PUBLISHING.with(|p| p.set(true));
         let mut v = MessageVisitor(String::new());
         event.record(&mut v);
         let level = match level {
@@ -99,5 +112,6 @@ impl<S: Subscriber> Layer<S> for RosoutLayer {
             function: meta.module_path().unwrap_or_default().to_string(),
             line: meta.line().unwrap_or_default(),
         });
+        PUBLISHING.with(|p| p.set(false));
     }
 }

@@ -190,7 +190,7 @@ impl NodeShell {
         if follow_clock {
             shell.follow_clock()?;
         }
-        match shell.publisher::<crate::msgs::rcl_interfaces::Log>("/rosout", QosPreset::LatchedState) {
+        match shell.publisher::<crate::msgs::rcl_interfaces::Log>("/rosout", QosPreset::Rosout) {
             Ok(p) => rosout_layer::attach_rosout(&name, p),
             Err(e) => tracing::warn!("no /rosout: {e}"),
         }

@@ -21,6 +21,7 @@ import sys
 import time
 
 import rclpy
+import rclpy.duration
 from rclpy.node import Node
 from rclpy.qos import (QoSProfile, ReliabilityPolicy, DurabilityPolicy, HistoryPolicy,
                        qos_profile_sensor_data)
@@ -96,6 +97,11 @@ def qos_for(name):
     if name == 'latched':
         return QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                           durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    if name == 'rosout':
+        # rcl's rcl_qos_profile_rosout_default
+        return QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE,
+                          durability=DurabilityPolicy.TRANSIENT_LOCAL,
+                          lifespan=rclpy.duration.Duration(seconds=10))
     return QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
                       durability=DurabilityPolicy.VOLATILE, history=HistoryPolicy.KEEP_LAST)
 
