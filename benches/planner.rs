@@ -11,7 +11,7 @@ use cds_reach::data::model_file::LoadedModel;
 use cds_reach::data::starter_models::{starter_set, HAND_GRASP, HAND_OPEN};
 use cds_reach::ds::coupling::Coupling;
 use cds_reach::ds::dynamics::DynamicsModel;
-use cds_reach::nodes::ds_node::hand::{HandCore, HandInputs};
+use cds_reach::nodes::ds_node::hand::{HandCore, HandInputs, RestCriterion};
 use cds_reach::nodes::ds_node::level::DsLevel;
 use cds_reach::nodes::forward_planner::core::{ArmModel, PlannerCore, PlannerInputs, PlannerSettings, SeenObject};
 use cds_reach::nodes::forward_planner::prediction::{PredictionSettings, ReachPredictor};
@@ -104,6 +104,7 @@ fn hand_cycle(c: &mut Criterion) {
         DsLevel::new(hand.to_fixed().expect("fixed"), Gains::default(), 1e-9),
         SVector::zeros(),
         SVector::repeat(1.6),
+        RestCriterion::default(),
     );
     let inputs = HandInputs {
         goal: Some(SVector::from(HAND_GRASP)),

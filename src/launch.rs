@@ -43,6 +43,13 @@ fn nodes(opts: &SuiteOptions) -> Vec<(&'static str, Vec<String>)> {
     if let Some(m) = opts.margin {
         planner.extend(["-p".into(), format!("margin:={m}")]);
     }
+    // the planner predicts the reach with the models the CDS nodes run
+    if let Some(dir) = &opts.models {
+        for (param, node) in [("gaze_model", "gaze_ds"), ("eye_arm_model", "eye_arm_coupling"), ("arm_model", "arm_ds")]
+        {
+            planner.extend(["-p".into(), format!("{param}:={}", dir.join(format!("{node}.yaml")).display())]);
+        }
+    }
     let mut vision = sim_time();
     vision.extend(["--params-file".into(), config.join("vision_segmentation.yaml").display().to_string()]);
     // `-p model:=<folder>/<node>.yaml` for a CDS node when a model folder is given
@@ -255,4 +262,35 @@ pub fn has_all_nodes(dir: &Path) -> bool {
     ]
     .iter()
     .all(|n| dir.join(n).exists())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_model_folder_reaches_the_cds_nodes_and_the_planners_prediction() {
+        let opts = SuiteOptions {
+            bin_dir: PathBuf::from("bin"),
+            scene: PathBuf::from("scene.yaml"),
+            domain: None,
+            margin: None,
+            log_dir: None,
+            real_time_factor: 1.0,
+            models: Some(PathBuf::from("learned")),
+        };
+        let args = |node: &str| nodes(&opts).into_iter().find(|(n, _)| *n == node).map(|(_, a)| a.join(" "));
+        for node in ["gaze_ds", "eye_arm_coupling", "arm_ds", "arm_hand_coupling", "hand_ds"] {
+            let a = args(node).expect("node");
+            assert!(a.contains(&format!("model:=learned/{node}.yaml")), "{node}: {a}");
+        }
+        let planner = args("forward_planner").expect("planner");
+        for p in [
+            "gaze_model:=learned/gaze_ds.yaml",
+            "eye_arm_model:=learned/eye_arm_coupling.yaml",
+            "arm_model:=learned/arm_ds.yaml",
+        ] {
+            assert!(planner.contains(p), "{planner}");
+        }
+    }
 }

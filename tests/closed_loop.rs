@@ -20,6 +20,12 @@ fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
+/// The model folder the suite runs with: `CDS_REACH_MODELS` (e.g. a `train models --out`
+/// folder, to validate a learned set against this suite), else config/models/.
+fn models() -> Option<PathBuf> {
+    std::env::var_os("CDS_REACH_MODELS").map(PathBuf::from)
+}
+
 /// One suite at a time: eight processes and a real-time simulator fill this machine's two cores.
 static ONE_SUITE: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
@@ -55,7 +61,7 @@ fn run_with(
         margin: loaded.planner_margin,
         log_dir: Some(dir.join("logs")),
         real_time_factor: 1.0,
-        models: None,
+        models: models(),
     };
     let ctx = context_on(domain).expect("context");
     let bag = dir.join("bag");
@@ -397,7 +403,7 @@ fn bag_record_all_beside_the_suite_stops_on_time_and_on_sigint_with_readable_bag
         margin: None,
         log_dir: Some(dir.path().join("logs")),
         real_time_factor: 1.0,
-        models: None,
+        models: models(),
     };
     let suite = Suite::start(&opts).expect("suite");
     let recorder = |bag: &Path, duration: Option<&str>| {

@@ -15,6 +15,7 @@ float64[] desired
 float64[] attractor
 # Progress towards the attractor: 0 at the start of the segment, 1 at the attractor.
 float64 phase
+# |state| below the node's tolerance; for the hand also the measured fingers at rest (the grip made).
 bool attractor_reached
 # Index of the task segment (/planner/segment) this state belongs to.
 uint32 segment_index

@@ -28,7 +28,7 @@ fn run() -> anyhow::Result<()> {
         }
         Ok(v)
     };
-    let mut core = HandCore::new(params::level(&shell)?, limit(false)?, limit(true)?);
+    let mut core = HandCore::new(params::level(&shell)?, limit(false)?, limit(true)?, params::rest_criterion(&shell));
     let mut desired_in = shell.inbox::<DsState>("/cds/hand_desired", QosPreset::Command)?;
     let mut segment_in = shell.inbox::<TaskSegment>("/planner/segment", QosPreset::LatchedState)?;
     let mut joints_in = shell.inbox::<JointState>("/icub/joint_states", QosPreset::SensorData)?;
@@ -76,7 +76,9 @@ fn run() -> anyhow::Result<()> {
         let now = shell.now();
         let _ = hand_pub.publish(adapter::joint_command(&names::RIGHT_HAND, q.as_slice(), now));
         let goal = core.goal().copied().unwrap_or_default();
-        if let Some(state) = adapter::level_state("hand", &core.level, true, goal.as_slice(), segment_index, now) {
+        if let Some(mut state) = adapter::level_state("hand", &core.level, true, goal.as_slice(), segment_index, now) {
+            // closed: at the attractor with the measured fingers at rest
+            state.attractor_reached = core.closed();
             let _ = state_pub.publish(state);
         }
         Ok(true)

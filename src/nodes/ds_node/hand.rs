@@ -1,6 +1,13 @@
 //! `hand_ds`'s core: `ξh` = the nine hand joints − the hand goal (the obstacle-passing
 //! preshape in a via segment, the grasp in the target segment), one DS level, and the
 //! command `goal + ξh` within the joint limits.
+//!
+//! The hand is *closed* (the planner lifts) when the DS is at its attractor **and** the
+//! measured fingers have come to rest: the grasp configuration lies inside the object, so
+//! the fingers stop on it short of the command, and only a grip that has stopped moving
+//! holds the object in the lift. `‖ξh‖` alone is the command's distance, not the
+//! fingers': a DS that converges fast reached it while the fingers were still closing and
+//! the glass slipped in the lift.
 
 use nalgebra::SVector;
 
@@ -17,17 +24,75 @@ pub struct HandInputs {
     pub joints: Option<SVector<f64, HAND_DOF>>,
 }
 
+/// When measured joints count as at rest: every joint slower than `speed` [rad/s] for
+/// `hold` [s] of the node's clock.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RestCriterion {
+    pub speed: f64,
+    pub hold: f64,
+}
+
+impl Default for RestCriterion {
+    /// 0.05 rad/s (~3 °/s) for 0.1 s.
+    fn default() -> Self {
+        RestCriterion { speed: 0.05, hold: 0.1 }
+    }
+}
+
+/// Whether measured joints have been at rest ([`RestCriterion`]), from one sample per cycle.
+#[derive(Debug, Clone)]
+pub struct RestDetector<const D: usize> {
+    criterion: RestCriterion,
+    last: Option<SVector<f64, D>>,
+    still_for: f64,
+}
+
+impl<const D: usize> RestDetector<D> {
+    pub fn new(criterion: RestCriterion) -> Self {
+        RestDetector { criterion, last: None, still_for: 0.0 }
+    }
+
+    /// Takes this cycle's measurement, `dt` after the last one.
+    pub fn update(&mut self, q: &SVector<f64, D>, dt: f64) {
+        if let Some(last) = self.last {
+            let moved = (q - last).amax();
+            if dt > 0.0 && moved <= self.criterion.speed * dt {
+                self.still_for += dt;
+            } else if dt > 0.0 {
+                self.still_for = 0.0;
+            }
+        }
+        self.last = Some(*q);
+    }
+
+    pub fn at_rest(&self) -> bool {
+        // (a sum of cycle times: 10 × 0.01 s falls short of 0.1 s by an ulp)
+        self.last.is_some() && self.still_for >= self.criterion.hold - 1e-9
+    }
+}
+
 /// The hand DS node between cycles.
 pub struct HandCore {
     pub level: DsLevel<HAND_DOF>,
     lower: SVector<f64, HAND_DOF>,
     upper: SVector<f64, HAND_DOF>,
     goal: Option<SVector<f64, HAND_DOF>>,
+    fingers: RestDetector<HAND_DOF>,
 }
 
 impl HandCore {
-    pub fn new(level: DsLevel<HAND_DOF>, lower: SVector<f64, HAND_DOF>, upper: SVector<f64, HAND_DOF>) -> Self {
-        HandCore { level, lower, upper, goal: None }
+    pub fn new(
+        level: DsLevel<HAND_DOF>,
+        lower: SVector<f64, HAND_DOF>,
+        upper: SVector<f64, HAND_DOF>,
+        rest: RestCriterion,
+    ) -> Self {
+        HandCore { level, lower, upper, goal: None, fingers: RestDetector::new(rest) }
+    }
+
+    /// The DS at its attractor and the measured fingers at rest: the grip is made.
+    pub fn closed(&self) -> bool {
+        self.level.at_attractor() && self.fingers.at_rest()
     }
 
     pub fn goal(&self) -> Option<&SVector<f64, HAND_DOF>> {
@@ -46,7 +111,48 @@ impl HandCore {
             _ => {}
         }
         self.goal = Some(goal);
+        if let Some(q) = inputs.joints {
+            self.fingers.update(&q, dt);
+        }
         let xi = *self.level.step(dt)?;
         Some((goal + xi).zip_zip_map(&self.lower, &self.upper, |q, lo, hi| q.clamp(lo, hi)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn detector() -> RestDetector<2> {
+        RestDetector::new(RestCriterion { speed: 0.05, hold: 0.1 })
+    }
+
+    #[test]
+    fn joints_that_stop_are_at_rest_after_the_hold_time() {
+        let mut d = detector();
+        let mut q = SVector::<f64, 2>::zeros();
+        for _ in 0..20 {
+            q[1] += 0.01; // 1 rad/s at 100 Hz
+            d.update(&q, 0.01);
+            assert!(!d.at_rest());
+        }
+        for k in 0..12 {
+            q[0] += 0.0004; // 0.04 rad/s: slower than the criterion
+            d.update(&q, 0.01);
+            assert_eq!(d.at_rest(), k >= 9, "cycle {k}");
+        }
+        q[0] += 0.01; // moves again
+        d.update(&q, 0.01);
+        assert!(!d.at_rest());
+    }
+
+    #[test]
+    fn no_measurement_is_not_at_rest() {
+        let mut d = detector();
+        assert!(!d.at_rest());
+        let q = SVector::<f64, 2>::zeros();
+        d.update(&q, 0.0);
+        d.update(&q, 0.0);
+        assert!(!d.at_rest(), "no time has passed");
     }
 }

@@ -41,9 +41,24 @@ pub fn arm_specs() -> Vec<ParamSpec> {
     specs
 }
 
-/// `hand_ds`'s parameters: the shared ones.
+/// `hand_ds`'s parameters: the shared ones, when the measured fingers are at rest.
 pub fn hand_specs() -> Vec<ParamSpec> {
-    specs("config/models/hand_ds.yaml", 0.1)
+    let rest = super::hand::RestCriterion::default();
+    let mut specs = specs("config/models/hand_ds.yaml", 0.1);
+    specs.push(
+        ParamSpec::f64("rest_speed", rest.speed, "finger speed below which the grip has stopped moving [rad/s]")
+            .with_range(1e-6, 10.0),
+    );
+    specs.push(
+        ParamSpec::f64("rest_time", rest.hold, "how long the fingers stay below rest_speed before the lift [s]")
+            .with_range(0.0, 10.0),
+    );
+    specs
+}
+
+/// `hand_ds`'s rest criterion for the measured fingers.
+pub fn rest_criterion(shell: &NodeShell) -> super::hand::RestCriterion {
+    super::hand::RestCriterion { speed: shell.param_f64("rest_speed"), hold: shell.param_f64("rest_time") }
 }
 
 /// `model`, `alpha`, `beta`, `tolerance`, `control_rate_hz`, `input_timeout`.
