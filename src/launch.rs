@@ -43,22 +43,23 @@ fn nodes(opts: &SuiteOptions) -> Vec<(&'static str, Vec<String>)> {
     if let Some(m) = opts.margin {
         planner.extend(["-p".into(), format!("margin:={m}")]);
     }
+    // a CDS node's model file in the model folder, when one is given
+    let model_of = |node: &str| opts.models.as_ref().map(|dir| dir.join(format!("{node}.yaml")).display().to_string());
     // the planner predicts the reach with the models the CDS nodes run
-    if let Some(dir) = &opts.models {
-        for (param, node) in [("gaze_model", "gaze_ds"), ("eye_arm_model", "eye_arm_coupling"), ("arm_model", "arm_ds")]
-        {
-            planner.extend(["-p".into(), format!("{param}:={}", dir.join(format!("{node}.yaml")).display())]);
+    for (param, node) in [("gaze_model", "gaze_ds"), ("eye_arm_model", "eye_arm_coupling"), ("arm_model", "arm_ds")] {
+        if let Some(file) = model_of(node) {
+            planner.extend(["-p".into(), format!("{param}:={file}")]);
         }
     }
     let mut vision = sim_time();
     vision.extend(["--params-file".into(), config.join("vision_segmentation.yaml").display().to_string()]);
     // `-p model:=<folder>/<node>.yaml` for a CDS node when a model folder is given
     let cds = |node: &str, mut args: Vec<String>| {
-        if let Some(dir) = &opts.models {
+        if let Some(file) = model_of(node) {
             if args.is_empty() {
                 args.push("--ros-args".into());
             }
-            args.extend(["-p".into(), format!("model:={}", dir.join(format!("{node}.yaml")).display())]);
+            args.extend(["-p".into(), format!("model:={file}")]);
         }
         args
     };

@@ -83,7 +83,15 @@ fn run() -> anyhow::Result<()> {
         let _ = torso_pub.publish(adapter::joint_command(&reach_joints[..3], &q.as_slice()[..3], now));
         let _ = arm_pub.publish(adapter::joint_command(&reach_joints[3..], &q.as_slice()[3..], now));
         let goal = core.goal().map(|g| g.coords).unwrap_or_default();
-        if let Some(state) = adapter::level_state("arm", &core.level, true, goal.as_slice(), segment_index, now) {
+        if let Some(state) = adapter::level_state(
+            "arm",
+            &core.level,
+            true,
+            goal.as_slice(),
+            core.level.at_attractor(),
+            segment_index,
+            now,
+        ) {
             let _ = state_pub.publish(state);
         }
         Ok(true)

@@ -76,7 +76,15 @@ fn run() -> anyhow::Result<()> {
         let now = shell.now();
         let _ = head_pub.publish(adapter::head_command(&command.head, now));
         let attractor = core.target().map(|t| t.position.coords).unwrap_or_default();
-        if let Some(state) = adapter::level_state("eye", &core.level, false, attractor.as_slice(), segment_index, now) {
+        if let Some(state) = adapter::level_state(
+            "eye",
+            &core.level,
+            false,
+            attractor.as_slice(),
+            core.level.at_attractor(),
+            segment_index,
+            now,
+        ) {
             let _ = state_pub.publish(state);
         }
         Ok(true)

@@ -76,9 +76,10 @@ fn run() -> anyhow::Result<()> {
         let now = shell.now();
         let _ = hand_pub.publish(adapter::joint_command(&names::RIGHT_HAND, q.as_slice(), now));
         let goal = core.goal().copied().unwrap_or_default();
-        if let Some(mut state) = adapter::level_state("hand", &core.level, true, goal.as_slice(), segment_index, now) {
-            // closed: at the attractor with the measured fingers at rest
-            state.attractor_reached = core.closed();
+        // reached: closed, at the attractor with the measured fingers at rest
+        if let Some(state) =
+            adapter::level_state("hand", &core.level, true, goal.as_slice(), core.closed(), segment_index, now)
+        {
             let _ = state_pub.publish(state);
         }
         Ok(true)

@@ -71,12 +71,14 @@ pub fn ds_state(v: &DsStateView<'_>, stamp: Time) -> DsState {
 }
 
 /// The DS state message of a level, once its state is set. `with_desired`: false for the
-/// master (the gaze), which has no coupling input.
+/// master (the gaze), which has no coupling input. `reached`: the node's own word for being
+/// at the attractor (the level's [`DsLevel::at_attractor`], for the hand also its fingers at rest).
 pub fn level_state<const D: usize>(
     name: &str,
     level: &DsLevel<D>,
     with_desired: bool,
     attractor: &[f64],
+    reached: bool,
     segment_index: u32,
     stamp: Time,
 ) -> Option<DsState> {
@@ -89,7 +91,7 @@ pub fn level_state<const D: usize>(
             desired,
             attractor,
             phase: level.phase(),
-            reached: level.at_attractor(),
+            reached,
             segment_index,
         },
         stamp,

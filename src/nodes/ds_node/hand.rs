@@ -54,13 +54,9 @@ impl<const D: usize> RestDetector<D> {
 
     /// Takes this cycle's measurement, `dt` after the last one.
     pub fn update(&mut self, q: &SVector<f64, D>, dt: f64) {
-        if let Some(last) = self.last {
-            let moved = (q - last).amax();
-            if dt > 0.0 && moved <= self.criterion.speed * dt {
-                self.still_for += dt;
-            } else if dt > 0.0 {
-                self.still_for = 0.0;
-            }
+        if let (Some(last), true) = (self.last, dt > 0.0) {
+            let still = (q - last).amax() <= self.criterion.speed * dt;
+            self.still_for = if still { self.still_for + dt } else { 0.0 };
         }
         self.last = Some(*q);
     }
