@@ -9,6 +9,8 @@
 //! fingers': a DS that converges fast reached it while the fingers were still closing and
 //! the glass slipped in the lift.
 
+use std::collections::VecDeque;
+
 use nalgebra::SVector;
 
 use super::level::DsLevel;
@@ -24,8 +26,15 @@ pub struct HandInputs {
     pub joints: Option<SVector<f64, HAND_DOF>>,
 }
 
-/// When measured joints count as at rest: every joint slower than `speed` [rad/s] for
-/// `hold` [s] of the node's clock.
+/// When measured joints count as at rest: over the last `hold` [s] of the node's clock,
+/// every joint stayed within a band of `speed · hold` [rad] — on average slower than
+/// `speed` [rad/s]. A band over a window, not a speed per cycle: one joint state to the
+/// next differs by contact jitter. The default is what a made grip does: in the demo
+/// (default scene, starter models) the middle finger pressed on the glass still creeps at
+/// 0.04–0.09 rad/s for ~2.5 s after ‖ξh‖ fell below the tolerance, and a 0.05 rad/s gate
+/// held the lift back that long (in CI past the closed-loop tests' time: 4 of 20 glasses
+/// not lifted); a hand still closing moves at the command's pace (‖ξh‖ 0.1 rad at ~2.5/s
+/// for the learned hand: 0.25 rad/s).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RestCriterion {
     pub speed: f64,
@@ -33,9 +42,9 @@ pub struct RestCriterion {
 }
 
 impl Default for RestCriterion {
-    /// 0.05 rad/s (~3 °/s) for 0.1 s.
+    /// 0.1 rad/s (~6 °/s) for 0.1 s: a band of 10 mrad.
     fn default() -> Self {
-        RestCriterion { speed: 0.05, hold: 0.1 }
+        RestCriterion { speed: 0.1, hold: 0.1 }
     }
 }
 
@@ -43,27 +52,35 @@ impl Default for RestCriterion {
 #[derive(Debug, Clone)]
 pub struct RestDetector<const D: usize> {
     criterion: RestCriterion,
-    last: Option<SVector<f64, D>>,
-    still_for: f64,
+    /// The node's clock: the sum of the cycles' `dt`.
+    now: f64,
+    /// (time, joints) of the last `hold` seconds, and the newest sample before them.
+    window: VecDeque<(f64, SVector<f64, D>)>,
 }
 
 impl<const D: usize> RestDetector<D> {
     pub fn new(criterion: RestCriterion) -> Self {
-        RestDetector { criterion, last: None, still_for: 0.0 }
+        RestDetector { criterion, now: 0.0, window: VecDeque::new() }
     }
 
     /// Takes this cycle's measurement, `dt` after the last one.
     pub fn update(&mut self, q: &SVector<f64, D>, dt: f64) {
-        if let (Some(last), true) = (self.last, dt > 0.0) {
-            let still = (q - last).amax() <= self.criterion.speed * dt;
-            self.still_for = if still { self.still_for + dt } else { 0.0 };
+        self.now += dt.max(0.0);
+        self.window.push_back((self.now, *q));
+        let start = self.now - self.criterion.hold;
+        while self.window.get(1).is_some_and(|&(t, _)| t <= start + 1e-9) {
+            self.window.pop_front();
         }
-        self.last = Some(*q);
     }
 
     pub fn at_rest(&self) -> bool {
+        let Some(&(first, q0)) = self.window.front() else { return false };
         // (a sum of cycle times: 10 × 0.01 s falls short of 0.1 s by an ulp)
-        self.last.is_some() && self.still_for >= self.criterion.hold - 1e-9
+        if self.now - first < self.criterion.hold - 1e-9 {
+            return false;
+        }
+        let (lo, hi) = self.window.iter().fold((q0, q0), |(lo, hi), (_, q)| (lo.inf(q), hi.sup(q)));
+        (hi - lo).amax() <= self.criterion.speed * self.criterion.hold
     }
 }
 
@@ -150,5 +167,31 @@ mod tests {
         d.update(&q, 0.0);
         d.update(&q, 0.0);
         assert!(!d.at_rest(), "no time has passed");
+    }
+
+    #[test]
+    fn fingers_chattering_in_place_are_at_rest_and_a_slow_drift_is_not() {
+        // pressed on an object: 8e-4 rad back and forth each cycle, 0.08 rad/s per cycle
+        let mut d = detector();
+        let mut q = SVector::<f64, 2>::zeros();
+        for k in 0..30 {
+            q[0] = if k % 2 == 0 { 8e-4 } else { 0.0 };
+            d.update(&q, 0.01);
+        }
+        assert!(d.at_rest(), "chatter within the 5 mrad band");
+        // 0.06 rad/s steadily: 6 mrad in 0.1 s, outside the band once it spans the window
+        for k in 0..30 {
+            q[1] += 6e-4;
+            d.update(&q, 0.01);
+            assert_eq!(d.at_rest(), k < 8, "cycle {k}");
+        }
+    }
+
+    #[test]
+    fn a_zero_hold_time_is_at_rest_from_the_first_measurement() {
+        let mut d = RestDetector::<2>::new(RestCriterion { speed: 0.05, hold: 0.0 });
+        assert!(!d.at_rest());
+        d.update(&SVector::<f64, 2>::zeros(), 0.01);
+        assert!(d.at_rest());
     }
 }

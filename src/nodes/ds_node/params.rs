@@ -46,11 +46,11 @@ pub fn hand_specs() -> Vec<ParamSpec> {
     let rest = super::hand::RestCriterion::default();
     let mut specs = specs("config/models/hand_ds.yaml", 0.1);
     specs.push(
-        ParamSpec::f64("rest_speed", rest.speed, "finger speed below which the grip has stopped moving [rad/s]")
+        ParamSpec::f64("rest_speed", rest.speed, "mean finger speed below which the grip has stopped moving: every finger within rest_speed × rest_time over rest_time [rad/s]")
             .with_range(1e-6, 10.0),
     );
     specs.push(
-        ParamSpec::f64("rest_time", rest.hold, "how long the fingers stay below rest_speed before the lift [s]")
+        ParamSpec::f64("rest_time", rest.hold, "the window over which the fingers stay within rest_speed × rest_time before the lift [s]")
             .with_range(0.0, 10.0),
     );
     specs
