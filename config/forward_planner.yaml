@@ -15,6 +15,7 @@ forward_planner:
     max_orientation_error_deg: 8.0  # the grasp posture's largest miss of the hand orientation
     lift_height: 0.05
     switch_distance: 0.012
+    lift_distance: 0.03      # [m] the closed hand lifts with the palm this near the grasp pose (the closing fingers push it off)
     replan_distance: 0.01
     hold_distance: 0.12      # [m] objects this near the palm keep their position (occlusion) ...
     jump_distance: 0.035     # [m] ... unless the estimate jumps this far in one cycle (a perturbation)

@@ -154,6 +154,10 @@ pub struct PlannerSettings {
     pub grasp_choice: GraspChoiceParams,
     pub lift_height: f64,
     pub switch_distance: f64,
+    /// The closed hand starts the lift with the palm this near the grasp pose (m): the
+    /// fingers closing on the glass push the palm off it (1.9 cm measured, beyond
+    /// `switch_distance`, and the lift never began).
+    pub lift_distance: f64,
     pub replan_distance: f64,
     pub hand_preshape: [f64; 9],
     pub hand_grasp: [f64; 9],
@@ -177,6 +181,7 @@ impl Default for PlannerSettings {
             grasp_choice: GraspChoiceParams::default(),
             lift_height: 0.05,
             switch_distance: 0.012,
+            lift_distance: 0.03,
             replan_distance: 0.01,
             hand_preshape: HAND_OPEN,
             hand_grasp: HAND_GRASP,
@@ -614,7 +619,7 @@ impl<A: ArmModel> PlannerCore<A> {
         }
         let lifting = self.current.as_ref().is_some_and(|c| c.kind == SegmentKind::Lift);
         let at_grasp = self.current.as_ref().is_some_and(|c| c.kind == SegmentKind::Grasp)
-            && inputs.palm.is_some_and(|p| (p - grasp).norm() < self.settings.switch_distance)
+            && inputs.palm.is_some_and(|p| (p - grasp).norm() < self.settings.lift_distance)
             && inputs.hand_at_goal;
         if lifting || at_grasp {
             return Segment {
@@ -762,6 +767,25 @@ mod tests {
         let seg = p.step(&inputs).unwrap().segment.expect("lift");
         assert_eq!(seg.kind, SegmentKind::Lift);
         assert!((seg.palm_goal.z - 0.05).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_closed_hand_lifts_with_the_palm_pushed_off_the_grasp_pose_but_not_far_from_it() {
+        let mut p = planner();
+        let objects = [object("target", -0.25, -0.10)];
+        let mut inputs =
+            PlannerInputs { objects: &objects, palm: Some(Point3::new(-0.25, 0.0, 0.0)), ..Default::default() };
+        let seg = p.step(&inputs).unwrap().segment.expect("grasp segment");
+        assert_eq!(seg.kind, SegmentKind::Grasp);
+        inputs.hand_at_goal = true;
+        // closed 4 cm from the grasp pose: not yet
+        inputs.palm = Some(Point3::new(-0.25, -0.10, 0.04));
+        assert!(p.step(&inputs).unwrap().segment.is_none(), "no lift 4 cm off the grasp");
+        // closed, the fingers have pushed the palm 2.5 cm up (beyond switch_distance 2 cm)
+        inputs.palm = Some(Point3::new(-0.25, -0.10, 0.025));
+        let seg = p.step(&inputs).unwrap().segment.expect("lift");
+        assert_eq!(seg.kind, SegmentKind::Lift);
+        assert!((seg.palm_goal.z - 0.075).abs() < 1e-12, "lift_height above the palm");
     }
 
     #[test]
