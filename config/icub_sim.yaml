@@ -5,7 +5,7 @@ icub_sim:
     scene: config/scenes/default.yaml
     urdf: urdf/icub.urdf
     real_time_factor: 1.0        # <= 0: as fast as possible
-    timestep: 0.001              # [s]
+    timestep: 0.002              # [s] (MuJoCo's default; 0.001 costs twice the wall time)
     joint_state_rate_hz: 100.0   # sim time
     camera_rate_hz: 30.0         # sim time, both eyes
     clock_rate_hz: 200.0

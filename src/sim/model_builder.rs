@@ -17,7 +17,9 @@ pub struct ServoGains {
     pub kv: f64,
 }
 
-/// Gains by joint group, stiff enough to track, soft enough for a 1 ms step.
+/// Gains by joint group, stiff enough to track, soft enough for the 2 ms step (the
+/// stiffest free loop, the eyes' kp 4 on ~0.01 kg m² of armature, rings at ~20 rad/s:
+/// ω·dt ≈ 0.04).
 pub fn servo_gains(joint: &str) -> ServoGains {
     let g = |kp, kv| ServoGains { kp, kv };
     if joint.starts_with("torso") {

@@ -56,7 +56,7 @@ pub struct SimConfig {
 impl Default for SimConfig {
     fn default() -> Self {
         SimConfig {
-            timestep: 0.001,
+            timestep: 0.002,
             image_width: 320,
             image_height: 240,
             fovy_deg: 50.0,
