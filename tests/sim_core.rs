@@ -203,7 +203,8 @@ fn a_diverging_step_is_undone_and_reported_and_the_physics_holds() {
     s.perturb("target", Vector3::new(1e12, 0.0, 0.0)).expect("unbounded");
     let e = s.step().err().expect("the step diverges");
     assert!(matches!(e, SimError::Diverged(_)), "{e}");
-    assert!(e.to_string().contains("bad qpos") && e.to_string().contains("after sim time 0.100 s"), "{e}");
+    let after = format!("after sim time {:.3} s", t as f64 * 1e-9);
+    assert!(e.to_string().contains("bad qpos") && e.to_string().contains(&after), "{e}");
     assert_eq!(s.time_ns(), t, "time held");
     assert!((position(&s, "r_elbow") - elbow).abs() < 1e-9, "posture held");
     assert!((s.palm_pose().translation.vector - palm).norm() < 1e-4, "the palm where it was");
