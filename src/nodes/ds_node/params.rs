@@ -50,8 +50,12 @@ pub fn hand_specs() -> Vec<ParamSpec> {
             .with_range(1e-6, 10.0),
     );
     specs.push(
-        ParamSpec::f64("rest_time", rest.hold, "the window over which the fingers stay within rest_speed × rest_time before the lift [s]")
-            .with_range(0.0, 10.0),
+        ParamSpec::f64(
+            "rest_time",
+            rest.hold,
+            "the window over which the fingers stay within rest_speed × rest_time before the lift [s]",
+        )
+        .with_range(0.0, 10.0),
     );
     specs
 }

@@ -16,7 +16,8 @@ pub fn specs() -> Vec<ParamSpec> {
         )
         .with_check(real_time_factor)
         .live(),
-        ParamSpec::f64("timestep", 0.002, "physics step [s] (MuJoCo's default)").with_range(1e-5, 0.01),
+        ParamSpec::f64("timestep", SimConfig::default().timestep, "physics step [s] (MuJoCo's default)")
+            .with_range(1e-5, 0.01),
         ParamSpec::f64("joint_state_rate_hz", 100.0, "joint state rate [Hz, sim time]").with_range(1.0, 1000.0),
         ParamSpec::f64("camera_rate_hz", 30.0, "camera rate [Hz, sim time]").with_range(1.0, 1000.0),
         ParamSpec::f64("clock_rate_hz", 200.0, "/clock rate [Hz, sim time]").with_range(1.0, 1000.0),
