@@ -238,3 +238,29 @@ fn tight_camera_bounds_give_the_images_of_casting_every_pixel() {
         }
     }
 }
+
+/// The simulator node casts its frames on another thread from views captured at the frame's
+/// sim time while the physics steps on: a view cast later, elsewhere, is the frame of then.
+#[test]
+fn a_view_cast_on_another_thread_after_the_arm_moved_is_the_frame_of_its_capture() {
+    let (mut s, _) = sim("default.yaml");
+    s.command("r_elbow", 1.2).expect("command");
+    s.command("r_shoulder_pitch", -1.0).expect("command");
+    for _ in 0..100 {
+        s.step().expect("step");
+    }
+    let views = Side::BOTH.map(|eye| s.camera_view(eye).expect("ray-cast renderer"));
+    let frames = Side::BOTH.map(|eye| s.render(eye).to_vec());
+    for _ in 0..200 {
+        s.step().expect("step");
+    }
+    let later = s.render(Side::Right).to_vec();
+    let moved = later.chunks_exact(3).zip(frames[1].chunks_exact(3)).filter(|(a, b)| a != b).count();
+    assert!(moved > 500, "the arm moved in view: {moved} pixels changed");
+    let mut camera = s.detached_camera().expect("ray-cast renderer");
+    let cast = std::thread::spawn(move || views.map(|v| camera.render_view(&v).to_vec())).join().expect("thread");
+    for (k, eye) in Side::BOTH.into_iter().enumerate() {
+        let differ = cast[k].chunks_exact(3).zip(frames[k].chunks_exact(3)).filter(|(a, b)| a != b).count();
+        assert_eq!(differ, 0, "{eye:?}: {differ} pixels differ from the frame rendered at the capture");
+    }
+}

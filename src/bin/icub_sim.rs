@@ -12,7 +12,7 @@ use cds_reach::msgs::cds_reach_msgs::{Perturbation, SimGroundTruth};
 use cds_reach::msgs::rosgraph_msgs::Clock;
 use cds_reach::msgs::sensor_msgs::{CameraInfo, CompressedImage, Image, JointState};
 use cds_reach::nodes::fault_log::FaultLog;
-use cds_reach::nodes::icub_sim::camera_outlet::{CameraFrame, CameraOutlet};
+use cds_reach::nodes::icub_sim::camera_outlet::{CameraFrame, CameraOutlet, Picture};
 use cds_reach::nodes::icub_sim::command_intake::{CommandIntake, Incoming};
 use cds_reach::nodes::icub_sim::commands::apply_command;
 use cds_reach::nodes::icub_sim::compressor::Compressor;
@@ -56,7 +56,7 @@ fn run() -> anyhow::Result<()> {
         left: shell.publisher::<CameraInfo>(&cam(Side::Left, "camera_info"), QosPreset::SensorData)?,
         right: shell.publisher::<CameraInfo>(&cam(Side::Right, "camera_info"), QosPreset::SensorData)?,
     };
-    let outlet = CameraOutlet::start(image_pubs, info_pubs, compressor)?;
+    let outlet = CameraOutlet::start(image_pubs, info_pubs, sim.intrinsics(), sim.detached_camera(), compressor)?;
     let gt_pub = shell.publisher::<SimGroundTruth>("/icub/sim/ground_truth", QosPreset::Command)?;
     let mut commands = Vec::new();
     for part in Part::ALL {
@@ -121,10 +121,13 @@ fn run() -> anyhow::Result<()> {
             lock_step.joint_state_published();
         }
         if due.cameras {
-            let camera = sim.intrinsics();
             for eye in Side::BOTH {
-                let image = adapter::image(&camera, eye, sim.render(eye), t);
-                outlet.submit(CameraFrame { eye, image, info: adapter::camera_info(&camera, eye, t) });
+                // a ray-cast frame is cast on the outlet's thread, from the view of now
+                let picture = match sim.camera_view(eye) {
+                    Some(view) => Picture::View(view),
+                    None => Picture::Rendered(sim.render(eye).to_vec()),
+                };
+                outlet.submit(CameraFrame { eye, stamp_ns: t, picture });
             }
         }
         if due.ground_truth {

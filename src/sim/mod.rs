@@ -2,6 +2,7 @@
 //! built from `urdf/icub.urdf` plus the scene, the physics core and its cameras. The ROS
 //! shell around it is `src/bin/icub_sim.rs`.
 
+pub mod camera_view;
 pub mod divergence;
 pub mod error;
 pub mod grasp;

@@ -9,6 +9,7 @@ use mujoco_rs::prelude::*;
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
 
+use super::camera_view::CameraView;
 use super::divergence::{Divergence, StateGuard};
 use super::error::SimError;
 use super::grasp::{self, HandPart};
@@ -552,6 +553,27 @@ impl IcubSim {
                     }
                 }
             }
+        }
+    }
+
+    /// With the ray-cast renderer: `eye`'s view of the present state, for a camera of
+    /// [`IcubSim::detached_camera`] to cast on another thread (None for other renderers).
+    pub fn camera_view(&self, eye: Side) -> Option<CameraView> {
+        let k = eye.index();
+        match &self.cams[k] {
+            CameraBackend::RayCast(_) => Some(CameraView::capture(&self.data, self.cameras[k])),
+            #[cfg(feature = "opengl")]
+            CameraBackend::OpenGl(_) => None,
+        }
+    }
+
+    /// With the ray-cast renderer: a camera like the eyes' (intrinsics, geom groups,
+    /// bounds) with buffers of its own, to cast [`IcubSim::camera_view`]s elsewhere.
+    pub fn detached_camera(&self) -> Option<RaycastCamera> {
+        match &self.cams[0] {
+            CameraBackend::RayCast(c) => Some(c.twin()),
+            #[cfg(feature = "opengl")]
+            CameraBackend::OpenGl(_) => None,
         }
     }
 

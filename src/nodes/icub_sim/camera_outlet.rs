@@ -1,12 +1,13 @@
 //! The camera topics (`image_raw`, `camera_info`, and through the [`Compressor`]
-//! `image_raw/compressed`), published off the simulator's step thread.
+//! `image_raw/compressed`), cast and published off the simulator's step thread.
 //!
-//! A raw 320×240 image leaves RustDDS as ~900 datagrams of 256 bytes, each a system call:
-//! publishing one costs the step thread more than casting it. The step thread hands each
-//! frame to one publishing thread through a channel of [`QUEUE`] frames and steps on; when
-//! the channel is full it waits (every frame is published, in order: a simulator running
-//! as fast as it can is then held to the pace its images leave at, as it was when it
-//! published them itself).
+//! A raw 320×240 image leaves RustDDS as ~900 datagrams of 256 bytes, each a system call,
+//! and casting one costs a few milliseconds: the step thread hands each eye's picture — a
+//! [`CameraView`] to cast (ray-cast renderer) or a rendered frame (OpenGL) — to one outlet
+//! thread through a channel of [`QUEUE`] pictures and steps on, so the physics runs while
+//! the frame is cast. When the channel is full the step thread waits (every frame is
+//! published, in order: a simulator running as fast as it can is then held to the pace
+//! its images leave at).
 
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
@@ -15,18 +16,29 @@ use std::thread::JoinHandle;
 use crossbeam_channel::{bounded, Sender};
 use ros2_client::Publisher;
 
+use super::adapter;
 use super::compressor::Compressor;
 use crate::msgs::sensor_msgs::{CameraInfo, Image};
-use crate::types::{Side, Stereo};
+use crate::sim::camera_view::CameraView;
+use crate::sim::raycast_camera::RaycastCamera;
+use crate::types::{PinholeCamera, Side, Stereo};
 
-/// Frames on their way to the publishing thread, both eyes together.
+/// Pictures on their way to the outlet thread, both eyes together.
 const QUEUE: usize = 4;
 
-/// One eye's frame: the image and its camera info.
+/// One eye's picture at sim time `stamp_ns`.
 pub struct CameraFrame {
     pub eye: Side,
-    pub image: Image,
-    pub info: CameraInfo,
+    pub stamp_ns: i64,
+    pub picture: Picture,
+}
+
+/// A frame as the step thread hands it over.
+pub enum Picture {
+    /// Rendered already (rgb8 of the camera's size).
+    Rendered(Vec<u8>),
+    /// To be cast by the outlet's ray-cast camera.
+    View(CameraView),
 }
 
 /// The publishing thread and the way to it.
@@ -37,17 +49,35 @@ pub struct CameraOutlet {
 }
 
 impl CameraOutlet {
-    /// Starts the publishing thread; `compressor`, if any, gets every frame too.
+    /// Starts the outlet thread for cameras of `intrinsics`; `caster` casts the
+    /// [`Picture::View`]s (a picture it cannot cast is published black, once logged);
+    /// `compressor`, if any, gets every frame too.
     pub fn start(
         images: Stereo<Publisher<Image>>,
         infos: Stereo<Publisher<CameraInfo>>,
+        intrinsics: PinholeCamera,
+        mut caster: Option<RaycastCamera>,
         compressor: Option<Compressor>,
     ) -> std::io::Result<Self> {
         let (tx, rx) = bounded::<CameraFrame>(QUEUE);
         let published = Arc::new(AtomicU64::new(0));
         let count = Arc::clone(&published);
         let worker = std::thread::Builder::new().name("camera outlet".into()).spawn(move || {
-            for CameraFrame { eye, image, info } in rx {
+            let black = vec![0u8; 3 * intrinsics.width as usize * intrinsics.height as usize];
+            let mut warned = false;
+            for CameraFrame { eye, stamp_ns, picture } in rx {
+                let rgb = match (&picture, caster.as_mut()) {
+                    (Picture::Rendered(rgb), _) => rgb.as_slice(),
+                    (Picture::View(view), Some(c)) => c.render_view(view),
+                    (Picture::View(_), None) => {
+                        if !std::mem::replace(&mut warned, true) {
+                            tracing::error!("camera outlet: a view to cast and no camera to cast it; frames are black");
+                        }
+                        black.as_slice()
+                    }
+                };
+                let image = adapter::image(&intrinsics, eye, rgb, stamp_ns);
+                let info = adapter::camera_info(&intrinsics, eye, stamp_ns);
                 if let Some(c) = &compressor {
                     c.submit(eye, &image);
                 }
@@ -70,7 +100,7 @@ impl CameraOutlet {
         Ok(Self { frames: Some(tx), worker: Some(worker), published })
     }
 
-    /// Hands `frame` to the publishing thread, waiting while [`QUEUE`] frames are ahead of it.
+    /// Hands `frame` to the outlet thread, waiting while [`QUEUE`] pictures are ahead of it.
     pub fn submit(&self, frame: CameraFrame) {
         if let Some(tx) = &self.frames {
             let _ = tx.send(frame);
