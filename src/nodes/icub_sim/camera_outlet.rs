@@ -1,8 +1,8 @@
 //! The camera topics (`image_raw`, `camera_info`, and through the [`Compressor`]
 //! `image_raw/compressed`), cast and published off the simulator's step thread.
 //!
-//! A raw 320×240 image leaves RustDDS as ~900 datagrams of 256 bytes, each a system call,
-//! and casting one costs a few milliseconds: the step thread hands each eye's picture — a
+//! A raw 320×240 image leaves RustDDS as ~180 UDP datagrams, each a system call, and
+//! casting one costs a millisecond or more: the step thread hands each eye's picture — a
 //! [`CameraView`] to cast (ray-cast renderer) or a rendered frame (OpenGL) — to one outlet
 //! thread through a channel of [`QUEUE`] pictures and steps on, so the physics runs while
 //! the frame is cast. When the channel is full the step thread waits (every frame is
@@ -41,7 +41,7 @@ pub enum Picture {
     View(CameraView),
 }
 
-/// The publishing thread and the way to it.
+/// The outlet thread and the way to it.
 pub struct CameraOutlet {
     frames: Option<Sender<CameraFrame>>,
     worker: Option<JoinHandle<()>>,
