@@ -135,20 +135,6 @@ pub fn plane(o: &Vector3<f64>, d: &Vector3<f64>, s: &[f64; 3]) -> Option<f64> {
     (inside(s[0], p.x) && inside(s[1], p.y)).then_some(t)
 }
 
-/// Intersects a ray (geom frame) with a geom of MuJoCo type `ty` and size `size`.
-#[inline(always)]
-pub fn intersect(ty: i32, size: &[f64; 3], o: &Vector3<f64>, d: &Vector3<f64>) -> Option<f64> {
-    match ty {
-        PLANE => plane(o, d, size),
-        SPHERE => sphere(o, d, size[0]),
-        CAPSULE => capsule(o, d, size[0], size[1]),
-        ELLIPSOID => ellipsoid(o, d, size),
-        CYLINDER => cylinder(o, d, size[0], size[1]),
-        BOX => aabox(o, d, size),
-        _ => None,
-    }
-}
-
 /// Outward unit normal (geom frame) of a geom of type `ty` at a point `p` on its surface:
 /// a sphere `p/r`; an ellipsoid `∇(Σ pₖ²/sₖ²)`; a capsule the direction from the nearest
 /// point of its axis segment; a cylinder or a box the face `p` is on, the one whose

@@ -93,9 +93,6 @@ struct GeomView {
     size: [f64; 3],
     /// No point of the geom is nearer the camera than this [m] (0 when unknown).
     nearest: f64,
-    /// Whether pixels already nearer than `nearest` skip the geom (not for
-    /// [`Bounds::WholeImage`], the reference).
-    cull: bool,
 }
 
 /// The pixels' rays `r(u, v) = (xᵤ, yᵥ, −1)` in the MuJoCo camera frame (module doc).
@@ -194,6 +191,9 @@ impl RaycastCamera {
             if !shown {
                 continue;
             }
+            let rot_t = rot.transpose();
+            // the camera in the geom's frame
+            let origin = rot_t * (cam_pos - gp);
             let rect = match (self.bounds, half_extents(ty, &size)) {
                 (Bounds::WholeImage, _) | (_, None) => Some([0, w, 0, h]),
                 (Bounds::Tight, Some(e)) => {
@@ -205,10 +205,7 @@ impl RaycastCamera {
                     let centre = optical(gp);
                     let corners =
                         CORNERS.map(|s| optical(gp + rot * Vector3::new(s[0] * e[0], s[1] * e[1], s[2] * e[2])));
-                    let camera_in_box = ty == BOX && {
-                        let o = rot.transpose() * (cam_pos - gp);
-                        (0..3).all(|a| o[a].abs() < e[a])
-                    };
+                    let camera_in_box = ty == BOX && (0..3).all(|a| origin[a].abs() < e[a]);
                     // no ray reaches a geom beside or behind the pyramid of rays, and a ray
                     // starting inside a box enters none of its faces
                     if camera_in_box
@@ -225,8 +222,6 @@ impl RaycastCamera {
                 }
             };
             let Some(rect) = rect.filter(|r| r[0] < r[1] && r[2] < r[3]) else { continue };
-            let rot_t = rot.transpose();
-            let origin = rot_t * (cam_pos - gp);
             let nearest = if ty == PLANE { origin.z } else { origin.norm() - rbound };
             self.visible.push(GeomView {
                 id: g,
@@ -240,11 +235,12 @@ impl RaycastCamera {
                 size,
                 // a hair nearer, so that rounding never culls a geom that is in front
                 nearest: (nearest * (1.0 - 1e-9) - 1e-9).max(0.0),
-                cull: self.bounds == Bounds::Tight,
             });
         }
         self.visible.sort_by(|a, b| a.nearest.total_cmp(&b.nearest));
         let (visible, rays) = (&self.visible, &self.rays);
+        // the reference casts every pixel against every geom
+        let cull = self.bounds == Bounds::Tight;
         let band = BAND_ROWS * w;
         self.depth
             .par_chunks_mut(band)
@@ -255,7 +251,7 @@ impl RaycastCamera {
                 depth.fill(f64::INFINITY);
                 hit.fill(-1);
                 let (row0, row1) = (b * BAND_ROWS, b * BAND_ROWS + depth.len() / w);
-                let mut nearest = Nearest { rays, row0, row1, depth, hit };
+                let mut nearest = Nearest { rays, row0, row1, depth, hit, cull };
                 for (index, geom) in visible.iter().enumerate() {
                     let (o, [s0, s1, _]) = (&geom.origin, geom.size);
                     // one loop per primitive, so that each is inlined
@@ -302,6 +298,9 @@ struct Nearest<'a> {
     row1: usize,
     depth: &'a mut [f64],
     hit: &'a mut [i32],
+    /// Whether a pixel already nearer than a geom's `nearest` skips it (not for
+    /// [`Bounds::WholeImage`], the reference).
+    cull: bool,
 }
 
 impl Nearest<'_> {
@@ -320,7 +319,7 @@ impl Nearest<'_> {
             let first = (v - self.row0) * w;
             for u in u0..u1 {
                 let i = first + u;
-                if geom.cull && self.depth[i] <= geom.nearest * inverse_lengths[self.row0 * w + i] {
+                if self.cull && self.depth[i] <= geom.nearest * inverse_lengths[self.row0 * w + i] {
                     continue;
                 }
                 if let Some(t) = distance(&(per_u * columns[u] + row)) {

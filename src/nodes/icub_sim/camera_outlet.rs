@@ -50,7 +50,7 @@ pub struct CameraOutlet {
 
 impl CameraOutlet {
     /// Starts the outlet thread for cameras of `intrinsics`; `caster` casts the
-    /// [`Picture::View`]s (a picture it cannot cast is published black, once logged);
+    /// [`Picture::View`]s (without one they are dropped, once logged);
     /// `compressor`, if any, gets every frame too.
     pub fn start(
         images: Stereo<Publisher<Image>>,
@@ -63,7 +63,6 @@ impl CameraOutlet {
         let published = Arc::new(AtomicU64::new(0));
         let count = Arc::clone(&published);
         let worker = std::thread::Builder::new().name("camera outlet".into()).spawn(move || {
-            let black = vec![0u8; 3 * intrinsics.width as usize * intrinsics.height as usize];
             let mut warned = false;
             for CameraFrame { eye, stamp_ns, picture } in rx {
                 let rgb = match (&picture, caster.as_mut()) {
@@ -71,9 +70,9 @@ impl CameraOutlet {
                     (Picture::View(view), Some(c)) => c.render_view(view),
                     (Picture::View(_), None) => {
                         if !std::mem::replace(&mut warned, true) {
-                            tracing::error!("camera outlet: a view to cast and no camera to cast it; frames are black");
+                            tracing::error!("camera outlet: a view to cast and no camera to cast it; frames dropped");
                         }
-                        black.as_slice()
+                        continue;
                     }
                 };
                 let image = adapter::image(&intrinsics, eye, rgb, stamp_ns);
