@@ -24,7 +24,7 @@ use crate::learn::lasa_benchmark::{benchmark_shape, BenchmarkSettings, CvGrid, L
 use crate::learn::seds::fit::SedsConfig;
 use crate::learn::seds::lyapunov::MetricConfig;
 use crate::learn::seds::objective::Objective;
-use crate::learn::train::{CandidateGrid, DsTrainConfig, LyapunovChoice};
+use crate::learn::train::{CandidateGrid, DsTrainConfig, LyapunovChoice, Refinement};
 
 /// `cds_reach lasa`: arguments.
 #[derive(Debug, Args)]
@@ -59,6 +59,14 @@ pub struct LasaArgs {
     /// reproduction RMSE (0: one objective, one start).
     #[arg(long, default_value_t = 0)]
     select_starts: u64,
+    /// Refine the chosen SEDS model on the training demos' reproduction error by this many
+    /// L-BFGS iterations (src/learn/seds/reproduction.rs; needs --select-starts; 0: none).
+    #[arg(long, default_value_t = 0)]
+    refine_iterations: u64,
+    /// Weight of the velocity error at the demonstrated points beside the reproduction error
+    /// in that refinement (each relative to its value before).
+    #[arg(long, default_value_t = 0.0)]
+    refine_velocity_weight: f64,
     /// Make SEDS stable under `V = ξᵀPξ` with P estimated from the demonstrations
     /// (default: SEDS's `V = |ξ|²`).
     #[arg(long)]
@@ -168,6 +176,8 @@ fn settings(a: &LasaArgs) -> BenchmarkSettings {
         select: (a.select_starts > 0).then(|| CandidateGrid {
             objectives: vec![Objective::Mse, Objective::Likelihood],
             seeds: (1..=a.select_starts).collect(),
+            refine: (a.refine_iterations > 0)
+                .then_some(Refinement { iterations: a.refine_iterations, velocity_weight: a.refine_velocity_weight }),
         }),
     }
 }
@@ -288,10 +298,15 @@ pub fn run(a: LasaArgs) -> anyhow::Result<()> {
     lines.push(mean);
     let summary = format!(
         "\nRatios SEDS / baseline (means): RMSE {:.2}, velocity error {:.2}, DTW {:.2}; shapes with SEDS RMSE over 1.5× the baseline's: {} {:?}; random starts reaching the attractor: SEDS {:.1} % (minimum over shapes {:.0} %), baseline {:.1} % ({:.1} % failed).\n\
-         Settings: K = {}, objective {}, stride {} (every {}th sample, 100 of 1000 per demo), L-BFGS ≤ {} iterations; {} random starts per shape in the demos' bounding box ×1.5, tolerance 1 % of the box diagonal, Euler step = duration/1000, ≤ 30 durations; Lyapunov function of SEDS (and of the bound): {}. Units: mm, mm/s. Total wall time {:.0} s.",
+         Settings: K = {}, objective {}, stride {} (every {}th sample, 100 of 1000 per demo), L-BFGS ≤ {} iterations; {} random starts per shape in the demos' bounding box ×1.5, tolerance 1 % of the box diagonal, Euler step = duration/1000, ≤ 30 durations; Lyapunov function of SEDS (and of the bound): {}{}. Units: mm, mm/s. Total wall time {:.0} s.",
         ms.rmse / mb.rmse, ms.vel / mb.vel, ms.dtw / mb.dtw, over_one_and_a_half.len(), over_one_and_a_half, 100.0 * ms.reach, 100.0 * min_reach, 100.0 * mb.reach, 100.0 * (1.0 - mb.reach),
         a.k, a.objective, a.stride, a.stride, a.max_iter, a.random_starts,
         if a.weighted_lyapunov { "V = ξᵀPξ, P estimated per shape from its demonstrations (--weighted-lyapunov)" } else { "V = |ξ|²" },
+        if a.select_starts > 0 && a.refine_iterations > 0 {
+            format!("; the chosen candidate refined on the training demos' reproduction error by ≤ {} L-BFGS iterations, velocity weight {} (--refine-iterations)", a.refine_iterations, a.refine_velocity_weight)
+        } else {
+            String::new()
+        },
         total.elapsed().as_secs_f64()
     );
     println!("{summary}");

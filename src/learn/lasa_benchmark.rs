@@ -212,7 +212,7 @@ fn random_starts(demos: &DemoSet, n: usize) -> Vec<Vec<f64>> {
 }
 
 /// The baseline: EM on `[ξ − ξ*; ξ̇]` with the same K and data, plain GMR of ξ̇ on ξ − ξ*.
-fn unconstrained_gmr(demos: &DemoSet, attractor: &DVector<f64>, train: &DsTrainConfig) -> Result<Gmr> {
+pub fn unconstrained_gmr(demos: &DemoSet, attractor: &DVector<f64>, train: &DsTrainConfig) -> Result<Gmr> {
     let d = demos.dim;
     let (x, v) = demos.training_data(attractor, train.stride);
     let mut joint = DMatrix::zeros(2 * d, x.ncols());

@@ -4,3 +4,4 @@ pub mod fit;
 pub mod lyapunov;
 pub mod objective;
 pub mod params;
+pub mod reproduction;

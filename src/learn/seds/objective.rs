@@ -244,7 +244,7 @@ impl SedsProblem {
                 }
             }
         }
-        let mut grad = self.pack_gradient(&comps, &priors, &g_a, &g_mu, &g_l, &g_r, &g_c);
+        let mut grad = pack_gradient(&self.layout, &comps, &priors, &g_a, &g_mu, &g_l, &g_r, &g_c);
         cost += self.add_size_penalty(&comps, &mut grad);
         (cost, grad)
     }
@@ -305,69 +305,70 @@ impl SedsProblem {
             }
         }
     }
+}
 
-    #[allow(clippy::too_many_arguments)]
-    fn pack_gradient(
-        &self,
-        comps: &[Component],
-        priors: &[f64],
-        g_a: &[f64],
-        g_mu: &[f64],
-        g_l: &[f64],
-        g_r: &[f64],
-        g_c: &[f64],
-    ) -> Vec<f64> {
-        let lay = self.layout;
-        let d = lay.d;
-        let mut grad = vec![0.0; lay.len()];
-        let total_c: f64 = g_c.iter().sum();
-        for (c, comp) in comps.iter().enumerate() {
-            let mut o = lay.offset(c);
-            grad[o] = g_c[c] - priors[c] * total_c;
-            o += 1;
-            grad[o..o + d].copy_from_slice(&g_mu[c * d..(c + 1) * d]);
-            o += d;
-            // Σ_ξξ = LLᵀ + δI:  G = ∂J/∂Σ = ½(Σ cc·u uᵀ − (Σ cc) Σ⁻¹),  ∂J/∂L = 2 G L;
-            // the diagonal of L is parameterised by its logarithm.
-            let g_sigma: Vec<f64> =
-                (0..d * d).map(|i| 0.5 * (g_l[c * d * d + i] - g_c[c] * comp.sigma_inv[i])).collect();
+/// The gradient in θ from the accumulated derivatives of one evaluation: per component
+/// `g_a = ∂J/∂Aᵏ`, `g_mu = ∂J/∂μᵏ`, `g_l = Σ cc·u uᵀ` and `g_c = Σ cc` (cc = ∂J/∂ ln wᵏN(ξ; μᵏ, Σᵏ),
+/// u = Σᵏ⁻¹(ξ − μᵏ)), `g_r` (likelihood only) for the factor of Qᵏ.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn pack_gradient(
+    lay: &Layout,
+    comps: &[Component],
+    priors: &[f64],
+    g_a: &[f64],
+    g_mu: &[f64],
+    g_l: &[f64],
+    g_r: &[f64],
+    g_c: &[f64],
+) -> Vec<f64> {
+    let d = lay.d;
+    let mut grad = vec![0.0; lay.len()];
+    let total_c: f64 = g_c.iter().sum();
+    for (c, comp) in comps.iter().enumerate() {
+        let mut o = lay.offset(c);
+        grad[o] = g_c[c] - priors[c] * total_c;
+        o += 1;
+        grad[o..o + d].copy_from_slice(&g_mu[c * d..(c + 1) * d]);
+        o += d;
+        // Σ_ξξ = LLᵀ + δI:  G = ∂J/∂Σ = ½(Σ cc·u uᵀ − (Σ cc) Σ⁻¹),  ∂J/∂L = 2 G L;
+        // the diagonal of L is parameterised by its logarithm.
+        let g_sigma: Vec<f64> = (0..d * d).map(|i| 0.5 * (g_l[c * d * d + i] - g_c[c] * comp.sigma_inv[i])).collect();
+        for r in 0..d {
+            for q in 0..=r {
+                let gl: f64 = 2.0 * (0..d).map(|t| g_sigma[r * d + t] * comp.l[t * d + q]).sum::<f64>();
+                grad[o] = if r == q { gl * comp.l[r * d + r] } else { gl };
+                o += 1;
+            }
+        }
+        // A = −(PPᵀ + εI) + (S − Sᵀ):  ∂J/∂P = −(G + Gᵀ) P,  ∂J/∂S_ij = G_ij − G_ji.
+        let ga = &g_a[c * d * d..(c + 1) * d * d];
+        for r in 0..d {
+            for q in 0..=r {
+                let mut s = 0.0;
+                for t in 0..d {
+                    s -= (ga[r * d + t] + ga[t * d + r]) * comp.p[t * d + q];
+                }
+                grad[o] = s;
+                o += 1;
+            }
+        }
+        for i in 0..d {
+            for j in (i + 1)..d {
+                grad[o] = ga[i * d + j] - ga[j * d + i];
+                o += 1;
+            }
+        }
+        if lay.with_q {
             for r in 0..d {
                 for q in 0..=r {
-                    let gl: f64 = 2.0 * (0..d).map(|t| g_sigma[r * d + t] * comp.l[t * d + q]).sum::<f64>();
-                    grad[o] = if r == q { gl * comp.l[r * d + r] } else { gl };
+                    let gr = g_r[c * d * d + r * d + q];
+                    grad[o] = if r == q { gr * comp.r[r * d + r] - g_c[c] } else { gr };
                     o += 1;
-                }
-            }
-            // A = −(PPᵀ + εI) + (S − Sᵀ):  ∂J/∂P = −(G + Gᵀ) P,  ∂J/∂S_ij = G_ij − G_ji.
-            let ga = &g_a[c * d * d..(c + 1) * d * d];
-            for r in 0..d {
-                for q in 0..=r {
-                    let mut s = 0.0;
-                    for t in 0..d {
-                        s -= (ga[r * d + t] + ga[t * d + r]) * comp.p[t * d + q];
-                    }
-                    grad[o] = s;
-                    o += 1;
-                }
-            }
-            for i in 0..d {
-                for j in (i + 1)..d {
-                    grad[o] = ga[i * d + j] - ga[j * d + i];
-                    o += 1;
-                }
-            }
-            if lay.with_q {
-                for r in 0..d {
-                    for q in 0..=r {
-                        let gr = g_r[c * d * d + r * d + q];
-                        grad[o] = if r == q { gr * comp.r[r * d + r] - g_c[c] } else { gr };
-                        o += 1;
-                    }
                 }
             }
         }
-        grad
     }
+    grad
 }
 
 impl SedsProblem {
