@@ -63,6 +63,9 @@ pub struct Refined {
     pub evaluations: u64,
 }
 
+/// The lowest cost seen and its parameters, shared with the caller.
+type SharedBest = Arc<Mutex<Option<(f64, Vec<f64>)>>>;
+
 /// J (relative to the fitted model's) of parameters whose mixture degenerates.
 const DEGENERATE_COST: f64 = 1e6;
 
@@ -89,7 +92,7 @@ struct ReproductionProblem {
     scale: f64,
     velocity_scale: f64,
     /// Lowest finite cost seen and its parameters (kept when L-BFGS stops with an error).
-    best: Arc<Mutex<Option<(f64, Vec<f64>)>>>,
+    best: SharedBest,
     evaluations: Arc<Mutex<u64>>,
     max_evaluations: u64,
 }
