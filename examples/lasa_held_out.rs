@@ -9,7 +9,8 @@
 //! cargo run --release --example lasa_held_out -- data/lasa 300 BendedLine,Leaf_2,... 0.0
 //! ```
 //!
-//! Arguments: data folder, refinement iterations, shapes, velocity weight μ.
+//! Arguments: data folder, refinement iterations, shapes, velocity weight μ, and `early` for
+//! the refinement's early stopping.
 
 use cds_reach::data::lasa::{lasa_shapes, load_lasa_shape};
 use cds_reach::ds::rollout::ShiftedGmr;
@@ -24,6 +25,7 @@ fn main() -> anyhow::Result<()> {
     let dir = std::path::PathBuf::from(args.get(1).map_or("data/lasa", String::as_str));
     let refine: u64 = args.get(2).map_or(Ok(300), |s| s.parse())?;
     let velocity_weight: f64 = args.get(4).map_or(Ok(0.0), |s| s.parse())?;
+    let early_stopping = args.get(5).is_some_and(|s| s == "early");
     let shapes = match args.get(3) {
         Some(list) => list.split(',').map(str::to_owned).collect(),
         None => lasa_shapes(&dir)?,
@@ -32,7 +34,7 @@ fn main() -> anyhow::Result<()> {
     let grid = |iterations| CandidateGrid {
         objectives: vec![Objective::Mse, Objective::Likelihood],
         seeds: vec![1, 2, 3],
-        refine: (iterations > 0).then_some(Refinement { iterations, velocity_weight }),
+        refine: (iterations > 0).then_some(Refinement { iterations, velocity_weight, early_stopping }),
     };
     println!("| shape | baseline held out [mm] | SEDS held out | SEDS refined held out |\n|---|---|---|---|");
     let mut sums = [0.0; 3];

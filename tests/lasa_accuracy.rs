@@ -37,7 +37,7 @@ fn refined_weighted_lyapunov_seds_reproduces_lasa_within_0_6_times_the_unconstra
         select: Some(CandidateGrid {
             objectives: vec![Objective::Mse, Objective::Likelihood],
             seeds: vec![1, 2, 3],
-            refine: Some(Refinement { iterations: 300, velocity_weight: 0.0 }),
+            refine: Some(Refinement { iterations: 300, velocity_weight: 0.0, early_stopping: false }),
         }),
     };
     let shapes = lasa_shapes(dir.path()).expect("shapes");

@@ -67,6 +67,10 @@ pub struct LasaArgs {
     /// in that refinement (each relative to its value before).
     #[arg(long, default_value_t = 0.0)]
     refine_velocity_weight: f64,
+    /// Stop that refinement early, at the iteration that best reproduces held-out demos
+    /// (every 7th; src/learn/train.rs `refine_dynamics`).
+    #[arg(long)]
+    refine_early_stopping: bool,
     /// Make SEDS stable under `V = ξᵀPξ` with P estimated from the demonstrations
     /// (default: SEDS's `V = |ξ|²`).
     #[arg(long)]
@@ -176,8 +180,11 @@ fn settings(a: &LasaArgs) -> BenchmarkSettings {
         select: (a.select_starts > 0).then(|| CandidateGrid {
             objectives: vec![Objective::Mse, Objective::Likelihood],
             seeds: (1..=a.select_starts).collect(),
-            refine: (a.refine_iterations > 0)
-                .then_some(Refinement { iterations: a.refine_iterations, velocity_weight: a.refine_velocity_weight }),
+            refine: (a.refine_iterations > 0).then_some(Refinement {
+                iterations: a.refine_iterations,
+                velocity_weight: a.refine_velocity_weight,
+                early_stopping: a.refine_early_stopping,
+            }),
         }),
     }
 }
@@ -303,7 +310,7 @@ pub fn run(a: LasaArgs) -> anyhow::Result<()> {
         a.k, a.objective, a.stride, a.stride, a.max_iter, a.random_starts,
         if a.weighted_lyapunov { "V = ξᵀPξ, P estimated per shape from its demonstrations (--weighted-lyapunov)" } else { "V = |ξ|²" },
         if a.select_starts > 0 && a.refine_iterations > 0 {
-            format!("; the chosen candidate refined on the training demos' reproduction error by ≤ {} L-BFGS iterations, velocity weight {} (--refine-iterations)", a.refine_iterations, a.refine_velocity_weight)
+            format!("; the chosen candidate refined on the training demos' reproduction error by ≤ {} L-BFGS iterations, velocity weight {}{} (--refine-iterations)", a.refine_iterations, a.refine_velocity_weight, if a.refine_early_stopping { ", stopped early at the iteration that best reproduces every 7th demo held out" } else { "" })
         } else {
             String::new()
         },

@@ -108,6 +108,9 @@ pub struct CandidateGrid {
     pub refine: Option<Refinement>,
 }
 
+/// Early stopping holds out every n-th demonstration.
+const HELD_OUT_EVERY: usize = 7;
+
 /// Settings of [`refine_dynamics`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Refinement {
@@ -116,6 +119,9 @@ pub struct Refinement {
     /// Weight of the velocity error beside the reproduction error
     /// ([`ReproductionSettings::velocity_weight`]).
     pub velocity_weight: f64,
+    /// Stop early: refine first without every 7th demonstration (at least one), take the
+    /// iteration count that reproduces those best, then refine on all for that many.
+    pub early_stopping: bool,
 }
 
 /// A SEDS model chosen among candidates (objective × starting fit) by the reproduction
@@ -175,7 +181,29 @@ pub fn refine_dynamics(
         epsilon: cfg.seds.epsilon,
         velocity_weight: refinement.velocity_weight,
     };
-    let refined = refine_on_reproduction(&trained.fit.gmm, demos, &attractor, &metric, &settings)
+    let mut settings = settings;
+    let n = demos.demos.len();
+    if refinement.early_stopping && n >= 3 {
+        let held: Vec<usize> = (0..n)
+            .filter(|i| i % HELD_OUT_EVERY == HELD_OUT_EVERY - 1 || (n < HELD_OUT_EVERY && *i == n - 1))
+            .collect();
+        let kept: Vec<usize> = (0..n).filter(|i| !held.contains(i)).collect();
+        let trial = refine_on_reproduction(
+            &trained.fit.gmm,
+            &demos.subset(&kept),
+            &attractor,
+            &metric,
+            &settings,
+            Some(&demos.subset(&held)),
+        )
+        .map_err(|e| e.in_file(&demos.source))?;
+        let best = trial.held_out_curve.iter().enumerate().min_by(|a, b| a.1.total_cmp(b.1)).map_or(0, |(i, _)| i);
+        if best == 0 {
+            return Ok(TrainedDynamics { seconds: trained.seconds + start.elapsed().as_secs_f64(), ..trained.clone() });
+        }
+        settings.max_iter = best as u64;
+    }
+    let refined = refine_on_reproduction(&trained.fit.gmm, demos, &attractor, &metric, &settings, None)
         .map_err(|e| e.in_file(&demos.source))?;
     let gmm = metric.mixture_from_metric_coordinates(&refined.gmm)?;
     let model = DynamicsModel::with_lyapunov(gmm, attractor, metric, "trained model")?;
@@ -319,8 +347,13 @@ pub(crate) mod tests {
             ..Default::default()
         };
         let fitted = train_dynamics(&demos, &cfg).unwrap();
-        let refined =
-            refine_dynamics(&fitted, &demos, &cfg, &Refinement { iterations: 40, velocity_weight: 0.0 }).unwrap();
+        let refined = refine_dynamics(
+            &fitted,
+            &demos,
+            &cfg,
+            &Refinement { iterations: 40, velocity_weight: 0.0, early_stopping: false },
+        )
+        .unwrap();
         let before = score_reproduction(&fitted.model, &demos, usize::MAX).unwrap().rmse;
         let after = score_reproduction(&refined.model, &demos, usize::MAX).unwrap().rmse;
         assert!(after < 0.8 * before, "reproduction RMSE {before:.4} → {after:.4}");

@@ -23,7 +23,8 @@
 
 use std::sync::{Arc, Mutex};
 
-use argmin::core::{CostFunction, Executor, Gradient};
+use argmin::core::observers::{Observe, ObserverMode};
+use argmin::core::{CostFunction, Executor, Gradient, KV};
 use argmin::solver::linesearch::MoreThuenteLineSearch;
 use argmin::solver::quasinewton::LBFGS;
 use nalgebra::{DMatrix, DVector};
@@ -61,6 +62,9 @@ pub struct Refined {
     pub initial_cost: f64,
     pub final_cost: f64,
     pub evaluations: u64,
+    /// The held-out demos' mean squared reproduction error (state units²) at the fitted model
+    /// and after each iteration, when held-out demos were given.
+    pub held_out_curve: Vec<f64>,
 }
 
 /// The lowest cost seen and its parameters, shared with the caller.
@@ -316,12 +320,16 @@ impl Gradient for ReproductionProblem {
 /// Refines the SEDS mixture `fit` (over `[z; ż]`, attractor at the origin, as
 /// [`crate::learn::seds::fit::SedsFit::gmm`]) on the reproduction error of `demos`, whose
 /// attractor is `attractor`, in the coordinates of `metric`.
+///
+/// With `held_out`, the reproduction error of those demos (not trained on) is recorded for
+/// the best point after every iteration ([`Refined::held_out_curve`]), for early stopping.
 pub fn refine_on_reproduction(
     fit: &Gmm,
     demos: &DemoSet,
     attractor: &DVector<f64>,
     metric: &LyapunovMetric,
     settings: &ReproductionSettings,
+    held_out: Option<&DemoSet>,
 ) -> Result<Refined> {
     let d = demos.dim;
     if fit.dim() != 2 * d || metric.dim() != d || attractor.len() != d {
@@ -351,7 +359,64 @@ pub fn refine_on_reproduction(
         .solve_upper_triangular(&DMatrix::identity(d, d))
         .ok_or_else(|| CdsError::InvalidArgument { name: "Lyapunov factor L".into(), reason: "singular".into() })?
         * sx;
-    let tracks = demos
+    let problem_of = |demos: &DemoSet| ReproductionProblem {
+        layout,
+        margin,
+        tracks: tracks(demos, attractor, metric, sx),
+        back: back.transpose().as_slice().to_vec(),
+        scale: 1.0,
+        velocity_scale: 0.0,
+        best: Arc::new(Mutex::new(None)),
+        evaluations: Arc::new(Mutex::new(0)),
+        max_evaluations: 10 * settings.max_iter + 20,
+    };
+    let mut problem = problem_of(demos);
+    let initial_cost = problem.cost_grad(&theta0, false).0;
+    problem.scale = 0.0;
+    problem.velocity_scale = 1.0;
+    let initial_velocity_cost = problem.cost_grad(&theta0, false).0;
+    if !(initial_cost.is_finite() && initial_cost > 0.0 && initial_velocity_cost.is_finite()) {
+        return Err(CdsError::Optimisation(format!("reproduction error {initial_cost} at the fitted model")));
+    }
+    problem.scale = 1.0 / initial_cost;
+    problem.velocity_scale = settings.velocity_weight / initial_velocity_cost.max(f64::MIN_POSITIVE);
+    let solver = LBFGS::new(MoreThuenteLineSearch::new(), 7)
+        .with_tolerance_grad(1e-10)
+        .and_then(|s| s.with_tolerance_cost(1e-12))
+        .map_err(|e| CdsError::Optimisation(e.to_string()))?;
+    let (best, evaluations) = (Arc::clone(&problem.best), Arc::clone(&problem.evaluations));
+    let curve = Arc::new(Mutex::new(Vec::new()));
+    let observer = held_out.map(|held| {
+        let problem = problem_of(held);
+        let at_fit = problem.cost_grad(&theta0, false).0;
+        if let Ok(mut c) = curve.lock() {
+            c.push(at_fit);
+        }
+        HeldOutCurve { problem, best: Arc::clone(&best), curve: Arc::clone(&curve) }
+    });
+    let mut run = Executor::new(problem, solver).configure(|s| s.param(theta0.clone()).max_iters(settings.max_iter));
+    if let Some(observer) = observer {
+        run = run.add_observer(observer, ObserverMode::Always);
+    }
+    // a line search that cannot progress ends the run with an error: the best point stays
+    let _ = run.run();
+    let held_out_curve = curve.lock().map(|c| c.clone()).unwrap_or_default();
+    let best = best.lock().ok().and_then(|b| b.clone());
+    let evaluations = evaluations.lock().map(|n| *n).unwrap_or(0);
+    let start_cost = 1.0 + settings.velocity_weight;
+    let (final_cost, theta) = match best {
+        Some((c, t)) if c < start_cost => (c, t),
+        _ => (start_cost, theta0),
+    };
+    let gmm = decode_mixture(&layout, &theta, margin, sx, &residuals)?;
+    check_dynamics_stability(&gmm, &LyapunovMetric::euclidean(d), "SEDS model refined on its reproduction")?;
+    Ok(Refined { gmm, initial_cost: start_cost, final_cost, evaluations, held_out_curve })
+}
+
+/// Each demonstration relative to `attractor` in the normalised metric coordinates.
+fn tracks(demos: &DemoSet, attractor: &DVector<f64>, metric: &LyapunovMetric, sx: f64) -> Vec<Track> {
+    let d = demos.dim;
+    demos
         .demos
         .iter()
         .enumerate()
@@ -367,44 +432,24 @@ pub fn refine_on_reproduction(
                 v: v.as_slice().to_vec(),
             }
         })
-        .collect();
-    let mut problem = ReproductionProblem {
-        layout,
-        margin,
-        tracks,
-        back: back.transpose().as_slice().to_vec(),
-        scale: 1.0,
-        velocity_scale: 0.0,
-        best: Arc::new(Mutex::new(None)),
-        evaluations: Arc::new(Mutex::new(0)),
-        max_evaluations: 10 * settings.max_iter + 20,
-    };
-    let initial_cost = problem.cost_grad(&theta0, false).0;
-    problem.scale = 0.0;
-    problem.velocity_scale = 1.0;
-    let initial_velocity_cost = problem.cost_grad(&theta0, false).0;
-    if !(initial_cost.is_finite() && initial_cost > 0.0 && initial_velocity_cost.is_finite()) {
-        return Err(CdsError::Optimisation(format!("reproduction error {initial_cost} at the fitted model")));
+        .collect()
+}
+
+/// Records the held-out reproduction error of the best point after every iteration.
+struct HeldOutCurve {
+    problem: ReproductionProblem,
+    best: SharedBest,
+    curve: Arc<Mutex<Vec<f64>>>,
+}
+
+impl<I: argmin::core::State> Observe<I> for HeldOutCurve {
+    fn observe_iter(&mut self, _state: &I, _kv: &KV) -> std::result::Result<(), argmin::core::Error> {
+        let theta = self.best.lock().ok().and_then(|b| b.as_ref().map(|(_, t)| t.clone()));
+        if let (Some(theta), Ok(mut curve)) = (theta, self.curve.lock()) {
+            curve.push(self.problem.cost_grad(&theta, false).0);
+        }
+        Ok(())
     }
-    problem.scale = 1.0 / initial_cost;
-    problem.velocity_scale = settings.velocity_weight / initial_velocity_cost.max(f64::MIN_POSITIVE);
-    let solver = LBFGS::new(MoreThuenteLineSearch::new(), 7)
-        .with_tolerance_grad(1e-10)
-        .and_then(|s| s.with_tolerance_cost(1e-12))
-        .map_err(|e| CdsError::Optimisation(e.to_string()))?;
-    let (best, evaluations) = (Arc::clone(&problem.best), Arc::clone(&problem.evaluations));
-    // a line search that cannot progress ends the run with an error: the best point stays
-    let _ = Executor::new(problem, solver).configure(|s| s.param(theta0.clone()).max_iters(settings.max_iter)).run();
-    let best = best.lock().ok().and_then(|b| b.clone());
-    let evaluations = evaluations.lock().map(|n| *n).unwrap_or(0);
-    let start_cost = 1.0 + settings.velocity_weight;
-    let (final_cost, theta) = match best {
-        Some((c, t)) if c < start_cost => (c, t),
-        _ => (start_cost, theta0),
-    };
-    let gmm = decode_mixture(&layout, &theta, margin, sx, &residuals)?;
-    check_dynamics_stability(&gmm, &LyapunovMetric::euclidean(d), "SEDS model refined on its reproduction")?;
-    Ok(Refined { gmm, initial_cost: start_cost, final_cost, evaluations })
 }
 
 /// Symmetric `m` with its eigenvalues raised to `floor`.
@@ -582,6 +627,32 @@ mod tests {
             let fd = (p.cost_grad(&up, false).0 - p.cost_grad(&down, false).0) / (2.0 * h);
             assert!((fd - grad[i]).abs() <= 1e-5 * fd.abs().max(1e-3), "θ[{i}]: adjoint {} vs {fd}", grad[i]);
         }
+    }
+
+    /// The early-stopping curve is the held-out demos' squared reproduction RMSE: at the
+    /// fitted model first, at the refined model last.
+    #[test]
+    fn the_held_out_curve_runs_from_the_fitted_to_the_refined_models_reproduction() {
+        use crate::ds::dynamics::DynamicsModel;
+        use crate::learn::evaluate::score_reproduction;
+        let all = demos();
+        let (train, held) = (all.subset(&[0, 1]), all.subset(&[2]));
+        let zero = DVector::zeros(2);
+        let settings = ReproductionSettings { max_iter: 15, stride: 5, epsilon: 1e-6, velocity_weight: 0.0 };
+        let fit = mixture();
+        let metric = LyapunovMetric::euclidean(2);
+        let refined = refine_on_reproduction(&fit, &train, &zero, &metric, &settings, Some(&held)).unwrap();
+        let curve = &refined.held_out_curve;
+        assert!(curve.len() >= 2 && curve.len() <= 16, "{} points", curve.len());
+        let rmse = |gmm: &Gmm| {
+            let model = DynamicsModel::new(gmm.clone(), zero.clone(), "test").unwrap();
+            score_reproduction(&model, &held, usize::MAX).unwrap().rmse
+        };
+        let (first, last) = (rmse(&fit), rmse(&refined.gmm));
+        assert!((curve[0] - first * first).abs() < 1e-9 * first * first, "{} vs {}", curve[0], first * first);
+        let end = curve[curve.len() - 1];
+        assert!((end - last * last).abs() < 1e-9 * last * last, "{end} vs {}", last * last);
+        assert!(refined.final_cost < refined.initial_cost, "the training demos' error fell");
     }
 
     #[test]
