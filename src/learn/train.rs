@@ -175,13 +175,12 @@ pub fn refine_dynamics(
     let start = Instant::now();
     let attractor = demos.common_attractor(cfg.attractor_tolerance)?;
     let metric = trained.model.lyapunov().clone();
-    let settings = ReproductionSettings {
+    let mut settings = ReproductionSettings {
         max_iter: refinement.iterations,
         stride: cfg.stride,
         epsilon: cfg.seds.epsilon,
         velocity_weight: refinement.velocity_weight,
     };
-    let mut settings = settings;
     let n = demos.demos.len();
     if refinement.early_stopping && n >= 3 {
         let held: Vec<usize> = (0..n)

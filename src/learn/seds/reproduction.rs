@@ -17,9 +17,11 @@
 //! point, by the explicit Euler steps of the score
 //! ([`crate::learn::evaluate::score_reproduction`]), in the model's coordinates
 //! `z = Lᵀ(ξ − ξ*)` of its Lyapunov function ([`crate::ds::lyapunov`]), with `B = L⁻ᵀ` so that
-//! the distance is the state's. The stability margin is the fit's: `Aᵏ + Aᵏᵀ ≼ −2εI` in the
-//! fit's normalised units. The gradient is the roll-outs' adjoint (one backward pass per
-//! roll-out, [`ReproductionProblem::cost_grad`]).
+//! the distance is the state's; optionally plus `μ (1/M) Σₘ (1/Nₘ) Σₙ |B (f̂_θ(zₘₙ) − żₘₙ)|²`,
+//! the velocity error at the demonstrated points (each term relative to its value at the
+//! fit). The stability margin is the fit's: `Aᵏ + Aᵏᵀ ≼ −2εI` in the fit's normalised units.
+//! The gradient is the roll-outs' adjoint (one backward pass per roll-out,
+//! `ReproductionProblem::cost_grad`).
 
 use std::sync::{Arc, Mutex};
 
