@@ -77,16 +77,22 @@ impl LyapunovMetric {
         self.factor.transpose() * x
     }
 
+    /// `L⁻ᵀ`, the map from the metric coordinates back to the state: `ξ = L⁻ᵀz`.
+    pub fn from_metric_coordinates(&self) -> Result<DMatrix<f64>> {
+        let d = self.dim();
+        self.factor
+            .transpose()
+            .solve_upper_triangular(&DMatrix::identity(d, d))
+            .ok_or_else(|| CdsError::InvalidArgument { name: "Lyapunov factor L".into(), reason: "singular".into() })
+    }
+
     /// A mixture over `[z; ż]` expressed over `[ξ; ξ̇]` (`T = diag(L⁻ᵀ, L⁻ᵀ)`).
     pub fn mixture_from_metric_coordinates(&self, gmm: &Gmm) -> Result<Gmm> {
         let d = self.dim();
         if gmm.dim() != 2 * d {
             return Err(CdsError::Dimension { what: "mixture over [z; ż]".into(), expected: 2 * d, got: gmm.dim() });
         }
-        let inv_t =
-            self.factor.transpose().solve_upper_triangular(&DMatrix::identity(d, d)).ok_or_else(|| {
-                CdsError::InvalidArgument { name: "Lyapunov factor L".into(), reason: "singular".into() }
-            })?;
+        let inv_t = self.from_metric_coordinates()?;
         let mut t = DMatrix::zeros(2 * d, 2 * d);
         t.view_mut((0, 0), (d, d)).copy_from(&inv_t);
         t.view_mut((d, d), (d, d)).copy_from(&inv_t);

@@ -23,7 +23,7 @@ use crate::ds::lyapunov::LyapunovMetric;
 use crate::ds::stability::{check_dynamics_stability, StabilityMargin};
 use crate::learn::gmm::em::{fit_em, EmConfig};
 use crate::learn::seds::objective::{BestPoint, Objective, SedsProblem};
-use crate::learn::seds::params::{decode, write_tri, Layout, SIGMA_FLOOR};
+use crate::learn::seds::params::{decode, joint_gaussian, priors, write_tri, Layout, SIGMA_FLOOR};
 
 /// Settings of one SEDS fit.
 #[derive(Debug, Clone)]
@@ -284,9 +284,7 @@ fn assemble_gmm(problem: &SedsProblem, theta: &[f64], sx: f64, sv: f64) -> Resul
     let lay = problem.layout;
     let d = lay.d;
     let comps = decode(&lay, theta, problem.epsilon);
-    let m = comps.iter().map(|c| c.logit).fold(f64::NEG_INFINITY, f64::max);
-    let z: f64 = comps.iter().map(|c| (c.logit - m).exp()).sum();
-    let priors: Vec<f64> = comps.iter().map(|c| (c.logit - m).exp() / z).collect();
+    let priors = priors(&comps);
     let mse_q = if lay.with_q { None } else { Some(residual_covariances(problem, theta, &priors)?) };
     let mut means = Vec::new();
     let mut covs = Vec::new();
@@ -295,7 +293,6 @@ fn assemble_gmm(problem: &SedsProblem, theta: &[f64], sx: f64, sv: f64) -> Resul
         let sxx = DMatrix::from_row_slice(d, d, &comp.sigma) * (sx * sx);
         let a = &a_n * (sv / sx);
         let mu_x = DVector::from_row_slice(&comp.mu) * sx;
-        let mu_v = &a * &mu_x;
         let q = match &mse_q {
             Some(qs) => qs[c].clone() * (sv * sv),
             None => {
@@ -303,14 +300,8 @@ fn assemble_gmm(problem: &SedsProblem, theta: &[f64], sx: f64, sv: f64) -> Resul
                 (&r * r.transpose() + DMatrix::identity(d, d) * 1e-6) * (sv * sv)
             }
         };
-        let svx = &a * &sxx;
-        let mut cov = DMatrix::zeros(2 * d, 2 * d);
-        cov.view_mut((0, 0), (d, d)).copy_from(&sxx);
-        cov.view_mut((d, 0), (d, d)).copy_from(&svx);
-        cov.view_mut((0, d), (d, d)).copy_from(&svx.transpose());
-        cov.view_mut((d, d), (d, d)).copy_from(&(&svx * a.transpose() + q));
-        let cov = (&cov + cov.transpose()) * 0.5;
-        means.push(DVector::from_iterator(2 * d, mu_x.iter().chain(mu_v.iter()).copied()));
+        let (mean, cov) = joint_gaussian(&a, &sxx, &mu_x, &q);
+        means.push(mean);
         covs.push(cov);
     }
     Gmm::new(priors, means, covs, "fitted SEDS model")

@@ -15,6 +15,8 @@
 //! `μᵏ_ξ̇ = Aᵏ μᵏ_ξ` and `Σᵏ_ξ̇ξ = Aᵏ Σᵏ_ξξ` then give `bᵏ = 0` (attractor at the
 //! origin) exactly.
 
+use nalgebra::{DMatrix, DVector};
+
 /// Floor δ on the eigenvalues of Σ_ξξ in normalised units (data RMS 1).
 pub const SIGMA_FLOOR: f64 = 1e-4;
 
@@ -137,6 +139,33 @@ fn solve_spd(c: &[f64], d: usize, b: &mut [f64]) {
         }
         b[r] = s / c[r * d + r];
     }
+}
+
+/// The priors `πᵏ = softmax(w)ᵏ` of decoded components.
+pub fn priors(comps: &[Component]) -> Vec<f64> {
+    let top = comps.iter().map(|c| c.logit).fold(f64::NEG_INFINITY, f64::max);
+    let sum: f64 = comps.iter().map(|c| (c.logit - top).exp()).sum();
+    comps.iter().map(|c| (c.logit - top).exp() / sum).collect()
+}
+
+/// One component of `ξ̇ = Aξ` (residual covariance Q) as a Gaussian over `[ξ; ξ̇]`: mean
+/// `[μ; Aμ]`, covariance `[Σ, ΣAᵀ; AΣ, AΣAᵀ + Q]` (made exactly symmetric), so that its
+/// regression `Σ_ξ̇ξ Σ_ξξ⁻¹` is A and its offset is 0.
+pub fn joint_gaussian(
+    a: &DMatrix<f64>,
+    sigma: &DMatrix<f64>,
+    mu: &DVector<f64>,
+    q: &DMatrix<f64>,
+) -> (DVector<f64>, DMatrix<f64>) {
+    let d = mu.len();
+    let svx = a * sigma;
+    let mut cov = DMatrix::zeros(2 * d, 2 * d);
+    cov.view_mut((0, 0), (d, d)).copy_from(sigma);
+    cov.view_mut((d, 0), (d, d)).copy_from(&svx);
+    cov.view_mut((0, d), (d, d)).copy_from(&svx.transpose());
+    cov.view_mut((d, d), (d, d)).copy_from(&(&svx * a.transpose() + q));
+    let mean = DVector::from_iterator(2 * d, mu.iter().copied().chain((a * mu).iter().copied()));
+    (mean, (&cov + cov.transpose()) * 0.5)
 }
 
 /// Decodes all components from `theta`.

@@ -38,7 +38,7 @@ use crate::ds::gmm::Gmm;
 use crate::ds::lyapunov::LyapunovMetric;
 use crate::ds::stability::check_dynamics_stability;
 use crate::learn::seds::objective::pack_gradient;
-use crate::learn::seds::params::{cholesky, decode, write_tri, Component, Layout, SIGMA_FLOOR};
+use crate::learn::seds::params::{cholesky, decode, joint_gaussian, priors, write_tri, Component, Layout, SIGMA_FLOOR};
 
 /// Settings of [`refine_on_reproduction`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -193,9 +193,7 @@ impl ReproductionProblem {
         let (d, k) = (self.layout.d, self.layout.k);
         let comps = decode(&self.layout, theta, self.margin);
         let log_weight: Vec<f64> = comps.iter().map(|c| c.logit - c.log_diag_l).collect();
-        let top = comps.iter().map(|c| c.logit).fold(f64::NEG_INFINITY, f64::max);
-        let sum: f64 = comps.iter().map(|c| (c.logit - top).exp()).sum();
-        let priors: Vec<f64> = comps.iter().map(|c| (c.logit - top).exp() / sum).collect();
+        let priors = priors(&comps);
         let per_track = self.scale / self.tracks.len() as f64;
         let parts: Vec<(f64, Vec<f64>)> = self
             .tracks
@@ -353,14 +351,7 @@ pub fn refine_on_reproduction(
     let layout = Layout { d, k: fit.n_components(), with_q: false };
     let (theta0, residuals) = encode(fit, &layout, sx, margin)?;
 
-    let lt = metric.matrix().cholesky().map(|c| c.l().transpose()).ok_or_else(|| CdsError::InvalidArgument {
-        name: "Lyapunov matrix P".into(),
-        reason: "not positive definite".into(),
-    })?;
-    let back = lt
-        .solve_upper_triangular(&DMatrix::identity(d, d))
-        .ok_or_else(|| CdsError::InvalidArgument { name: "Lyapunov factor L".into(), reason: "singular".into() })?
-        * sx;
+    let back = metric.from_metric_coordinates()? * sx;
     let problem_of = |demos: &DemoSet| ReproductionProblem {
         layout,
         margin,
@@ -524,25 +515,16 @@ fn encode(fit: &Gmm, layout: &Layout, sx: f64, margin: f64) -> Result<(Vec<f64>,
 fn decode_mixture(layout: &Layout, theta: &[f64], margin: f64, sx: f64, residuals: &[DMatrix<f64>]) -> Result<Gmm> {
     let d = layout.d;
     let comps = decode(layout, theta, margin);
-    let top = comps.iter().map(|c| c.logit).fold(f64::NEG_INFINITY, f64::max);
-    let sum: f64 = comps.iter().map(|c| (c.logit - top).exp()).sum();
-    let mut means = Vec::with_capacity(comps.len());
-    let mut covariances = Vec::with_capacity(comps.len());
-    for (c, q) in comps.iter().zip(residuals) {
-        let a = DMatrix::from_row_slice(d, d, &c.a);
-        let sxx = DMatrix::from_row_slice(d, d, &c.sigma) * (sx * sx);
-        let mu = DVector::from_row_slice(&c.mu) * sx;
-        let svx = &a * &sxx;
-        let mut cov = DMatrix::zeros(2 * d, 2 * d);
-        cov.view_mut((0, 0), (d, d)).copy_from(&sxx);
-        cov.view_mut((d, 0), (d, d)).copy_from(&svx);
-        cov.view_mut((0, d), (d, d)).copy_from(&svx.transpose());
-        cov.view_mut((d, d), (d, d)).copy_from(&(&svx * a.transpose() + q));
-        covariances.push((&cov + cov.transpose()) * 0.5);
-        means.push(DVector::from_iterator(2 * d, mu.iter().copied().chain((&a * &mu).iter().copied())));
-    }
-    let priors = comps.iter().map(|c| (c.logit - top).exp() / sum).collect();
-    Gmm::new(priors, means, covariances, "SEDS model refined on its reproduction")
+    let (means, covariances) = comps
+        .iter()
+        .zip(residuals)
+        .map(|(c, q)| {
+            let a = DMatrix::from_row_slice(d, d, &c.a);
+            let sxx = DMatrix::from_row_slice(d, d, &c.sigma) * (sx * sx);
+            joint_gaussian(&a, &sxx, &(DVector::from_row_slice(&c.mu) * sx), q)
+        })
+        .unzip();
+    Gmm::new(priors(&comps), means, covariances, "SEDS model refined on its reproduction")
 }
 
 #[cfg(test)]
@@ -555,13 +537,7 @@ mod tests {
         let comp = |mu: [f64; 2], a: [f64; 4], s: [f64; 3]| {
             let a = DMatrix::from_row_slice(2, 2, &a);
             let sxx = DMatrix::from_row_slice(2, 2, &[s[0], s[1], s[1], s[2]]);
-            let mu = DVector::from_row_slice(&mu);
-            let mut cov = DMatrix::zeros(4, 4);
-            cov.view_mut((0, 0), (2, 2)).copy_from(&sxx);
-            cov.view_mut((2, 0), (2, 2)).copy_from(&(&a * &sxx));
-            cov.view_mut((0, 2), (2, 2)).copy_from(&(&a * &sxx).transpose());
-            cov.view_mut((2, 2), (2, 2)).copy_from(&(&a * &sxx * a.transpose() + DMatrix::identity(2, 2) * 0.3));
-            (DVector::from_iterator(4, mu.iter().copied().chain((&a * &mu).iter().copied())), cov)
+            joint_gaussian(&a, &sxx, &DVector::from_row_slice(&mu), &(DMatrix::identity(2, 2) * 0.3))
         };
         let (m1, c1) = comp([3.0, 1.0], [-1.0, 2.0, -2.5, -0.8], [2.0, 0.3, 1.0]);
         let (m2, c2) = comp([-1.0, 2.0], [-0.6, -1.0, 0.7, -1.5], [1.5, -0.2, 0.8]);
