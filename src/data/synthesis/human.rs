@@ -48,11 +48,15 @@ pub const GAZE_LEAD_ONSET: (f64, f64) = (0.100, 0.250);
 pub const SAFETY_DISTANCE: (f64, f64) = (0.071, 0.005);
 /// Probability that the obstacle is fixated, by position obs1 … obs8 (seed 002 Fig. 3b).
 pub const OBSTACLE_FIXATED: [f64; 8] = [1.0, 1.0, 1.0, 1.0, 0.8, 0.2, 0.0, 0.0];
-/// Phase of the movement (to the palm's arrival) at which the grip aperture peaks: about 60–80 % of the movement
-/// time (Jeannerod 1984, seed 002 §1); the late end is taken, mean and spread, because the
-/// iCub's curling fingers hook the glass when they close from farther (starter_models): at
-/// 75 % of a minimum-jerk reach 10 % of the way is left (1.5 cm of a 15 cm reach), at 80 %
-/// 5.8 % (9 mm), and a learned arm→hand coupling closes the hand over that distance.
+/// Phase of the reach (from its onset to the palm's arrival within 2 % of the way) at which the
+/// grip aperture peaks: about 60–80 % of the movement time (Jeannerod 1984, seed 002 §1); the
+/// late end is taken, mean and spread, because the iCub's curling fingers hook the glass when
+/// they close from farther (starter_models). A minimum-jerk reach arrives at 86.5 % of its
+/// duration, so the peak comes at 69 % of the duration (74 % of the movement time if that ends
+/// at 5 % of the peak speed) with 17 % of the way left (2.4 cm of a 14 cm reach): the learned
+/// arm→hand coupling closes the hand over the last 2 cm. (Phases taken to the duration's end
+/// instead, closing over the last 9 mm, leave the coupling 0.31 slave standard deviations off
+/// the origin at the palm's goal: refused at training.)
 pub const PEAK_APERTURE_PHASE: (f64, f64) = (0.80, 0.02);
 /// How much the second submovement (via point → target) overlaps the first, as a fraction
 /// of the first's duration: the speed then has a minimum at the obstacle but does not stop
