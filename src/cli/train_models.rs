@@ -10,7 +10,7 @@ use crate::data::demonstration::{read_recordings, write_recording};
 use crate::data::synthesis::{synthesise, SynthesisConfig};
 use crate::learn::model_set::{n_steps, train_model_set, ModelSetConfig};
 use crate::learn::seds::lyapunov::MetricConfig;
-use crate::learn::train::LyapunovChoice;
+use crate::learn::train::{LyapunovChoice, Refinement};
 
 #[derive(Debug, Args)]
 pub struct TrainModelsArgs {
@@ -41,6 +41,21 @@ pub struct TrainModelsArgs {
     /// with P estimated from the demonstrations).
     #[arg(long)]
     pub euclidean_lyapunov: bool,
+    /// Refine the chosen DS of --refine-levels on their demonstrations' reproduction error by
+    /// this many L-BFGS iterations (src/learn/seds/reproduction.rs; 0: none).
+    #[arg(long, default_value_t = 0)]
+    pub refine_iterations: u64,
+    /// The DS levels the refinement applies to.
+    #[arg(long, value_delimiter = ',', default_value = "arm")]
+    pub refine_levels: Vec<RefinedLevel>,
+}
+
+/// A DS level of `--refine-levels`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum RefinedLevel {
+    Gaze,
+    Arm,
+    Hand,
 }
 
 pub fn run(a: &TrainModelsArgs) -> anyhow::Result<()> {
@@ -67,6 +82,13 @@ pub fn run(a: &TrainModelsArgs) -> anyhow::Result<()> {
         } else {
             LyapunovChoice::Estimated(MetricConfig::default())
         },
+        refine: [RefinedLevel::Gaze, RefinedLevel::Arm, RefinedLevel::Hand].map(|level| {
+            (a.refine_iterations > 0 && a.refine_levels.contains(&level)).then_some(Refinement {
+                iterations: a.refine_iterations,
+                velocity_weight: 0.0,
+                early_stopping: false,
+            })
+        }),
         ..Default::default()
     };
     let pb = super::progress::bar(n_steps(&cfg, &recording), "training");

@@ -22,7 +22,7 @@ use crate::learn::gmm::em::{fit_em, EmConfig};
 use crate::learn::seds::fit::SedsConfig;
 use crate::learn::seds::lyapunov::MetricConfig;
 use crate::learn::seds::objective::Objective;
-use crate::learn::train::{coupling_data, train_dynamics, DsTrainConfig, LyapunovChoice};
+use crate::learn::train::{coupling_data, refine_dynamics, train_dynamics, DsTrainConfig, LyapunovChoice, Refinement};
 
 const TOOL: &str = concat!("cds_reach ", env!("CARGO_PKG_VERSION"), " (train models)");
 
@@ -47,6 +47,9 @@ pub struct ModelSetConfig {
     /// estimated; for demonstrations that never move away from their goal, as the
     /// synthesised reaches, the estimate is P = I, SEDS's own).
     pub lyapunov: LyapunovChoice,
+    /// The chosen gaze, arm and hand DS refined on their demonstrations' reproduction
+    /// ([`refine_dynamics`]); None: as SEDS fitted them.
+    pub refine: [Option<Refinement>; 3],
 }
 
 impl Default for ModelSetConfig {
@@ -62,6 +65,7 @@ impl Default for ModelSetConfig {
             posture_ks: vec![1, 2, 3, 4, 5],
             seed: 1,
             lyapunov: LyapunovChoice::Estimated(MetricConfig::default()),
+            refine: [None, None, None],
         }
     }
 }
@@ -165,6 +169,10 @@ fn train_level(
         }
     }
     let (best, chosen, trained) = found.ok_or(last_error)?;
+    let trained = match &cfg.refine[level as usize] {
+        Some(refinement) => refine_dynamics(&trained, &demos, &chosen, refinement)?,
+        None => trained,
+    };
     let best = &best;
     progress(&label);
     let error = score_reproduction(&trained.model, &demos, 10)?.rmse;
@@ -462,5 +470,32 @@ mod tests {
         let arm = set.reports.iter().find(|r| r.file == "arm_ds.yaml").unwrap();
         assert!(arm.error < 0.05, "arm reproduction RMSE {} m", arm.error);
         assert!(set.hand_passing.is_some() && set.hand_grasp.is_some());
+    }
+
+    #[test]
+    fn a_refined_arm_ds_reproduces_its_demonstrations_better_and_stays_stable() {
+        let rec = synthesise(&SynthesisConfig::human_study(), || {}).unwrap();
+        let cfg = ModelSetConfig {
+            ds_ks: vec![2],
+            objectives: vec![Objective::Mse],
+            max_iters: vec![60],
+            folds: 2,
+            ..Default::default()
+        };
+        let refined_cfg = ModelSetConfig {
+            refine: [None, Some(Refinement { iterations: 30, velocity_weight: 0.0, early_stopping: false }), None],
+            ..cfg.clone()
+        };
+        let (_, fitted) = train_level(&rec, Level::Arm, &cfg, &mut |_| {}).unwrap();
+        let (file, refined) = train_level(&rec, Level::Arm, &refined_cfg, &mut |_| {}).unwrap();
+        assert!(
+            refined.error < 0.95 * fitted.error,
+            "reproduction RMSE {:.4} m refined vs {:.4} m fitted",
+            refined.error,
+            fitted.error
+        );
+        // the written file loads, which checks every component's stability under its P
+        let text = file.to_yaml().unwrap();
+        assert!(ModelFile::parse(&text, false).unwrap().to_model().is_ok(), "the refined arm DS loads as stable");
     }
 }
