@@ -351,3 +351,71 @@ fn numeric_options_out_of_range_are_refused_with_the_option_named() {
         assert!(!err.contains("panicked"), "{args:?}: {err}");
     }
 }
+
+/// `a` and `b` equal but for `train_seconds` (the training's wall time), numbers within
+/// 1e-9 relative; `at` names the place for the message.
+fn assert_same_model(a: &serde_yaml::Value, b: &serde_yaml::Value, at: &str) {
+    use serde_yaml::Value;
+    match (a, b) {
+        (Value::Mapping(x), Value::Mapping(y)) => {
+            let keys = |m: &serde_yaml::Mapping| -> Vec<String> {
+                m.keys().filter_map(|k| k.as_str()).filter(|k| *k != "train_seconds").map(str::to_owned).collect()
+            };
+            assert_eq!(keys(x), keys(y), "{at}: keys");
+            for k in keys(x) {
+                assert_same_model(&x[k.as_str()], &y[k.as_str()], &format!("{at}.{k}"));
+            }
+        }
+        (Value::Sequence(x), Value::Sequence(y)) => {
+            assert_eq!(x.len(), y.len(), "{at}: length");
+            for (i, (p, q)) in x.iter().zip(y).enumerate() {
+                assert_same_model(p, q, &format!("{at}[{i}]"));
+            }
+        }
+        (Value::Number(x), Value::Number(y)) => {
+            let (p, q) = (x.as_f64().unwrap_or(f64::NAN), y.as_f64().unwrap_or(f64::NAN));
+            assert!((p - q).abs() <= 1e-9 * p.abs().max(q.abs()).max(1.0), "{at}: {p} vs {q}");
+        }
+        _ => assert_eq!(a, b, "{at}"),
+    }
+}
+
+/// Issue 10: one deterministic command regenerates everything under config/models/ — the
+/// README's `train models --hand starter --refine-iterations 300 --refine-levels gaze,arm`
+/// writes the committed files, every one of them and every number in them but the
+/// training's wall time.
+#[test]
+fn train_models_regenerates_config_models() {
+    let out = tmp("train_models");
+    let o = run(&[
+        "train",
+        "models",
+        "--hand",
+        "starter",
+        "--refine-iterations",
+        "300",
+        "--refine-levels",
+        "gaze,arm",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let yaml_files = |dir: &Path| -> Vec<String> {
+        let mut names: Vec<String> = std::fs::read_dir(dir)
+            .unwrap()
+            .filter_map(|e| e.ok().map(|e| e.file_name().to_string_lossy().into_owned()))
+            .filter(|n| n.ends_with(".yaml"))
+            .collect();
+        names.sort();
+        names
+    };
+    let committed = Path::new(env!("CARGO_MANIFEST_DIR")).join("config/models");
+    assert_eq!(yaml_files(&out), yaml_files(&committed), "the files written are the committed ones");
+    for name in yaml_files(&committed) {
+        let read = |dir: &Path| -> serde_yaml::Value {
+            serde_yaml::from_str(&std::fs::read_to_string(dir.join(&name)).unwrap()).unwrap()
+        };
+        assert_same_model(&read(&out), &read(&committed), &name);
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}

@@ -7,6 +7,8 @@ use clap::Args;
 
 use super::values;
 use crate::data::demonstration::{read_recordings, write_recording};
+use crate::data::model_file::ModelFile;
+use crate::data::starter_models::starter_set;
 use crate::data::synthesis::{synthesise, SynthesisConfig};
 use crate::learn::model_set::{n_steps, train_model_set, ModelSetConfig};
 use crate::learn::seds::lyapunov::MetricConfig;
@@ -48,7 +50,23 @@ pub struct TrainModelsArgs {
     /// The DS levels the refinement applies to.
     #[arg(long, value_delimiter = ',', default_value = "arm")]
     pub refine_levels: Vec<RefinedLevel>,
+    /// The hand's two models (hand DS, arm→hand coupling) written: learned from the
+    /// demonstrations, or the starter's, tuned on the simulated iCub (config/models/ holds
+    /// those: the learned closing pushes some glasses over, README "Learning the dynamical
+    /// systems").
+    #[arg(long, value_enum, default_value = "learned")]
+    pub hand: HandModels,
 }
+
+/// Where the hand's models of `train models` come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum HandModels {
+    Learned,
+    Starter,
+}
+
+/// The files of the hand's models.
+const HAND_FILES: [&str; 2] = ["hand_ds.yaml", "arm_hand_coupling.yaml"];
 
 /// A DS level of `--refine-levels`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -97,12 +115,22 @@ pub fn run(a: &TrainModelsArgs) -> anyhow::Result<()> {
         pb.inc(1);
     })?;
     pb.finish_and_clear();
+    // the files written: the learned set, the hand's two the starter's with --hand starter
+    let starter = if a.hand == HandModels::Starter { starter_set()? } else { Vec::new() };
+    let files: Vec<(&str, &ModelFile)> = set
+        .files
+        .iter()
+        .map(|(file, model)| {
+            let swapped = starter.iter().find(|(f, _)| f == file && HAND_FILES.contains(f));
+            (*file, swapped.map_or(model, |(_, m)| m))
+        })
+        .collect();
     // every file must load before any is written: a failed set leaves the old one whole
-    for (file, model) in &set.files {
+    for (file, model) in &files {
         model.to_model().with_context(|| format!("{file} would not load"))?;
     }
     std::fs::create_dir_all(&a.out).with_context(|| format!("cannot create {}", a.out.display()))?;
-    for (file, model) in &set.files {
+    for (file, model) in &files {
         model.save(&a.out.join(file))?;
     }
     println!("{}: {} trials, {} samples\n", recording.source, recording.trials.len(), recording.n_samples());
@@ -120,6 +148,12 @@ pub fn run(a: &TrainModelsArgs) -> anyhow::Result<()> {
         fmt(&set.hand_passing),
         fmt(&set.hand_grasp)
     );
+    if a.hand == HandModels::Starter {
+        println!(
+            "\n{} written as the starter's (--hand starter); their rows above are the learned ones",
+            HAND_FILES.join(", ")
+        );
+    }
     println!("\nwrote {} models to {}", set.files.len(), a.out.display());
     if let Some(dir) = &a.report {
         write_report(dir, &recording, &set, a.seed)?;
