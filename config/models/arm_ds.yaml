@@ -253,5 +253,6 @@ training:
     score: 62595636.28316256
     max_iter: 300
   stability_margin: 0.07635336877740169
-  train_seconds: 23.044386538
+  train_seconds: 29.225637908
   tool: cds_reach 0.1.0 (train models)
+  refinement_iterations: 300

@@ -126,5 +126,5 @@ training:
     objective: em_heldout_nll
     score: -3.1082961843336525
   stability_margin: null
-  train_seconds: 6.817863024
+  train_seconds: 9.815143192
   tool: cds_reach 0.1.0 (train models)

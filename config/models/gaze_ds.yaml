@@ -167,5 +167,6 @@ training:
     score: 22.137677247289307
     max_iter: 300
   stability_margin: 5.104607124634178
-  train_seconds: 10.831841686
+  train_seconds: 13.57788521
   tool: cds_reach 0.1.0 (train models)
+  refinement_iterations: 300

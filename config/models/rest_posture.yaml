@@ -315,5 +315,5 @@ training:
   objective: em
   cv_scores: []
   stability_margin: null
-  train_seconds: 2.177477505
+  train_seconds: 3.139813531
   tool: cds_reach 0.1.0 (train models)

@@ -259,6 +259,7 @@ fn train_ds(a: &TrainDsArgs) -> anyhow::Result<()> {
             stability_margin: Some(t.model.margin().0),
             train_seconds: t.seconds,
             tool: TOOL.into(),
+            refinement_iterations: t.refinement_iterations,
         },
     };
     file.save(&a.out)?;
@@ -369,6 +370,7 @@ fn train_coupling_cmd(a: &TrainCouplingArgs) -> anyhow::Result<()> {
             stability_margin: None,
             train_seconds: start.elapsed().as_secs_f64(),
             tool: TOOL.into(),
+            refinement_iterations: None,
         },
     };
     file.save(&a.out)?;

@@ -131,6 +131,7 @@ fn metadata(
         stability_margin: None,
         train_seconds: seconds,
         tool: TOOL.into(),
+        refinement_iterations: None,
     }
 }
 
@@ -185,6 +186,7 @@ fn train_level(
     let mut training =
         metadata(&demos, trained.n_train_points, best.k, chosen.seds.objective.into(), scores.clone(), seconds);
     training.stability_margin = Some(trained.model.margin().0);
+    training.refinement_iterations = trained.refinement_iterations;
     let file = ModelFile {
         format: FORMAT.into(),
         version: VERSION,
@@ -206,7 +208,10 @@ fn train_level(
         n_demos: demos.demos.len(),
         n_points: trained.n_train_points,
         k: best.k,
-        setting: format!("{} × {} iterations", chosen.seds.objective, chosen.seds.max_iter),
+        setting: match trained.refinement_iterations {
+            Some(n) => format!("{} × {} iterations, refined × {n}", chosen.seds.objective, chosen.seds.max_iter),
+            None => format!("{} × {} iterations", chosen.seds.objective, chosen.seds.max_iter),
+        },
         error,
         seconds,
     };

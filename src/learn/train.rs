@@ -52,6 +52,9 @@ pub struct TrainedDynamics {
     pub fit: SedsFit,
     pub seconds: f64,
     pub n_train_points: usize,
+    /// L-BFGS iterations of the reproduction refinement ([`refine_dynamics`]) whose result
+    /// `model` is; None: SEDS's fit.
+    pub refinement_iterations: Option<u64>,
 }
 
 /// Checks the demonstrations, shifts them to their common attractor and fits SEDS.
@@ -93,7 +96,7 @@ pub fn train_dynamics_at(
             let fit = fit.map_err(|e| e.in_file(&demos.source))?;
             let gmm = metric.mixture_from_metric_coordinates(&fit.gmm)?;
             let model = DynamicsModel::with_lyapunov(gmm, attractor.clone(), metric.clone(), "trained model")?;
-            Ok(TrainedDynamics { model, fit, seconds, n_train_points: x.ncols() })
+            Ok(TrainedDynamics { model, fit, seconds, n_train_points: x.ncols(), refinement_iterations: None })
         })
         .collect())
 }
@@ -211,7 +214,13 @@ pub fn refine_dynamics(
     let seconds = trained.seconds + start.elapsed().as_secs_f64();
     if after < before {
         let fit = SedsFit { gmm: refined.gmm, ..trained.fit.clone() };
-        Ok(TrainedDynamics { model, fit, seconds, n_train_points: trained.n_train_points })
+        Ok(TrainedDynamics {
+            model,
+            fit,
+            seconds,
+            n_train_points: trained.n_train_points,
+            refinement_iterations: Some(settings.max_iter),
+        })
     } else {
         Ok(TrainedDynamics { seconds, ..trained.clone() })
     }
