@@ -153,8 +153,9 @@ pub struct TrainingMetadata {
     pub stability_margin: Option<f64>,
     pub train_seconds: f64,
     pub tool: String,
-    /// L-BFGS iterations of the refinement on the demonstrations' reproduction
-    /// (`src/learn/seds/reproduction.rs`) the model is the result of; absent: SEDS's fit.
+    /// The L-BFGS iteration budget of the refinement on the demonstrations' reproduction
+    /// (`src/learn/seds/reproduction.rs`) the model is the result of (it may have converged
+    /// sooner); absent: SEDS's fit.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub refinement_iterations: Option<u64>,
 }

@@ -208,10 +208,12 @@ fn train_level(
         n_demos: demos.demos.len(),
         n_points: trained.n_train_points,
         k: best.k,
-        setting: match trained.refinement_iterations {
-            Some(n) => format!("{} × {} iterations, refined × {n}", chosen.seds.objective, chosen.seds.max_iter),
-            None => format!("{} × {} iterations", chosen.seds.objective, chosen.seds.max_iter),
-        },
+        setting: format!(
+            "{} × {} iterations{}",
+            chosen.seds.objective,
+            chosen.seds.max_iter,
+            trained.refinement_iterations.map_or(String::new(), |n| format!(", refined × {n}"))
+        ),
         error,
         seconds,
     };

@@ -52,8 +52,8 @@ pub struct TrainedDynamics {
     pub fit: SedsFit,
     pub seconds: f64,
     pub n_train_points: usize,
-    /// L-BFGS iterations of the reproduction refinement ([`refine_dynamics`]) whose result
-    /// `model` is; None: SEDS's fit.
+    /// The L-BFGS iteration budget of the reproduction refinement ([`refine_dynamics`]) whose
+    /// result `model` is (it may have converged sooner); None: SEDS's fit.
     pub refinement_iterations: Option<u64>,
 }
 
