@@ -9,5 +9,15 @@ bash launch_scripts/setup.sh
 command -v cargo >/dev/null || { echo "cargo not found: install Rust (rustup)" >&2; exit 1; }
 # Tests that open DDS pick their own ROS_DOMAIN_ID; none inherits the caller's.
 unset ROS_DOMAIN_ID
-cargo build --all-targets --locked 2>&1 | tail -n 3
+# The build's own output is long: keep its tail, or every error line when it fails.
+log="$(mktemp)"
+if ! cargo build --all-targets --locked >"$log" 2>&1; then
+  grep -A 15 '^error' "$log" | head -n 200 >&2 || true
+  tail -n 20 "$log" >&2
+  df -h . >&2
+  exit 1
+fi
+tail -n 3 "$log"
+rm -f "$log"
+df -h . | tail -n 1
 cargo test --locked -- --test-threads=2
