@@ -90,6 +90,8 @@ pub struct RunSeries {
     pub eye: Vec<(f64, f64)>,
     pub arm: Vec<(f64, f64)>,
     pub hand: Vec<(f64, f64)>,
+    /// |ξ̃h|: the hand's desired state as the arm–hand coupling last asked it, per hand state.
+    pub hand_desired: Vec<(f64, f64)>,
     pub speed: Vec<(f64, f64)>,
     pub events: Vec<(f64, String)>,
     /// Every palm goal the planner published, with its time and segment kind.
@@ -235,6 +237,9 @@ pub fn analyse(messages: &[BagMessage]) -> (RunReport, RunSeries) {
                         _ => &mut s.hand,
                     };
                     series.push((t(m), norm(&d.state)));
+                    if topic == "/cds/hand_state" && !d.desired.is_empty() {
+                        s.hand_desired.push((t(m), norm(&d.desired)));
+                    }
                     if topic == "/cds/arm_state" && d.attractor.len() == 3 {
                         arm_goals.push((t(m), Point3::new(d.attractor[0], d.attractor[1], d.attractor[2])));
                     }
