@@ -382,10 +382,9 @@ fn assert_same_model(a: &serde_yaml::Value, b: &serde_yaml::Value, at: &str) {
 
 /// Issue 10: one deterministic command regenerates the learned set — the README's `train
 /// models --hand starter --refine-iterations 300 --refine-levels gaze,arm` writes the files of
-/// config/models_learned/, every one of them and every number in them but the training's wall
-/// time.
+/// config/models/, every one of them and every number in them but the training's wall time.
 #[test]
-fn train_models_regenerates_config_models_learned() {
+fn train_models_regenerates_config_models() {
     let out = tmp("train_models");
     let o = run(&[
         "train",
@@ -409,7 +408,7 @@ fn train_models_regenerates_config_models_learned() {
         names.sort();
         names
     };
-    let committed = Path::new(env!("CARGO_MANIFEST_DIR")).join("config/models_learned");
+    let committed = Path::new(env!("CARGO_MANIFEST_DIR")).join("config/models");
     assert_eq!(yaml_files(&out), yaml_files(&committed), "the files written are the committed ones");
     for name in yaml_files(&committed) {
         let read = |dir: &Path| -> serde_yaml::Value {

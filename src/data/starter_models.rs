@@ -1,9 +1,9 @@
 //! Hand-written but valid starter models: linear DS `ξ̇ = −k ξ` (SEDS form with `A = −k I`,
 //! stable by construction) and couplings through the origin, `E[ξ_slave | Ψ] = c Ψ`, each a
-//! single Gaussian. `cds_reach models starter` writes them (config/models/); the learned set
-//! of `config/models_learned/` keeps the hand's two (hand DS, arm→hand coupling: `train models
-//! --hand starter`), under which the simulated iCub's grasp holds where the learned closing
-//! pushes glasses over (README).
+//! single Gaussian. `cds_reach models starter` writes them; the learned set of
+//! `config/models/` keeps the hand's two (hand DS, arm→hand coupling: `train models --hand
+//! starter`), under which the simulated iCub's grasp holds where the learned closing pushes
+//! glasses over (README).
 
 use nalgebra::{DMatrix, DVector};
 
