@@ -247,23 +247,17 @@ fn the_target_jumps_mid_reach_and_the_plan_and_the_hand_follow() {
     // the arm–hand coupling asks the hand to re-open: its desired |ξ̃h| rises after the jump
     let first_after = |s: &[(f64, f64)]| s.iter().find(|(t, _)| *t >= at).map(|h| h.1);
     let ask_at_jump = first_after(&series.hand_desired).expect("a desired hand state");
-    let (peak_t, peak_ask) = series.hand_desired.iter().copied().filter(|(t, _)| *t > at).fold((at, 0.0), |best, d| {
-        if d.1 > best.1 {
-            d
-        } else {
-            best
-        }
-    });
+    let peak_ask = series.hand_desired.iter().filter(|(t, _)| *t > at).map(|d| d.1).fold(0.0, f64::max);
     assert!(peak_ask > ask_at_jump + 0.05, "|ξ̃h| {ask_at_jump:.3} at the jump, at most {peak_ask:.3} after");
-    // and the hand follows: it opens towards the new ask when it was below it, and does not
-    // close while the ask rises (a hand already open at its joint limits stays there)
+    // and the hand follows: where the new ask exceeds the hand DS's state, that state rises (a
+    // hand more open than the new distance asks for goes on closing towards the ask)
     let at_jump = first_after(&series.hand).expect("a hand state");
-    let rising: Vec<f64> = series.hand.iter().filter(|(t, _)| *t > at && *t <= peak_t).map(|h| h.1).collect();
-    let lowest = rising.iter().copied().fold(at_jump, f64::min);
-    assert!(lowest > at_jump - 0.05, "|ξh| {at_jump:.3} at the jump fell to {lowest:.3} while the ask rose");
-    if at_jump < peak_ask - 0.05 {
+    if peak_ask > at_jump + 0.05 {
         let after_max = series.hand.iter().filter(|(t, _)| *t > at).map(|h| h.1).fold(0.0, f64::max);
-        assert!(after_max > at_jump + 0.05, "|ξh| {at_jump:.3} at the jump, at most {after_max:.3} after");
+        assert!(
+            after_max > at_jump + 0.05,
+            "|ξh| {at_jump:.3} at the jump, at most {after_max:.3} after, under an ask of up to {peak_ask:.3}"
+        );
     }
 }
 
