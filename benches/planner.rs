@@ -2,12 +2,13 @@
 //! arm model (`plan_*`) and with the node's arm model (`plan_with_arm_*`: the grasp side
 //! chosen by palm IK + collision shapes, the way down from a via point judged), and one
 //! control cycle of a DS node core (arm: DS level + palm IK; hand: DS level), with the
-//! starter models. Goals (issue 9): plan ≤ 0.5 ms, one CDS node cycle ≤ 10 µs of compute
-//! (the arm's IK is reported beside it).
+//! starter models; the plans also with the models of config/models/ (`*_learned`: K = 4 gaze
+//! and arm DS and eye→arm coupling). Goals (issue 9): plan ≤ 0.5 ms, one CDS node cycle ≤ 10 µs
+//! of compute (the arm's IK is reported beside it).
 
 use std::hint::black_box;
 
-use cds_reach::data::model_file::LoadedModel;
+use cds_reach::data::model_file::{load_model, LoadedModel};
 use cds_reach::data::starter_models::{starter_set, HAND_GRASP, HAND_OPEN};
 use cds_reach::ds::coupling::Coupling;
 use cds_reach::ds::dynamics::DynamicsModel;
@@ -29,10 +30,25 @@ impl ArmModel for Reachable {
     }
 }
 
-fn models() -> (DynamicsModel, Coupling, DynamicsModel, DynamicsModel) {
+/// Which model set a benchmark runs with.
+#[derive(Clone, Copy)]
+enum ModelSet {
+    Starter,
+    /// The files of config/models/.
+    Committed,
+}
+
+fn models(set: ModelSet) -> (DynamicsModel, Coupling, DynamicsModel, DynamicsModel) {
     let mut m = std::collections::HashMap::new();
     for (name, file) in starter_set().expect("starter") {
-        m.insert(name, file.to_model().expect("model"));
+        let model = match set {
+            ModelSet::Starter => file.to_model().expect("model"),
+            ModelSet::Committed => {
+                let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("config/models").join(name);
+                load_model(&path).unwrap_or_else(|e| panic!("{e}")).1
+            }
+        };
+        m.insert(name, model);
     }
     let dynamics = |n: &str| match m.get(n) {
         Some(LoadedModel::Dynamics(d)) => d.clone(),
@@ -42,8 +58,8 @@ fn models() -> (DynamicsModel, Coupling, DynamicsModel, DynamicsModel) {
     (dynamics("gaze_ds.yaml"), c.clone(), dynamics("arm_ds.yaml"), dynamics("hand_ds.yaml"))
 }
 
-fn planner<A: ArmModel>(arm_model: A, grasp: Grasp) -> PlannerCore<A> {
-    let (gaze, coupling, arm, _) = models();
+fn planner<A: ArmModel>(set: ModelSet, arm_model: A, grasp: Grasp) -> PlannerCore<A> {
+    let (gaze, coupling, arm, _) = models(set);
     let predictor =
         ReachPredictor::new(gaze, coupling, arm, Gains::default(), PredictionSettings::default()).expect("predictor");
     let settings = PlannerSettings { grasp, ..Default::default() };
@@ -70,14 +86,18 @@ fn scene(n_obstacles: usize) -> Vec<SeenObject> {
 
 fn bench(c: &mut Criterion) {
     let point_grasp = Grasp { offset: Vector3::zeros(), ..Grasp::default() };
-    for n in [0usize, 9] {
-        plan_bench(c, &format!("plan_{}_objects", n + 1), scene(n), || planner(Reachable, point_grasp));
-    }
     let icub = Icub::load_default().expect("urdf");
-    for n in [0usize, 9] {
-        plan_bench(c, &format!("plan_with_arm_{}_objects", n + 1), scene(n), || {
-            planner(IkArm::new(&icub).expect("arm"), Grasp::default())
-        });
+    for (set, suffix) in [(ModelSet::Starter, ""), (ModelSet::Committed, "_learned")] {
+        for n in [0usize, 9] {
+            plan_bench(c, &format!("plan_{}_objects{suffix}", n + 1), scene(n), || {
+                planner(set, Reachable, point_grasp)
+            });
+        }
+        for n in [0usize, 9] {
+            plan_bench(c, &format!("plan_with_arm_{}_objects{suffix}", n + 1), scene(n), || {
+                planner(set, IkArm::new(&icub).expect("arm"), Grasp::default())
+            });
+        }
     }
     hand_cycle(c);
 }
@@ -99,7 +119,7 @@ fn plan_bench<A: ArmModel>(c: &mut Criterion, name: &str, objects: Vec<SeenObjec
 }
 
 fn hand_cycle(c: &mut Criterion) {
-    let (_, _, _, hand) = models();
+    let (_, _, _, hand) = models(ModelSet::Starter);
     let mut core = HandCore::new(
         DsLevel::new(hand.to_fixed().expect("fixed"), Gains::default(), 1e-9),
         SVector::zeros(),

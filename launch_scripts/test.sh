@@ -20,4 +20,5 @@ fi
 tail -n 3 "$log"
 rm -f "$log"
 df -h . | tail -n 1
-cargo test --locked -- --test-threads=2
+# every test binary runs, so that one failure does not hide the results of the others
+cargo test --locked --no-fail-fast -- --test-threads=2
