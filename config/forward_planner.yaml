@@ -22,6 +22,7 @@ forward_planner:
     grasp_distance: 0.06     # [m] ... but this near the hand hides the object: kept whatever vision says
     target_timeout: 3.0      # [s] the target unseen this long (never, or lost far from the hand) stops the reach
     unreachable_timeout: 0.5 # [s] the target out of the arm's reach this long stops the reach
+    segment_resend_period: 0.5 # [s] the current segment sent again this long after its last sending (latched delivery to a late reader is not reliable)
     silhouette_offset: -0.005 # [m] vision's point above the volume centre (measured: 5 mm below for the champagne glass)
     target_size: [0.02, 0.12]  # champagne glass
     obstacle_size: [0.02, 0.12]

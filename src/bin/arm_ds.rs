@@ -41,7 +41,7 @@ fn run() -> anyhow::Result<()> {
     spin_every(&mut shell, std::time::Duration::from_millis(2), |shell| {
         let wall_ns = wall.elapsed().as_nanos() as i64;
         if let Some(s) = segment_in.latest().as_ref().and_then(adapter::segment_goals) {
-            stopped = adapter::stops(&s, "the arm stops");
+            stopped = adapter::stops(&s, "the arm stops", stopped);
             if !stopped {
                 (inputs.goal, inputs.hand_orientation, segment_index) =
                     (Some(s.palm_goal), s.hand_orientation, s.index);

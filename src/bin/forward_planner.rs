@@ -10,6 +10,7 @@ use cds_reach::msgs::visualization_msgs::MarkerArray;
 use cds_reach::nodes::ds_node::adapter::joints;
 use cds_reach::nodes::forward_planner::core::{PlanError, PlannerCore, PlannerInputs};
 use cds_reach::nodes::forward_planner::give_up::GiveUpRule;
+use cds_reach::nodes::forward_planner::resend::ResendRule;
 use cds_reach::nodes::forward_planner::{adapter, markers, params, setup};
 use cds_reach::robot::{names, Icub};
 use cds_reach::ros::{spin::spin_every, NodeShell, QosPreset};
@@ -40,6 +41,8 @@ fn run() -> anyhow::Result<()> {
     let mut last_error = None::<std::mem::Discriminant<PlanError>>;
     let mut give_up = GiveUpRule::new(shell.param_f64("target_timeout"), shell.param_f64("unreachable_timeout"));
     let mut grasp_azimuth = None::<f64>;
+    // the last segment sent, sent again while nothing changes
+    let (mut last_segment, mut resend) = (None, ResendRule::every(shell.param_f64("segment_resend_period")));
     let period = std::time::Duration::from_secs_f64(1.0 / shell.param_f64("rate_hz"));
 
     spin_every(&mut shell, period, |shell| {
@@ -66,6 +69,8 @@ fn run() -> anyhow::Result<()> {
             tracing::warn!("reach stopped: {reason}");
             let seg = core.stop(reason, palm);
             let _ = segment_pub.publish(adapter::segment(&seg, shell.now()));
+            resend.sent(shell.now_ns());
+            last_segment = Some(seg);
         }
         match outcome {
             Ok(out) => {
@@ -94,6 +99,8 @@ fn run() -> anyhow::Result<()> {
                         seg.palm_goal
                     );
                     let _ = segment_pub.publish(adapter::segment(seg, now));
+                    resend.sent(shell.now_ns());
+                    last_segment = Some(seg.clone());
                 }
                 last_error = None;
             }
@@ -107,6 +114,10 @@ fn run() -> anyhow::Result<()> {
                     last_error = Some(kind);
                 }
             }
+        }
+        if let Some(seg) = last_segment.as_ref().filter(|_| resend.due(shell.now_ns())) {
+            let _ = segment_pub.publish(adapter::segment(seg, shell.now()));
+            resend.sent(shell.now_ns());
         }
         Ok(true)
     })

@@ -39,7 +39,7 @@ fn run() -> anyhow::Result<()> {
     spin_every(&mut shell, std::time::Duration::from_millis(2), |shell| {
         let wall_ns = wall.elapsed().as_nanos() as i64;
         if let Some(s) = segment_in.latest().as_ref().and_then(adapter::segment_goals) {
-            stopped = adapter::stops(&s, "the gaze holds");
+            stopped = adapter::stops(&s, "the gaze holds", stopped);
             if !stopped {
                 planned =
                     s.visual_target.map(|position| VisualTarget { label: s.visual_target_label.clone(), position });

@@ -46,7 +46,7 @@ fn run() -> anyhow::Result<()> {
     spin_every(&mut shell, std::time::Duration::from_millis(2), |shell| {
         let wall_ns = wall.elapsed().as_nanos() as i64;
         if let Some(s) = segment_in.latest().as_ref().and_then(adapter::segment_goals) {
-            stopped = adapter::stops(&s, "the hand keeps its posture");
+            stopped = adapter::stops(&s, "the hand keeps its posture", stopped);
             if !stopped {
                 (inputs.goal, segment_index, holding) = (Some(s.hand_configuration), s.index, s.final_segment);
             }

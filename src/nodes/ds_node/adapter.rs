@@ -126,10 +126,11 @@ pub struct SegmentGoals {
     pub stop: Option<String>,
 }
 
-/// Whether segment `s` stops the reach; if so, logs the planner's reason with what the node
-/// does meanwhile (`holding`, e.g. "the arm stops").
-pub fn stops(s: &SegmentGoals, holding: &str) -> bool {
-    if let Some(reason) = &s.stop {
+/// Whether segment `s` stops the reach; if so and the node was not `stopped` already (the
+/// planner sends its segment again while it stands), logs the planner's reason with what the
+/// node does meanwhile (`holding`, e.g. "the arm stops").
+pub fn stops(s: &SegmentGoals, holding: &str, stopped: bool) -> bool {
+    if let Some(reason) = s.stop.as_ref().filter(|_| !stopped) {
         tracing::warn!("the planner stopped the reach ({reason}): {holding}");
     }
     s.stop.is_some()

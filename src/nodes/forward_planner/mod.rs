@@ -9,4 +9,5 @@ pub mod grasp_choice;
 pub mod markers;
 pub mod params;
 pub mod prediction;
+pub mod resend;
 pub mod setup;

@@ -76,6 +76,12 @@ pub fn specs() -> Vec<ParamSpec> {
         )
         .with_range(0.02, 600.0),
         ParamSpec::f64(
+            "segment_resend_period",
+            0.5,
+            "the current segment is sent again this long after the last sending (a late reader's copy) [s]",
+        )
+        .with_range(0.01, 600.0),
+        ParamSpec::f64(
             "silhouette_offset",
             -0.005,
             "vision's point lies this far above the volume centre [m] (champagne glass: 5 mm below)",
