@@ -1,6 +1,6 @@
 //! The current task segment sent again while nothing changes. `/planner/segment` is latched
 //! (transient local, keep last 1), but RustDDS did not always hand the last sample to a reader
-//! that matched after it was written: in the suite a DS node that started ~0.2 s after the
+//! that matched after it was written: in the suite DS nodes that started within 0.2 s of the
 //! planner's last segment of a steady plan heard none, so the arm held still and the plan,
 //! waiting for it, never changed (seen twice in the closed-loop test beside the obstacle,
 //! seed 11, 2026-12-22). A receiver takes a repeated segment as the same goal.
