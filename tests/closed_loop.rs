@@ -246,14 +246,15 @@ fn the_target_jumps_mid_reach_and_the_plan_and_the_hand_follow() {
     assert!((moved.y + 0.05).abs() < 0.015 && moved.x.abs() < 0.015, "the grasp goal moved by {moved}");
     // the arm–hand coupling asks the hand to re-open: its desired |ξ̃h| rises after the jump
     let first_after = |s: &[(f64, f64)]| s.iter().find(|(t, _)| *t >= at).map(|h| h.1);
+    let max_after = |s: &[(f64, f64)]| s.iter().filter(|(t, _)| *t > at).map(|h| h.1).fold(0.0, f64::max);
     let ask_at_jump = first_after(&series.hand_desired).expect("a desired hand state");
-    let peak_ask = series.hand_desired.iter().filter(|(t, _)| *t > at).map(|d| d.1).fold(0.0, f64::max);
+    let peak_ask = max_after(&series.hand_desired);
     assert!(peak_ask > ask_at_jump + 0.05, "|ξ̃h| {ask_at_jump:.3} at the jump, at most {peak_ask:.3} after");
     // and the hand follows: where the new ask exceeds the hand DS's state, that state rises (a
     // hand more open than the new distance asks for goes on closing towards the ask)
     let at_jump = first_after(&series.hand).expect("a hand state");
     if peak_ask > at_jump + 0.05 {
-        let after_max = series.hand.iter().filter(|(t, _)| *t > at).map(|h| h.1).fold(0.0, f64::max);
+        let after_max = max_after(&series.hand);
         assert!(
             after_max > at_jump + 0.05,
             "|ξh| {at_jump:.3} at the jump, at most {after_max:.3} after, under an ask of up to {peak_ask:.3}"

@@ -8,7 +8,7 @@ use cds_reach::msgs::cds_reach_msgs::{DsState, ObjectEstimates, ObstacleTags, Ta
 use cds_reach::msgs::sensor_msgs::JointState;
 use cds_reach::msgs::visualization_msgs::MarkerArray;
 use cds_reach::nodes::ds_node::adapter::joints;
-use cds_reach::nodes::forward_planner::core::{PlanError, PlannerCore, PlannerInputs};
+use cds_reach::nodes::forward_planner::core::{PlanError, PlannerCore, PlannerInputs, Segment};
 use cds_reach::nodes::forward_planner::give_up::GiveUpRule;
 use cds_reach::nodes::forward_planner::resend::ResendRule;
 use cds_reach::nodes::forward_planner::{adapter, markers, params, setup};
@@ -42,7 +42,11 @@ fn run() -> anyhow::Result<()> {
     let mut give_up = GiveUpRule::new(shell.param_f64("target_timeout"), shell.param_f64("unreachable_timeout"));
     let mut grasp_azimuth = None::<f64>;
     // the last segment sent, sent again while nothing changes
-    let (mut last_segment, mut resend) = (None, ResendRule::every(shell.param_f64("segment_resend_period")));
+    let mut resend = ResendRule::every(shell.param_f64("segment_resend_period"));
+    let send = |segment: Segment, shell: &NodeShell, resend: &mut ResendRule<Segment>| {
+        let _ = segment_pub.publish(adapter::segment(&segment, shell.now()));
+        resend.sent(shell.now_ns(), segment);
+    };
     let period = std::time::Duration::from_secs_f64(1.0 / shell.param_f64("rate_hz"));
 
     spin_every(&mut shell, period, |shell| {
@@ -67,10 +71,7 @@ fn run() -> anyhow::Result<()> {
         let outcome = core.step(&inputs);
         if let Some(reason) = give_up.observe(shell.now_ns(), outcome.as_ref().err()) {
             tracing::warn!("reach stopped: {reason}");
-            let seg = core.stop(reason, palm);
-            let _ = segment_pub.publish(adapter::segment(&seg, shell.now()));
-            resend.sent(shell.now_ns());
-            last_segment = Some(seg);
+            send(core.stop(reason, palm), shell, &mut resend);
         }
         match outcome {
             Ok(out) => {
@@ -98,9 +99,7 @@ fn run() -> anyhow::Result<()> {
                         seg.visual_target,
                         seg.palm_goal
                     );
-                    let _ = segment_pub.publish(adapter::segment(seg, now));
-                    resend.sent(shell.now_ns());
-                    last_segment = Some(seg.clone());
+                    send(seg.clone(), shell, &mut resend);
                 }
                 last_error = None;
             }
@@ -115,9 +114,8 @@ fn run() -> anyhow::Result<()> {
                 }
             }
         }
-        if let Some(seg) = last_segment.as_ref().filter(|_| resend.due(shell.now_ns())) {
+        if let Some(seg) = resend.due(shell.now_ns()) {
             let _ = segment_pub.publish(adapter::segment(seg, shell.now()));
-            resend.sent(shell.now_ns());
         }
         Ok(true)
     })

@@ -5,28 +5,35 @@
 //! waiting for it, never changed (seen twice in the closed-loop test beside the obstacle,
 //! seed 11, 2026-12-22). A receiver takes a repeated segment as the same goal.
 
-/// When to send the last segment again (times in ns, the node's clock).
+/// The last segment sent, and when to send it again (times in ns, the node's clock).
 #[derive(Debug, Clone)]
-pub struct ResendRule {
+pub struct ResendRule<T> {
     period_ns: i64,
-    last_sent_ns: Option<i64>,
+    last: Option<(i64, T)>,
 }
 
-impl ResendRule {
+impl<T> ResendRule<T> {
     /// Sends again `period` seconds after the last sending.
     pub fn every(period: f64) -> Self {
-        ResendRule { period_ns: (period * 1e9) as i64, last_sent_ns: None }
+        ResendRule { period_ns: (period * 1e9) as i64, last: None }
     }
 
-    /// A segment was sent at `now_ns`.
-    pub fn sent(&mut self, now_ns: i64) {
-        self.last_sent_ns = Some(now_ns);
+    /// `item` was sent at `now_ns`.
+    pub fn sent(&mut self, now_ns: i64, item: T) {
+        self.last = Some((now_ns, item));
     }
 
-    /// Whether the last segment is due again at `now_ns` (never before one was sent; at once
-    /// when the clock went back, as a restarted simulator's does).
-    pub fn due(&self, now_ns: i64) -> bool {
-        self.last_sent_ns.is_some_and(|t| now_ns - t >= self.period_ns || now_ns < t)
+    /// The last item if it is due again at `now_ns` (never before one was sent; at once when
+    /// the clock went back, as a restarted simulator's does), counted as sent now.
+    pub fn due(&mut self, now_ns: i64) -> Option<&T> {
+        let period = self.period_ns;
+        match &mut self.last {
+            Some((t, item)) if now_ns - *t >= period || now_ns < *t => {
+                *t = now_ns;
+                Some(item)
+            }
+            _ => None,
+        }
     }
 }
 
@@ -37,12 +44,13 @@ mod tests {
     #[test]
     fn due_a_period_after_the_last_sending_and_not_before_the_first() {
         let mut r = ResendRule::every(0.5);
-        assert!(!r.due(10_000_000_000), "nothing sent yet");
-        r.sent(1_000_000_000);
-        assert!(!r.due(1_400_000_000));
-        assert!(r.due(1_500_000_000));
-        r.sent(1_500_000_000);
-        assert!(!r.due(1_700_000_000), "the period counts from the last sending");
-        assert!(r.due(200_000_000), "the clock went back");
+        assert_eq!(r.due(10_000_000_000), None, "nothing sent yet");
+        r.sent(1_000_000_000, 'a');
+        assert_eq!(r.due(1_400_000_000), None);
+        assert_eq!(r.due(1_500_000_000), Some(&'a'));
+        assert_eq!(r.due(1_700_000_000), None, "the period counts from the last sending");
+        r.sent(1_800_000_000, 'b');
+        assert_eq!(r.due(2_100_000_000), None, "a new item restarts the period");
+        assert_eq!(r.due(200_000_000), Some(&'b'), "the clock went back");
     }
 }
