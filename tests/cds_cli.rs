@@ -418,3 +418,92 @@ fn train_models_regenerates_config_models() {
     }
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// The `train ds` RMSE of the model it wrote (the bold row of its table).
+fn train_rmse(o: &Output) -> f64 {
+    let out = String::from_utf8_lossy(&o.stdout);
+    let row = out.lines().find(|l| l.starts_with("| **")).expect("the trained model's row");
+    row.split('|').nth(4).and_then(|v| v.trim().parse().ok()).expect("train RMSE")
+}
+
+/// LASA's DoubleBendedLine leaves its attractor before it turns to it, which no SEDS mixture
+/// under a quadratic V follows; learned on the demonstrations straightened by the warp
+/// (README "LASA handwriting benchmark"), the model written reproduces them with less than
+/// half the RMSE, carries φ in its file, and plain Python evaluating that file agrees.
+#[test]
+fn a_warped_model_reproduces_double_bended_line_with_less_than_half_the_error_and_python_reads_it() {
+    let d = tmp("warp");
+    let lasa = d.join("lasa");
+    let status = Command::new(python())
+        .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/peers/lasa_to_csv.py"))
+        .arg("--out")
+        .arg(&lasa)
+        .status()
+        .expect("lasa_to_csv.py");
+    assert!(status.success());
+    let demos = lasa.join("DoubleBendedLine.csv");
+    let train = |warp: &str, out: &Path| {
+        let o = run(&[
+            "train",
+            "ds",
+            "--demos",
+            demos.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--weighted-lyapunov",
+            "--select-starts",
+            "1",
+            "--warp-translations",
+            warp,
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        train_rmse(&o)
+    };
+    let (plain, warped) = (d.join("plain.yaml"), d.join("warped.yaml"));
+    let (plain_rmse, warped_rmse) = (train("0", &plain), train("200", &warped));
+    assert!(warped_rmse < 0.5 * plain_rmse, "RMSE {warped_rmse:.2} mm warped, {plain_rmse:.2} mm not");
+    let file: serde_json::Value = serde_yaml::from_str(&std::fs::read_to_string(&warped).unwrap()).unwrap();
+    let terms = file["warp"].as_array().map_or(0, |w| w.len());
+    assert!(terms > 10, "{terms} translations in the file");
+    let plain_file: serde_json::Value = serde_yaml::from_str(&std::fs::read_to_string(&plain).unwrap()).unwrap();
+    assert!(plain_file.get("warp").is_none(), "no warp field without --warp-translations");
+
+    let points = d.join("p.csv");
+    std::fs::write(&points, "x1,x2\n-10,3\n5,-20\n30,30\n-40,-25\n").unwrap();
+    let vel = d.join("v.csv");
+    let o = run(&[
+        "ds",
+        "eval",
+        "--model",
+        warped.to_str().unwrap(),
+        "--points",
+        points.to_str().unwrap(),
+        "--out",
+        vel.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let ours: Vec<Vec<f64>> = std::fs::read_to_string(&vel)
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    let py = Command::new(python())
+        .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/peers/eval_model.py"))
+        .arg(&warped)
+        .arg(&points)
+        .output()
+        .expect("python");
+    assert!(py.status.success(), "{}", stderr(&py));
+    let theirs: Vec<Vec<f64>> = String::from_utf8_lossy(&py.stdout)
+        .lines()
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(ours.len(), 4);
+    assert_eq!(ours.len(), theirs.len());
+    for (a, b) in ours.iter().zip(&theirs) {
+        let n = (b[2] * b[2] + b[3] * b[3]).sqrt();
+        let e = ((a[2] - b[2]).powi(2) + (a[3] - b[3]).powi(2)).sqrt();
+        assert!(e <= 1e-9 * n, "ours {a:?} vs python {b:?}");
+    }
+}

@@ -14,7 +14,7 @@ use crate::data::demo_csv::read_demo_files;
 use crate::data::demos::{Demo, DemoSet};
 use crate::data::model_file::{
     dynamics_state, load_dynamics, load_model, CouplingSpec, CvScore, FitObjective, GmmData, LoadedModel, LyapunovRows,
-    ModelFile, ModelKind, StateDefinition, StatePart, TrainingMetadata, FORMAT, VERSION,
+    ModelFile, ModelKind, StateDefinition, StatePart, TrainingMetadata, WarpData, FORMAT, VERSION,
 };
 use crate::ds::coupling::CouplingFn;
 use crate::ds::rollout::{rollout, RolloutConfig};
@@ -22,8 +22,12 @@ use crate::learn::cv::{coupling_grid_search, folds, grid_search, CouplingData};
 use crate::learn::evaluate::score_reproduction;
 use crate::learn::gmm::em::{fit_em, EmConfig};
 use crate::learn::seds::fit::SedsConfig;
+use crate::learn::seds::lyapunov::MetricConfig;
 use crate::learn::seds::objective::Objective;
-use crate::learn::train::{coupling_data, train_dynamics, DsTrainConfig};
+use crate::learn::train::{
+    coupling_data, train_dynamics, train_dynamics_selected, CandidateGrid, DsTrainConfig, LyapunovChoice, Refinement,
+};
+use crate::learn::warp::WarpSettings;
 use crate::plot::dynamics::{plot_regression, plot_streamlines, RegressionSource};
 
 const TOOL: &str = concat!("cds_reach ", env!("CARGO_PKG_VERSION"));
@@ -76,6 +80,24 @@ pub struct TrainDsArgs {
     pub unit: String,
     #[arg(long, default_value = "dynamics")]
     pub name: String,
+    /// Make SEDS stable under `V = ξᵀPξ` with P estimated from the demonstrations (default:
+    /// SEDS's `V = |ξ|²`).
+    #[arg(long)]
+    pub weighted_lyapunov: bool,
+    /// Choose among both objectives × this many EM starts by the demonstrations'
+    /// reproduction RMSE (0: --objective, --seed only).
+    #[arg(long, default_value_t = 0)]
+    pub select_starts: u64,
+    /// Refine the chosen model on the demonstrations' reproduction error by this many L-BFGS
+    /// iterations (needs --select-starts).
+    #[arg(long, default_value_t = 0)]
+    pub refine_iterations: u64,
+    /// Learn on the demonstrations straightened by a diffeomorphism of this many locally
+    /// weighted translations, written into the model (src/learn/warp.rs; needs
+    /// --select-starts; 0: none). The LASA benchmark's best: `--weighted-lyapunov
+    /// --select-starts 3 --refine-iterations 300 --warp-translations 200`.
+    #[arg(long, default_value_t = 0)]
+    pub warp_translations: usize,
 }
 
 #[derive(Debug, Args)]
@@ -234,8 +256,30 @@ fn train_ds(a: &TrainDsArgs) -> anyhow::Result<()> {
         cfg.seds.objective = best.objective.seds().context("SEDS cross-validation returned a non-SEDS score")?;
         cfg.seds.max_iter = best.max_iter.unwrap_or(cfg.seds.max_iter);
     }
+    if a.weighted_lyapunov {
+        cfg.lyapunov = LyapunovChoice::Estimated(MetricConfig::default());
+    }
+    if a.warp_translations > 0 {
+        cfg.warp = Some(WarpSettings { translations: a.warp_translations, ..Default::default() });
+    }
+    if (a.refine_iterations > 0 || a.warp_translations > 0) && a.select_starts == 0 {
+        bail!("--refine-iterations and --warp-translations need --select-starts (1 or more)");
+    }
     let pb = progress(1, "training");
-    let t = train_dynamics(&demos, &cfg)?;
+    let t = if a.select_starts > 0 {
+        let grid = CandidateGrid {
+            objectives: vec![Objective::Mse, Objective::Likelihood],
+            seeds: (1..=a.select_starts).collect(),
+            refine: (a.refine_iterations > 0).then_some(Refinement {
+                iterations: a.refine_iterations,
+                velocity_weight: 0.0,
+                early_stopping: false,
+            }),
+        };
+        train_dynamics_selected(&demos, &cfg, &grid)?.0
+    } else {
+        train_dynamics(&demos, &cfg)?
+    };
     pb.finish_and_clear();
     let score = score_reproduction(&t.model, &demos, 10)?;
     let file = ModelFile {
@@ -246,6 +290,7 @@ fn train_ds(a: &TrainDsArgs) -> anyhow::Result<()> {
         state: dynamics_state(demos.dim, &a.unit, "state relative to the attractor; velocities per second"),
         attractor: Some(t.model.attractor().iter().copied().collect()),
         lyapunov: LyapunovRows::of(t.model.lyapunov()),
+        warp: WarpData::of(t.model.warp()),
         coupling: None,
         gmm: GmmData::from_gmm(t.model.gmm()),
         training: TrainingMetadata {
@@ -357,6 +402,7 @@ fn train_coupling_cmd(a: &TrainCouplingArgs) -> anyhow::Result<()> {
         },
         attractor: None,
         lyapunov: None,
+        warp: None,
         coupling: Some(CouplingSpec { psi: a.psi, master_dim: master.dim }),
         gmm: GmmData::from_gmm(&fit.gmm),
         training: TrainingMetadata {

@@ -25,6 +25,7 @@ use crate::learn::seds::fit::SedsConfig;
 use crate::learn::seds::lyapunov::MetricConfig;
 use crate::learn::seds::objective::Objective;
 use crate::learn::train::{CandidateGrid, DsTrainConfig, LyapunovChoice, Refinement};
+use crate::learn::warp::WarpSettings;
 
 /// `cds_reach lasa`: arguments.
 #[derive(Debug, Args)]
@@ -78,6 +79,22 @@ pub struct LasaArgs {
     /// λ of the P estimation (src/learn/seds/lyapunov.rs).
     #[arg(long, default_value_t = MetricConfig::default().regularisation)]
     lyapunov_regularisation: f64,
+    /// Learn SEDS on the demonstrations straightened by this many locally weighted
+    /// translations (a diffeomorphism, src/learn/warp.rs) and carry it back (0: none).
+    #[arg(long, default_value_t = 0)]
+    warp_translations: usize,
+    /// β of that matching: the share of the farthest point's gap one translation closes.
+    #[arg(long, default_value_t = WarpSettings::default().step)]
+    warp_step: f64,
+    /// Narrowest Gaussian of a translation, as a share of the demonstrations' reach.
+    #[arg(long, default_value_t = WarpSettings::default().min_width)]
+    warp_min_width: f64,
+    /// Largest ρ|v| of a translation as a share of the diffeomorphism's bound.
+    #[arg(long, default_value_t = WarpSettings::default().strength_share)]
+    warp_strength: f64,
+    /// The singular values of the map's Jacobian stay within [1/this, this] (src/learn/warp.rs).
+    #[arg(long, default_value_t = WarpSettings::default().max_stretch)]
+    warp_max_stretch: f64,
     /// Python with the `gmr` package for the peer comparison; "none" skips it.
     #[arg(long)]
     python: Option<String>,
@@ -173,6 +190,14 @@ fn settings(a: &LasaArgs) -> BenchmarkSettings {
             } else {
                 LyapunovChoice::Euclidean
             },
+            warp: (a.warp_translations > 0).then(|| WarpSettings {
+                translations: a.warp_translations,
+                step: a.warp_step,
+                min_width: a.warp_min_width,
+                strength_share: a.warp_strength,
+                max_stretch: a.warp_max_stretch,
+                ..Default::default()
+            }),
             ..Default::default()
         },
         random_starts: a.random_starts,
@@ -305,12 +330,17 @@ pub fn run(a: LasaArgs) -> anyhow::Result<()> {
     lines.push(mean);
     let summary = format!(
         "\nRatios SEDS / baseline (means): RMSE {:.2}, velocity error {:.2}, DTW {:.2}; shapes with SEDS RMSE over 1.5× the baseline's: {} {:?}; random starts reaching the attractor: SEDS {:.1} % (minimum over shapes {:.0} %), baseline {:.1} % ({:.1} % failed).\n\
-         Settings: K = {}, objective {}, stride {} (every {}th sample, 100 of 1000 per demo), L-BFGS ≤ {} iterations; {} random starts per shape in the demos' bounding box ×1.5, tolerance 1 % of the box diagonal, Euler step = duration/1000, ≤ 30 durations; Lyapunov function of SEDS (and of the bound): {}{}. Units: mm, mm/s. Total wall time {:.0} s.",
+         Settings: K = {}, objective {}, stride {} (every {}th sample, 100 of 1000 per demo), L-BFGS ≤ {} iterations; {} random starts per shape in the demos' bounding box ×1.5, tolerance 1 % of the box diagonal, Euler step = duration/1000, ≤ 30 durations; Lyapunov function of SEDS (and of the bound): {}{}{}. Units: mm, mm/s. Total wall time {:.0} s.",
         ms.rmse / mb.rmse, ms.vel / mb.vel, ms.dtw / mb.dtw, over_one_and_a_half.len(), over_one_and_a_half, 100.0 * ms.reach, 100.0 * min_reach, 100.0 * mb.reach, 100.0 * (1.0 - mb.reach),
         a.k, a.objective, a.stride, a.stride, a.max_iter, a.random_starts,
         if a.weighted_lyapunov { "V = ξᵀPξ, P estimated per shape from its demonstrations (--weighted-lyapunov)" } else { "V = |ξ|²" },
         if a.select_starts > 0 && a.refine_iterations > 0 {
             format!("; the chosen candidate refined on the training demos' reproduction error by ≤ {} L-BFGS iterations, velocity weight {}{} (--refine-iterations)", a.refine_iterations, a.refine_velocity_weight, if a.refine_early_stopping { ", stopped early at the iteration that best reproduces every 7th demo held out" } else { "" })
+        } else {
+            String::new()
+        },
+        if a.warp_translations > 0 {
+            format!("; SEDS learned on the demonstrations straightened by a diffeomorphism of ≤ {} locally weighted translations (β = {}), carried back by it (--warp-translations; no Lyapunov bound: it holds for V of the states, not of φ of them)", a.warp_translations, a.warp_step)
         } else {
             String::new()
         },

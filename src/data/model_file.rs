@@ -8,6 +8,7 @@ use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
 
 use crate::ds::coupling::{Coupling, CouplingFn};
+use crate::ds::diffeomorphism::{LocalTranslation, LocalTranslations};
 use crate::ds::dynamics::DynamicsModel;
 use crate::ds::error::{CdsError, Result};
 use crate::ds::gmm::Gmm;
@@ -174,6 +175,10 @@ pub struct ModelFile {
     /// (absent: P = I, SEDS's own).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub lyapunov: Option<Vec<Vec<f64>>>,
+    /// Dynamics only, optional: the diffeomorphism φ the mixture was learned in, its locally
+    /// weighted translations in order (absent: none, the mixture is over the states).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub warp: Option<Vec<WarpData>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub coupling: Option<CouplingSpec>,
     pub gmm: GmmData,
@@ -201,6 +206,44 @@ impl LyapunovRows {
             }
         }
         LyapunovMetric::from_matrix(&DMatrix::from_fn(d, d, |r, c| rows[r][c]), "lyapunov")
+    }
+}
+
+/// One translation of the `warp` field: `ψ(y) = y + exp(−ρ²|y − c|²) v` over the state
+/// relative to the attractor ([`crate::ds::diffeomorphism`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct WarpData {
+    pub center: Vec<f64>,
+    pub vector: Vec<f64>,
+    pub rho: f64,
+}
+
+impl WarpData {
+    /// The field of φ; none for the identity (the field is then left out).
+    pub fn of(warp: &LocalTranslations) -> Option<Vec<WarpData>> {
+        (!warp.terms().is_empty()).then(|| {
+            warp.terms()
+                .iter()
+                .map(|t| WarpData {
+                    center: t.center.iter().copied().collect(),
+                    vector: t.vector.iter().copied().collect(),
+                    rho: t.rho,
+                })
+                .collect()
+        })
+    }
+
+    /// φ of the field (d-dimensional), checked ([`LocalTranslations::new`]).
+    pub fn parse(terms: &[WarpData], d: usize) -> Result<LocalTranslations> {
+        let terms = terms
+            .iter()
+            .map(|t| LocalTranslation {
+                center: DVector::from_column_slice(&t.center),
+                vector: DVector::from_column_slice(&t.vector),
+                rho: t.rho,
+            })
+            .collect();
+        LocalTranslations::new(d, terms, "warp")
     }
 }
 
@@ -306,12 +349,11 @@ impl ModelFile {
                     Some(rows) => LyapunovRows::parse(rows, ni)?,
                     None => LyapunovMetric::euclidean(ni),
                 };
-                Ok(LoadedModel::Dynamics(DynamicsModel::with_lyapunov(
-                    gmm,
-                    DVector::from_column_slice(a),
-                    lyapunov,
-                    "gmm",
-                )?))
+                let model = DynamicsModel::with_lyapunov(gmm, DVector::from_column_slice(a), lyapunov, "gmm")?;
+                Ok(LoadedModel::Dynamics(match &self.warp {
+                    Some(terms) => model.with_warp(WarpData::parse(terms, ni)?)?,
+                    None => model,
+                }))
             }
             ModelKind::Coupling => {
                 let spec = self.coupling.as_ref().ok_or_else(|| CdsError::InvalidArgument {
@@ -447,6 +489,7 @@ mod tests {
             state: dynamics_state(2, "mm", "test state"),
             attractor: Some(vec![0.5, -1.0]),
             lyapunov: None,
+            warp: None,
             coupling: None,
             gmm: GmmData::from_gmm(&gmm),
             training: TrainingMetadata {
@@ -523,6 +566,30 @@ mod tests {
             err.contains("weighted.yaml") && err.contains("lyapunov") && err.contains("positive definite"),
             "{err}"
         );
+    }
+
+    #[test]
+    fn a_warp_round_trips_through_the_file_and_one_that_is_not_a_diffeomorphism_is_refused_by_name() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("warped.yaml");
+        let mut f = dynamics_file();
+        let term = |rho: f64| WarpData { center: vec![0.2, -0.1], vector: vec![0.3, 0.4], rho };
+        f.warp = Some(vec![term(1.5), term(0.5)]);
+        f.save(&p).unwrap();
+        let (back, model) = load_model(&p).unwrap();
+        assert_eq!(back, f);
+        let LoadedModel::Dynamics(m) = model else { panic!("kind") };
+        assert_eq!(m.warp().terms().len(), 2);
+        assert_eq!(WarpData::of(m.warp()), f.warp);
+        // ρ|v| = 2.5 · 0.5 = 1.25 > e^½/√2: not invertible
+        f.warp = Some(vec![term(2.5)]);
+        std::fs::write(&p, f.to_yaml().unwrap()).unwrap();
+        let err = load_model(&p).unwrap_err().to_string();
+        assert!(err.contains("warped.yaml") && err.contains("warp") && err.contains("diffeomorphism"), "{err}");
+        f.warp = Some(vec![WarpData { center: vec![0.2], ..term(0.5) }]);
+        std::fs::write(&p, f.to_yaml().unwrap()).unwrap();
+        let err = load_model(&p).unwrap_err().to_string();
+        assert!(err.contains("warped.yaml") && err.contains("translation 0"), "{err}");
     }
 
     #[test]

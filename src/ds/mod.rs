@@ -8,6 +8,7 @@
 
 pub mod cascade;
 pub mod coupling;
+pub mod diffeomorphism;
 pub mod dynamics;
 pub mod error;
 pub mod gaussian;

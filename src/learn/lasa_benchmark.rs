@@ -108,7 +108,7 @@ pub fn benchmark_shape(demos: &DemoSet, settings: &BenchmarkSettings) -> Result<
         None => train_dynamics(demos, &settings.train)?,
         Some(grid) => train_dynamics_selected(demos, &settings.train, grid)?.0,
     };
-    let seds = scores(trained.model.gmr(), trained.seconds)?;
+    let seds = learner_scores(&trained.model, demos, &starts, &reach_cfg, trained.seconds)?;
 
     let cv = match &settings.cv {
         None => None,
@@ -144,7 +144,12 @@ pub fn benchmark_shape(demos: &DemoSet, settings: &BenchmarkSettings) -> Result<
                 .collect::<Vec<_>>()
         })
         .collect();
-    let lyapunov_bound = quadratic_lyapunov_bound(demos, attractor.as_slice(), trained.model.lyapunov());
+    // the bound holds for V on the states themselves, not on φ of them
+    let lyapunov_bound = if trained.model.warp().terms().is_empty() {
+        quadratic_lyapunov_bound(demos, attractor.as_slice(), trained.model.lyapunov())
+    } else {
+        f64::NAN
+    };
     Ok(ShapeScores { seds, cv, baseline, seds_gmm: trained.model.gmm().clone(), query_points, lyapunov_bound })
 }
 

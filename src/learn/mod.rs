@@ -12,3 +12,4 @@ pub mod metrics;
 pub mod model_set;
 pub mod seds;
 pub mod train;
+pub mod warp;

@@ -12,7 +12,7 @@ use crate::data::demonstration::Recording;
 use crate::data::demos::DemoSet;
 use crate::data::model_file::{
     dynamics_state, CouplingSpec, CvScore, FitObjective, GmmData, LyapunovRows, ModelFile, ModelKind, StateDefinition,
-    StatePart, TrainingMetadata, FORMAT, VERSION,
+    StatePart, TrainingMetadata, WarpData, FORMAT, VERSION,
 };
 use crate::ds::coupling::CouplingFn;
 use crate::ds::error::{CdsError, Result};
@@ -199,6 +199,7 @@ fn train_level(
         ),
         attractor: Some(trained.model.attractor().iter().copied().collect()),
         lyapunov: LyapunovRows::of(trained.model.lyapunov()),
+        warp: WarpData::of(trained.model.warp()),
         coupling: None,
         gmm: GmmData::from_gmm(trained.model.gmm()),
         training,
@@ -295,6 +296,7 @@ fn coupling_file(
         },
         attractor: None,
         lyapunov: None,
+        warp: None,
         coupling: Some(CouplingSpec { psi, master_dim: demos.master.dim }),
         gmm: GmmData::from_gmm(gmm),
         training: metadata(
@@ -360,6 +362,7 @@ fn train_posture(recording: &Recording, cfg: &ModelSetConfig) -> Result<(ModelFi
         },
         attractor: None,
         lyapunov: None,
+        warp: None,
         coupling: None,
         gmm: GmmData::from_gmm(&gmm),
         training: metadata(&source, data.ncols(), k, FitObjective::Em, Vec::new(), seconds),

@@ -15,6 +15,7 @@ use crate::learn::gmm::em::{fit_em, EmConfig};
 use crate::learn::seds::fit::{fit_seds_at, SedsConfig, SedsFit};
 use crate::learn::seds::lyapunov::{estimate_metric, MetricConfig};
 use crate::learn::seds::reproduction::{refine_on_reproduction, ReproductionSettings};
+use crate::learn::warp::{fit_straightening, warp_demos, WarpSettings};
 
 /// Which Lyapunov function the trained model is made stable under.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -35,11 +36,20 @@ pub struct DsTrainConfig {
     /// End points must lie within this fraction of the bounding-box diagonal of their mean.
     pub attractor_tolerance: f64,
     pub lyapunov: LyapunovChoice,
+    /// Learn on the demonstrations straightened by a diffeomorphism fitted to them
+    /// ([`crate::learn::warp`]; honoured by [`train_dynamics_selected`]).
+    pub warp: Option<WarpSettings>,
 }
 
 impl Default for DsTrainConfig {
     fn default() -> Self {
-        Self { seds: SedsConfig::default(), stride: 10, attractor_tolerance: 0.05, lyapunov: LyapunovChoice::Euclidean }
+        Self {
+            seds: SedsConfig::default(),
+            stride: 10,
+            attractor_tolerance: 0.05,
+            lyapunov: LyapunovChoice::Euclidean,
+            warp: None,
+        }
     }
 }
 
@@ -127,17 +137,38 @@ pub struct Refinement {
     pub early_stopping: bool,
 }
 
+/// A candidate of [`train_dynamics_selected`]: objective, EM seed, reproduction RMSE.
+pub type Candidate = (crate::learn::seds::objective::Objective, u64, f64);
+
 /// A SEDS model chosen among candidates (objective × starting fit) by the reproduction
 /// RMSE of the training demonstrations, the measure of seed 002 §4.1: SEDS's objective is
 /// non-convex and its two objectives (likelihood, MSE of the velocities) both differ from
 /// the reproduction error, so one optimisation from one start lands in a basin that
 /// reproduces some shapes 2–3× worse than another does. Returns the chosen model and
-/// each candidate's (objective, seed, RMSE).
+/// each candidate's (objective, seed, RMSE). With `cfg.warp` all of it happens on the
+/// demonstrations straightened by a fitted diffeomorphism φ ([`crate::learn::warp`]), and
+/// the model carries φ (the RMSEs are then those of the straightened demonstrations).
 pub fn train_dynamics_selected(
     demos: &DemoSet,
     cfg: &DsTrainConfig,
     grid: &CandidateGrid,
-) -> Result<(TrainedDynamics, Vec<(crate::learn::seds::objective::Objective, u64, f64)>)> {
+) -> Result<(TrainedDynamics, Vec<Candidate>)> {
+    let Some(warp) = &cfg.warp else { return select_and_refine(demos, cfg, grid) };
+    let start = Instant::now();
+    let attractor = demos.common_attractor(cfg.attractor_tolerance)?;
+    let phi = fit_straightening(demos, &attractor, warp).map_err(|e| e.in_file(&demos.source))?;
+    let straightened = warp_demos(demos, &attractor, &phi)?;
+    let (mut chosen, tried) = select_and_refine(&straightened, &DsTrainConfig { warp: None, ..cfg.clone() }, grid)?;
+    chosen.model = chosen.model.with_warp(phi)?;
+    chosen.seconds = start.elapsed().as_secs_f64();
+    Ok((chosen, tried))
+}
+
+fn select_and_refine(
+    demos: &DemoSet,
+    cfg: &DsTrainConfig,
+    grid: &CandidateGrid,
+) -> Result<(TrainedDynamics, Vec<Candidate>)> {
     let start = Instant::now();
     let mut best: Option<(f64, TrainedDynamics)> = None;
     let mut tried = Vec::new();

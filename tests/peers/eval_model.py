@@ -4,7 +4,9 @@ Python and evaluate its regression with the `gmr` package.
 
 Usage: python peers/eval_model.py MODEL POINTS.csv
 POINTS.csv: one input per row (header allowed). Prints CSV rows: inputs, outputs.
-For a dynamics model the inputs are states; the attractor is subtracted first.
+For a dynamics model the inputs are states; the attractor is subtracted first. A dynamics
+model with a `warp` (locally weighted translations phi) is evaluated as
+J_phi(y)^-1 gmr(phi(y)), with phi and its Jacobian J_phi written out here in full.
 """
 import json
 import sys
@@ -19,6 +21,28 @@ def load(path):
             return json.load(f)
         import yaml
         return yaml.safe_load(f)
+
+
+def phi_and_jacobian(warp, y):
+    """phi(y) = psi_N(...psi_1(y)) - psi_N(...psi_1(0)), psi(y) = y + exp(-rho^2 |y - c|^2) v."""
+    def forward(p):
+        p = np.array(p, dtype=float)
+        jac = np.eye(len(p))
+        for t in warp:
+            c, v, rho = np.array(t["center"]), np.array(t["vector"]), t["rho"]
+            k = np.exp(-rho * rho * np.sum((p - c) ** 2))
+            jac = (np.eye(len(p)) - 2.0 * rho * rho * k * np.outer(v, p - c)) @ jac
+            p = p + k * v
+        return p, jac
+    z, jac = forward(y)
+    origin, _ = forward(np.zeros(len(y)))
+    return z - origin, jac
+
+
+def warped_velocity(gmm, warp, y):
+    z, jac = phi_and_jacobian(warp, y)
+    f = gmm.predict(np.arange(len(y)), z[None, :])[0]
+    return np.linalg.solve(jac, f)
 
 
 def main():
@@ -40,7 +64,11 @@ def main():
                 continue  # header
     x = np.array(pts)
     q = x - np.array(model["attractor"]) if model["kind"] == "dynamics" else x
-    y = gmm.predict(np.arange(n_in), q)
+    warp = model.get("warp") or []
+    if not warp:
+        y = gmm.predict(np.arange(n_in), q)
+    else:
+        y = np.array([warped_velocity(gmm, warp, qi) for qi in q])
     for xi, yi in zip(x, y):
         print(",".join(repr(float(v)) for v in list(xi) + list(yi)))
 
