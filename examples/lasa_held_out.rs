@@ -9,8 +9,10 @@
 //! cargo run --release --example lasa_held_out -- data/lasa 300 BendedLine,Leaf_2,... 0.0
 //! ```
 //!
-//! Arguments: data folder, refinement iterations, shapes, velocity weight μ, and `early` for
-//! the refinement's early stopping.
+//! Arguments: data folder, refinement iterations, shapes, velocity weight μ, `early` for the
+//! refinement's early stopping (anything else: none), and the translations of the warp
+//! (`--warp-translations`, src/learn/warp.rs; 0 or absent: none) both SEDS columns learn
+//! under.
 
 use cds_reach::data::lasa::{lasa_shapes, load_lasa_shape};
 use cds_reach::ds::rollout::ShiftedGmr;
@@ -19,6 +21,7 @@ use cds_reach::learn::lasa_benchmark::unconstrained_gmr;
 use cds_reach::learn::seds::lyapunov::MetricConfig;
 use cds_reach::learn::seds::objective::Objective;
 use cds_reach::learn::train::{train_dynamics_selected, CandidateGrid, DsTrainConfig, LyapunovChoice, Refinement};
+use cds_reach::learn::warp::WarpSettings;
 
 fn main() -> anyhow::Result<()> {
     let args: Vec<String> = std::env::args().collect();
@@ -30,7 +33,12 @@ fn main() -> anyhow::Result<()> {
         Some(list) => list.split(',').map(str::to_owned).collect(),
         None => lasa_shapes(&dir)?,
     };
-    let cfg = DsTrainConfig { lyapunov: LyapunovChoice::Estimated(MetricConfig::default()), ..Default::default() };
+    let warp: usize = args.get(6).map_or(Ok(0), |s| s.parse())?;
+    let cfg = DsTrainConfig {
+        lyapunov: LyapunovChoice::Estimated(MetricConfig::default()),
+        warp: (warp > 0).then(|| WarpSettings { translations: warp, ..Default::default() }),
+        ..Default::default()
+    };
     let grid = |iterations| CandidateGrid {
         objectives: vec![Objective::Mse, Objective::Likelihood],
         seeds: vec![1, 2, 3],

@@ -276,7 +276,12 @@ fn train_ds(a: &TrainDsArgs) -> anyhow::Result<()> {
                 early_stopping: false,
             }),
         };
-        train_dynamics_selected(&demos, &cfg, &grid)?.0
+        let (t, tried) = train_dynamics_selected(&demos, &cfg, &grid)?;
+        // the chosen candidate's objective is the one written and printed
+        if let Some(best) = tried.iter().min_by(|a, b| a.2.total_cmp(&b.2)) {
+            cfg.seds.objective = best.0;
+        }
+        t
     } else {
         train_dynamics(&demos, &cfg)?
     };
