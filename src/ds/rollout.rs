@@ -29,18 +29,6 @@ impl VelocityField for DynamicsModel {
     }
 }
 
-impl<F: VelocityField + ?Sized> VelocityField for &F {
-    fn dim(&self) -> usize {
-        (**self).dim()
-    }
-    fn velocity_into(&self, x: &[f64], out: &mut [f64]) {
-        (**self).velocity_into(x, out)
-    }
-    fn attractor(&self) -> DVector<f64> {
-        (**self).attractor()
-    }
-}
-
 /// A regression `ξ̇ = gmr(ξ − ξ*)` of states relative to `attractor`, unchecked.
 pub struct ShiftedGmr<'a> {
     pub gmr: &'a Gmr,
