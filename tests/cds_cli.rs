@@ -46,6 +46,47 @@ fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
+/// `ds eval` of a 2-D dynamics model at `points` (written to `out`) against plain Python
+/// reading the same file (`tests/peers/eval_model.py`): equal to 1e-9 relative on every row
+/// from `from` on. Returns our rows (state, velocity).
+fn velocities_agree_with_python(model: &Path, points: &Path, out: &Path, from: usize) -> Vec<Vec<f64>> {
+    let o = run(&[
+        "ds",
+        "eval",
+        "--model",
+        model.to_str().unwrap(),
+        "--points",
+        points.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let ours: Vec<Vec<f64>> = std::fs::read_to_string(out)
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    let py = Command::new(python())
+        .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/peers/eval_model.py"))
+        .arg(model)
+        .arg(points)
+        .output()
+        .expect("python");
+    assert!(py.status.success(), "{}", stderr(&py));
+    let theirs: Vec<Vec<f64>> = String::from_utf8_lossy(&py.stdout)
+        .lines()
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(ours.len(), theirs.len());
+    for (a, b) in ours.iter().zip(&theirs).skip(from) {
+        let n = (b[2] * b[2] + b[3] * b[3]).sqrt();
+        let e = ((a[2] - b[2]).powi(2) + (a[3] - b[3]).powi(2)).sqrt();
+        assert!(e <= 1e-9 * n, "ours {a:?} vs python {b:?}");
+    }
+    ours
+}
+
 #[test]
 fn train_simulate_eval_and_python_reads_the_model() {
     let d = tmp("ok");
@@ -101,42 +142,8 @@ fn train_simulate_eval_and_python_reads_the_model() {
     let att: Vec<f64> = file["attractor"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
     assert!(((att[0] - 3.0).powi(2) + (att[1] + 2.0).powi(2)).sqrt() < 0.05, "attractor {att:?}");
     std::fs::write(&points, format!("x1,x2\n{:?},{:?}\n10,5\n-4,0.5\n200,-300\n", att[0], att[1])).unwrap();
-    let vel = d.join("v.csv");
-    let o = run(&[
-        "ds",
-        "eval",
-        "--model",
-        model.to_str().unwrap(),
-        "--points",
-        points.to_str().unwrap(),
-        "--out",
-        vel.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let ours: Vec<Vec<f64>> = std::fs::read_to_string(&vel)
-        .unwrap()
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-        .collect();
+    let ours = velocities_agree_with_python(&model, &points, &d.join("v.csv"), 1);
     assert!(ours[0][2].abs() < 1e-9 && ours[0][3].abs() < 1e-9, "velocity at the attractor {:?}", ours[0]);
-    let py = Command::new(python())
-        .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/peers/eval_model.py"))
-        .arg(&model)
-        .arg(&points)
-        .output()
-        .expect("python");
-    assert!(py.status.success(), "{}", stderr(&py));
-    let theirs: Vec<Vec<f64>> = String::from_utf8_lossy(&py.stdout)
-        .lines()
-        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-        .collect();
-    assert_eq!(ours.len(), theirs.len());
-    for (a, b) in ours.iter().zip(&theirs).skip(1) {
-        let n = (b[2] * b[2] + b[3] * b[3]).sqrt();
-        let e = ((a[2] - b[2]).powi(2) + (a[3] - b[3]).powi(2)).sqrt();
-        assert!(e <= 1e-9 * n, "ours {a:?} vs python {b:?}");
-    }
 
     let png = d.join("s.png");
     let o = run(&[
@@ -352,6 +359,20 @@ fn numeric_options_out_of_range_are_refused_with_the_option_named() {
     }
 }
 
+#[test]
+fn the_refinement_and_the_warp_without_candidates_are_refused_naming_select_starts() {
+    for args in [
+        &["train", "ds", "--demos", "/x.csv", "--out", "/x.yaml", "--warp-translations", "200"][..],
+        &["train", "ds", "--demos", "/x.csv", "--out", "/x.yaml", "--refine-iterations", "300"],
+        &["lasa", "--python", "none", "--warp-translations", "200"],
+    ] {
+        let out = run(args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success() && err.contains("--select-starts"), "{args:?}: {err}");
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+    }
+}
+
 /// `a` and `b` equal but for `train_seconds` (the training's wall time), numbers within
 /// 1e-9 relative; `at` names the place for the message.
 fn assert_same_model(a: &serde_yaml::Value, b: &serde_yaml::Value, at: &str) {
@@ -470,40 +491,5 @@ fn a_warped_model_reproduces_double_bended_line_with_less_than_half_the_error_an
 
     let points = d.join("p.csv");
     std::fs::write(&points, "x1,x2\n-10,3\n5,-20\n30,30\n-40,-25\n").unwrap();
-    let vel = d.join("v.csv");
-    let o = run(&[
-        "ds",
-        "eval",
-        "--model",
-        warped.to_str().unwrap(),
-        "--points",
-        points.to_str().unwrap(),
-        "--out",
-        vel.to_str().unwrap(),
-    ]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let ours: Vec<Vec<f64>> = std::fs::read_to_string(&vel)
-        .unwrap()
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-        .collect();
-    let py = Command::new(python())
-        .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/peers/eval_model.py"))
-        .arg(&warped)
-        .arg(&points)
-        .output()
-        .expect("python");
-    assert!(py.status.success(), "{}", stderr(&py));
-    let theirs: Vec<Vec<f64>> = String::from_utf8_lossy(&py.stdout)
-        .lines()
-        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-        .collect();
-    assert_eq!(ours.len(), 4);
-    assert_eq!(ours.len(), theirs.len());
-    for (a, b) in ours.iter().zip(&theirs) {
-        let n = (b[2] * b[2] + b[3] * b[3]).sqrt();
-        let e = ((a[2] - b[2]).powi(2) + (a[3] - b[3]).powi(2)).sqrt();
-        assert!(e <= 1e-9 * n, "ours {a:?} vs python {b:?}");
-    }
+    assert_eq!(velocities_agree_with_python(&warped, &points, &d.join("v.csv"), 0).len(), 4);
 }

@@ -281,9 +281,16 @@ fn the_default_scene_passes_the_obstacle_untouched_and_holds_the_jumped_glass() 
 fn a_tagged_obstacle_that_jumps_takes_its_via_point_along() {
     let (report, series, _) = run("perturb_tagged_obstacle.yaml", 94, 10.0);
     let &at = series.perturbations.first().expect("the obstacle jumped");
-    let (before, after) = goals_around(&series, "via", at);
-    let (before, after) =
-        (before.expect("a via goal before the jump"), after.first().copied().expect("a via goal after"));
+    let (before, _) = goals_around(&series, "via", at);
+    let before = before.expect("a via goal before the jump");
+    // the first via goal that follows the jump: moved by more than half of its 5 cm (the planner
+    // may replan once more on the estimate from before the jump, and the estimates jitter by ~1 cm)
+    let (t, _, after) = *series
+        .palm_goals
+        .iter()
+        .find(|(t, k, g)| *t > at && *k == "via" && (g - before).norm() > 0.025)
+        .expect("a via goal that follows the jump");
+    assert!(t - at < 0.5, "the via point followed {:.3} s after the jump", t - at);
     let moved = after - before;
     assert!((moved.x - 0.05).abs() < 0.012 && moved.y.abs() < 0.012, "the via point moved by {moved}");
     assert!(report.tags.iter().any(|t| t.label == "obstacle" && t.tag != "none"), "still tagged");

@@ -230,6 +230,9 @@ fn progress(len: u64, msg: &str) -> ProgressBar {
 }
 
 fn train_ds(a: &TrainDsArgs) -> anyhow::Result<()> {
+    if (a.refine_iterations > 0 || a.warp_translations > 0) && a.select_starts == 0 {
+        bail!("--refine-iterations and --warp-translations need --select-starts (1 or more)");
+    }
     let demos = read_demo_files(&a.demos)?;
     let mut cfg = DsTrainConfig {
         seds: SedsConfig {
@@ -261,9 +264,6 @@ fn train_ds(a: &TrainDsArgs) -> anyhow::Result<()> {
     }
     if a.warp_translations > 0 {
         cfg.warp = Some(WarpSettings { translations: a.warp_translations, ..Default::default() });
-    }
-    if (a.refine_iterations > 0 || a.warp_translations > 0) && a.select_starts == 0 {
-        bail!("--refine-iterations and --warp-translations need --select-starts (1 or more)");
     }
     let pb = progress(1, "training");
     let t = if a.select_starts > 0 {

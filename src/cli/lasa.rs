@@ -80,7 +80,8 @@ pub struct LasaArgs {
     #[arg(long, default_value_t = MetricConfig::default().regularisation)]
     lyapunov_regularisation: f64,
     /// Learn SEDS on the demonstrations straightened by this many locally weighted
-    /// translations (a diffeomorphism, src/learn/warp.rs) and carry it back (0: none).
+    /// translations (a diffeomorphism, src/learn/warp.rs) and carry it back (needs
+    /// --select-starts; 0: none).
     #[arg(long, default_value_t = 0)]
     warp_translations: usize,
     /// β of that matching: the share of the farthest point's gap one translation closes.
@@ -273,6 +274,9 @@ fn mean_line(cv: bool, s: &Totals, c: &Totals, b: &Totals, worst_peer: f64) -> S
 }
 
 pub fn run(a: LasaArgs) -> anyhow::Result<()> {
+    if (a.refine_iterations > 0 || a.warp_translations > 0) && a.select_starts == 0 {
+        bail!("--refine-iterations and --warp-translations need --select-starts (1 or more)");
+    }
     let python = a.python.clone().unwrap_or_else(|| crate::paths::venv_python().display().to_string());
     let shapes = if a.shapes.is_empty() { lasa_shapes(&a.data)? } else { a.shapes.clone() };
     let settings = settings(&a);

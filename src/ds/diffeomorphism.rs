@@ -101,7 +101,7 @@ impl LocalTranslations {
                 return Err(CdsError::Dimension {
                     what: format!("{what}: translation {j}"),
                     expected: dim,
-                    got: t.center.len().max(t.vector.len()),
+                    got: if t.center.len() != dim { t.center.len() } else { t.vector.len() },
                 });
             }
             if !t.rho.is_finite() || t.center.iter().chain(t.vector.iter()).any(|v| !v.is_finite()) {

@@ -1,14 +1,18 @@
 //! The diffeomorphism φ of [`crate::ds::diffeomorphism`] fitted so that the demonstrations,
-//! mapped by it, run straight to the attractor, where SEDS (a mixture of linear systems, each
-//! contracting towards the attractor) follows them closely.
+//! mapped by it, no longer move away from the attractor, where SEDS (a mixture of linear
+//! systems, each contracting towards the attractor) follows them closely (docs/seds_accuracy.md
+//! §6).
 //!
-//! The matching is Perrin & Schlehuber-Caissier's (2016) greedy one, from the demonstrations
-//! to straight lines: source points `Xᵢ` (the mean demonstration relative to the attractor,
-//! resampled in time), target points `Yᵢ = X₀(1 − sᵢ/S)` (the segment from its start to the
-//! attractor, at the source's share `sᵢ/S` of its arc length, so the timing carries over).
-//! Each step takes the point farthest from its target, `m = argmax |Yₘ − Xₘ|`, and adds the
-//! translation with centre `Xₘ`, vector `v = β(Yₘ − Xₘ)` and the ρ (`ρ|v|` below the
-//! diffeomorphism's bound) that leaves the least `Σᵢ |Yᵢ − ψ(Xᵢ)|²`; then `Xᵢ ← ψ(Xᵢ)`.
+//! The matching is Perrin & Schlehuber-Caissier's (2016) greedy one, here from the
+//! demonstrations to a spiral: source points `Xᵢ` (the mean demonstration relative to the
+//! attractor, resampled in time), target points `Yᵢ = Xᵢ r₀(1 − sᵢ/S)/|Xᵢ|` (each point moved
+//! along its own ray from the attractor to a distance that shrinks steadily with the source's
+//! share `sᵢ/S` of its arc length, so the turning and the timing carry over). Each step takes
+//! the point farthest from its target, `m = argmax |Yₘ − Xₘ|`, and adds the translation with
+//! centre `Xₘ`, vector `v = β(Yₘ − Xₘ)` and the ρ (`ρ|v|` below a share of the
+//! diffeomorphism's bound, the Gaussian not narrower than a share of the demos' reach) that
+//! leaves the least `Σᵢ |Yᵢ − ψ(Xᵢ)|²` while `J_φ` keeps its stretch limit at the check
+//! points; then `Xᵢ ← ψ(Xᵢ)`.
 
 use nalgebra::{DMatrix, DVector};
 use rand::{Rng, SeedableRng};
