@@ -71,12 +71,6 @@ pub const HALVINGS: usize = 4;
 /// Seed of the check points.
 const CHECK_SEED: u64 = 23;
 
-/// A point the map is followed at, with `J_φ` there so far.
-struct Check {
-    at: DVector<f64>,
-    jacobian: DMatrix<f64>,
-}
-
 /// The translations moving each `source[i]` close to `target[i]` (both relative to the
 /// attractor), keeping `J_φ` within the stretch limit at the source points and at `checks`.
 pub fn fit_matching(
@@ -112,20 +106,26 @@ pub fn fit_matching(
         });
     }
     let scale = source.iter().map(|p| p.norm()).fold(0.0, f64::max);
-    let mut x: Vec<DVector<f64>> = source.to_vec();
-    let mut followed: Vec<Check> =
-        source.iter().chain(checks).map(|p| Check { at: p.clone(), jacobian: DMatrix::identity(dim, dim) }).collect();
-    let within = |t: &LocalTranslation, followed: &[Check]| {
-        followed.iter().all(|c| {
-            let sv = (t.jacobian(c.at.as_slice()) * &c.jacobian).singular_values();
-            sv.max() <= settings.max_stretch && sv.min() >= 1.0 / settings.max_stretch
-        })
+    // the points followed through the map so far, the source's first, and `J_φ` at each
+    let n = source.len();
+    let mut at: Vec<DVector<f64>> = source.iter().chain(checks).cloned().collect();
+    let mut jacobians = vec![DMatrix::identity(dim, dim); at.len()];
+    // `J_ψ J_φ` at every followed point, or None once one leaves the stretch limit
+    let stretched = |t: &LocalTranslation, at: &[DVector<f64>], jacobians: &[DMatrix<f64>]| {
+        at.iter()
+            .zip(jacobians)
+            .map(|(p, j)| {
+                let next = t.jacobian(p.as_slice()) * j;
+                let sv = next.singular_values();
+                (sv.max() <= settings.max_stretch && sv.min() >= 1.0 / settings.max_stretch).then_some(next)
+            })
+            .collect::<Option<Vec<_>>>()
     };
     let mut terms = Vec::new();
     // points whose translation could not keep the limit are left where they are
-    let mut blocked = vec![false; x.len()];
+    let mut blocked = vec![false; n];
     'terms: while terms.len() < settings.translations {
-        let (m, gap) = x
+        let (m, gap) = at[..n]
             .iter()
             .zip(target)
             .map(|(a, b)| (b - a).norm())
@@ -135,28 +135,27 @@ pub fn fit_matching(
         if !(gap > settings.tolerance * scale) {
             break;
         }
-        let mut vector = (&target[m] - &x[m]) * settings.step;
+        let mut vector = (&target[m] - &at[m]) * settings.step;
         for _ in 0..=HALVINGS {
             let rho_max =
                 (settings.strength_share * largest_strength() / vector.norm()).min(1.0 / (settings.min_width * scale));
             let mut candidates: Vec<(f64, LocalTranslation)> = (0..RHO_CANDIDATES)
                 .map(|i| {
                     let t = LocalTranslation {
-                        center: x[m].clone(),
+                        center: at[m].clone(),
                         vector: vector.clone(),
                         rho: rho_max * 2f64.powf(-(i as f64) / 2.0),
                     };
-                    (matching_error(&t, &x, target), t)
+                    (matching_error(&t, &at[..n], target), t)
                 })
                 .collect();
             candidates.sort_by(|a, b| a.0.total_cmp(&b.0));
-            if let Some((_, t)) = candidates.into_iter().find(|(_, t)| within(t, &followed)) {
-                for p in x.iter_mut() {
+            if let Some((t, next)) =
+                candidates.into_iter().find_map(|(_, t)| stretched(&t, &at, &jacobians).map(|next| (t, next)))
+            {
+                jacobians = next;
+                for p in at.iter_mut() {
                     t.apply_in_place(p.as_mut_slice());
-                }
-                for c in followed.iter_mut() {
-                    c.jacobian = t.jacobian(c.at.as_slice()) * &c.jacobian;
-                    t.apply_in_place(c.at.as_mut_slice());
                 }
                 terms.push(t);
                 continue 'terms;
