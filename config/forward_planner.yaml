@@ -18,7 +18,7 @@ forward_planner:
     lift_distance: 0.03      # [m] the closed hand lifts with the palm this near the grasp pose (the closing fingers push it off)
     replan_distance: 0.01
     hold_distance: 0.12      # [m] objects this near the palm keep their position (occlusion) ...
-    jump_distance: 0.035     # [m] ... unless the estimate jumps this far in one cycle (a perturbation)
+    jump_distance: 0.035     # [m] ... unless the estimate jumps this far along the table in one cycle (a perturbation)
     grasp_distance: 0.06     # [m] ... but this near the hand hides the object: kept whatever vision says
     target_timeout: 3.0      # [s] the target unseen this long (never, or lost far from the hand) stops the reach
     unreachable_timeout: 0.5 # [s] the target out of the arm's reach this long stops the reach

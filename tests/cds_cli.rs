@@ -410,8 +410,6 @@ fn train_models_regenerates_config_models() {
     let o = run(&[
         "train",
         "models",
-        "--hand",
-        "starter",
         "--refine-iterations",
         "300",
         "--refine-levels",

@@ -51,9 +51,8 @@ pub struct TrainModelsArgs {
     #[arg(long, value_delimiter = ',', default_value = "arm")]
     pub refine_levels: Vec<RefinedLevel>,
     /// The hand's two models (hand DS, arm→hand coupling) written: learned from the
-    /// demonstrations, or the starter's, tuned on the simulated iCub (config/models/ holds
-    /// those: the learned closing pushes some glasses over, README "Learning the dynamical
-    /// systems").
+    /// demonstrations (config/models/ holds those), or the starter's, tuned by hand on the
+    /// simulated iCub (README "Learning the dynamical systems").
     #[arg(long, value_enum, default_value = "learned")]
     pub hand: HandModels,
 }

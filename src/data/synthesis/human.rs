@@ -48,16 +48,19 @@ pub const GAZE_LEAD_ONSET: (f64, f64) = (0.100, 0.250);
 pub const SAFETY_DISTANCE: (f64, f64) = (0.071, 0.005);
 /// Probability that the obstacle is fixated, by position obs1 … obs8 (seed 002 Fig. 3b).
 pub const OBSTACLE_FIXATED: [f64; 8] = [1.0, 1.0, 1.0, 1.0, 0.8, 0.2, 0.0, 0.0];
-/// Phase of the reach (from its onset to the palm's arrival within 2 % of the way) at which the
-/// grip aperture peaks: about 60–80 % of the movement time (Jeannerod 1984, seed 002 §1); the
-/// late end is taken, mean and spread, because the iCub's curling fingers hook the glass when
-/// they close from farther (starter_models). A minimum-jerk reach arrives at 86.5 % of its
-/// duration, so the peak comes at 69 % of the duration (74 % of the movement time if that ends
-/// at 5 % of the peak speed) with 17 % of the way left (2.4 cm of a 14 cm reach): the learned
-/// arm→hand coupling closes the hand over the last 2 cm. (Phases taken to the duration's end
-/// instead, closing over the last 9 mm, leave the coupling 0.31 slave standard deviations off
-/// the origin at the palm's goal: refused at training.)
-pub const PEAK_APERTURE_PHASE: (f64, f64) = (0.80, 0.02);
+/// Palm distance from its goal [m] at which the grip aperture peaks and the hand begins to
+/// close, mean and spread across subjects; from there the closing follows the palm's distance,
+/// not the clock. Seed 002 §4.1 takes Ψ = ‖·‖ for the arm→hand coupling because the hand's
+/// preshape is coupled to the distance from the target (Haggard & Wing 1991, 1995), so the
+/// synthesised hand closes as a function of that distance and the learned coupling finds one
+/// hand configuration per distance. The distance is the iCub's, not a person's: its curling
+/// fingers close around the flute without hooking it when they start within 1.2 cm of the palm's
+/// goal (`starter_models::HAND_OPEN_DISTANCE`, found in MuJoCo); closing from 2.4 cm (the
+/// aperture peak at 80 % of the movement time, the late end of the 60–80 % of Jeannerod 1984,
+/// which this constant replaces) flicked 3–5 of 20 glasses over in the closed loop. On a 14 cm
+/// minimum-jerk reach 1.2 cm are left at ~89 % of the movement time, so the peak comes later
+/// than in a person's reach, still before contact. The spread is not in the seeds.
+pub const CLOSURE_DISTANCE: (f64, f64) = (0.012, 0.001);
 /// How much the second submovement (via point → target) overlaps the first, as a fraction
 /// of the first's duration: the speed then has a minimum at the obstacle but does not stop
 /// (seed 002 §2.6.1, Fig. 4; superposed submovements as in seed 000's via-posture detour).

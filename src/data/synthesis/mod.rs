@@ -219,7 +219,7 @@ mod tests {
     }
 
     #[test]
-    fn the_hand_is_widest_open_before_contact_and_closes_on_arrival() {
+    fn the_hand_is_widest_open_before_contact_and_closes_with_the_palms_distance_on_arrival() {
         let rec = synthesise(&config(), || {}).unwrap();
         for trial in &rec.trials {
             let s = &trial.samples;
@@ -229,6 +229,18 @@ mod tests {
             let goal = s.last().unwrap().palm;
             let dist = |i: usize| (0..3).map(|j| (s[i].palm[j] - goal[j]).powi(2)).sum::<f64>().sqrt();
             assert!(dist(widest) > 0.005, "{}: widest open {:.4} m before the goal", trial.name, dist(widest));
+            // it stays widest open until the palm comes within the closure distance (the
+            // subjects' 0.8–1.6 cm, human::CLOSURE_DISTANCE) and closes from there
+            let last_open = (widest..s.len())
+                .take_while(|&i| opening(&s[i].hand) >= opening(&s[widest].hand) - 1e-9)
+                .last()
+                .unwrap();
+            assert!(
+                (0.004..0.017).contains(&dist(last_open)),
+                "{}: begins to close {:.4} m from the goal",
+                trial.name,
+                dist(last_open)
+            );
             let closed = (0..s.len()).find(|&i| opening(&s[i].hand) < 1e-6).unwrap();
             assert!(dist(closed) < 0.01, "{}: closed {:.4} m from the goal", trial.name, dist(closed));
         }

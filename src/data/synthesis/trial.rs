@@ -28,6 +28,8 @@ pub struct Subject {
     pub grasp: [f64; 9],
     /// Offsets of the preferred posture (torso pitch, yaw, shoulder abduction, flexion).
     pub rest_offset: [f64; 4],
+    /// Palm distance from its goal at which the hand begins to close [m].
+    pub closure_distance: f64,
 }
 
 impl Subject {
@@ -36,7 +38,8 @@ impl Subject {
         let safety_distance = normal(rng, human::SAFETY_DISTANCE.0, human::SAFETY_DISTANCE.1).max(0.05);
         let grasp = HAND_GRASP.map(|g| (g + normal(rng, 0.0, human::GRASP_SD)).max(0.0));
         let rest_offset = human::REST_SD.map(|sd| normal(rng, 0.0, sd));
-        Subject { id, speed, safety_distance, grasp, rest_offset }
+        let closure_distance = normal(rng, human::CLOSURE_DISTANCE.0, human::CLOSURE_DISTANCE.1).clamp(0.008, 0.016);
+        Subject { id, speed, safety_distance, grasp, rest_offset, closure_distance }
     }
 }
 
@@ -147,35 +150,27 @@ pub fn synthesise_trial(
             .unwrap_or(0.0)
     });
 
-    // the hand: relaxed → open for passing (or up to the aperture peak) → the grasp on arrival
+    // the hand: relaxed → open for passing (or until the palm comes within the closure
+    // distance) → closing with the palm's distance → the grasp on arrival
     let relaxed: [f64; 9] = std::array::from_fn(|j| HAND_OPEN[j] + 0.3 * (subject.grasp[j] - HAND_OPEN[j]));
     let target_start = pass_time.unwrap_or(onset);
-    // the grasp is closed when the palm has arrived (within 2 % of the way): the coupling
-    // of the hand to the palm's distance then passes through the origin
-    let way = (plan.at(target_start) - goal).norm();
-    let arrival = times
-        .iter()
-        .copied()
-        .find(|&t| t > target_start && (plan.at(t) - goal).norm() <= 0.02 * way)
-        .unwrap_or(plan.end());
-    let peak = target_start
-        + normal(rng, human::PEAK_APERTURE_PHASE.0, human::PEAK_APERTURE_PHASE.1).clamp(0.6, 0.9)
-            * (arrival - target_start);
+    let closure = subject.closure_distance;
+    let distance = |t: f64| (plan.at(t) - goal).norm();
+    let peak = times.iter().copied().find(|&t| t > target_start && distance(t) <= closure).unwrap_or(plan.end());
     let open_by = pass_time.unwrap_or(peak);
-    // the fingers do not move in lockstep: each starts late by its own part of the movement,
-    // and all arrive together (the grasp closes as the palm arrives)
+    // the fingers do not move in lockstep: each starts late by its own part of the opening
+    // (of its time) or of the closing (of the closure distance), and all arrive together
     let lag: [f64; 9] = std::array::from_fn(|_| rng.random_range(0.0..human::FINGER_LAG_MAX));
     let grasp: [f64; 9] = subject.grasp.map(|g| (g + normal(rng, 0.0, human::GRASP_TRIAL_SD)).max(0.0));
-    let staggered = |t: f64, t0: f64, t1: f64, j: usize| {
-        let start = t0 + lag[j] * (t1 - t0);
-        minimum_jerk((t - start) / (t1 - start))
-    };
+    let staggered = |s: f64, j: usize| minimum_jerk((s - lag[j]) / (1.0 - lag[j]));
     let hand_at = |t: f64| -> [f64; 9] {
         std::array::from_fn(|j| {
             if t < peak {
-                relaxed[j] + (HAND_OPEN[j] - relaxed[j]) * staggered(t, onset, open_by, j)
+                let s = (t - onset) / (open_by - onset);
+                relaxed[j] + (HAND_OPEN[j] - relaxed[j]) * staggered(s, j)
             } else {
-                HAND_OPEN[j] + (grasp[j] - HAND_OPEN[j]) * staggered(t, peak, arrival, j)
+                let s = 1.0 - distance(t).min(closure) / closure;
+                HAND_OPEN[j] + (grasp[j] - HAND_OPEN[j]) * staggered(s, j)
             }
         })
     };

@@ -35,8 +35,12 @@
 //!   of the object's silhouette and its centroid slides): within `hold_distance` of the palm
 //!   an object keeps the position it had when the palm came that near, so that the palm does
 //!   not chase, and push, the object it is about to grasp, unless one estimate differs from
-//!   the one before by more than `jump_distance` (a perturbation: the object jumps between
-//!   two frames, an occlusion slides over several). Within `grasp_distance` the hand hides
+//!   the one before by more than `jump_distance` along the table (a perturbation: the object
+//!   jumps between two frames, an occlusion slides over several; the objects stand on the
+//!   table, so a jump in height is the hand hiding part of the silhouette — measured in the
+//!   closed-loop bags: the perturbations move 5 cm with |Δz| < 2 mm, the occlusions jump 3.5–7 cm
+//!   mostly in z with the palm 3–9 cm away, and one taken for a perturbation at 6.4 cm lifted
+//!   the grasp pose 4 cm up the flute). Within `grasp_distance` the hand hides
 //!   the object and its estimates jump as well (measured: 3–5 cm between frames once the
 //!   palm is beside the glass), so there the position is kept whatever vision says: the
 //!   buffered position of the last good view (line 220).
@@ -163,7 +167,8 @@ pub struct PlannerSettings {
     pub hand_grasp: [f64; 9],
     /// Objects closer than this to the palm keep their position (m) ...
     pub hold_distance: f64,
-    /// ... unless the estimate jumps by more than this from one cycle to the next (m).
+    /// ... unless the estimate jumps by more than this along the table (in x, y) from one
+    /// cycle to the next (m).
     pub jump_distance: f64,
     /// Objects this near the palm keep their position even when the estimate jumps (m).
     pub grasp_distance: f64,
@@ -313,8 +318,11 @@ impl<A: ArmModel> PlannerCore<A> {
             (self.settings.hold_distance, self.settings.jump_distance, self.settings.grasp_distance);
         let mut out = Vec::with_capacity(objects.len());
         for o in objects {
-            let jumped =
-                self.last_raw.iter().find(|r| r.label == o.label).is_some_and(|r| (r.centre - o.centre).norm() > jump);
+            let jumped = self
+                .last_raw
+                .iter()
+                .find(|r| r.label == o.label)
+                .is_some_and(|r| (r.centre - o.centre).xy().norm() > jump);
             let kept = self.tracked.iter().find(|t| t.label == o.label).filter(|t| {
                 let near = palm.map(|p| (p - t.centre).norm());
                 near.is_some_and(|d| d < grasp || (d < hold && !jumped))
@@ -910,6 +918,21 @@ mod tests {
         // a perturbation: 5 cm between two frames
         let out = p.step(&PlannerInputs { objects: &[object("target", -0.25, y - 0.05)], palm, ..Default::default() });
         assert!((out.unwrap().segment.expect("follows the jump").palm_goal.y - (y - 0.05)).abs() < 1e-9);
+    }
+
+    #[test]
+    fn near_the_palm_an_estimate_that_jumps_in_height_is_held_and_one_along_the_table_followed() {
+        let mut p = planner();
+        // 8 cm from the glass: within hold_distance, beyond grasp_distance
+        let palm = Some(Point3::new(-0.25, -0.02, 0.0));
+        let at = |x: f64, y: f64, z: f64| [SeenObject { centre: Point3::new(x, y, z), ..object("target", x, y) }];
+        p.step(&PlannerInputs { objects: &at(-0.25, -0.10, 0.0), palm, ..Default::default() }).unwrap();
+        // the hand hides the flute's foot: the centroid jumps 4.1 cm up, 1.7 cm along x
+        let out = p.step(&PlannerInputs { objects: &at(-0.233, -0.10, 0.041), palm, ..Default::default() });
+        assert_eq!(out.unwrap(), PlannerOutputs::default(), "held where it stands");
+        // moved along the table by 5 cm between two frames: followed
+        let out = p.step(&PlannerInputs { objects: &at(-0.25, -0.15, 0.0), palm, ..Default::default() });
+        assert!((out.unwrap().segment.expect("follows the jump").palm_goal.y - (-0.15)).abs() < 1e-9);
     }
 
     #[test]

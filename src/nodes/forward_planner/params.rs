@@ -57,7 +57,7 @@ pub fn specs() -> Vec<ParamSpec> {
         ParamSpec::f64_array("hand_preshape", &HAND_OPEN, "hand configuration to pass an obstacle [rad]").with_range(-0.5, 3.5),
         ParamSpec::f64_array("hand_grasp", &HAND_GRASP, "hand configuration of the grasp [rad]").with_range(-0.5, 3.5),
         ParamSpec::f64("hold_distance", 0.12, "objects this near the palm keep their position ... [m]").with_range(0.005, 0.5),
-        ParamSpec::f64("jump_distance", 0.035, "... unless their estimate jumps this far in one cycle [m]").with_range(0.001, 0.5),
+        ParamSpec::f64("jump_distance", 0.035, "... unless their estimate jumps this far along the table (x, y) in one cycle [m]").with_range(0.001, 0.5),
         ParamSpec::f64(
             "grasp_distance",
             0.06,
