@@ -402,8 +402,9 @@ fn assert_same_model(a: &serde_yaml::Value, b: &serde_yaml::Value, at: &str) {
 }
 
 /// Issue 10: one deterministic command regenerates the learned set — the README's `train
-/// models --hand starter --refine-iterations 300 --refine-levels gaze,arm` writes the files of
-/// config/models/, every one of them and every number in them but the training's wall time.
+/// models --refine-iterations 300 --refine-levels gaze,arm` writes the files of config/models/
+/// (the six models and the hand configurations), every one of them and every number in them
+/// but the training's wall time.
 #[test]
 fn train_models_regenerates_config_models() {
     let out = tmp("train_models");

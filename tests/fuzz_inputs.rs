@@ -318,10 +318,22 @@ fn scene_seeds() -> Vec<(String, Vec<u8>)> {
     seeds(paths)
 }
 
+/// The hand configurations beside the models in config/models/ (not a model file).
+const HAND_CONFIGURATIONS: &str = "hand_configurations.yaml";
+
 fn model_seeds() -> Vec<(String, Vec<u8>)> {
     let mut paths = files_in(&repo().join("config/models"), &["yaml"]);
+    paths.retain(|p| !p.ends_with(HAND_CONFIGURATIONS));
     paths.extend(files_in(&corpus("model"), &["yaml", "json"]));
     seeds(paths)
+}
+
+fn hand_configurations_seeds() -> Vec<(String, Vec<u8>)> {
+    seeds(vec![repo().join("config/models").join(HAND_CONFIGURATIONS)])
+}
+
+fn hand_configurations_ok(b: &[u8]) -> bool {
+    cds_reach::data::hand_configurations::HandConfigurations::parse(&text(b)).and_then(|f| f.configurations()).is_ok()
 }
 
 proptest! {
@@ -382,6 +394,12 @@ proptest! {
             }
             Err(_) => {}
         }
+    }
+
+    #[test]
+    fn hand_configurations_never_panic((seed, edits) in case(hand_configurations_seeds().len())) {
+        let seeds = hand_configurations_seeds();
+        let _ = hand_configurations_ok(&mutate(&seeds[seed].1, &edits));
     }
 
     #[test]
@@ -593,10 +611,17 @@ fn the_edits_keep_a_share_of_the_inputs_valid() {
             .count();
         valid as f64 / n as f64
     };
-    let models = share(&model_seeds(), &mut runner, &|name, b| {
-        cds_reach::data::model_file::ModelFile::parse(&text(b), name.ends_with(".json"))
-            .is_ok_and(|f| f.to_model().is_ok())
-    });
+    // models: the share that parses (reaches the model's checks) and the share that passes
+    // them (reaches the model's use); measured 2026-12-22 with the learned hand DS (9-D, K = 2)
+    // and arm→hand coupling (K = 5) among the seeds, whose edited covariances and means fail
+    // the stability and origin checks more often than the starter's: 0.10 parsed, 0.03–0.04
+    // passed (the runner is deterministic; hand configurations 0.06, nine of their numbers
+    // near 0 and every edited angle checked against the range)
+    let parsed =
+        |name: &str, b: &[u8]| cds_reach::data::model_file::ModelFile::parse(&text(b), name.ends_with(".json"));
+    let models_parsed = share(&model_seeds(), &mut runner, &|name, b| parsed(name, b).is_ok());
+    let models = share(&model_seeds(), &mut runner, &|name, b| parsed(name, b).is_ok_and(|f| f.to_model().is_ok()));
+    let hands = share(&hand_configurations_seeds(), &mut runner, &|_, b| hand_configurations_ok(b));
     let scenes =
         share(&scene_seeds(), &mut runner, &|_, b| cds_reach::sim::Scene::parse(&text(b), Path::new("s.yaml")).is_ok());
     let messages = share(&cdr_seeds(), &mut runner, &|name, b| match name {
@@ -605,13 +630,19 @@ fn the_edits_keep_a_share_of_the_inputs_valid() {
         "TaskSegment.cdr" => decode::<TaskSegment>(b).is_some(),
         _ => false,
     });
-    eprintln!("still valid after the edits: models {models:.2}, scenes {scenes:.2}, messages {messages:.2}");
-    assert!(models >= 0.03 && scenes >= 0.1 && messages >= 0.05, "{models} {scenes} {messages}");
+    eprintln!(
+        "still valid after the edits: models {models_parsed:.2} parsed, {models:.2} checked, hand configurations {hands:.2}, scenes {scenes:.2}, messages {messages:.2}"
+    );
+    assert!(models_parsed >= 0.05 && models >= 0.02, "models: {models_parsed} parsed, {models} checked");
+    assert!(hands >= 0.03 && scenes >= 0.1 && messages >= 0.05, "{hands} {scenes} {messages}");
 }
 
 /// Every seed is a valid input of its format (the edits start from the inside).
 #[test]
 fn every_seed_is_valid() {
+    for (name, b) in hand_configurations_seeds() {
+        assert!(hand_configurations_ok(&b), "{name}");
+    }
     for (name, b) in model_seeds() {
         let loaded = cds_reach::data::model_file::ModelFile::parse(&text(&b), name.ends_with(".json"))
             .and_then(|f| f.to_model());

@@ -66,3 +66,27 @@ fn malformed_parameter_file_names_the_file() {
     assert!(!stderr.contains("panicked"), "{stderr}");
     assert!(!dir.path().join("bag").exists(), "no bag is made when the node cannot start");
 }
+
+/// A malformed hand-configurations file (issue 10's bad input) stops `forward_planner` at its
+/// start with the file and the field named, without a panic.
+#[test]
+fn forward_planner_refuses_a_malformed_hand_configurations_file_naming_it() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let bad = dir.path().join("hands_bad.yaml");
+    let committed = std::fs::read_to_string(cds_reach::paths::resolve("config/models/hand_configurations.yaml"))
+        .expect("config/models/hand_configurations.yaml");
+    // the grasp's first angle NaN
+    let at = committed.find("grasp:\n- ").expect("a grasp list") + "grasp:\n- ".len();
+    let end = at + committed[at..].find('\n').expect("a line");
+    std::fs::write(&bad, format!("{}.nan{}", &committed[..at], &committed[end..])).expect("write");
+    let out = Command::new(env!("CARGO_BIN_EXE_forward_planner"))
+        .args(["--ros-args", "-p"])
+        .arg(format!("hand_configurations:={}", bad.display()))
+        .env("ROS_DOMAIN_ID", "44")
+        .output()
+        .expect("run");
+    assert!(!out.status.success());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("hands_bad.yaml") && stderr.contains("grasp: 0"), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+}

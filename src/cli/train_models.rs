@@ -7,6 +7,7 @@ use clap::Args;
 
 use super::values;
 use crate::data::demonstration::{read_recordings, write_recording};
+use crate::data::hand_configurations::HandConfigurations;
 use crate::data::model_file::ModelFile;
 use crate::data::starter_models::starter_set;
 use crate::data::synthesis::{synthesise, SynthesisConfig};
@@ -66,6 +67,8 @@ pub enum HandModels {
 
 /// The files of the hand's models.
 const HAND_FILES: [&str; 2] = ["hand_ds.yaml", "arm_hand_coupling.yaml"];
+/// The file of the hand configurations (`forward_planner`'s `hand_configurations`).
+const HAND_CONFIGURATIONS_FILE: &str = "hand_configurations.yaml";
 
 /// A DS level of `--refine-levels`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -124,14 +127,19 @@ pub fn run(a: &TrainModelsArgs) -> anyhow::Result<()> {
             (*file, swapped.map_or(model, |(_, m)| m))
         })
         .collect();
+    let grasp = set.hand_grasp.context("no demonstration ends in a grasp: no hand configuration of the grasp")?;
+    let source = format!("{}, {} trials", recording.source, recording.trials.len());
+    let hands = HandConfigurations::new(&source, set.hand_passing, grasp);
     // every file must load before any is written: a failed set leaves the old one whole
     for (file, model) in &files {
         model.to_model().with_context(|| format!("{file} would not load"))?;
     }
+    hands.configurations().context("the hand configurations")?;
     std::fs::create_dir_all(&a.out).with_context(|| format!("cannot create {}", a.out.display()))?;
     for (file, model) in &files {
         model.save(&a.out.join(file))?;
     }
+    hands.save(&a.out.join(HAND_CONFIGURATIONS_FILE))?;
     println!("{}: {} trials, {} samples\n", recording.source, recording.trials.len(), recording.n_samples());
     println!("| model | demonstrations | points | K | setting | error | time [s] |");
     println!("|---|---|---|---|---|---|---|");
@@ -153,7 +161,7 @@ pub fn run(a: &TrainModelsArgs) -> anyhow::Result<()> {
             HAND_FILES.join(", ")
         );
     }
-    println!("\nwrote {} models to {}", set.files.len(), a.out.display());
+    println!("\nwrote {} models and {HAND_CONFIGURATIONS_FILE} to {}", set.files.len(), a.out.display());
     if let Some(dir) = &a.report {
         write_report(dir, &recording, &set, a.seed)?;
         println!("wrote {}", dir.join("report.md").display());

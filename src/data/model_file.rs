@@ -403,13 +403,7 @@ impl ModelFile {
         } else {
             self.to_yaml()?
         };
-        let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("model");
-        let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
-        std::fs::write(&tmp, text).map_err(|source| CdsError::Io { path: tmp.clone(), source })?;
-        std::fs::rename(&tmp, path).map_err(|source| {
-            let _ = std::fs::remove_file(&tmp);
-            CdsError::Io { path: path.into(), source }
-        })
+        write_whole(path, &text)
     }
 
     /// Parses a file without building the model.
@@ -472,6 +466,18 @@ pub fn dynamics_state(d: usize, unit: &str, description: &str) -> StateDefinitio
         input: StatePart { names: (1..=d).map(|i| format!("xi{i}")).collect(), unit: unit.into() },
         output: StatePart { names: (1..=d).map(|i| format!("dxi{i}")).collect(), unit: format!("{unit}/s") },
     }
+}
+
+/// Writes `text` to `path` whole: into a temporary file beside it, then renamed over `path`,
+/// so that a failure leaves the old file as it was.
+pub fn write_whole(path: &Path, text: &str) -> Result<()> {
+    let name = path.file_name().and_then(|n| n.to_str()).unwrap_or("file");
+    let tmp = path.with_file_name(format!(".{name}.tmp-{}", std::process::id()));
+    std::fs::write(&tmp, text).map_err(|source| CdsError::Io { path: tmp.clone(), source })?;
+    std::fs::rename(&tmp, path).map_err(|source| {
+        let _ = std::fs::remove_file(&tmp);
+        CdsError::Io { path: path.into(), source }
+    })
 }
 
 #[cfg(test)]

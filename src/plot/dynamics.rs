@@ -201,6 +201,8 @@ pub fn plot_regression(
                 g.means.iter().zip(&g.covariances).fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), (m, s)| {
                     (lo.min(m[0] - 2.5 * s[(0, 0)].sqrt()), hi.max(m[0] + 2.5 * s[(0, 0)].sqrt()))
                 });
+            // Ψ = ‖·‖ is never negative: the regression is drawn where Ψ can be
+            let lo = if matches!(c.psi(), crate::ds::coupling::CouplingFn::Norm) { lo.max(0.0) } else { lo };
             let mut y = vec![0.0; c.slave_dim()];
             let curve = (0..=200)
                 .map(|i| {

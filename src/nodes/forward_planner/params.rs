@@ -5,6 +5,7 @@ use nalgebra::Vector3;
 use super::core::PlannerSettings;
 use super::geometry::TaggingParams;
 use super::grasp_choice::{GraspChoiceParams, GRASP_AZIMUTHS_DEG};
+use crate::data::hand_configurations::{HandConfigurations, ANGLE_RANGE};
 use crate::data::starter_models::{HAND_GRASP, HAND_OPEN};
 use crate::robot::grasp::{unit_quaternion, Grasp, GRASP_HAND_ORIENTATION, GRASP_OFFSET};
 use crate::ros::{NodeShell, ParamSpec};
@@ -54,8 +55,19 @@ pub fn specs() -> Vec<ParamSpec> {
         ParamSpec::f64("switch_distance", 0.012, "a via segment ends within this distance of the via point [m]").with_range(0.001, 0.2),
         ParamSpec::f64("lift_distance", 0.03, "the closed hand lifts with the palm this near the grasp pose [m]").with_range(0.001, 0.2),
         ParamSpec::f64("replan_distance", 0.01, "an object estimate that moves this far re-plans [m]").with_range(0.001, 0.2),
-        ParamSpec::f64_array("hand_preshape", &HAND_OPEN, "hand configuration to pass an obstacle [rad]").with_range(-0.5, 3.5),
-        ParamSpec::f64_array("hand_grasp", &HAND_GRASP, "hand configuration of the grasp [rad]").with_range(-0.5, 3.5),
+        ParamSpec::string(
+            "hand_configurations",
+            "config/models/hand_configurations.yaml",
+            "hand configurations of passing an obstacle and of the grasp, learned by train models (in place of hand_preshape and hand_grasp; '' for those)",
+        ),
+        ParamSpec::f64_array(
+            "hand_preshape",
+            &HAND_OPEN,
+            "hand configuration to pass an obstacle, with hand_configurations:='' or a file without one [rad]",
+        )
+        .with_range(ANGLE_RANGE.0, ANGLE_RANGE.1),
+        ParamSpec::f64_array("hand_grasp", &HAND_GRASP, "hand configuration of the grasp, with hand_configurations:='' [rad]")
+            .with_range(ANGLE_RANGE.0, ANGLE_RANGE.1),
         ParamSpec::f64("hold_distance", 0.12, "objects this near the palm keep their position ... [m]").with_range(0.005, 0.5),
         ParamSpec::f64("jump_distance", 0.035, "... unless their estimate jumps this far along the table (x, y) in one cycle [m]").with_range(0.001, 0.5),
         ParamSpec::f64(
@@ -108,6 +120,7 @@ fn array<const N: usize>(shell: &NodeShell, name: &str) -> anyhow::Result<[f64; 
 pub fn settings(shell: &NodeShell) -> anyhow::Result<PlannerSettings> {
     let margin = shell.param_f64("margin");
     anyhow::ensure!(margin.is_finite() && margin >= 0.0, "parameter margin: must be >= 0, got {margin}");
+    let (hand_preshape, hand_grasp) = hand_configurations(shell)?;
     Ok(PlannerSettings {
         tagging: TaggingParams {
             margin,
@@ -126,12 +139,26 @@ pub fn settings(shell: &NodeShell) -> anyhow::Result<PlannerSettings> {
         switch_distance: shell.param_f64("switch_distance"),
         lift_distance: shell.param_f64("lift_distance"),
         replan_distance: shell.param_f64("replan_distance"),
-        hand_preshape: array::<9>(shell, "hand_preshape")?,
-        hand_grasp: array::<9>(shell, "hand_grasp")?,
+        hand_preshape,
+        hand_grasp,
         hold_distance: shell.param_f64("hold_distance"),
         jump_distance: shell.param_f64("jump_distance"),
         grasp_distance: shell.param_f64("grasp_distance"),
     })
+}
+
+/// The hand configurations of passing and of the grasp: the `hand_configurations` file's
+/// (its passing one, or `hand_preshape` where no demonstration passed an obstacle), or, with
+/// `hand_configurations:=''`, the `hand_preshape` and `hand_grasp` parameters.
+fn hand_configurations(shell: &NodeShell) -> anyhow::Result<([f64; 9], [f64; 9])> {
+    let preshape = array::<9>(shell, "hand_preshape")?;
+    let file = shell.param_string("hand_configurations");
+    if file.is_empty() {
+        return Ok((preshape, array::<9>(shell, "hand_grasp")?));
+    }
+    let (passing, grasp) = HandConfigurations::load(&crate::paths::resolve(&file))
+        .map_err(|e| anyhow::anyhow!("parameter hand_configurations: {e}"))?;
+    Ok((passing.unwrap_or(preshape), grasp))
 }
 
 fn grasp_choice(shell: &NodeShell) -> anyhow::Result<GraspChoiceParams> {

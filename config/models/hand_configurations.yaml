@@ -1,0 +1,34 @@
+format: cds_reach_hand_configurations
+version: 1
+source: synthesised (seed 1), 104 trials
+joints:
+- r_hand_finger
+- r_thumb_oppose
+- r_thumb_proximal
+- r_thumb_distal
+- r_index_proximal
+- r_index_distal
+- r_middle_proximal
+- r_middle_distal
+- r_pinky
+unit: rad
+passing:
+- 2.6476226104599097e-7
+- 0.6000010587181281
+- 2.687906065432496e-6
+- 6.864802211800426e-7
+- 8.509206720016464e-7
+- 3.1192717574771733e-6
+- 4.346630149514266e-6
+- 3.9426197706948996e-6
+- 2.8764009181866795e-6
+grasp:
+- 0.06261629770994655
+- 0.8765941651731726
+- 0.7375480839613415
+- 0.19214569671537451
+- 0.22032252789557039
+- 0.7673947283130441
+- 1.2283064252428455
+- 1.0543088279412824
+- 0.7087461244338428
