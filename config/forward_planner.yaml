@@ -29,6 +29,6 @@ forward_planner:
     gaze_model: config/models/gaze_ds.yaml
     eye_arm_model: config/models/eye_arm_coupling.yaml
     arm_model: config/models/arm_ds.yaml
-    hand_configurations: config/models/hand_configurations.yaml  # passing and grasp hands of the set ('' = hand_preshape, hand_grasp)
+    hand_configurations: ''  # a file of passing and grasp hands (config/models/hand_configurations.yaml) in place of hand_preshape/hand_grasp
     rate_hz: 50.0
     use_sim_time: true

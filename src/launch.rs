@@ -22,8 +22,8 @@ pub struct SuiteOptions {
     pub log_dir: Option<PathBuf>,
     /// Simulator real-time factor.
     pub real_time_factor: f64,
-    /// Folder of the five CDS model files and, if it has one, hand_configurations.yaml (None:
-    /// each node's `model` parameter default, config/models/).
+    /// Folder of the five CDS model files (None: each node's `model` parameter default,
+    /// config/models/).
     pub models: Option<PathBuf>,
 }
 
@@ -50,13 +50,6 @@ fn nodes(opts: &SuiteOptions) -> Vec<(&'static str, Vec<String>)> {
         if let Some(file) = model_of(node) {
             planner.extend(["-p".into(), format!("{param}:={file}")]);
         }
-    }
-    // ... and puts the set's hand configurations in its segments (a folder without them,
-    // such as `models starter`'s, has the parameters' built-in ones)
-    if let Some(dir) = &opts.models {
-        let file = dir.join("hand_configurations.yaml");
-        let value = if file.exists() { file.display().to_string() } else { "''".into() };
-        planner.extend(["-p".into(), format!("hand_configurations:={value}")]);
     }
     let mut vision = sim_time();
     vision.extend(["--params-file".into(), config.join("vision_segmentation.yaml").display().to_string()]);
@@ -300,13 +293,5 @@ mod tests {
         ] {
             assert!(planner.contains(p), "{planner}");
         }
-        // no hand_configurations.yaml in the folder: the planner's built-in ones
-        assert!(planner.contains("hand_configurations:=''"), "{planner}");
-        let dir = tempfile::tempdir().expect("tempdir");
-        std::fs::write(dir.path().join("hand_configurations.yaml"), "").expect("write");
-        let with = SuiteOptions { models: Some(dir.path().to_path_buf()), ..opts.clone() };
-        let planner = nodes(&with).into_iter().find(|(n, _)| *n == "forward_planner").map(|(_, a)| a.join(" "));
-        let wanted = format!("hand_configurations:={}", dir.path().join("hand_configurations.yaml").display());
-        assert!(planner.as_deref().is_some_and(|p| p.contains(&wanted)), "{planner:?}");
     }
 }

@@ -57,16 +57,16 @@ pub fn specs() -> Vec<ParamSpec> {
         ParamSpec::f64("replan_distance", 0.01, "an object estimate that moves this far re-plans [m]").with_range(0.001, 0.2),
         ParamSpec::string(
             "hand_configurations",
-            "config/models/hand_configurations.yaml",
-            "hand configurations of passing an obstacle and of the grasp, learned by train models (in place of hand_preshape and hand_grasp; '' for those)",
+            "",
+            "a file of hand configurations of passing an obstacle and of the grasp (train models writes config/models/hand_configurations.yaml) in place of hand_preshape and hand_grasp; '' (default): those",
         ),
         ParamSpec::f64_array(
             "hand_preshape",
             &HAND_OPEN,
-            "hand configuration to pass an obstacle, with hand_configurations:='' or a file without one [rad]",
+            "hand configuration to pass an obstacle, without a hand_configurations file or with one without it [rad]",
         )
         .with_range(ANGLE_RANGE.0, ANGLE_RANGE.1),
-        ParamSpec::f64_array("hand_grasp", &HAND_GRASP, "hand configuration of the grasp, with hand_configurations:='' [rad]")
+        ParamSpec::f64_array("hand_grasp", &HAND_GRASP, "hand configuration of the grasp, without a hand_configurations file [rad]")
             .with_range(ANGLE_RANGE.0, ANGLE_RANGE.1),
         ParamSpec::f64("hold_distance", 0.12, "objects this near the palm keep their position ... [m]").with_range(0.005, 0.5),
         ParamSpec::f64("jump_distance", 0.035, "... unless their estimate jumps this far along the table (x, y) in one cycle [m]").with_range(0.001, 0.5),
@@ -147,9 +147,13 @@ pub fn settings(shell: &NodeShell) -> anyhow::Result<PlannerSettings> {
     })
 }
 
-/// The hand configurations of passing and of the grasp: the `hand_configurations` file's
-/// (its passing one, or `hand_preshape` where no demonstration passed an obstacle), or, with
-/// `hand_configurations:=''`, the `hand_preshape` and `hand_grasp` parameters.
+/// The hand configurations of passing and of the grasp: the `hand_preshape` and `hand_grasp`
+/// parameters, or those of a `hand_configurations` file (its passing one, or `hand_preshape`
+/// where no demonstration passed an obstacle). The default is the parameters: the MuJoCo
+/// search's grasp held 40 and 39 of the 40 random scenes with the learned models, the learned
+/// mean grasp (≤ 0.023 rad less closed) 39 of 40, then 17 of the 20 without an obstacle —
+/// demonstrations record where the fingers meet the glass, a position-controlled hand needs to
+/// aim a little beyond it to squeeze.
 fn hand_configurations(shell: &NodeShell) -> anyhow::Result<([f64; 9], [f64; 9])> {
     let preshape = array::<9>(shell, "hand_preshape")?;
     let file = shell.param_string("hand_configurations");
