@@ -619,8 +619,9 @@ fn the_edits_keep_a_share_of_the_inputs_valid() {
     // near 0 and every edited angle checked against the range)
     let parsed =
         |name: &str, b: &[u8]| cds_reach::data::model_file::ModelFile::parse(&text(b), name.ends_with(".json"));
-    let models_parsed = share(&model_seeds(), &mut runner, &|name, b| parsed(name, b).is_ok());
-    let models = share(&model_seeds(), &mut runner, &|name, b| parsed(name, b).is_ok_and(|f| f.to_model().is_ok()));
+    let model_seeds = model_seeds();
+    let models_parsed = share(&model_seeds, &mut runner, &|name, b| parsed(name, b).is_ok());
+    let models = share(&model_seeds, &mut runner, &|name, b| parsed(name, b).is_ok_and(|f| f.to_model().is_ok()));
     let hands = share(&hand_configurations_seeds(), &mut runner, &|_, b| hand_configurations_ok(b));
     let scenes =
         share(&scene_seeds(), &mut runner, &|_, b| cds_reach::sim::Scene::parse(&text(b), Path::new("s.yaml")).is_ok());

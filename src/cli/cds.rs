@@ -230,9 +230,7 @@ fn progress(len: u64, msg: &str) -> ProgressBar {
 }
 
 fn train_ds(a: &TrainDsArgs) -> anyhow::Result<()> {
-    if (a.refine_iterations > 0 || a.warp_translations > 0) && a.select_starts == 0 {
-        bail!("--refine-iterations and --warp-translations need --select-starts (1 or more)");
-    }
+    values::candidates_are_selected(a.select_starts, a.refine_iterations, a.warp_translations)?;
     let demos = read_demo_files(&a.demos)?;
     let mut cfg = DsTrainConfig {
         seds: SedsConfig {

@@ -274,9 +274,7 @@ fn mean_line(cv: bool, s: &Totals, c: &Totals, b: &Totals, worst_peer: f64) -> S
 }
 
 pub fn run(a: LasaArgs) -> anyhow::Result<()> {
-    if (a.refine_iterations > 0 || a.warp_translations > 0) && a.select_starts == 0 {
-        bail!("--refine-iterations and --warp-translations need --select-starts (1 or more)");
-    }
+    values::candidates_are_selected(a.select_starts, a.refine_iterations, a.warp_translations)?;
     let python = a.python.clone().unwrap_or_else(|| crate::paths::venv_python().display().to_string());
     let shapes = if a.shapes.is_empty() { lasa_shapes(&a.data)? } else { a.shapes.clone() };
     let settings = settings(&a);

@@ -102,6 +102,19 @@ pub fn iterations(s: &str) -> Result<u64, String> {
     }
 }
 
+/// `--refine-iterations` and `--warp-translations` act on the candidates of `--select-starts`
+/// (`train ds`, `lasa`): either without any is refused rather than ignored.
+pub fn candidates_are_selected(
+    select_starts: u64,
+    refine_iterations: u64,
+    warp_translations: usize,
+) -> anyhow::Result<()> {
+    if (refine_iterations > 0 || warp_translations > 0) && select_starts == 0 {
+        anyhow::bail!("--refine-iterations and --warp-translations need --select-starts (1 or more)");
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

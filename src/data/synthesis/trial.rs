@@ -164,15 +164,13 @@ pub fn synthesise_trial(
     let grasp: [f64; 9] = subject.grasp.map(|g| (g + normal(rng, 0.0, human::GRASP_TRIAL_SD)).max(0.0));
     let staggered = |s: f64, j: usize| minimum_jerk((s - lag[j]) / (1.0 - lag[j]));
     let hand_at = |t: f64| -> [f64; 9] {
-        std::array::from_fn(|j| {
-            if t < peak {
-                let s = (t - onset) / (open_by - onset);
-                relaxed[j] + (HAND_OPEN[j] - relaxed[j]) * staggered(s, j)
-            } else {
-                let s = 1.0 - distance(t).min(closure) / closure;
-                HAND_OPEN[j] + (grasp[j] - HAND_OPEN[j]) * staggered(s, j)
-            }
-        })
+        if t < peak {
+            let s = (t - onset) / (open_by - onset);
+            std::array::from_fn(|j| relaxed[j] + (HAND_OPEN[j] - relaxed[j]) * staggered(s, j))
+        } else {
+            let s = 1.0 - distance(t).min(closure) / closure;
+            std::array::from_fn(|j| HAND_OPEN[j] + (grasp[j] - HAND_OPEN[j]) * staggered(s, j))
+        }
     };
 
     // the gaze: on the hand, then (if fixated) the obstacle until it leaves ahead of the arm, then the target
