@@ -11,7 +11,8 @@ use crate::data::hand_configurations::HandConfigurations;
 use crate::data::model_file::ModelFile;
 use crate::data::starter_models::starter_set;
 use crate::data::synthesis::{synthesise, SynthesisConfig};
-use crate::learn::model_set::{n_steps, train_model_set, ModelSetConfig};
+use crate::ds::coupling::CouplingFn;
+use crate::learn::model_set::{n_steps, train_model_set, ModelSetConfig, PsiScore};
 use crate::learn::seds::lyapunov::MetricConfig;
 use crate::learn::train::{LyapunovChoice, Refinement};
 
@@ -56,6 +57,10 @@ pub struct TrainModelsArgs {
     /// simulated iCub (README "Learning the dynamical systems").
     #[arg(long, value_enum, default_value = "learned")]
     pub hand: HandModels,
+    /// Ψe of the eye→arm coupling: norm (seed 002 §4.1, ARCHITECTURE.md), identity,
+    /// component:0 (horizontal), component:1 (vertical) — the report compares all four.
+    #[arg(long, default_value = "norm")]
+    pub eye_arm_psi: CouplingFn,
 }
 
 /// Where the hand's models of `train models` come from.
@@ -109,6 +114,7 @@ pub fn run(a: &TrainModelsArgs) -> anyhow::Result<()> {
                 early_stopping: false,
             })
         }),
+        eye_arm_psi: a.eye_arm_psi,
         ..Default::default()
     };
     let pb = super::progress::bar(n_steps(&cfg, &recording), "training");
@@ -163,7 +169,7 @@ pub fn run(a: &TrainModelsArgs) -> anyhow::Result<()> {
     }
     println!("\nwrote {} models and {HAND_CONFIGURATIONS_FILE} to {}", set.files.len(), a.out.display());
     if let Some(dir) = &a.report {
-        write_report(dir, &recording, &set, a.seed)?;
+        write_report(dir, &recording, &set, a.folds, a.eye_arm_psi, a.seed)?;
         println!("wrote {}", dir.join("report.md").display());
     }
     Ok(())
@@ -182,6 +188,8 @@ fn write_report(
     dir: &std::path::Path,
     recording: &crate::data::demonstration::Recording,
     set: &crate::learn::model_set::ModelSet,
+    folds: usize,
+    eye_arm_psi: CouplingFn,
     seed: u64,
 ) -> anyhow::Result<()> {
     use crate::data::demonstration::extract::{self, Level};
@@ -223,15 +231,13 @@ fn write_report(
     }
     writeln!(md, "\nError: DS, reproduction RMSE of the training demonstrations (roll-out from each start); couplings and posture, mean absolute difference between the regression and the data.\n")?;
     let eye_arm = set.files.iter().find(|(f, _)| *f == "eye_arm_coupling.yaml").map(|(_, m)| m.training.k).unwrap_or(3);
-    let psis = compare_eye_arm_psi(recording, eye_arm, seed)?;
-    writeln!(md, "## Eye→arm coupling function (seed 002 §4.1)\n\nMean absolute point-to-point difference between the demonstrated arm states and those retrieved along the demonstrations' gaze states, K = {eye_arm}:\n")?;
-    writeln!(md, "| Ψe | difference [m] |\n|---|---|")?;
-    for (psi, e) in &psis {
-        writeln!(md, "| {psi} | {e:.4} |")?;
+    let psis = compare_eye_arm_psi(recording, eye_arm, folds, seed)?;
+    writeln!(md, "## Eye→arm coupling function (seed 002 §4.1)\n\nMean absolute point-to-point difference between the demonstrated arm states and those retrieved along the demonstrations' gaze states, K = {eye_arm}: fitted on all demonstrations and measured on them, and each of {folds} folds measured with the fit on the others:\n")?;
+    writeln!(md, "| Ψe | difference [m] | held out [m] |\n|---|---|---|")?;
+    for p in &psis {
+        writeln!(md, "| {} | {:.4} | {:.4} |", p.psi, p.training, p.held_out)?;
     }
-    if let Some((best, _)) = psis.iter().min_by(|a, b| a.1.total_cmp(&b.1)) {
-        writeln!(md, "\nLowest: {best}; the models use norm (the paper's choice).\n")?;
-    }
+    writeln!(md, "\n{}\n", psi_choice(&psis, eye_arm_psi))?;
     writeln!(md, "## Regression plots (Fig. 10)\n")?;
     for (file, model) in &set.files {
         let png = dir.join(file.replace(".yaml", ".png"));
@@ -276,4 +282,18 @@ fn write_report(
     std::fs::write(dir.join("report.md"), md)
         .with_context(|| format!("cannot write {}", dir.join("report.md").display()))?;
     Ok(())
+}
+
+/// The report's line on the eye→arm coupling function: the lowest on the training
+/// demonstrations and held out, and the one the models use (`--eye-arm-psi`).
+fn psi_choice(scores: &[PsiScore], used: CouplingFn) -> String {
+    let lowest = |f: fn(&PsiScore) -> f64| {
+        scores.iter().min_by(|a, b| f(a).total_cmp(&f(b))).map_or("none".to_string(), |p| p.psi.to_string())
+    };
+    let why = if used == CouplingFn::Norm { " (seed 002 §4.1's choice, fixed by ARCHITECTURE.md)" } else { "" };
+    format!(
+        "Lowest on the training demonstrations: {}; held out: {}. The models use {used}{why}.",
+        lowest(|p| p.training),
+        lowest(|p| p.held_out)
+    )
 }

@@ -1,7 +1,8 @@
 //! Every model of `config/models/` from one recording (seed 002 §3.2.1, §3.3, §4.1): the
 //! gaze, arm and hand DS with SEDS, each chosen by a 10-fold cross-validated grid over K and
 //! the optimiser's settings (criterion, iteration budget) on the reproduction RMSE; the
-//! eye→arm and arm→hand couplings with EM, K by held-out likelihood, Ψ = ‖·‖; the
+//! eye→arm and arm→hand couplings with EM, K by held-out likelihood, Ψ = ‖·‖ (eye→arm: any of
+//! §4.1's four, [`ModelSetConfig::eye_arm_psi`], compared by [`compare_eye_arm_psi`]); the
 //! rest-posture model P(x, q) with EM, K by BIC; and the hand configurations of passing and
 //! grasping. Deterministic: the same recording and settings give the same files.
 
@@ -50,6 +51,9 @@ pub struct ModelSetConfig {
     /// The chosen gaze, arm and hand DS refined on their demonstrations' reproduction
     /// ([`refine_dynamics`]); None: as SEDS fitted them.
     pub refine: [Option<Refinement>; 3],
+    /// Ψe of the eye→arm coupling (seed 002 §4.1 and ARCHITECTURE.md: ‖·‖; the others of
+    /// §4.1's comparison to try them). The arm→hand coupling's Ψa is always ‖·‖.
+    pub eye_arm_psi: CouplingFn,
 }
 
 impl Default for ModelSetConfig {
@@ -66,6 +70,7 @@ impl Default for ModelSetConfig {
             seed: 1,
             lyapunov: LyapunovChoice::Estimated(MetricConfig::default()),
             refine: [None, None, None],
+            eye_arm_psi: CouplingFn::Norm,
         }
     }
 }
@@ -225,11 +230,12 @@ fn train_coupling(
     demos: &CouplingDemos,
     file_name: &'static str,
     units: (&str, &str),
+    psi: CouplingFn,
     cfg: &ModelSetConfig,
     progress: &mut dyn FnMut(&str),
 ) -> Result<(ModelFile, ModelReport)> {
     let start = Instant::now();
-    let psi = CouplingFn::Norm;
+    psi.output_dim(demos.master.dim)?;
     let data = CouplingData { master: &demos.master, slave: &demos.slave, psi, stride: cfg.coupling_stride };
     let em = EmConfig { seed: cfg.seed, ..Default::default() };
     let label = file_name.trim_end_matches(".yaml").replace('_', " ");
@@ -241,7 +247,7 @@ fn train_coupling(
     let mut chosen = None;
     for k in scores.iter().map(|s| s.k) {
         let file = match fit_em(&joint, &EmConfig { k, ..em.clone() }) {
-            Ok(fit) => coupling_file(&fit.gmm, k, file_name, units, slave_dim, demos, &joint, &scores, start),
+            Ok(fit) => coupling_file(&fit.gmm, k, file_name, units, slave_dim, demos, &joint, &scores, psi, start),
             Err(e) => {
                 last_error = e;
                 continue;
@@ -258,7 +264,7 @@ fn train_coupling(
     let (k, file) = chosen.ok_or_else(|| last_error.in_file(file_name))?;
     progress(&label);
     let gmm = file.gmm.to_gmm()?;
-    let error = regression_error(&gmm, &joint, 1)?;
+    let error = regression_error(&gmm, &joint, psi.output_dim(demos.master.dim)?)?;
     let report = ModelReport {
         file: file_name,
         n_demos: demos.master.demos.len(),
@@ -281,17 +287,22 @@ fn coupling_file(
     demos: &CouplingDemos,
     joint: &nalgebra::DMatrix<f64>,
     scores: &[CvScore],
+    psi: CouplingFn,
     start: Instant,
 ) -> ModelFile {
-    let psi = CouplingFn::Norm;
+    let p = psi.output_dim(demos.master.dim).unwrap_or(1);
+    let description = match psi {
+        CouplingFn::Norm => "P(|master|, slave), both relative to their goals (seed 002 §3.2.1)".to_string(),
+        other => format!("P(Ψ(master), slave), Ψ = {other}, both relative to their goals (seed 002 §3.2.1)"),
+    };
     ModelFile {
         format: FORMAT.into(),
         version: VERSION,
         kind: ModelKind::Coupling,
         name: file_name.trim_end_matches(".yaml").into(),
         state: StateDefinition {
-            description: "P(|master|, slave), both relative to their goals (seed 002 §3.2.1)".into(),
-            input: StatePart { names: vec!["psi1".into()], unit: units.0.into() },
+            description,
+            input: StatePart { names: (1..=p).map(|i| format!("psi{i}")).collect(), unit: units.0.into() },
             output: StatePart { names: (1..=slave_dim).map(|i| format!("slave{i}")).collect(), unit: units.1.into() },
         },
         attractor: None,
@@ -392,12 +403,24 @@ pub fn train_model_set(
         files.push((r.file, f));
         reports.push(r);
     }
-    let (f, r) =
-        train_coupling(&extract::eye_arm_demos(recording)?, "eye_arm_coupling.yaml", ("px", "m"), cfg, progress)?;
+    let (f, r) = train_coupling(
+        &extract::eye_arm_demos(recording)?,
+        "eye_arm_coupling.yaml",
+        ("px", "m"),
+        cfg.eye_arm_psi,
+        cfg,
+        progress,
+    )?;
     files.push((r.file, f));
     reports.push(r);
-    let (f, r) =
-        train_coupling(&extract::arm_hand_demos(recording)?, "arm_hand_coupling.yaml", ("m", "rad"), cfg, progress)?;
+    let (f, r) = train_coupling(
+        &extract::arm_hand_demos(recording)?,
+        "arm_hand_coupling.yaml",
+        ("m", "rad"),
+        CouplingFn::Norm,
+        cfg,
+        progress,
+    )?;
     files.push((r.file, f));
     reports.push(r);
     let (f, r) = train_posture(recording, cfg)?;
@@ -408,18 +431,43 @@ pub fn train_model_set(
     Ok(ModelSet { files, reports, hand_passing, hand_grasp })
 }
 
+/// One eye→arm coupling function scored by seed 002 §4.1's measure.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PsiScore {
+    pub psi: CouplingFn,
+    /// Fitted on every demonstration, measured on them.
+    pub training: f64,
+    /// Each fold's demonstrations measured with the fit on the others (the cross-validation of
+    /// §4.1's grid search), over all their points.
+    pub held_out: f64,
+}
+
 /// The four eye→arm coupling functions of seed 002 §4.1 scored by its measure: the mean
 /// absolute point-to-point difference between the demonstrated arm states and those the
-/// coupling retrieves along each demonstration's gaze states (all with the same K).
-pub fn compare_eye_arm_psi(recording: &Recording, k: usize, seed: u64) -> Result<Vec<(CouplingFn, f64)>> {
+/// coupling retrieves along each demonstration's gaze states (all with the same K), on the
+/// training demonstrations and held out in `folds` folds.
+pub fn compare_eye_arm_psi(recording: &Recording, k: usize, folds: usize, seed: u64) -> Result<Vec<PsiScore>> {
     let demos = extract::eye_arm_demos(recording)?;
+    let em = EmConfig { k, seed, ..Default::default() };
+    let fit = |psi: CouplingFn, d: &CouplingDemos| -> Result<crate::ds::coupling::Coupling> {
+        let joint = coupling_data(&d.master, &d.slave, &psi, 2)?;
+        crate::ds::coupling::Coupling::new(fit_em(&joint, &em)?.gmm, psi, 2, "eye→arm")
+    };
+    let n = demos.master.demos.len();
     let candidates = [CouplingFn::Component(1), CouplingFn::Component(0), CouplingFn::Identity, CouplingFn::Norm];
     let mut out = Vec::new();
     for psi in candidates {
-        let joint = coupling_data(&demos.master, &demos.slave, &psi, 2)?;
-        let fit = fit_em(&joint, &EmConfig { k, seed, ..Default::default() })?;
-        let coupling = crate::ds::coupling::Coupling::new(fit.gmm, psi, 2, "eye→arm")?;
-        out.push((psi, retrieval_error(&coupling, &demos)));
+        let training = retrieval_error(&fit(psi, &demos)?, &demos);
+        let (mut total, mut points) = (0.0, 0usize);
+        for held in crate::learn::cv::folds(n, folds) {
+            let rest: Vec<usize> = (0..n).filter(|i| !held.contains(i)).collect();
+            let subset =
+                |idx: &[usize]| CouplingDemos { master: demos.master.subset(idx), slave: demos.slave.subset(idx) };
+            let (sum, m) = retrieval_differences(&fit(psi, &subset(&rest))?, &subset(&held));
+            total += sum;
+            points += m;
+        }
+        out.push(PsiScore { psi, training, held_out: total / points.max(1) as f64 });
     }
     Ok(out)
 }
@@ -427,6 +475,13 @@ pub fn compare_eye_arm_psi(recording: &Recording, k: usize, seed: u64) -> Result
 /// Mean absolute difference between the slave states of `demos` and the coupling's
 /// `ξ̃_s(ξ_m)` along them (seed 002 §4.1's measure), in slave units.
 pub fn retrieval_error(coupling: &crate::ds::coupling::Coupling, demos: &CouplingDemos) -> f64 {
+    let (total, n) = retrieval_differences(coupling, demos);
+    total / n.max(1) as f64
+}
+
+/// The sum over the points of `demos` of the mean absolute difference over the slave's
+/// coordinates (see [`retrieval_error`]), and the number of points.
+fn retrieval_differences(coupling: &crate::ds::coupling::Coupling, demos: &CouplingDemos) -> (f64, usize) {
     let (dm, ds) = (demos.master.dim, demos.slave.dim);
     let mut out = vec![0.0; ds];
     let (mut total, mut n) = (0.0, 0usize);
@@ -437,12 +492,13 @@ pub fn retrieval_error(coupling: &crate::ds::coupling::Coupling, demos: &Couplin
             n += 1;
         }
     }
-    total / n.max(1) as f64
+    (total, n)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::data::model_file::LoadedModel;
     use crate::data::synthesis::{synthesise, SynthesisConfig};
 
     #[test]
@@ -507,5 +563,35 @@ mod tests {
         // the written file loads, which checks every component's stability under its P
         let text = file.to_yaml().unwrap();
         assert!(ModelFile::parse(&text, false).unwrap().to_model().is_ok(), "the refined arm DS loads as stable");
+    }
+
+    #[test]
+    fn an_eye_arm_coupling_of_both_gaze_coordinates_is_written_as_such_and_a_missing_one_refused() {
+        let rec = synthesise(&SynthesisConfig::human_study(), || {}).unwrap();
+        let demos = extract::eye_arm_demos(&rec).unwrap();
+        let cfg = ModelSetConfig { coupling_ks: vec![2], folds: 2, ..Default::default() };
+        let (file, report) =
+            train_coupling(&demos, "eye_arm_coupling.yaml", ("px", "m"), CouplingFn::Identity, &cfg, &mut |_| {})
+                .unwrap();
+        assert_eq!(file.coupling.as_ref().map(|c| c.psi), Some(CouplingFn::Identity));
+        assert_eq!(file.state.input.names, ["psi1", "psi2"]);
+        let LoadedModel::Coupling(c) = file.to_model().unwrap() else { panic!("a coupling") };
+        // the report's error is the retrieval's, in the slave's unit (m), both gaze coordinates in
+        assert!((report.error - retrieval_error(&c, &demos)).abs() < 0.01, "{} m", report.error);
+        let refused = train_coupling(&demos, "x.yaml", ("px", "m"), CouplingFn::Component(2), &cfg, &mut |_| {});
+        assert!(refused.is_err_and(|e| e.to_string().contains("component 2")));
+    }
+
+    #[test]
+    fn the_four_eye_arm_coupling_functions_are_scored_on_their_training_demonstrations_and_held_out() {
+        let rec = synthesise(&SynthesisConfig::human_study(), || {}).unwrap();
+        let scores = compare_eye_arm_psi(&rec, 2, 3, 1).unwrap();
+        let psis: Vec<String> = scores.iter().map(|p| p.psi.to_string()).collect();
+        assert_eq!(psis, ["component:1", "component:0", "identity", "norm"]);
+        for p in &scores {
+            assert!(p.training.is_finite() && p.held_out.is_finite() && p.training > 0.0, "{p:?}");
+            // demonstrations not fitted are retrieved differently from the fitted ones
+            assert!((p.held_out - p.training).abs() > 1e-6, "{p:?}");
+        }
     }
 }
