@@ -231,7 +231,12 @@ fn write_report(
     }
     writeln!(md, "\nError: DS, reproduction RMSE of the training demonstrations (roll-out from each start); couplings and posture, mean absolute difference between the regression and the data.\n")?;
     let eye_arm = set.files.iter().find(|(f, _)| *f == "eye_arm_coupling.yaml").map(|(_, m)| m.training.k).unwrap_or(3);
-    let psis = compare_eye_arm_psi(recording, eye_arm, folds, seed)?;
+    let pb = super::progress::bar(0, "eye→arm coupling functions");
+    let psis = compare_eye_arm_psi(recording, eye_arm, folds, seed, &mut |done, all| {
+        pb.set_length(all as u64);
+        pb.set_position(done as u64);
+    })?;
+    pb.finish_and_clear();
     writeln!(md, "## Eye→arm coupling function (seed 002 §4.1)\n\nMean absolute point-to-point difference between the demonstrated arm states and those retrieved along the demonstrations' gaze states, K = {eye_arm}: fitted on all demonstrations and measured on them, and each of {folds} folds measured with the fit on the others:\n")?;
     writeln!(md, "| Ψe | difference [m] | held out [m] |\n|---|---|---|")?;
     for p in &psis {

@@ -445,8 +445,15 @@ pub struct PsiScore {
 /// The four eye→arm coupling functions of seed 002 §4.1 scored by its measure: the mean
 /// absolute point-to-point difference between the demonstrated arm states and those the
 /// coupling retrieves along each demonstration's gaze states (all with the same K), on the
-/// training demonstrations and held out in `folds` folds.
-pub fn compare_eye_arm_psi(recording: &Recording, k: usize, folds: usize, seed: u64) -> Result<Vec<PsiScore>> {
+/// training demonstrations and held out in `folds` folds. `progress(done, all)` after each of
+/// the EM fits.
+pub fn compare_eye_arm_psi(
+    recording: &Recording,
+    k: usize,
+    folds: usize,
+    seed: u64,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<Vec<PsiScore>> {
     let demos = extract::eye_arm_demos(recording)?;
     let em = EmConfig { k, seed, ..Default::default() };
     let fit = |psi: CouplingFn, d: &CouplingDemos| -> Result<crate::ds::coupling::Coupling> {
@@ -455,17 +462,24 @@ pub fn compare_eye_arm_psi(recording: &Recording, k: usize, folds: usize, seed: 
     };
     let n = demos.master.demos.len();
     let candidates = [CouplingFn::Component(1), CouplingFn::Component(0), CouplingFn::Identity, CouplingFn::Norm];
+    let folds = crate::learn::cv::folds(n, folds);
+    let all = candidates.len() * (1 + folds.len());
+    let mut done = 0;
     let mut out = Vec::new();
     for psi in candidates {
         let training = retrieval_error(&fit(psi, &demos)?, &demos);
+        done += 1;
+        progress(done, all);
         let (mut total, mut points) = (0.0, 0usize);
-        for held in crate::learn::cv::folds(n, folds) {
+        for held in &folds {
             let rest: Vec<usize> = (0..n).filter(|i| !held.contains(i)).collect();
             let subset =
                 |idx: &[usize]| CouplingDemos { master: demos.master.subset(idx), slave: demos.slave.subset(idx) };
-            let (sum, m) = retrieval_differences(&fit(psi, &subset(&rest))?, &subset(&held));
+            let (sum, m) = retrieval_differences(&fit(psi, &subset(&rest))?, &subset(held));
             total += sum;
             points += m;
+            done += 1;
+            progress(done, all);
         }
         out.push(PsiScore { psi, training, held_out: total / points.max(1) as f64 });
     }
@@ -585,7 +599,9 @@ mod tests {
     #[test]
     fn the_four_eye_arm_coupling_functions_are_scored_on_their_training_demonstrations_and_held_out() {
         let rec = synthesise(&SynthesisConfig::human_study(), || {}).unwrap();
-        let scores = compare_eye_arm_psi(&rec, 2, 3, 1).unwrap();
+        let mut calls = Vec::new();
+        let scores = compare_eye_arm_psi(&rec, 2, 3, 1, &mut |done, all| calls.push((done, all))).unwrap();
+        assert_eq!(calls, (1..=16).map(|d| (d, 16)).collect::<Vec<_>>(), "4 × (1 + 3 folds) fits, each reported");
         let psis: Vec<String> = scores.iter().map(|p| p.psi.to_string()).collect();
         assert_eq!(psis, ["component:1", "component:0", "identity", "norm"]);
         for p in &scores {
