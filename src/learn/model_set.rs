@@ -235,7 +235,7 @@ fn train_coupling(
     progress: &mut dyn FnMut(&str),
 ) -> Result<(ModelFile, ModelReport)> {
     let start = Instant::now();
-    psi.output_dim(demos.master.dim)?;
+    let psi_dim = psi.output_dim(demos.master.dim)?;
     let data = CouplingData { master: &demos.master, slave: &demos.slave, psi, stride: cfg.coupling_stride };
     let em = EmConfig { seed: cfg.seed, ..Default::default() };
     let label = file_name.trim_end_matches(".yaml").replace('_', " ");
@@ -264,7 +264,7 @@ fn train_coupling(
     let (k, file) = chosen.ok_or_else(|| last_error.in_file(file_name))?;
     progress(&label);
     let gmm = file.gmm.to_gmm()?;
-    let error = regression_error(&gmm, &joint, psi.output_dim(demos.master.dim)?)?;
+    let error = regression_error(&gmm, &joint, psi_dim)?;
     let report = ModelReport {
         file: file_name,
         n_demos: demos.master.demos.len(),
@@ -290,7 +290,8 @@ fn coupling_file(
     psi: CouplingFn,
     start: Instant,
 ) -> ModelFile {
-    let p = psi.output_dim(demos.master.dim).unwrap_or(1);
+    // the joint data's rows: Ψ's, then the slave's
+    let psi_dim = joint.nrows() - slave_dim;
     let description = match psi {
         CouplingFn::Norm => "P(|master|, slave), both relative to their goals (seed 002 §3.2.1)".to_string(),
         other => format!("P(Ψ(master), slave), Ψ = {other}, both relative to their goals (seed 002 §3.2.1)"),
@@ -302,7 +303,7 @@ fn coupling_file(
         name: file_name.trim_end_matches(".yaml").into(),
         state: StateDefinition {
             description,
-            input: StatePart { names: (1..=p).map(|i| format!("psi{i}")).collect(), unit: units.0.into() },
+            input: StatePart { names: (1..=psi_dim).map(|i| format!("psi{i}")).collect(), unit: units.0.into() },
             output: StatePart { names: (1..=slave_dim).map(|i| format!("slave{i}")).collect(), unit: units.1.into() },
         },
         attractor: None,
@@ -457,8 +458,8 @@ pub fn compare_eye_arm_psi(
     let demos = extract::eye_arm_demos(recording)?;
     let em = EmConfig { k, seed, ..Default::default() };
     let fit = |psi: CouplingFn, d: &CouplingDemos| -> Result<crate::ds::coupling::Coupling> {
-        let joint = coupling_data(&d.master, &d.slave, &psi, 2)?;
-        crate::ds::coupling::Coupling::new(fit_em(&joint, &em)?.gmm, psi, 2, "eye→arm")
+        let (gmm, _) = crate::learn::train::train_coupling(&d.master, &d.slave, &psi, &em, 2)?;
+        crate::ds::coupling::Coupling::new(gmm, psi, d.master.dim, "eye→arm")
     };
     let n = demos.master.demos.len();
     let candidates = [CouplingFn::Component(1), CouplingFn::Component(0), CouplingFn::Identity, CouplingFn::Norm];
