@@ -448,8 +448,9 @@ fn train_rmse(o: &Output) -> f64 {
 
 /// LASA's DoubleBendedLine leaves its attractor before it turns to it, which no SEDS mixture
 /// under a quadratic V follows; learned on the demonstrations straightened by the warp
-/// (README "LASA handwriting benchmark"), the model written reproduces them with less than
-/// half the RMSE, carries φ in its file, and plain Python evaluating that file agrees.
+/// (docs/results/seds_lasa.md "A warped model from your own demonstrations"), the model written
+/// reproduces them with less than half the RMSE, carries φ in its file, and plain Python
+/// evaluating that file agrees.
 #[test]
 fn a_warped_model_reproduces_double_bended_line_with_less_than_half_the_error_and_python_reads_it() {
     let d = tmp("warp");

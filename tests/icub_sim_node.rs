@@ -121,7 +121,7 @@ fn icub_sim_publishes_obeys_and_survives_bad_input() {
     let now = now.expect("a joint state");
     let tilt = (position(&first, "eyes_tilt"), position(&now, "eyes_tilt"));
     assert!((tilt.0 - tilt.1).abs() < 0.01, "eyes_tilt moved from {} to {} on a NaN command", tilt.0, tilt.1);
-    // The README's claim: with the profile rclpy receives every image (≥ 99 % of those the
+    // docs/results/transport.md's claim: with the profile rclpy receives every image (≥ 99 % of those the
     // 30 Hz sim-time schedule published between the first and the last it received).
     let r = images_py.result(Duration::from_secs(30));
     let mut stamps: Vec<i64> =

@@ -70,7 +70,7 @@ fn axis_mismatch(p_a: &Vector3<f64>, d_a: &Vector3<f64>, p_b: &Vector3<f64>, d_b
 #[test]
 fn palm_pose_matches_official_model_over_random_torso_arm_configurations() {
     let icub = Icub::load_default().expect("our URDF");
-    // the README's claim: the right palm within 1 mm (measured 0.998), the left within 1.04 mm
+    // docs/results/sim.md's claim: the right palm within 1 mm (measured 0.998), the left within 1.04 mm
     for (chain_name, official_frame, seed, claim_m) in [
         (NamedChain::RightArm, "r_hand_dh_frame", 11u64, 1.0e-3),
         (NamedChain::LeftArm, "l_hand_dh_frame", 12, 1.04e-3),
@@ -97,7 +97,7 @@ fn palm_pose_matches_official_model_over_random_torso_arm_configurations() {
             max_rot,
             configs.len()
         );
-        assert!(max_pos <= claim_m, "{chain_name}: palm position off by {max_pos} m (README: {claim_m} m)");
+        assert!(max_pos <= claim_m, "{chain_name}: palm off by {max_pos} m (docs/results/sim.md: {claim_m} m)");
         assert!(max_rot <= 0.1, "{chain_name}: palm orientation off by {max_rot} deg");
     }
 }

@@ -1,4 +1,4 @@
-//! SEDS on the LASA handwriting data (issue 10, item 4; README "LASA handwriting
+//! SEDS on the LASA handwriting data (issue 10, item 4; docs/results/seds_lasa.md "The LASA handwriting
 //! benchmark"): with the weighted Lyapunov function `V = ξᵀPξ` (P estimated per shape), the
 //! candidate selection of `--select-starts 3` and the refinement on the reproduction of
 //! `--refine-iterations 300`, the mean reproduction RMSE over the 30 shapes is at most 0.6×
@@ -93,7 +93,7 @@ fn refined_weighted_lyapunov_seds_reproduces_lasa_within_0_6_times_the_unconstra
 
 /// The issue's goal: mean ≤ 1.15× the baseline, no shape over 1.5×, every random start of
 /// every shape at the attractor — met by SEDS learned on the demonstrations straightened by
-/// a fitted diffeomorphism (README; measured 0.46×).
+/// a fitted diffeomorphism (docs/results/seds_lasa.md; measured 0.46×).
 #[test]
 fn warped_seds_meets_the_issue_goal_no_shape_over_1_5_times_the_unconstrained_fit_and_always_reaches() {
     let o = run(DsTrainConfig { warp: Some(WarpSettings::default()), ..weighted() });

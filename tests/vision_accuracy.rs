@@ -103,7 +103,7 @@ fn fixated_objects_within_one_millimetre_of_the_silhouette_point_and_error_grows
     for r in &rows {
         assert!(r.status.is_ok(), "{} {}: {}", r.pair, r.label, r.status);
     }
-    // the README's claim: a fixated object at 0.2-0.45 m within 1 mm of its silhouette point
+    // docs/results/vision.md's claim: a fixated object at 0.2-0.45 m within 1 mm of its silhouette point
     // (the target, a champagne glass, within 1 cm of its volume centroid too)
     let fixated: Vec<_> = rows.iter().filter(|r| r.fixated).collect();
     assert!(fixated.len() >= 4, "the set has fixated objects");
