@@ -4,5 +4,6 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 bash launch_scripts/setup.sh
-cargo build --release --locked --bins 2>&1 | tail -n 2
+# cargo's own progress on the terminal (the first build takes minutes); set -e stops on a failed build
+cargo build --release --locked --bins
 exec ./target/release/cds_reach demo "$@"
