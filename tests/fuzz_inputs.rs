@@ -268,10 +268,11 @@ fn feed_every_decoder(bytes: &[u8]) {
     if let Some(objects) = decode::<ObjectEstimates>(bytes) {
         let _ = forward_planner::adapter::seen_objects(&objects, 0.005, |_| [0.02, 0.12]);
         let _ = forward_planner::adapter::retinal_error(&objects, "target");
-        let _ = ds_node::adapter::visual_target(&objects, "target");
+        let placed = ds_node::adapter::placed_objects(&objects);
+        let _ = ds_node::gaze::visual_target_or_last(Some(&placed), "target", None);
     }
     if let Some(segment) = decode::<TaskSegment>(bytes) {
-        let _ = ds_node::adapter::segment_goals(&segment);
+        let _ = ds_node::adapter::segment(&segment);
     }
     if let Some(state) = decode::<DsState>(bytes) {
         let _ = ds_node::adapter::state_vector::<3>(&state);

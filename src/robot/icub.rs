@@ -2,6 +2,8 @@
 
 use std::path::{Path, PathBuf};
 
+use nalgebra::SVector;
+
 use crate::robot::chain::Chain;
 use crate::robot::error::KinError;
 use crate::robot::fixed_chain::FixedChain;
@@ -116,5 +118,26 @@ impl Icub {
     /// Torso + right arm to the palm frame `r_hand`, fixed-size for the IK.
     pub fn right_reach_chain(&self) -> Result<FixedChain<REACH_DOF>, KinError> {
         FixedChain::from_chain(&self.chain(NamedChain::RightArm)?)
+    }
+
+    /// The lower and upper limits of the joints `names`, in that order (rad); an error names
+    /// a joint the URDF lacks or gives no limits.
+    pub fn joint_limits<const N: usize>(
+        &self,
+        names: &[&str; N],
+    ) -> Result<(SVector<f64, N>, SVector<f64, N>), KinError> {
+        let (mut lower, mut upper) = (SVector::zeros(), SVector::zeros());
+        for (k, name) in names.iter().enumerate() {
+            let joint = self.model.joint(name).ok_or_else(|| KinError::UnknownJoint {
+                joint: name.to_string(),
+                known: format!("the joints of {}", self.model.file.display()),
+            })?;
+            let (lo, hi) = joint.limits.ok_or_else(|| KinError::BadInput {
+                what: format!("joint \"{name}\""),
+                message: "no limits in the URDF".into(),
+            })?;
+            (lower[k], upper[k]) = (lo, hi);
+        }
+        Ok((lower, upper))
     }
 }

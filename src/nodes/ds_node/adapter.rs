@@ -1,18 +1,25 @@
 //! Messages in and out of the CDS nodes (DS nodes, coupling nodes, planner): joint states,
-//! DS states, task segments, object estimates, joint commands. The only file of these nodes
-//! that knows `msgs`.
+//! DS states, task segments, object estimates, joint commands; each DS node's messages
+//! ([`DsMessages`]). With the shells, the only file of these nodes that knows `msgs`.
 
-use nalgebra::{Point3, SVector, UnitQuaternion};
+use nalgebra::{Point3, SVector, Vector3};
 
-use super::gaze::VisualTarget;
+use super::arm::ArmEmbodiment;
+use super::gaze::{GazeCommand, GazeEmbodiment, VisualTarget};
+use super::hand::HandEmbodiment;
 use super::level::DsLevel;
+use super::node::Embodiment;
 use crate::msgs::builtin_interfaces::Time;
 use crate::msgs::cds_reach_msgs::{DsState, ObjectEstimate, ObjectEstimates, TaskSegment};
 use crate::msgs::geometry_msgs::Point;
 use crate::msgs::sensor_msgs::JointState;
 use crate::msgs::std_msgs::Header;
-use crate::robot::names;
-use crate::robot::solve::gaze::HeadJoints;
+use crate::msgs::RosMessage;
+use crate::nodes::vision_segmentation::adapter::head_reading;
+use crate::robot::icub::REACH_DOF;
+use crate::robot::solve::gaze::{HeadJoints, HeadReading};
+use crate::robot::{names, Part};
+use crate::types::{Segment, SegmentKind, HAND_DOF};
 
 /// The named joints' positions, in the order of `wanted`; None if one is missing or NaN.
 pub fn joints<const N: usize>(js: &JointState, wanted: &[&str]) -> Option<SVector<f64, N>> {
@@ -108,101 +115,150 @@ pub fn desired_vector<const N: usize>(s: &DsState) -> Option<SVector<f64, N>> {
     (s.desired.len() == N && s.desired.iter().all(|v| v.is_finite())).then(|| SVector::from_column_slice(&s.desired))
 }
 
-/// The goals of a task segment; None if malformed (NaN, wrong hand length).
-pub struct SegmentGoals {
-    pub index: u32,
-    pub visual_target_label: String,
-    /// Where the planner has the visual target (vision's estimate, held where the hand hides
-    /// it), if the message gives a finite point.
-    pub visual_target: Option<Point3<f64>>,
-    pub palm_goal: Point3<f64>,
-    pub hand_configuration: SVector<f64, 9>,
-    /// The lift after the grasp.
-    pub final_segment: bool,
-    /// The hand orientation of the segment, if it gives one.
-    pub hand_orientation: Option<UnitQuaternion<f64>>,
-    /// The planner stopped the reach, for this reason (`KIND_STOP`): the node holds where it
-    /// is and keeps its goals for when the reach goes on.
-    pub stop: Option<String>,
-}
-
-/// Whether segment `s` stops the reach; if so and the node was not `stopped` already (the
-/// planner sends its segment again while it stands), logs the planner's reason with what the
-/// node does meanwhile (`holding`, e.g. "the arm stops").
-pub fn stops(s: &SegmentGoals, holding: &str, stopped: bool) -> bool {
-    if let Some(reason) = s.stop.as_ref().filter(|_| !stopped) {
-        tracing::warn!("the planner stopped the reach ({reason}): {holding}");
-    }
-    s.stop.is_some()
-}
-
-pub fn segment_goals(s: &TaskSegment) -> Option<SegmentGoals> {
+/// The task segment of a message; None if malformed (a non-finite palm goal, a hand
+/// configuration of another length or not finite, an unknown kind). A hand orientation of
+/// zeros is none given; the visual target's point may be missing (not finite).
+pub fn segment(s: &TaskSegment) -> Option<Segment> {
     let palm_goal = Point3::from(s.hand_goal);
-    let finite = palm_goal.coords.iter().all(|v| v.is_finite());
-    let hand = (s.hand_configuration.len() == 9 && s.hand_configuration.iter().all(|v| v.is_finite()))
-        .then(|| SVector::from_column_slice(&s.hand_configuration))?;
-    finite.then(|| SegmentGoals {
+    let hand_configuration: [f64; HAND_DOF] = s.hand_configuration.as_slice().try_into().ok()?;
+    let finite = palm_goal.coords.iter().chain(hand_configuration.iter()).all(|v| v.is_finite());
+    let kind = match s.kind {
+        TaskSegment::KIND_STOP => SegmentKind::Stop,
+        _ if s.final_segment => SegmentKind::Lift,
+        TaskSegment::KIND_VIA_POINT => SegmentKind::Via,
+        TaskSegment::KIND_APPROACH => SegmentKind::Approach,
+        TaskSegment::KIND_TARGET => SegmentKind::Grasp,
+        _ => return None,
+    };
+    finite.then(|| Segment {
         index: s.index,
-        visual_target_label: s.visual_target_label.clone(),
-        visual_target: Some(Point3::from(s.visual_target)).filter(|p| p.coords.iter().all(|v| v.is_finite())),
+        kind,
+        visual_target: s.visual_target_label.clone(),
+        visual_target_position: Point3::from(s.visual_target),
         palm_goal,
-        hand_configuration: hand,
-        final_segment: s.final_segment,
+        hand_configuration,
         hand_orientation: s.hand_orientation.to_unit(),
-        stop: (s.kind == TaskSegment::KIND_STOP).then(|| s.reason.clone()),
+        reason: s.reason.clone(),
     })
 }
 
-/// The object `label` if vision has a fresh position of it.
-pub fn visual_target(objects: &ObjectEstimates, label: &str) -> Option<VisualTarget> {
-    let o = objects.objects.iter().find(|o| o.label == label && o.status == ObjectEstimate::STATUS_OK)?;
-    let p = Point3::from(o.position);
-    p.coords.iter().all(|v| v.is_finite()).then(|| VisualTarget { label: o.label.clone(), position: p })
+/// The objects vision placed (status ok), for the gaze.
+pub fn placed_objects(objects: &ObjectEstimates) -> Vec<VisualTarget> {
+    objects
+        .objects
+        .iter()
+        .filter(|o| o.status == ObjectEstimate::STATUS_OK)
+        .map(|o| VisualTarget { label: o.label.clone(), position: Point3::from(o.position) })
+        .collect()
 }
 
-/// The gaze's visual target `label`: vision's fresh position of it, else, while vision
-/// cannot place it (hidden by the closing hand, the cameras seeing different parts of it),
-/// the position it was `last` seen at, as the planner keeps it; only the planner declares a
-/// target lost (its stop segment makes the gaze hold).
-pub fn visual_target_or_last(
-    objects: Option<&ObjectEstimates>,
-    label: &str,
-    last: Option<&VisualTarget>,
-) -> Option<VisualTarget> {
-    objects.and_then(|o| visual_target(o, label)).or_else(|| last.filter(|t| t.label == label).cloned())
+/// A DS node's messages: its master's, its joints', its commands' and its state's. The
+/// shell ([`super::shell`]) moves them; the [`Embodiment`] never sees one.
+pub trait DsMessages: Embodiment {
+    /// The master's message type.
+    type MasterMessage: RosMessage;
+    /// The level's name in its `DsState` (`ds_name`).
+    const LEVEL: &'static str;
+    /// Where the node publishes its `DsState`.
+    const STATE_TOPIC: &'static str;
+    /// The parts it commands, in the order of [`DsMessages::commands`].
+    const COMMANDS: &'static [Part];
+    /// The master's message, if it is well formed.
+    fn master(m: &Self::MasterMessage) -> Option<Self::Master>;
+    /// The node's joints of a joint state, if it has them all (finite).
+    fn reading(js: &JointState) -> Option<Self::Reading>;
+    /// One command per part of [`DsMessages::COMMANDS`].
+    fn commands(command: &Self::Command, stamp: Time) -> Vec<JointState>;
+    /// The level's state message, once its state is set.
+    fn state(&self, segment_index: u32, stamp: Time) -> Option<DsState>;
+}
+
+impl DsMessages for GazeEmbodiment {
+    type MasterMessage = ObjectEstimates;
+    const LEVEL: &'static str = "eye";
+    const STATE_TOPIC: &'static str = "/cds/eye_state";
+    const COMMANDS: &'static [Part] = &[Part::Head];
+
+    fn master(m: &ObjectEstimates) -> Option<Vec<VisualTarget>> {
+        Some(placed_objects(m))
+    }
+
+    fn reading(js: &JointState) -> Option<HeadReading> {
+        head_reading(js).ok()
+    }
+
+    fn commands(command: &GazeCommand, stamp: Time) -> Vec<JointState> {
+        vec![head_command(&command.head, stamp)]
+    }
+
+    fn state(&self, segment_index: u32, stamp: Time) -> Option<DsState> {
+        let level = &self.core.level;
+        let attractor = self.core.target().map(|t| t.position.coords).unwrap_or_default();
+        level_state(Self::LEVEL, level, false, attractor.as_slice(), level.at_attractor(), segment_index, stamp)
+    }
+}
+
+impl DsMessages for ArmEmbodiment {
+    type MasterMessage = DsState;
+    const LEVEL: &'static str = "arm";
+    const STATE_TOPIC: &'static str = "/cds/arm_state";
+    const COMMANDS: &'static [Part] = &[Part::Torso, Part::RightArm];
+
+    fn master(m: &DsState) -> Option<Vector3<f64>> {
+        desired_vector::<3>(m)
+    }
+
+    fn reading(js: &JointState) -> Option<SVector<f64, REACH_DOF>> {
+        joints(js, &reach_joints())
+    }
+
+    fn commands(q: &SVector<f64, REACH_DOF>, stamp: Time) -> Vec<JointState> {
+        let (torso, arm) = q.as_slice().split_at(names::TORSO.len());
+        vec![joint_command(&names::TORSO, torso, stamp), joint_command(&names::RIGHT_ARM, arm, stamp)]
+    }
+
+    fn state(&self, segment_index: u32, stamp: Time) -> Option<DsState> {
+        let level = &self.core.level;
+        let goal = self.core.goal().map(|g| g.coords).unwrap_or_default();
+        level_state(Self::LEVEL, level, true, goal.as_slice(), level.at_attractor(), segment_index, stamp)
+    }
+}
+
+impl DsMessages for HandEmbodiment {
+    type MasterMessage = DsState;
+    const LEVEL: &'static str = "hand";
+    const STATE_TOPIC: &'static str = "/cds/hand_state";
+    const COMMANDS: &'static [Part] = &[Part::RightHand];
+
+    fn master(m: &DsState) -> Option<SVector<f64, HAND_DOF>> {
+        desired_vector::<HAND_DOF>(m)
+    }
+
+    fn reading(js: &JointState) -> Option<SVector<f64, HAND_DOF>> {
+        joints(js, &names::RIGHT_HAND)
+    }
+
+    fn commands(q: &SVector<f64, HAND_DOF>, stamp: Time) -> Vec<JointState> {
+        vec![joint_command(&names::RIGHT_HAND, q.as_slice(), stamp)]
+    }
+
+    /// Reached: closed, at the attractor with the measured fingers at rest.
+    fn state(&self, segment_index: u32, stamp: Time) -> Option<DsState> {
+        let goal = self.core.goal().copied().unwrap_or_default();
+        level_state(Self::LEVEL, &self.core.level, true, goal.as_slice(), self.core.closed(), segment_index, stamp)
+    }
+}
+
+/// The reach chain's joints: torso, then right arm.
+fn reach_joints() -> [&'static str; REACH_DOF] {
+    let mut all = [""; REACH_DOF];
+    for (slot, name) in all.iter_mut().zip(names::TORSO.iter().chain(names::RIGHT_ARM.iter())) {
+        *slot = name;
+    }
+    all
 }
 
 /// A root-frame point message.
 pub fn point(p: &Point3<f64>) -> Point {
     Point::from(*p)
-}
-
-#[cfg(test)]
-mod visual_target_tests {
-    use super::*;
-
-    fn estimates(status: u8, x: f64) -> ObjectEstimates {
-        let o = ObjectEstimate {
-            label: "target".into(),
-            status,
-            position: Point { x, y: 0.0, z: 0.0 },
-            ..Default::default()
-        };
-        ObjectEstimates { objects: vec![o], ..Default::default() }
-    }
-
-    #[test]
-    fn a_target_vision_cannot_place_keeps_its_last_position_and_a_new_label_does_not() {
-        let seen = visual_target_or_last(Some(&estimates(ObjectEstimate::STATUS_OK, 0.3)), "target", None);
-        let seen = seen.expect("seen");
-        assert_eq!(seen.position.x, 0.3);
-        let hidden = estimates(ObjectEstimate::STATUS_CAMERAS_DISAGREE, f64::NAN);
-        let kept = visual_target_or_last(Some(&hidden), "target", Some(&seen)).expect("kept");
-        assert_eq!(kept.position.x, 0.3);
-        assert_eq!(visual_target_or_last(None, "target", Some(&seen)).map(|t| t.position.x), Some(0.3));
-        assert!(visual_target_or_last(Some(&hidden), "obstacle", Some(&seen)).is_none(), "another target");
-        assert!(visual_target_or_last(Some(&hidden), "target", None).is_none(), "never seen");
-        let moved = visual_target_or_last(Some(&estimates(ObjectEstimate::STATUS_OK, 0.5)), "target", Some(&seen));
-        assert_eq!(moved.map(|t| t.position.x), Some(0.5), "a fresh position wins");
-    }
 }

@@ -14,10 +14,13 @@
 use nalgebra::{Point3, SVector, UnitQuaternion, Vector3};
 
 use super::level::DsLevel;
+use super::node::Embodiment;
 use crate::ds::posture::PostureModel;
+use crate::nodes::first_command::Need;
 use crate::robot::grasp::unit_quaternion;
 use crate::robot::icub::REACH_DOF;
 use crate::robot::{HandOrientation, IkOutcome, IkSolver};
+use crate::types::Segment;
 
 pub use crate::robot::grasp::GRASP_HAND_ORIENTATION;
 
@@ -143,6 +146,64 @@ impl ArmCore {
             }
         }
         rest
+    }
+}
+
+/// The arm DS node's own part ([`Embodiment`]): the segment's palm goal and hand orientation,
+/// the eye→arm coupling's ξ̃a, the measured torso and arm; a palm target out of reach is said
+/// once (the arm goes to the nearest posture).
+pub struct ArmEmbodiment {
+    pub core: ArmCore,
+    inputs: ArmInputs,
+    said_out_of_reach: bool,
+}
+
+impl ArmEmbodiment {
+    pub fn new(core: ArmCore) -> Self {
+        ArmEmbodiment { core, inputs: ArmInputs::default(), said_out_of_reach: false }
+    }
+}
+
+impl Embodiment for ArmEmbodiment {
+    /// ξ̃a.
+    type Master = Vector3<f64>;
+    /// Torso + right arm joints, reach-chain order.
+    type Reading = SVector<f64, REACH_DOF>;
+    /// Torso + right arm joints, reach-chain order.
+    type Command = SVector<f64, REACH_DOF>;
+    const MASTER: &'static str = "/cds/arm_desired";
+    const HOLDING: &'static str = "the arm stops";
+
+    fn take_segment(&mut self, s: &Segment) {
+        (self.inputs.goal, self.inputs.hand_orientation) = (Some(s.palm_goal), s.hand_orientation);
+    }
+
+    fn take_master(&mut self, desired: Vector3<f64>) {
+        self.inputs.desired = Some(desired);
+    }
+
+    fn take_reading(&mut self, q: SVector<f64, REACH_DOF>) {
+        self.inputs.joints = Some(q);
+    }
+
+    fn needs(&self) -> Vec<Need> {
+        vec![
+            Need { what: "/planner/segment", has: self.inputs.goal.is_some() },
+            Need { what: "/cds/arm_desired", has: self.inputs.desired.is_some() },
+            Need { what: "/icub/joint_states", has: self.inputs.joints.is_some() },
+        ]
+    }
+
+    fn step(&mut self, dt: f64, said: &mut Vec<String>) -> Option<SVector<f64, REACH_DOF>> {
+        Some(match self.core.step(&self.inputs, dt)? {
+            ArmCommand::Move { q, .. } => q,
+            ArmCommand::OutOfReach { q, palm_target, distance } => {
+                if !std::mem::replace(&mut self.said_out_of_reach, true) {
+                    said.push(format!("palm target {palm_target} is out of reach by {distance:.3} m: nearest posture"));
+                }
+                q
+            }
+        })
     }
 }
 

@@ -15,8 +15,10 @@
 use nalgebra::{Isometry3, Point2, Point3};
 
 use super::level::DsLevel;
+use super::node::Embodiment;
+use crate::nodes::first_command::Need;
 use crate::robot::solve::gaze::{GazeKinematics, HeadJoints, HeadReading};
-use crate::types::{PinholeCamera, RetinalError};
+use crate::types::{PinholeCamera, RetinalError, Segment};
 
 /// A jump of the target larger than this re-measures ξe (m).
 pub const JUMP_DISTANCE: f64 = 0.02;
@@ -96,5 +98,107 @@ impl GazeCore {
         let solution = self.gaze.fixate(&head.torso, &fixation, &start, FIXATION_TOLERANCE);
         self.last_head = Some(solution.head);
         Some(GazeCommand { head: solution.head, fixation })
+    }
+}
+
+/// The gaze DS node's own part ([`Embodiment`]): the visual target is where the planner's
+/// segment has it (vision's estimate, held where the closing hand hides it: vision's
+/// centroid then slides and jumps by centimetres, and every jump would re-measure ξe and,
+/// through the eye→arm coupling, pull the arm off the glass it is closing on); before the
+/// first segment, vision's estimate of `initial_target`, kept while vision cannot place it.
+pub struct GazeEmbodiment {
+    pub core: GazeCore,
+    inputs: GazeInputs,
+    /// The label of the visual target.
+    label: String,
+    /// The planner's visual target, if its segment gives one.
+    planned: Option<VisualTarget>,
+    /// Vision's last objects (those it placed).
+    objects: Option<Vec<VisualTarget>>,
+}
+
+impl GazeEmbodiment {
+    /// Fixates `initial_target` until the planner's first segment.
+    pub fn new(core: GazeCore, initial_target: String) -> Self {
+        GazeEmbodiment { core, inputs: GazeInputs::default(), label: initial_target, planned: None, objects: None }
+    }
+}
+
+impl Embodiment for GazeEmbodiment {
+    /// Vision's objects that it placed (status ok).
+    type Master = Vec<VisualTarget>;
+    type Reading = HeadReading;
+    type Command = GazeCommand;
+    const MASTER: &'static str = "/vision/objects";
+    const HOLDING: &'static str = "the gaze holds";
+
+    fn take_segment(&mut self, s: &Segment) {
+        self.planned =
+            s.visual_target_point().map(|position| VisualTarget { label: s.visual_target.clone(), position });
+        self.label = s.visual_target.clone();
+    }
+
+    fn take_master(&mut self, objects: Vec<VisualTarget>) {
+        self.objects = Some(objects);
+    }
+
+    fn take_reading(&mut self, head: HeadReading) {
+        self.inputs.head = Some(head);
+    }
+
+    fn needs(&self) -> Vec<Need> {
+        vec![
+            Need { what: "/vision/objects", has: self.objects.is_some() },
+            Need { what: "/icub/joint_states (head)", has: self.inputs.head.is_some() },
+        ]
+    }
+
+    fn step(&mut self, dt: f64, _: &mut Vec<String>) -> Option<GazeCommand> {
+        self.inputs.target = self
+            .planned
+            .clone()
+            .or_else(|| visual_target_or_last(self.objects.as_deref(), &self.label, self.core.target()));
+        self.core.step(&self.inputs, dt)
+    }
+}
+
+/// The gaze's visual target `label`: vision's fresh position of it (among `placed`, the
+/// objects vision placed), else, while vision cannot place it (hidden by the closing hand,
+/// the cameras seeing different parts of it), the position it was `last` seen at, as the
+/// planner keeps it; only the planner declares a target lost (its stop segment makes the
+/// gaze hold).
+pub fn visual_target_or_last(
+    placed: Option<&[VisualTarget]>,
+    label: &str,
+    last: Option<&VisualTarget>,
+) -> Option<VisualTarget> {
+    let seen = placed
+        .and_then(|objects| objects.iter().find(|o| o.label == label))
+        .filter(|o| o.position.coords.iter().all(|v| v.is_finite()));
+    seen.cloned().or_else(|| last.filter(|t| t.label == label).cloned())
+}
+
+#[cfg(test)]
+mod visual_target_tests {
+    use super::*;
+
+    fn placed(x: f64) -> Vec<VisualTarget> {
+        vec![VisualTarget { label: "target".into(), position: Point3::new(x, 0.0, 0.0) }]
+    }
+
+    #[test]
+    fn a_target_vision_cannot_place_keeps_its_last_position_and_a_new_label_does_not() {
+        let seen = visual_target_or_last(Some(&placed(0.3)), "target", None).expect("seen");
+        assert_eq!(seen.position.x, 0.3);
+        let hidden: Vec<VisualTarget> = Vec::new();
+        let kept = visual_target_or_last(Some(&hidden), "target", Some(&seen)).expect("kept");
+        assert_eq!(kept.position.x, 0.3);
+        assert_eq!(visual_target_or_last(None, "target", Some(&seen)).map(|t| t.position.x), Some(0.3));
+        assert!(visual_target_or_last(Some(&hidden), "obstacle", Some(&seen)).is_none(), "another target");
+        assert!(visual_target_or_last(Some(&hidden), "target", None).is_none(), "never seen");
+        let nan = visual_target_or_last(Some(&placed(f64::NAN)), "target", Some(&seen));
+        assert_eq!(nan.map(|t| t.position.x), Some(0.3), "a non-finite position is not a fresh one");
+        let moved = visual_target_or_last(Some(&placed(0.5)), "target", Some(&seen));
+        assert_eq!(moved.map(|t| t.position.x), Some(0.5), "a fresh position wins");
     }
 }

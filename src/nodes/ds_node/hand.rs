@@ -14,7 +14,9 @@ use std::collections::VecDeque;
 use nalgebra::SVector;
 
 use super::level::DsLevel;
-use crate::types::HAND_DOF;
+use super::node::Embodiment;
+use crate::nodes::first_command::Need;
+use crate::types::{Segment, HAND_DOF};
 
 /// What the hand core takes each cycle.
 #[derive(Debug, Clone, Copy, Default)]
@@ -132,9 +134,108 @@ impl HandCore {
     }
 }
 
+/// The hand DS node's own part ([`Embodiment`]): the segment's hand configuration, the
+/// arm→hand coupling's ξ̃h, the measured hand. During the lift the hand holds the grasp: the
+/// ξ̃h heard then is taken as zero, so that the arm's new offset (the palm leaving the grasp
+/// pose) does not re-open it.
+pub struct HandEmbodiment {
+    pub core: HandCore,
+    inputs: HandInputs,
+    /// The current segment is the lift.
+    lifting: bool,
+}
+
+impl HandEmbodiment {
+    pub fn new(core: HandCore) -> Self {
+        HandEmbodiment { core, inputs: HandInputs::default(), lifting: false }
+    }
+}
+
+impl Embodiment for HandEmbodiment {
+    /// ξ̃h.
+    type Master = SVector<f64, HAND_DOF>;
+    type Reading = SVector<f64, HAND_DOF>;
+    type Command = SVector<f64, HAND_DOF>;
+    const MASTER: &'static str = "/cds/hand_desired";
+    const HOLDING: &'static str = "the hand keeps its posture";
+
+    fn take_segment(&mut self, s: &Segment) {
+        (self.inputs.goal, self.lifting) = (Some(SVector::from(s.hand_configuration)), s.is_lift());
+    }
+
+    fn take_master(&mut self, desired: SVector<f64, HAND_DOF>) {
+        self.inputs.desired = Some(if self.lifting { SVector::zeros() } else { desired });
+    }
+
+    fn take_reading(&mut self, q: SVector<f64, HAND_DOF>) {
+        self.inputs.joints = Some(q);
+    }
+
+    fn needs(&self) -> Vec<Need> {
+        vec![
+            Need { what: "/planner/segment", has: self.inputs.goal.is_some() },
+            Need { what: "/cds/hand_desired", has: self.inputs.desired.is_some() },
+            Need { what: "/icub/joint_states", has: self.inputs.joints.is_some() },
+        ]
+    }
+
+    fn step(&mut self, dt: f64, _: &mut Vec<String>) -> Option<SVector<f64, HAND_DOF>> {
+        self.core.step(&self.inputs, dt)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::data::model_file::LoadedModel;
+    use crate::data::starter_models::linear_dynamics;
+    use crate::types::{Gains, SegmentKind};
+
+    fn hand() -> HandEmbodiment {
+        let LoadedModel::Dynamics(d) = linear_dynamics("h", HAND_DOF, 2.0, 0.1, "rad").unwrap().to_model().unwrap()
+        else {
+            panic!("a dynamics model")
+        };
+        let level = DsLevel::new(d.to_fixed().unwrap(), Gains::default(), 1e-3);
+        let (lower, upper) = (SVector::repeat(-10.0), SVector::repeat(10.0));
+        HandEmbodiment::new(HandCore::new(level, lower, upper, RestCriterion::default()))
+    }
+
+    fn segment(kind: SegmentKind, hand: [f64; HAND_DOF]) -> Segment {
+        Segment {
+            index: 1,
+            kind,
+            visual_target: "target".into(),
+            visual_target_position: nalgebra::Point3::origin(),
+            palm_goal: nalgebra::Point3::origin(),
+            hand_configuration: hand,
+            hand_orientation: None,
+            reason: String::new(),
+        }
+    }
+
+    /// The command after `cycles` cycles with the coupling asking `ask` every cycle.
+    fn command_after(h: &mut HandEmbodiment, ask: f64, cycles: usize) -> SVector<f64, HAND_DOF> {
+        let mut q = SVector::zeros();
+        for _ in 0..cycles {
+            h.take_master(SVector::repeat(ask));
+            q = h.step(0.01, &mut Vec::new()).expect("a command");
+        }
+        q
+    }
+
+    #[test]
+    fn the_hand_follows_the_couplings_ask_and_holds_the_grasp_during_the_lift() {
+        let grasp = [0.5; HAND_DOF];
+        let mut h = hand();
+        h.take_reading(SVector::zeros());
+        h.take_segment(&segment(SegmentKind::Grasp, grasp));
+        let grasping = command_after(&mut h, 0.3, 600);
+        assert!((grasping - SVector::repeat(0.8)).amax() < 1e-2, "held open by the ask: {grasping}");
+        h.take_segment(&segment(SegmentKind::Lift, grasp));
+        let lifting = command_after(&mut h, 0.3, 600);
+        assert!((lifting - SVector::from(grasp)).amax() < 1e-2, "the grasp, whatever is asked: {lifting}");
+    }
 
     fn detector() -> RestDetector<2> {
         RestDetector::new(RestCriterion { speed: 0.05, hold: 0.1 })

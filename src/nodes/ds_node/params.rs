@@ -7,7 +7,13 @@ use crate::ds::dynamics::FixedDynamics;
 use crate::ros::{NodeShell, ParamSpec};
 use crate::types::Gains;
 
+use super::arm::{hand_orientation, ArmCore, ArmEmbodiment};
+use super::gaze::{GazeCore, GazeEmbodiment};
+use super::hand::{HandCore, HandEmbodiment};
 use super::level::DsLevel;
+use super::node::{DsNode, Embodiment};
+use crate::robot::{names, rest_posture::default_rest, solve::gaze::GazeKinematics, Icub, IkSettings, IkSolver};
+use crate::types::PinholeCamera;
 
 /// `gaze_ds`'s parameters: the shared ones, the object fixated first, the camera's field of view.
 pub fn gaze_specs() -> Vec<ParamSpec> {
@@ -104,4 +110,38 @@ pub fn posture_model(shell: &NodeShell) -> anyhow::Result<Option<crate::ds::post
         (_, crate::data::model_file::LoadedModel::Posture(p)) => Ok(Some(p)),
         _ => anyhow::bail!("parameter posture_model: {} is not a posture model", path.display()),
     }
+}
+
+/// The node around `embodiment`, at its `control_rate_hz` with its `input_timeout`.
+fn node<E: Embodiment>(shell: &NodeShell, embodiment: E) -> DsNode<E> {
+    DsNode::new(embodiment, shell.param_f64("control_rate_hz"), input_timeout(shell))
+}
+
+/// `gaze_ds` as its parameters describe it: the gaze DS, the iCub's head, the right camera.
+pub fn gaze_node(shell: &NodeShell) -> anyhow::Result<DsNode<GazeEmbodiment>> {
+    let camera = PinholeCamera::from_fovy(320, 240, shell.param_f64("fovy_deg").to_radians());
+    let core = GazeCore::new(level(shell)?, GazeKinematics::new(&Icub::load_default()?)?, camera);
+    Ok(node(shell, GazeEmbodiment::new(core, shell.param_string("initial_target"))))
+}
+
+/// `arm_ds` as its parameters describe it: the arm DS, the right reach chain's IK with its
+/// hand orientation and rest posture (`start`, `home`, a posture model).
+pub fn arm_node(shell: &NodeShell) -> anyhow::Result<DsNode<ArmEmbodiment>> {
+    let mut solver = IkSolver::new(Icub::load_default()?.right_reach_chain()?, IkSettings::default());
+    solver.orientation = hand_orientation(&shell.param_f64_array("hand_orientation")).map_err(anyhow::Error::msg)?;
+    let rest = match shell.param_string("rest_posture").as_str() {
+        "start" => None,
+        "home" => Some(default_rest()),
+        other => anyhow::bail!("parameter rest_posture: `{other}` is neither `start` nor `home`"),
+    };
+    let core = ArmCore::new(level(shell)?, solver, rest, posture_model(shell)?);
+    Ok(node(shell, ArmEmbodiment::new(core)))
+}
+
+/// `hand_ds` as its parameters describe it: the hand DS within the URDF's hand joint limits,
+/// its rest criterion.
+pub fn hand_node(shell: &NodeShell) -> anyhow::Result<DsNode<HandEmbodiment>> {
+    let (lower, upper) = Icub::load_default()?.joint_limits(&names::RIGHT_HAND)?;
+    let core = HandCore::new(level(shell)?, lower, upper, rest_criterion(shell));
+    Ok(node(shell, HandEmbodiment::new(core)))
 }

@@ -87,7 +87,8 @@ pub fn segment(s: &Segment, stamp: Time) -> TaskSegment {
         hand_goal: Point::from(s.palm_goal),
         hand_configuration: s.hand_configuration.to_vec(),
         final_segment: s.kind == SegmentKind::Lift,
-        hand_orientation: Quaternion::from(s.hand_orientation),
+        // all zeros: none given
+        hand_orientation: s.hand_orientation.map_or(Quaternion { x: 0.0, y: 0.0, z: 0.0, w: 0.0 }, Quaternion::from),
         reason: s.reason.clone(),
     }
 }

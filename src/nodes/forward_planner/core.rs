@@ -56,6 +56,7 @@ use super::prediction::ReachPredictor;
 use crate::data::starter_models::{HAND_GRASP, HAND_OPEN};
 use crate::robot::grasp::Grasp;
 use crate::types::RetinalError;
+pub use crate::types::{Segment, SegmentKind};
 
 /// One object as the planner sees it.
 #[derive(Debug, Clone, PartialEq)]
@@ -72,43 +73,6 @@ impl SeenObject {
     pub fn cylinder(&self) -> ObjectCylinder {
         ObjectCylinder { centre: self.centre, radius: self.radius, height: self.height }
     }
-}
-
-/// What a segment asks of the CDS nodes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum SegmentKind {
-    /// Pass an obstacle: gaze on it, palm to its via point, hand to the preshape.
-    Via,
-    /// After a via point, when the straight way on would cut back through the obstacle: gaze
-    /// on the target, palm to the approach point in line with the grasp pose, hand open
-    /// ([`super::geometry::approach_point`]).
-    Approach,
-    /// Reach the target: gaze on it, palm to the grasp pose, hand to the grasp.
-    Grasp,
-    /// Hold: the palm lifts by `lift_height` with the hand closed.
-    Lift,
-    /// The reach is given up ([`super::give_up`]): the gaze holds, the arm stops, the hand
-    /// keeps its posture, until a plan makes a segment of another kind.
-    Stop,
-}
-
-/// The current visuomotor target and hand goal.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Segment {
-    /// Counts every change of segment in this reach.
-    pub index: u32,
-    pub kind: SegmentKind,
-    /// The object the gaze fixates.
-    pub visual_target: String,
-    pub visual_target_position: Point3<f64>,
-    /// The palm's goal (root frame, m).
-    pub palm_goal: Point3<f64>,
-    /// The hand's goal, nine joints (rad).
-    pub hand_configuration: [f64; 9],
-    /// The orientation the arm turns the hand toward (root frame).
-    pub hand_orientation: UnitQuaternion<f64>,
-    /// Why the reach was given up ([`SegmentKind::Stop`]); empty otherwise.
-    pub reason: String,
 }
 
 /// The tag of one object (for `/planner/obstacles`).
@@ -375,7 +339,7 @@ impl<A: ArmModel> PlannerCore<A> {
             visual_target_position: base.as_ref().map_or(Point3::origin(), |b| b.visual_target_position),
             palm_goal: palm.or(base.as_ref().map(|b| b.palm_goal)).unwrap_or(Point3::origin()),
             hand_configuration: base.as_ref().map_or(self.settings.hand_preshape, |b| b.hand_configuration),
-            hand_orientation: base.as_ref().map_or(self.settings.grasp.hand, |b| b.hand_orientation),
+            hand_orientation: base.as_ref().map_or(Some(self.settings.grasp.hand), |b| b.hand_orientation),
             reason,
         };
         self.current = Some(seg.clone());
@@ -414,7 +378,7 @@ impl<A: ArmModel> PlannerCore<A> {
                 || c.visual_target != seg.visual_target
                 || (c.palm_goal - seg.palm_goal).norm() > GOAL_RESOLUTION
                 || c.hand_configuration != seg.hand_configuration
-                || c.hand_orientation.angle_to(&seg.hand_orientation) > ORIENTATION_RESOLUTION
+                || orientation_differs(c.hand_orientation, seg.hand_orientation)
         });
         if changed {
             if self.current.as_ref().is_none_or(|c| c.kind != seg.kind || c.visual_target != seg.visual_target) {
@@ -644,7 +608,7 @@ impl<A: ArmModel> PlannerCore<A> {
                     // the switch distance of the grasp pose, not on it
                     .unwrap_or(inputs.palm.unwrap_or(grasp) + Vector3::z() * self.settings.lift_height),
                 hand_configuration: self.settings.hand_grasp,
-                hand_orientation: chosen.hand,
+                hand_orientation: Some(chosen.hand),
                 reason: String::new(),
             };
         }
@@ -662,7 +626,7 @@ impl<A: ArmModel> PlannerCore<A> {
                 visual_target_position: m.cylinder.centre,
                 palm_goal: via,
                 hand_configuration: self.settings.hand_preshape,
-                hand_orientation: self.settings.grasp.hand,
+                hand_orientation: Some(self.settings.grasp.hand),
                 reason: String::new(),
             };
         }
@@ -682,7 +646,7 @@ impl<A: ArmModel> PlannerCore<A> {
             visual_target_position: target.centre,
             palm_goal: approach.unwrap_or(grasp),
             hand_configuration: if approach.is_some() { self.settings.hand_preshape } else { self.settings.hand_grasp },
-            hand_orientation: chosen.hand,
+            hand_orientation: Some(chosen.hand),
             reason: String::new(),
         }
     }
@@ -703,6 +667,16 @@ const ABREAST_TOLERANCE: f64 = 0.003;
 const GOAL_RESOLUTION: f64 = 0.005;
 /// Nor a hand orientation that turns less than this (rad).
 const ORIENTATION_RESOLUTION: f64 = 1e-3;
+
+/// Whether two segments' hand orientations differ by more than [`ORIENTATION_RESOLUTION`]
+/// (one given and the other not counts as a difference).
+fn orientation_differs(a: Option<UnitQuaternion<f64>>, b: Option<UnitQuaternion<f64>>) -> bool {
+    match (a, b) {
+        (Some(a), Some(b)) => a.angle_to(&b) > ORIENTATION_RESOLUTION,
+        (None, None) => false,
+        _ => true,
+    }
+}
 
 /// Palm positions at which the way from a via point down to the grasp pose is judged.
 const WAY_DOWN_SAMPLES: usize = 3;
