@@ -9,15 +9,17 @@
 use std::hint::black_box;
 
 use cds_reach::data::model_file::{load_model, LoadedModel};
-use cds_reach::data::starter_models::{starter_set, HAND_GRASP, HAND_OPEN};
+use cds_reach::data::starter_models::starter_set;
 use cds_reach::ds::coupling::Coupling;
 use cds_reach::ds::dynamics::DynamicsModel;
 use cds_reach::nodes::ds_node::hand::{HandCore, HandInputs, RestCriterion};
 use cds_reach::nodes::ds_node::level::DsLevel;
-use cds_reach::nodes::forward_planner::core::{ArmModel, PlannerCore, PlannerInputs, PlannerSettings, SeenObject};
+use cds_reach::nodes::forward_planner::core::{PlannerCore, PlannerInputs, PlannerSettings, SeenObject};
 use cds_reach::nodes::forward_planner::prediction::{PredictionSettings, ReachPredictor};
-use cds_reach::nodes::forward_planner::setup::IkArm;
+use cds_reach::plan::ArmModel;
+use cds_reach::plan::IkArm;
 use cds_reach::robot::grasp::Grasp;
+use cds_reach::robot::grasp::{HAND_GRASP, HAND_OPEN};
 use cds_reach::robot::Icub;
 use cds_reach::types::Gains;
 use criterion::{criterion_group, criterion_main, Criterion};

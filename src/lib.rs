@@ -29,6 +29,7 @@ pub mod learn;
 pub mod msgs;
 pub mod nodes;
 pub mod paths;
+pub mod plan;
 pub mod plot;
 pub mod recorded_demonstration;
 pub mod robot;

@@ -24,7 +24,7 @@ fn run() -> anyhow::Result<()> {
         setup::predictor(&path("gaze_model"), &path("eye_arm_model"), &path("arm_model"), Gains::default())?;
     let icub = Icub::load_default()?;
     let chain = icub.right_reach_chain()?;
-    let mut core = PlannerCore::new(params::settings(&shell)?, predictor, setup::IkArm::new(&icub)?);
+    let mut core = PlannerCore::new(params::settings(&shell)?, predictor, cds_reach::plan::IkArm::new(&icub)?);
     let sizes = [("target", params::object_size(&shell, "target")?), ("", params::object_size(&shell, "obstacle")?)];
     let target_label = shell.param_string("target_label");
     let silhouette = shell.param_f64("silhouette_offset");

@@ -10,8 +10,8 @@ use clap::Args;
 use nalgebra::{Point3, SVector};
 
 use crate::nodes::forward_planner::core::{PlannerCore, PlannerInputs, PlannerSettings, SeenObject};
-use crate::nodes::forward_planner::geometry::TaggingParams;
 use crate::nodes::forward_planner::setup;
+use crate::plan::{IkArm, TaggingParams};
 use crate::robot::{names, Icub};
 use crate::sim::scene::Role;
 use crate::sim::Scene;
@@ -63,7 +63,7 @@ pub fn plan_scene(args: &PlanArgs) -> anyhow::Result<serde_json::Value> {
         target_label: target.name.clone(),
         ..Default::default()
     };
-    let mut planner = PlannerCore::new(settings, predictor, setup::IkArm::new(&icub)?);
+    let mut planner = PlannerCore::new(settings, predictor, IkArm::new(&icub)?);
     let out = planner.step(&PlannerInputs { objects: &objects, palm: Some(palm), ..Default::default() })?;
     let plan = out.plan.context("no plan")?;
     let p3 = |p: &Point3<f64>| [p.x, p.y, p.z];

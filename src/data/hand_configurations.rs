@@ -124,7 +124,7 @@ impl HandConfigurations {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::data::starter_models::{HAND_GRASP, HAND_OPEN};
+    use crate::robot::grasp::{HAND_GRASP, HAND_OPEN};
 
     fn dir() -> tempfile::TempDir {
         tempfile::tempdir().expect("tempdir")

@@ -14,7 +14,6 @@ use crate::ds::error::{CdsError, Result};
 use crate::ds::gmm::Gmm;
 use crate::ds::lyapunov::LyapunovMetric;
 use crate::ds::posture::PostureModel;
-use crate::learn::seds::objective::Objective;
 
 pub const FORMAT: &str = "cds_reach.gmm_model";
 pub const VERSION: u32 = 1;
@@ -84,26 +83,6 @@ pub enum FitObjective {
     Em,
     /// The CV score of an EM fit: negative mean held-out log-likelihood per point.
     EmHeldoutNll,
-}
-
-impl From<Objective> for FitObjective {
-    fn from(o: Objective) -> Self {
-        match o {
-            Objective::Likelihood => FitObjective::Likelihood,
-            Objective::Mse => FitObjective::Mse,
-        }
-    }
-}
-
-impl FitObjective {
-    /// The SEDS objective, if this was a SEDS fit.
-    pub fn seds(self) -> Option<Objective> {
-        match self {
-            FitObjective::Likelihood => Some(Objective::Likelihood),
-            FitObjective::Mse => Some(Objective::Mse),
-            FitObjective::Em | FitObjective::EmHeldoutNll => None,
-        }
-    }
 }
 
 impl std::fmt::Display for FitObjective {

@@ -5,6 +5,7 @@
 //! starter`), under which the simulated iCub's grasp holds where the learned closing pushes
 //! glasses over (README).
 
+use crate::robot::grasp::{HAND_GRASP, HAND_OPEN};
 use nalgebra::{DMatrix, DVector};
 
 use crate::data::model_file::{
@@ -95,15 +96,6 @@ pub fn norm_coupling(
         training: metadata(FitObjective::Em),
     })
 }
-
-/// Open hand (every joint at its lower limit but the thumb opposed), rad, iCub hand order.
-pub const HAND_OPEN: [f64; 9] = [0.0, 0.6, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
-/// Wrap grasp of a champagne glass's flute from the side, rad, iCub hand order: found in
-/// MuJoCo by a random search over the closing hand and the glass's place beside the palm
-/// (the arm in the posture the CDS brings it to), chosen as the configuration that held the
-/// glass through the lift over the widest patch of places (22 of a 4 × 3 × 3 grid of palm
-/// offsets 3–4.5 cm × 3.5–4.5 cm × 6–7.6 cm).
-pub const HAND_GRASP: [f64; 9] = [0.06, 0.89, 0.75, 0.19, 0.22, 0.79, 1.24, 1.04, 0.71];
 
 /// Palm distance (m) from its goal at which the starter arm→hand coupling has the hand fully
 /// open (the preshape); it closes linearly to the goal configuration at the goal. At 3–8 cm

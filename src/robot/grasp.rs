@@ -11,7 +11,7 @@
 //!
 //! The arm does not reach every side equally (the right arm comes from the right and behind);
 //! which side leaves the arm clear of the other objects is the planner's choice
-//! (`nodes::forward_planner::grasp_choice`).
+//! (`plan::grasp_choice`).
 
 use nalgebra::{Point3, Quaternion, UnitQuaternion, Vector3};
 
@@ -27,6 +27,15 @@ pub const GRASP_OFFSET: [f64; 3] = [0.035, 0.040, -0.005];
 /// glass at [`GRASP_OFFSET`] (palm to −y, fingers forward and a little down, thumb up): the
 /// posture the reach came to in `no_obstacle` when the grasp search was made.
 pub const GRASP_HAND_ORIENTATION: [f64; 4] = [0.2088, -0.0609, 0.7089, -0.6709];
+
+/// Open hand (every joint at its lower limit but the thumb opposed), rad, iCub hand order (`names::RIGHT_HAND`).
+pub const HAND_OPEN: [f64; 9] = [0.0, 0.6, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+/// Wrap grasp of a champagne glass's flute from the side, rad, iCub hand order (`names::RIGHT_HAND`): found in
+/// MuJoCo by a random search over the closing hand and the glass's place beside the palm
+/// (the arm in the posture the CDS brings it to), chosen as the configuration that held the
+/// glass through the lift over the widest patch of places (22 of a 4 × 3 × 3 grid of palm
+/// offsets 3–4.5 cm × 3.5–4.5 cm × 6–7.6 cm).
+pub const HAND_GRASP: [f64; 9] = [0.06, 0.89, 0.75, 0.19, 0.22, 0.79, 1.24, 1.04, 0.71];
 
 /// A grasp of an upright object: the palm's goal relative to the object's volume centre and
 /// the hand's orientation, both in the root frame.

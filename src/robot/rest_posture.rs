@@ -5,6 +5,10 @@ use nalgebra::SVector;
 
 use crate::robot::icub::REACH_DOF;
 
+/// Reach-chain indices of the posture model's joints: torso pitch, torso yaw, shoulder
+/// abduction (`r_shoulder_roll`), shoulder flexion (`r_shoulder_pitch`).
+pub const POSTURE_JOINTS: [usize; 4] = [0, 2, 4, 3];
+
 /// The iCub home posture of the right arm with an upright torso (radians), in reach-chain
 /// order (torso pitch, roll, yaw, then the seven right-arm joints): a natural rest.
 pub fn default_rest() -> SVector<f64, REACH_DOF> {

@@ -19,6 +19,7 @@ use rand::{Rng, SeedableRng};
 use serde::Deserialize;
 
 use super::error::SimError;
+use super::workspace::Workspace;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -111,6 +112,11 @@ fn default_table_rgba() -> [f64; 4] {
 impl Table {
     pub fn top_z(&self) -> f64 {
         self.center[2] + self.half_size[2]
+    }
+
+    /// Where objects on this table may be moved: the box over its top.
+    pub fn workspace(&self) -> Workspace {
+        Workspace::above([self.center[0], self.center[1]], [self.half_size[0], self.half_size[1]], self.top_z())
     }
 }
 

@@ -49,7 +49,7 @@ pub struct SimConfig {
     pub image_height: u32,
     pub fovy_deg: f64,
     pub renderer: RendererKind,
-    /// Perturbations may move an object only within [`Workspace::above`] the table. Off only
+    /// Perturbations may move an object only within the table's [`Workspace`]. Off only
     /// for experiments off the table and for tests of the divergence handling.
     pub bound_perturbations: bool,
 }
@@ -306,7 +306,7 @@ impl IcubSim {
             perturbation,
             perturbations: 0,
             obstacle_contact_steps: 0,
-            workspace: config.bound_perturbations.then(|| Workspace::above(&scene.table)),
+            workspace: config.bound_perturbations.then(|| scene.table.workspace()),
             guard,
             divergence: None,
         };

@@ -8,8 +8,6 @@
 
 use nalgebra::Vector3;
 
-use super::scene::Table;
-
 /// How far below the table top an object's origin may go [m] (a base slightly inside the
 /// top is pushed out by the contact).
 const BELOW_TOP: f64 = 0.02;
@@ -24,11 +22,11 @@ pub struct Workspace {
 }
 
 impl Workspace {
-    /// Over the table's top face, from [`BELOW_TOP`] below it to [`ABOVE_TOP`] above.
-    pub fn above(table: &Table) -> Self {
-        let [cx, cy, _] = table.center;
-        let [hx, hy, _] = table.half_size;
-        let top = table.top_z();
+    /// Over a table's top face (centre `[cx, cy]`, half sizes `[hx, hy]`, at height `top`),
+    /// from [`BELOW_TOP`] below it to [`ABOVE_TOP`] above (the scene's table:
+    /// `scene::Table::workspace`).
+    pub fn above(centre: [f64; 2], half_size: [f64; 2], top: f64) -> Self {
+        let ([cx, cy], [hx, hy]) = (centre, half_size);
         Workspace {
             min: Vector3::new(cx - hx, cy - hy, top - BELOW_TOP),
             max: Vector3::new(cx + hx, cy + hy, top + ABOVE_TOP),
@@ -54,8 +52,7 @@ mod tests {
 
     #[test]
     fn the_box_spans_the_table_top_and_refuses_points_off_it() {
-        let table = Table { center: [-0.4, 0.0, 0.3], half_size: [0.2, 0.5, 0.02], rgba: [0.0; 4] };
-        let w = Workspace::above(&table);
+        let w = Workspace::above([-0.4, 0.0], [0.2, 0.5], 0.32);
         assert!(w.contains(&Vector3::new(-0.4, 0.0, 0.35)));
         assert!(w.contains(&Vector3::new(-0.2, 0.5, 0.32)), "corner of the top");
         assert!(!w.contains(&Vector3::new(-0.1, 0.0, 0.35)), "beyond the edge");

@@ -46,7 +46,7 @@ pub enum SynthesisError {
     #[error("scene {scene} has no object with the target role")]
     NoTarget { scene: String },
     #[error("planner geometry: {0}")]
-    Geometry(#[from] crate::nodes::forward_planner::geometry::TaggingError),
+    Geometry(#[from] crate::plan::TaggingError),
     #[error("trial {trial}: the palm way leaves the iCub's reach by {distance:.3} m")]
     Unreachable { trial: String, distance: f64 },
     #[error("trial {trial}: a gaze target is behind the right camera")]

@@ -5,9 +5,8 @@ use std::path::Path;
 
 use nalgebra::{Point3, SVector};
 
-use super::trial::reach_posture;
 use super::SynthesisError;
-use crate::nodes::forward_planner::geometry::ObjectCylinder;
+use crate::plan::ObjectCylinder;
 use crate::robot::icub::REACH_DOF;
 use crate::sim::scene::{Role, Scene, SceneObject};
 
@@ -89,4 +88,10 @@ impl SceneSetup {
             start_posture: reach_posture(&scene.posture),
         })
     }
+}
+
+/// The posture of a scene file as a reach-chain vector (torso then right arm).
+fn reach_posture(posture: &std::collections::BTreeMap<String, f64>) -> SVector<f64, REACH_DOF> {
+    let names = crate::robot::names::TORSO.iter().chain(crate::robot::names::RIGHT_ARM.iter());
+    SVector::from_iterator(names.map(|n| posture.get(*n).copied().unwrap_or(0.0)))
 }

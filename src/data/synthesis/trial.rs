@@ -1,6 +1,6 @@
 //! One synthesised reach-and-grasp of the iCub scene (see `synthesis` for the model).
 
-use nalgebra::{Point3, SVector, Vector2};
+use nalgebra::{Point3, Vector2};
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
@@ -8,11 +8,11 @@ use super::human::{self, minimum_jerk, normal};
 use super::scene_setup::SceneSetup;
 use super::SynthesisError;
 use crate::data::demonstration::{GazeTarget, Sample, Segment, Trial};
-use crate::data::starter_models::{HAND_GRASP, HAND_OPEN};
-use crate::nodes::ds_node::arm::POSTURE_JOINTS;
-use crate::nodes::forward_planner::geometry::{tag_objects, CollisionKind, TaggingParams};
+use crate::plan::{tag_objects, CollisionKind, TaggingParams};
 use crate::robot::grasp::Grasp;
+use crate::robot::grasp::{HAND_GRASP, HAND_OPEN};
 use crate::robot::icub::REACH_DOF;
+use crate::robot::rest_posture::POSTURE_JOINTS;
 use crate::robot::solve::gaze::{GazeKinematics, HeadJoints};
 use crate::robot::IkSolver;
 use crate::types::PinholeCamera;
@@ -246,10 +246,4 @@ pub fn synthesise_trial(
         });
     }
     Ok(Trial { name, samples })
-}
-
-/// The posture of a scene file as a reach-chain vector (torso then right arm).
-pub fn reach_posture(posture: &std::collections::BTreeMap<String, f64>) -> SVector<f64, REACH_DOF> {
-    let names = crate::robot::names::TORSO.iter().chain(crate::robot::names::RIGHT_ARM.iter());
-    SVector::from_iterator(names.map(|n| posture.get(*n).copied().unwrap_or(0.0)))
 }

@@ -6,6 +6,7 @@ use std::rc::Rc;
 
 use serde::{Deserialize, Serialize};
 
+use crate::data::model_file::FitObjective;
 use crate::ds::gaussian::LN_2PI;
 use crate::learn::seds::params::{decode, Component, Layout};
 
@@ -45,6 +46,27 @@ impl std::fmt::Display for Objective {
             Objective::Likelihood => "likelihood",
             Objective::Mse => "mse",
         })
+    }
+}
+
+impl From<Objective> for FitObjective {
+    fn from(o: Objective) -> Self {
+        match o {
+            Objective::Likelihood => FitObjective::Likelihood,
+            Objective::Mse => FitObjective::Mse,
+        }
+    }
+}
+
+/// The SEDS objective a model file records (`data::model_file`, which knows no SEDS).
+impl FitObjective {
+    /// The SEDS objective, if this was a SEDS fit.
+    pub fn seds(self) -> Option<Objective> {
+        match self {
+            FitObjective::Likelihood => Some(Objective::Likelihood),
+            FitObjective::Mse => Some(Objective::Mse),
+            FitObjective::Em | FitObjective::EmHeldoutNll => None,
+        }
     }
 }
 

@@ -44,7 +44,8 @@ impl CouplingCore {
 mod tests {
     use super::*;
     use crate::data::model_file::LoadedModel;
-    use crate::data::starter_models::{starter_set, HAND_GRASP, HAND_OPEN, HAND_OPEN_DISTANCE};
+    use crate::data::starter_models::{starter_set, HAND_OPEN_DISTANCE};
+    use crate::robot::grasp::{HAND_GRASP, HAND_OPEN};
 
     #[test]
     fn the_starter_arm_hand_coupling_opens_the_hand_with_distance_and_refuses_bad_input() {

@@ -19,6 +19,7 @@ use crate::ds::posture::PostureModel;
 use crate::nodes::first_command::Need;
 use crate::robot::grasp::unit_quaternion;
 use crate::robot::icub::REACH_DOF;
+use crate::robot::rest_posture::POSTURE_JOINTS;
 use crate::robot::{HandOrientation, IkOutcome, IkSolver};
 use crate::types::Segment;
 
@@ -35,9 +36,6 @@ pub fn hand_orientation(wxyz: &[f64]) -> Result<Option<HandOrientation>, String>
     Ok(Some(HandOrientation::new(q)))
 }
 
-/// Reach-chain indices of the posture model's joints: torso pitch, torso yaw, shoulder
-/// abduction (`r_shoulder_roll`), shoulder flexion (`r_shoulder_pitch`).
-pub const POSTURE_JOINTS: [usize; 4] = [0, 2, 4, 3];
 /// Rest weight of the joints a posture model sets (the others keep 1).
 const POSTURE_WEIGHT: f64 = 4.0;
 

@@ -4,11 +4,11 @@
 use nalgebra::{Point3, Vector3};
 
 use super::core::{Plan, SeenObject, Segment, SegmentKind};
-use super::geometry::{CollisionKind, PassSide};
 use crate::msgs::builtin_interfaces::Time;
 use crate::msgs::cds_reach_msgs::{ObjectEstimate, ObjectEstimates, ObstacleTag, ObstacleTags, TaskSegment};
 use crate::msgs::geometry_msgs::{Point, Quaternion};
 use crate::msgs::std_msgs::Header;
+use crate::plan::{CollisionKind, PassSide};
 use crate::robot::names;
 use crate::types::RetinalError;
 

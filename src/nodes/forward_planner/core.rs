@@ -5,7 +5,7 @@
 //! - Prediction: [`super::prediction`], always toward the grasp target's centre (line 383),
 //!   never toward the current via point, so that a via point cannot remove the collision
 //!   that created it.
-//! - Tags: [`super::geometry`]. A tagged obstacle keeps its tag for the rest of the reach;
+//! - Tags: [`crate::plan::tagging`]. A tagged obstacle keeps its tag for the rest of the reach;
 //!   when it moves, its via point moves with it (same side). Untagged objects are checked
 //!   again at every re-plan (one may jump onto the path). The target is never tagged.
 //! - Segments: one per tagged obstacle not yet passed (gaze on the obstacle, palm to the
@@ -25,7 +25,7 @@
 //!   in x and the estimate once sank below the table while the forearm hid the flute).
 //! - Grasp side: on every re-plan before the grasp is under way, the side from which the hand
 //!   grasps the target is chosen so that the arm's grasp posture keeps clear of the other
-//!   objects ([`super::grasp_choice`]); the grasp pose and the hand orientation of the
+//!   objects ([`crate::plan::grasp_choice`]); the grasp pose and the hand orientation of the
 //!   approach, grasp and lift segments follow it (the via segments keep the untouched grasp's
 //!   hand orientation, so the hand does not turn near the obstacle it passes).
 //! - Re-plan: whenever an object estimate moved by more than `replan_distance` since the
@@ -47,14 +47,14 @@
 
 use nalgebra::{Point3, UnitQuaternion, Vector3};
 
-use super::geometry::{
-    approach_point, approach_point_between, tag_objects, via_point, CollisionKind, ObjectCylinder, PassSide,
+use super::prediction::ReachPredictor;
+use crate::plan::grasp_choice::{choose, GraspChoice, GraspChoiceParams};
+use crate::plan::{
+    approach_point, approach_point_between, tag_objects, via_point, ArmModel, CollisionKind, ObjectCylinder, PassSide,
     TaggingError, TaggingParams,
 };
-use super::grasp_choice::{choose, ArmFit, GraspChoice, GraspChoiceParams};
-use super::prediction::ReachPredictor;
-use crate::data::starter_models::{HAND_GRASP, HAND_OPEN};
 use crate::robot::grasp::Grasp;
+use crate::robot::grasp::{HAND_GRASP, HAND_OPEN};
 use crate::types::RetinalError;
 pub use crate::types::{Segment, SegmentKind};
 
@@ -190,21 +190,6 @@ pub enum PlanError {
     Unreachable { distance: f64 },
     #[error("tagging: {0}")]
     Tagging(#[from] TaggingError),
-}
-
-/// What the planner asks of the arm.
-pub trait ArmModel {
-    /// Whether the arm can reach a palm goal; `Err(distance)` by which it cannot.
-    fn check(&self, palm_goal: &Point3<f64>) -> Result<(), f64>;
-
-    /// How the arm fits the posture that puts the palm at `palm_goal` with the hand turned
-    /// to `hand`: its least distance to the `others` (real size, not grown) and the
-    /// orientation it misses by; None when the palm goal is out of reach. Without a model of
-    /// the arm's shape: None (the grasp keeps its preferred side).
-    fn fit(&self, palm_goal: &Point3<f64>, hand: &UnitQuaternion<f64>, others: &[ObjectCylinder]) -> Option<ArmFit> {
-        let _ = (palm_goal, hand, others);
-        None
-    }
 }
 
 #[derive(Debug, Clone)]

@@ -5,11 +5,11 @@
 //! one LINE_STRIP of the predicted palm path.
 
 use super::core::{Plan, PlannedObject};
-use super::geometry::CollisionKind;
 use crate::msgs::builtin_interfaces::Time;
 use crate::msgs::geometry_msgs::{Point, Pose, Vector3};
 use crate::msgs::std_msgs::{ColorRGBA, Header};
 use crate::msgs::visualization_msgs::{Marker, MarkerArray};
+use crate::plan::CollisionKind;
 use crate::robot::names;
 
 /// Marker namespaces (RViz lists and toggles them separately).
@@ -90,10 +90,10 @@ pub fn markers(plan: &Plan, stamp: Time) -> MarkerArray {
 mod tests {
     use nalgebra::Point3;
 
-    use super::super::core::{ArmModel, PlannerCore, PlannerInputs, PlannerSettings, SeenObject, Tag};
-    use super::super::geometry::{ObjectCylinder, PassSide, TaggingParams};
-    use super::super::grasp_choice::GraspChoice;
+    use super::super::core::{PlannerCore, PlannerInputs, PlannerSettings, SeenObject, Tag};
     use super::*;
+    use crate::plan::GraspChoice;
+    use crate::plan::{ArmModel, ObjectCylinder, PassSide, TaggingParams};
     use crate::robot::grasp::Grasp;
 
     fn cylinder(x: f64, y: f64, z: f64, radius: f64, height: f64) -> ObjectCylinder {

@@ -3,9 +3,7 @@
 
 pub mod adapter;
 pub mod core;
-pub mod geometry;
 pub mod give_up;
-pub mod grasp_choice;
 pub mod markers;
 pub mod params;
 pub mod prediction;

@@ -3,11 +3,11 @@
 use nalgebra::Vector3;
 
 use super::core::PlannerSettings;
-use super::geometry::TaggingParams;
-use super::grasp_choice::{GraspChoiceParams, GRASP_AZIMUTHS_DEG};
 use crate::data::hand_configurations::{HandConfigurations, ANGLE_RANGE};
-use crate::data::starter_models::{HAND_GRASP, HAND_OPEN};
+use crate::plan::grasp_choice::{GraspChoiceParams, GRASP_AZIMUTHS_DEG};
+use crate::plan::TaggingParams;
 use crate::robot::grasp::{unit_quaternion, Grasp, GRASP_HAND_ORIENTATION, GRASP_OFFSET};
+use crate::robot::grasp::{HAND_GRASP, HAND_OPEN};
 use crate::ros::{NodeShell, ParamSpec};
 
 pub fn specs() -> Vec<ParamSpec> {

@@ -1,4 +1,5 @@
-//! Obstacle tagging for the reaching planner (seed 002 §3.2 end, §3.3).
+//! Obstacle tagging (seed 002 §3.2 end, §3.3), and the geometry of the via and approach
+//! points ([`super::via_points`]).
 //!
 //! Given the palm path predicted by the reach dynamical system and the objects on the table, each object
 //! other than the grasp target is tagged as a CERTAIN, LIKELY or no collision, and for a tagged object the
@@ -47,31 +48,13 @@
 //! Bounding boxes cull the segment and triangle tests before the exact parry queries; nothing is allocated
 //! except the returned vector.
 
-use std::f64::consts::FRAC_PI_2;
-
-use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Point3, Vector3};
 use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
 use parry3d_f64::query::{self, PointQuery};
 use parry3d_f64::shape::{Cylinder, Segment, Shape, Triangle};
 
-/// An upright cylinder (axis along z) enclosing one object, in the root frame.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ObjectCylinder {
-    /// Centre of the cylinder's volume (half-way up its axis).
-    pub centre: Point3<f64>,
-    /// Radius, > 0.
-    pub radius: f64,
-    /// Full height along z, > 0.
-    pub height: f64,
-}
-
-impl ObjectCylinder {
-    /// The cylinder grown by `margin` in every direction (radius + m, height + 2m, same centre):
-    /// what the tagging checks, the hand being a point (seed 002 line 383).
-    pub fn grown(&self, margin: f64) -> ObjectCylinder {
-        ObjectCylinder { centre: self.centre, radius: self.radius + margin, height: self.height + 2.0 * margin }
-    }
-}
+use super::shape::ObjectCylinder;
+use super::via_points::via_point;
 
 /// On which side of an obstacle the hand passes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -185,32 +168,6 @@ pub fn tag_objects(
     Ok(tags)
 }
 
-/// The via point by which the palm passes `obstacle` on `side` (see the module doc).
-pub fn via_point(obstacle: &ObjectCylinder, side: PassSide, params: &TaggingParams) -> Point3<f64> {
-    let sign = if side == PassSide::Anterior { -1.0 } else { 1.0 };
-    let c = obstacle.centre;
-    Point3::new(c.x + sign * params.safety_distance, c.y, c.z + 0.5 * obstacle.height + params.pass_height)
-}
-
-/// The pre-grasp approach point on the way from the via point `via`, by which the palm passed
-/// `obstacle`, to the grasp pose `grasp`, if the straight way between them enters the obstacle's
-/// cylinder grown by `margin` (see the module doc); `None` when the straight way is clear.
-pub fn approach_point(
-    via: &Point3<f64>,
-    grasp: &Point3<f64>,
-    obstacle: &ObjectCylinder,
-    margin: f64,
-) -> Option<Point3<f64>> {
-    let grown = Grown::new(obstacle, margin);
-    grown.meets_path(&[*via, *grasp]).then(|| approach_point_between(via, grasp))
-}
-
-/// The approach point a = (v.x, g.y, v.z) between the via point `via` and the grasp pose
-/// `grasp`, whether or not the straight way needs it.
-pub fn approach_point_between(via: &Point3<f64>, grasp: &Point3<f64>) -> Point3<f64> {
-    Point3::new(via.x, grasp.y, via.z)
-}
-
 /// The tagged (certain or likely) obstacle met first along the path: lowest `closest_path_index`, then
 /// lowest object index.
 pub fn first_obstacle(tags: &[ObstacleTag]) -> Option<&ObstacleTag> {
@@ -282,24 +239,18 @@ fn closest_approach(path: &[Point3<f64>], centre: &Point3<f64>) -> (usize, f64, 
 }
 
 /// An object's cylinder grown by the margin, posed for parry (whose cylinders run along their local y).
-struct Grown {
+pub(super) struct Grown {
     shape: Cylinder,
     pose: Isometry3<f64>,
     aabb: Aabb,
 }
 
 impl Grown {
-    fn new(object: &ObjectCylinder, margin: f64) -> Self {
+    pub(super) fn new(object: &ObjectCylinder, margin: f64) -> Self {
         let object = object.grown(margin);
-        let (radius, half_height) = (object.radius, 0.5 * object.height);
-        let half = Vector3::new(radius, radius, half_height);
-        // A quarter turn about x takes parry's local y axis onto the root z axis.
-        let rotation = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), FRAC_PI_2);
-        Self {
-            shape: Cylinder::new(half_height, radius),
-            pose: Isometry3::from_parts(Translation3::from(object.centre.coords), rotation),
-            aabb: Aabb::new(object.centre - half, object.centre + half),
-        }
+        let half = Vector3::new(object.radius, object.radius, 0.5 * object.height);
+        let (shape, pose) = object.to_parry();
+        Self { shape, pose, aabb: Aabb::new(object.centre - half, object.centre + half) }
     }
 
     /// Exact test, for a shape given in root coordinates. Segment and triangle against a cylinder are
@@ -309,7 +260,7 @@ impl Grown {
     }
 
     /// Certain collision: some path segment enters the grown cylinder.
-    fn meets_path(&self, path: &[Point3<f64>]) -> bool {
+    pub(super) fn meets_path(&self, path: &[Point3<f64>]) -> bool {
         path.windows(2).any(|pair| {
             let (a, b) = (pair[0], pair[1]);
             if !Aabb::new(a.inf(&b), a.sup(&b)).intersects(&self.aabb) {
@@ -338,6 +289,7 @@ impl Grown {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::plan::via_points::approach_point;
 
     const LINE_X: f64 = -0.25;
     const PATH_Z: f64 = 0.05;

@@ -16,6 +16,7 @@
 //! `max_orientation_error` and keeps `arm_clearance`; failing that, the clearest φ among those
 //! within the orientation bound; failing that, the first φ.
 
+use crate::plan::ArmFit;
 use crate::robot::grasp::Grasp;
 
 /// Tuning of the choice (ROS parameters of `forward_planner`).
@@ -47,16 +48,6 @@ impl Default for GraspChoiceParams {
             way_clearance: 0.015,
         }
     }
-}
-
-/// How the arm fits a grasp posture.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ArmFit {
-    /// Least distance between the arm's collision shapes and the other objects (m; infinite
-    /// without other objects).
-    pub clearance: f64,
-    /// Angle between the hand orientation reached and the grasp's (rad).
-    pub orientation_error: f64,
 }
 
 /// The grasp chosen, and how the arm fits it (None: no arm model, or the grasp pose is out
