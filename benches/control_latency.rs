@@ -107,6 +107,7 @@ fn main() {
         log_dir: Some(logs.path().to_path_buf()),
         real_time_factor: 1.0,
         models: None,
+        planner_args: Vec::new(),
     };
     let mut shell =
         NodeShell::start_on_domain(DOMAIN, "latency_watch", vec![], Vec::<String>::new()).expect("watcher node");

@@ -1,13 +1,25 @@
-# ROS 2 parameters of arm_ds (--ros-args --params-file config/arm_ds.yaml); see src/nodes/ds_node/params.rs.
+# ROS 2 parameters of arm_ds, every one at its default:
+#   arm_ds --ros-args --params-file config/arm_ds.yaml
+# Written from the node's parameter specs in src/ by `cds_reach params write`; edit those, not this
+# file (a test fails when the two differ). Your own overrides go in your own file, given after it:
+#   arm_ds --ros-args --params-file config/arm_ds.yaml --params-file my_arm_ds.yaml
 arm_ds:
   ros__parameters:
+    # the DS model file (config/models/, docs/model_format.md)
     model: config/models/arm_ds.yaml
-    alpha: 1.0            # speed gain of Algorithm 1
-    beta: 1.0             # coupling gain of Algorithm 1
-    tolerance: 0.003        # |xi| below which the DS is at its attractor
+    # speed gain α of Algorithm 1
+    alpha: 1.0
+    # coupling gain β of Algorithm 1
+    beta: 1.0
+    # |ξ| below which the DS is at its attractor
+    tolerance: 0.003
+    # control rate on the node's clock [Hz]
     control_rate_hz: 100.0
-    input_timeout: 0.5    # [s] silence of an input after which the node holds
-    rest_posture: start   # IK rest posture: start (the reach's first posture) or home
-    posture_model: ''     # rest-posture model P(x, q) file from `cds_reach train models` ('' = none)
-    hand_orientation: [0.2088, -0.0609, 0.7089, -0.6709]  # palm frame of the grasp, [w,x,y,z]; [] = free
+    # silence of an input after which the node holds [s, wall]
+    input_timeout: 0.5
+    # IK rest posture: `start` (the reach's first posture) or `home`
+    rest_posture: start
+    # rest-posture model P(x, q) file (seed 002 §3.3, `train models`); empty: none
+    posture_model: ''
+    # the simulator's /clock
     use_sim_time: true

@@ -1,26 +1,54 @@
-# Parameters of icub_sim (ROS 2 parameter file):
+# ROS 2 parameters of icub_sim, every one at its default:
 #   icub_sim --ros-args --params-file config/icub_sim.yaml
+# Written from the node's parameter specs in src/ by `cds_reach params write`; edit those, not this
+# file (a test fails when the two differ). Your own overrides go in your own file, given after it:
+#   icub_sim --ros-args --params-file config/icub_sim.yaml --params-file my_icub_sim.yaml
 icub_sim:
   ros__parameters:
+    # scene file (relative to the repository or absolute)
     scene: config/scenes/default.yaml
+    # robot URDF (the single truth)
     urdf: urdf/icub.urdf
-    real_time_factor: 1.0        # <= 0: as fast as possible
-    timestep: 0.002              # [s] (MuJoCo's default; 0.001 costs twice the wall time)
-    joint_state_rate_hz: 100.0   # sim time
-    camera_rate_hz: 30.0         # sim time, both eyes
+    # sim seconds per wall second, 0.01 to 100; <= 0 runs as fast as possible (live)
+    real_time_factor: 1.0
+    # physics step [s] (MuJoCo's default)
+    timestep: 0.002
+    # joint state rate [Hz, sim time]
+    joint_state_rate_hz: 100.0
+    # camera rate [Hz, sim time]
+    camera_rate_hz: 30.0
+    # /clock rate [Hz, sim time]
     clock_rate_hz: 200.0
+    # ground truth rate [Hz, sim time]
     ground_truth_rate_hz: 30.0
+    # render and publish the eye cameras
     cameras: true
-    compressed_images: true      # also /icub/cam/{left,right}/image_raw/compressed (a default rclpy subscriber gets them all)
-    compressed_format: png       # png (lossless) | jpeg
+    # also publish each camera's image_raw/compressed (image_transport's format), encoded off the step thread
+    compressed_images: true
+    # png (lossless) | jpeg
+    compressed_format: png
+    # JPEG quality of compressed_format: jpeg
     jpeg_quality: 90
+    # camera width [px]
     image_width: 320
+    # camera height [px]
     image_height: 240
+    # camera vertical field of view [deg]
     fovy_deg: 50.0
-    renderer: raycast            # raycast (CPU) | opengl (build with --features opengl; needs EGL)
-    max_duration: 0.0            # [s] of sim time; 0 = until stopped
-    bound_perturbations: true    # refuse perturbations that leave the table top (MuJoCo resets on a huge one)
-    perturbation:                # live: `ros2 param set /icub_sim perturbation.displacement "[0.0, -0.05, 0.0]"`
+    # camera images: raycast (CPU) or opengl (feature `opengl`, EGL device)
+    renderer: raycast
+    # stop after this much sim time [s]; 0 = run until stopped
+    max_duration: 0.0
+    # after each joint state, wait for a command (or lock_step_timeout) before simulating on
+    lock_step: false
+    # longest wait for a controller in lock-step [s, wall]
+    lock_step_timeout: 0.5
+    perturbation:
+      # the object a perturbation set here moves (live)
       object: target
-      trigger_distance: 0.12     # [m] palm to the object's axis, horizontally
-      displacement: []           # [dx, dy, dz] m arms a perturbation (replacing the scene's); [] = the scene's
+      # palm-to-object horizontal distance that fires a perturbation set here [m] (live)
+      trigger_distance: 0.12
+      # [dx, dy, dz]: arms a perturbation (replacing the scene's) that fires once [m]; [] = the scene's (live)
+      displacement: []
+    # refuse perturbations that would move an object off the table top (false: anywhere; MuJoCo may diverge)
+    bound_perturbations: true

@@ -1,23 +1,41 @@
-# Parameters of vision_segmentation (ROS 2 parameter file):
+# ROS 2 parameters of vision_segmentation, every one at its default:
 #   vision_segmentation --ros-args --params-file config/vision_segmentation.yaml
-# Colours are boxes in normalised rg chromaticity (r = R/(R+G+B), g = G/(R+G+B)), which
-# shading leaves unchanged; sizes feed the second (size) cue.
+# Written from the node's parameter specs in src/ by `cds_reach params write`; edit those, not this
+# file (a test fails when the two differ). Your own overrides go in your own file, given after it:
+#   vision_segmentation --ros-args --params-file config/vision_segmentation.yaml --params-file my_vision_segmentation.yaml
 vision_segmentation:
   ros__parameters:
+    # log-polar, morphology, thresholds
     pipeline_config: config/vision_pipeline.yaml
-    fovy_deg: 50.0            # until camera_info arrives
-    image_transport: raw      # raw (image_raw) | compressed (image_raw/compressed, PNG)
-    pose_tolerance: 0.05      # [s] image vs joint state stamp
-    image_timeout: 1.0        # [s]
-    target:                   # red champagne glass (the paper's iCub target, Fig. 12)
+    # camera field of view until camera_info arrives [deg]
+    fovy_deg: 50.0
+    # raw: image_raw (sensor_msgs/Image); compressed: image_raw/compressed (PNG or JPEG, sensor_msgs/CompressedImage)
+    image_transport: raw
+    # largest image–joint-state stamp gap [s]
+    pose_tolerance: 0.05
+    # silence after which every class is reported not seen [s]
+    image_timeout: 1.0
+    target:
+      # target: normalised r range
       chroma_r: [0.55, 1.0]
+      # target: normalised g range
       chroma_g: [0.0, 0.3]
+      # target: least R+G+B/3
       min_brightness: 12.0
+      # target: width for the size cue [m]
       width_m: 0.04
+      # target: height for the size cue [m]
       height_m: 0.12
-    obstacle:                 # green champagne glass
+    obstacle:
+      # obstacle: normalised r range
       chroma_r: [0.0, 0.3]
+      # obstacle: normalised g range
       chroma_g: [0.5, 1.0]
+      # obstacle: least R+G+B/3
       min_brightness: 12.0
+      # obstacle: width for the size cue [m]
       width_m: 0.04
+      # obstacle: height for the size cue [m]
       height_m: 0.12
+    # the simulator's /clock
+    use_sim_time: true

@@ -3,40 +3,42 @@
     ros2 launch launch/cds_reach.launch.py scene:=config/scenes/human_obs4.yaml
 
 Starts the binaries of `cargo build --release --bins` (target/release/) as separate
-processes, as `cds_reach demo` and `launch_scripts/run_suite.sh` do.
+processes, each with its config/<node>.yaml: the process list of `cds_reach suite`
+(src/launch.rs), which `cds_reach demo` and `launch_scripts/run_suite.sh` start too. The
+planner's margin is the scene's `planner_margin` unless `margin:=` is given.
 """
+import json
 import os
-
-from launch import LaunchDescription
-from launch.actions import DeclareLaunchArgument, ExecuteProcess
-from launch.substitutions import LaunchConfiguration
+import subprocess
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BIN = os.path.join(ROOT, "target", "release")
 
 
-def node(name, *ros_args):
-    cmd = [os.path.join(BIN, name)]
-    if ros_args:
-        cmd += ["--ros-args", *ros_args]
-    return ExecuteProcess(cmd=cmd, cwd=ROOT, output="screen", name=name)
+def suite_commands(scene, margin="", cds_reach=os.path.join(BIN, "cds_reach")):
+    """Each node's command line, as `cds_reach suite --print-commands` gives it."""
+    args = [cds_reach, "suite", scene, "--print-commands"]
+    if margin:
+        args += ["--margin", margin]
+    out = subprocess.run(args, cwd=ROOT, check=True, capture_output=True, text=True).stdout
+    return json.loads(out)
 
 
 def generate_launch_description():
-    scene = LaunchConfiguration("scene")
-    margin = LaunchConfiguration("margin")
-    sim_time = ("-p", "use_sim_time:=true")
+    from launch import LaunchDescription
+    from launch.actions import DeclareLaunchArgument, ExecuteProcess, OpaqueFunction
+    from launch.substitutions import LaunchConfiguration
+
+    def processes(context):
+        scene = LaunchConfiguration("scene").perform(context)
+        margin = LaunchConfiguration("margin").perform(context)
+        return [
+            ExecuteProcess(cmd=cmd, cwd=ROOT, output="screen", name=os.path.basename(cmd[0]))
+            for cmd in suite_commands(scene, margin)
+        ]
+
     return LaunchDescription([
         DeclareLaunchArgument("scene", default_value="config/scenes/default.yaml"),
-        DeclareLaunchArgument("margin", default_value="0.05", description="planner cylinder margin [m]"),
-        ExecuteProcess(cmd=[os.path.join(BIN, "icub_sim"), "--ros-args", "-p", ["scene:=", scene]],
-                       cwd=ROOT, output="screen", name="icub_sim"),
-        node("vision_segmentation", *sim_time, "--params-file", os.path.join(ROOT, "config", "vision_segmentation.yaml")),
-        ExecuteProcess(cmd=[os.path.join(BIN, "forward_planner"), "--ros-args", *sim_time, "-p", ["margin:=", margin]],
-                       cwd=ROOT, output="screen", name="forward_planner"),
-        node("gaze_ds", *sim_time),
-        node("eye_arm_coupling"),
-        node("arm_ds", *sim_time),
-        node("arm_hand_coupling"),
-        node("hand_ds", *sim_time),
+        DeclareLaunchArgument("margin", default_value="", description="planner cylinder margin [m] ('' = the scene's)"),
+        OpaqueFunction(function=processes),
     ])

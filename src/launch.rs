@@ -25,6 +25,27 @@ pub struct SuiteOptions {
     /// Folder of the five CDS model files (None: each node's `model` parameter default,
     /// config/models/).
     pub models: Option<PathBuf>,
+    /// More `--ros-args` of the planner (e.g. `-p`, `--params-file` of the user's own).
+    pub planner_args: Vec<String>,
+}
+
+impl SuiteOptions {
+    /// The suite on `scene` as its file asks: the planner's margin the scene's
+    /// `planner_margin` (None: the parameter's default), real time, the shipped models, the
+    /// node binaries beside this program, output inherited.
+    pub fn for_scene(scene: &Path) -> anyhow::Result<Self> {
+        let loaded = crate::sim::scene::Scene::load(scene)?;
+        Ok(SuiteOptions {
+            bin_dir: sibling_bin_dir()?,
+            scene: scene.to_path_buf(),
+            domain: None,
+            margin: loaded.planner_margin,
+            log_dir: None,
+            real_time_factor: 1.0,
+            models: None,
+            planner_args: Vec::new(),
+        })
+    }
 }
 
 /// The running processes; stopped (SIGINT, then kill) on [`Suite::stop`] or drop.
@@ -35,53 +56,47 @@ pub struct Suite {
     restarted: Vec<&'static str>,
 }
 
-/// The nodes in start order, with their `--ros-args`.
-fn nodes(opts: &SuiteOptions) -> Vec<(&'static str, Vec<String>)> {
-    let config = crate::paths::config_dir();
-    let sim_time = || vec!["--ros-args".to_string(), "-p".into(), "use_sim_time:=true".into()];
-    let mut planner = sim_time();
-    if let Some(m) = opts.margin {
-        planner.extend(["-p".into(), format!("margin:={m}")]);
-    }
+/// The nodes in start order ([`crate::nodes::suite`]), each with its `--ros-args`: its
+/// parameter file `config/<node>.yaml`, then what this run sets on top of it (the scene and
+/// real-time factor of the simulator, the planner's margin, the model files).
+pub fn nodes(opts: &SuiteOptions) -> Vec<(&'static str, Vec<String>)> {
+    let p = |assignment: String| ["-p".to_string(), assignment];
     // a CDS node's model file in the model folder, when one is given
     let model_of = |node: &str| opts.models.as_ref().map(|dir| dir.join(format!("{node}.yaml")).display().to_string());
-    // the planner predicts the reach with the models the CDS nodes run
-    for (param, node) in [("gaze_model", "gaze_ds"), ("eye_arm_model", "eye_arm_coupling"), ("arm_model", "arm_ds")] {
-        if let Some(file) = model_of(node) {
-            planner.extend(["-p".into(), format!("{param}:={file}")]);
-        }
-    }
-    let mut vision = sim_time();
-    vision.extend(["--params-file".into(), config.join("vision_segmentation.yaml").display().to_string()]);
-    // `-p model:=<folder>/<node>.yaml` for a CDS node when a model folder is given
-    let cds = |node: &str, mut args: Vec<String>| {
-        if let Some(file) = model_of(node) {
-            if args.is_empty() {
-                args.push("--ros-args".into());
+    crate::nodes::suite()
+        .into_iter()
+        .map(|node| {
+            let mut args =
+                vec!["--ros-args".to_string(), "--params-file".into(), node.params_file().display().to_string()];
+            match node.name {
+                "icub_sim" => {
+                    args.extend(p(format!("scene:={}", opts.scene.display())));
+                    args.extend(p(format!("real_time_factor:={}", opts.real_time_factor)));
+                }
+                "forward_planner" => {
+                    if let Some(m) = opts.margin {
+                        args.extend(p(format!("margin:={m}")));
+                    }
+                    // the planner predicts the reach with the models the CDS nodes run
+                    let models =
+                        [("gaze_model", "gaze_ds"), ("eye_arm_model", "eye_arm_coupling"), ("arm_model", "arm_ds")];
+                    for (param, cds) in models {
+                        if let Some(file) = model_of(cds) {
+                            args.extend(p(format!("{param}:={file}")));
+                        }
+                    }
+                    args.extend(opts.planner_args.iter().cloned());
+                }
+                "vision_segmentation" => {}
+                cds => {
+                    if let Some(file) = model_of(cds) {
+                        args.extend(p(format!("model:={file}")));
+                    }
+                }
             }
-            args.extend(["-p".into(), format!("model:={file}")]);
-        }
-        args
-    };
-    vec![
-        (
-            "icub_sim",
-            vec![
-                "--ros-args".into(),
-                "-p".into(),
-                format!("scene:={}", opts.scene.display()),
-                "-p".into(),
-                format!("real_time_factor:={}", opts.real_time_factor),
-            ],
-        ),
-        ("vision_segmentation", vision),
-        ("forward_planner", planner),
-        ("gaze_ds", cds("gaze_ds", sim_time())),
-        ("eye_arm_coupling", cds("eye_arm_coupling", vec![])),
-        ("arm_ds", cds("arm_ds", sim_time())),
-        ("arm_hand_coupling", cds("arm_hand_coupling", vec![])),
-        ("hand_ds", cds("hand_ds", sim_time())),
-    ]
+            (node.name, args)
+        })
+        .collect()
 }
 
 /// Longest wait for a node to announce itself ("… started on domain …" in its log).
@@ -251,18 +266,7 @@ pub fn sibling_bin_dir() -> anyhow::Result<PathBuf> {
 
 /// Whether `dir` holds every node binary.
 pub fn has_all_nodes(dir: &Path) -> bool {
-    [
-        "icub_sim",
-        "vision_segmentation",
-        "forward_planner",
-        "gaze_ds",
-        "eye_arm_coupling",
-        "arm_ds",
-        "arm_hand_coupling",
-        "hand_ds",
-    ]
-    .iter()
-    .all(|n| dir.join(n).exists())
+    crate::nodes::suite().iter().all(|n| dir.join(n.name).exists())
 }
 
 #[cfg(test)]
@@ -279,6 +283,7 @@ mod tests {
             log_dir: None,
             real_time_factor: 1.0,
             models: Some(PathBuf::from("learned")),
+            planner_args: Vec::new(),
         };
         let args = |node: &str| nodes(&opts).into_iter().find(|(n, _)| *n == node).map(|(_, a)| a.join(" "));
         for node in ["gaze_ds", "eye_arm_coupling", "arm_ds", "arm_hand_coupling", "hand_ds"] {
@@ -293,5 +298,22 @@ mod tests {
         ] {
             assert!(planner.contains(p), "{planner}");
         }
+    }
+
+    #[test]
+    fn every_node_gets_its_parameter_file_and_the_scenes_margin_reaches_the_planner() {
+        let scene = crate::paths::config_dir().join("scenes/human_obs4.yaml");
+        let opts = SuiteOptions::for_scene(&scene).expect("scene");
+        assert_eq!(opts.margin, Some(0.025), "human_obs4's planner_margin");
+        let started = nodes(&opts);
+        let names: Vec<&str> = started.iter().map(|(n, _)| *n).collect();
+        assert_eq!(names, crate::nodes::suite().iter().map(|n| n.name).collect::<Vec<_>>());
+        for (node, args) in &started {
+            let file = crate::paths::config_dir().join(format!("{node}.yaml")).display().to_string();
+            let at = args.windows(2).position(|w| w[0] == "--params-file" && w[1] == file);
+            assert_eq!(at, Some(1), "{node}: its parameter file first, before what the run sets: {args:?}");
+        }
+        let planner = &started.iter().find(|(n, _)| *n == "forward_planner").expect("planner").1;
+        assert!(planner.join(" ").contains("-p margin:=0.025"), "{planner:?}");
     }
 }

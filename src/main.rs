@@ -37,6 +37,11 @@ enum Command {
     /// Model files: `models starter` writes the hand-written starter set.
     #[command(subcommand)]
     Models(cli::models::ModelsCommand),
+    /// The nodes' parameter files (config/<node>.yaml), written from their parameter specs.
+    #[command(subcommand)]
+    Params(cli::params::ParamsCommand),
+    /// The suite's eight nodes on a scene until Ctrl-C (what run_suite.sh and the launch file start).
+    Suite(cli::suite::SuiteArgs),
     /// The main job: a smoke run of the suite against a real ROS 2 Jazzy peer.
     Demo(cli::demo::DemoArgs),
     /// Transport probes for `cargo bench --bench transport`.
@@ -60,6 +65,8 @@ fn main() {
         Command::Probe(c) => cli::probe::run(c),
         Command::Models(c) => cli::models::run(c),
         Command::Plan(a) => cli::plan::run(&a),
+        Command::Params(c) => cli::params::run(c),
+        Command::Suite(a) => cli::suite::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

@@ -493,3 +493,79 @@ fn a_warped_model_reproduces_double_bended_line_with_less_than_half_the_error_an
     std::fs::write(&points, "x1,x2\n-10,3\n5,-20\n30,30\n-40,-25\n").unwrap();
     assert_eq!(velocities_agree_with_python(&warped, &points, &d.join("v.csv"), 0).len(), 4);
 }
+
+/// Issue 26 item 2: the shipped `config/<node>.yaml` are what `cds_reach params write` writes
+/// from the nodes' parameter specs, byte for byte; `params check` names the file, key and both
+/// values of a file that differs.
+#[test]
+fn the_shipped_parameter_files_are_what_the_specs_write() {
+    let config = Path::new(env!("CARGO_MANIFEST_DIR")).join("config");
+    let dir = tmp("params");
+    let o = run(&["params", "write", "--dir", dir.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for node in cds_reach::nodes::suite() {
+        let name = format!("{}.yaml", node.name);
+        let written = std::fs::read_to_string(dir.join(&name)).expect("written");
+        let shipped = std::fs::read_to_string(config.join(&name)).expect("shipped");
+        let differences = cds_reach::cli::params::differences_of(&config.join(&name), node.name, &shipped, &written)
+            .expect("both parse");
+        assert!(differences.is_empty(), "{}", differences.join("\n"));
+        assert_eq!(shipped, written, "config/{name}: not what `cds_reach params write` writes");
+    }
+    let o = run(&["params", "check", "--dir", config.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let planner = dir.join("forward_planner.yaml");
+    let text = std::fs::read_to_string(&planner).unwrap().replace("safety_distance: 0.071", "safety_distance: 0.08");
+    std::fs::write(&planner, text).unwrap();
+    let o = run(&["params", "check", "--dir", dir.to_str().unwrap()]);
+    let said = stderr(&o);
+    assert!(!o.status.success(), "a changed file passes the check");
+    assert!(
+        said.contains(&format!(
+            "{}: `safety_distance` is Double(0.08), the spec's default Double(0.071)",
+            planner.display()
+        )),
+        "{said}"
+    );
+}
+
+/// Issue 26 item 2: every way of starting the suite starts the one process list
+/// (`src/launch.rs`, shown by `cds_reach suite --print-commands`) and gives each node its
+/// `config/<node>.yaml`; the scene's `planner_margin` reaches the planner.
+#[test]
+fn every_way_of_starting_the_suite_passes_each_node_its_parameter_file() {
+    let repo = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let scene = repo.join("config/scenes/human_obs4.yaml");
+    let o = run(&["suite", scene.to_str().unwrap(), "--print-commands"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let commands: Vec<Vec<String>> = serde_json::from_slice(&o.stdout).expect("JSON");
+    let nodes = cds_reach::nodes::suite();
+    assert_eq!(commands.len(), nodes.len());
+    for (node, command) in nodes.iter().zip(&commands) {
+        assert!(command[0].ends_with(&format!("/{}", node.name)), "{command:?}");
+        let file = repo.join("config").join(format!("{}.yaml", node.name)).display().to_string();
+        assert!(command.windows(2).any(|w| w[0] == "--params-file" && w[1] == file), "{}: {command:?}", node.name);
+    }
+    let planner = commands.iter().find(|c| c[0].ends_with("/forward_planner")).expect("planner").join(" ");
+    assert!(planner.contains("-p margin:=0.025"), "the scene's planner_margin: {planner}");
+    // the launch file asks the same command for its processes
+    let launch = format!(
+        "import importlib.util, json\n\
+         spec = importlib.util.spec_from_file_location('l', '{}')\n\
+         m = importlib.util.module_from_spec(spec); spec.loader.exec_module(m)\n\
+         print(json.dumps(m.suite_commands('{}', cds_reach='{}')))",
+        repo.join("launch/cds_reach.launch.py").display(),
+        scene.display(),
+        bin()
+    );
+    let o = Command::new(python()).args(["-c", &launch]).output().expect("python");
+    assert!(o.status.success(), "{}", stderr(&o));
+    let from_launch: Vec<Vec<String>> = serde_json::from_slice(&o.stdout).expect("JSON");
+    assert_eq!(from_launch, commands, "launch/cds_reach.launch.py starts another list");
+    // run_suite.sh starts no node itself: it runs `cds_reach suite`
+    let script = std::fs::read_to_string(repo.join("launch_scripts/run_suite.sh")).expect("script");
+    assert!(script.contains("cds_reach suite \"$scene\""), "{script}");
+    for node in &nodes {
+        assert!(!script.contains(&format!("/{} ", node.name)), "run_suite.sh starts {} itself", node.name);
+    }
+}

@@ -62,6 +62,7 @@ fn run_with(
         log_dir: Some(dir.join("logs")),
         real_time_factor: 1.0,
         models: models(),
+        planner_args: Vec::new(),
     };
     let ctx = context_on(domain).expect("context");
     let bag = dir.join("bag");
@@ -423,6 +424,7 @@ fn bag_record_all_beside_the_suite_stops_on_time_and_on_sigint_with_readable_bag
         log_dir: Some(dir.path().join("logs")),
         real_time_factor: 1.0,
         models: models(),
+        planner_args: Vec::new(),
     };
     let suite = Suite::start(&opts).expect("suite");
     let recorder = |bag: &Path, duration: Option<&str>| {

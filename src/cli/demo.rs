@@ -79,6 +79,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         log_dir: Some(run_dir.join("logs")),
         real_time_factor: 1.0,
         models: args.models.clone(),
+        planner_args: Vec::new(),
     };
     let mut shell = NodeShell::start_with_args("cds_reach_demo", vec![], Vec::<String>::new())?;
     let mut truth_in = shell.inbox::<SimGroundTruth>("/icub/sim/ground_truth", QosPreset::Command)?;
@@ -176,7 +177,7 @@ fn plots(scene: &Scene, r: &RunReport, s: &RunSeries, dir: &std::path::Path) -> 
     let arr = |p: &nalgebra::Point3<f64>| [p.x, p.y, p.z];
     let palm: Vec<[f64; 3]> = s.palm.iter().map(|(_, p)| arr(p)).collect();
     let predicted: Vec<Vec<[f64; 3]>> = s.predicted_paths.iter().map(|p| p.iter().map(arr).collect()).collect();
-    let margin = scene.planner_margin.unwrap_or(0.05);
+    let margin = scene.planner_margin.unwrap_or(crate::plan::tagging::MARGIN);
     let mut obstacles = Vec::new();
     let mut target = None;
     for o in &scene.objects {

@@ -12,19 +12,53 @@ pub mod icub_sim;
 pub mod vision_segmentation;
 pub mod watchdog;
 
-/// Every node's declared parameters, by node name (what `--params-file` and the parameter
-/// services are checked against).
-pub fn parameter_specs() -> Vec<(&'static str, Vec<crate::ros::ParamSpec>)> {
+/// One node of the suite: its name (and binary's), its declared parameters (what
+/// `--params-file` and the parameter services are checked against; the one truth of every
+/// default: `config/<name>.yaml` is written from them by `cds_reach params write`), and
+/// whether it runs on the simulator's `/clock`.
+pub struct SuiteNode {
+    pub name: &'static str,
+    pub specs: Vec<crate::ros::ParamSpec>,
+    pub sim_time: bool,
+}
+
+impl SuiteNode {
+    /// Its parameter file, `config/<name>.yaml`.
+    pub fn params_file(&self) -> std::path::PathBuf {
+        crate::paths::config_dir().join(format!("{}.yaml", self.name))
+    }
+}
+
+/// The suite's eight nodes, in start order: the one list every way of starting the suite
+/// (`cds_reach demo`, `cds_reach suite`, `launch_scripts/run_suite.sh`,
+/// `launch/cds_reach.launch.py`) starts.
+pub fn suite() -> Vec<SuiteNode> {
+    let node = |name, specs, sim_time| SuiteNode { name, specs, sim_time };
     vec![
-        ("icub_sim", icub_sim::params::specs()),
-        ("vision_segmentation", vision_segmentation::params::specs()),
-        ("forward_planner", forward_planner::params::specs()),
-        ("gaze_ds", ds_node::params::gaze_specs()),
-        ("arm_ds", ds_node::params::arm_specs()),
-        ("hand_ds", ds_node::params::hand_specs()),
-        ("eye_arm_coupling", coupling_node::EYE_ARM.specs()),
-        ("arm_hand_coupling", coupling_node::ARM_HAND.specs()),
+        node("icub_sim", icub_sim::params::specs(), false),
+        node("vision_segmentation", vision_segmentation::params::specs(), true),
+        node("forward_planner", forward_planner::params::specs(), true),
+        node("gaze_ds", ds_node::params::gaze_specs(), true),
+        node("eye_arm_coupling", coupling_node::EYE_ARM.specs(), false),
+        node("arm_ds", ds_node::params::arm_specs(), true),
+        node("arm_hand_coupling", coupling_node::ARM_HAND.specs(), false),
+        node("hand_ds", ds_node::params::hand_specs(), true),
     ]
+}
+
+/// Every node's declared parameters, by node name.
+pub fn parameter_specs() -> Vec<(&'static str, Vec<crate::ros::ParamSpec>)> {
+    suite().into_iter().map(|n| (n.name, n.specs)).collect()
+}
+
+/// The header of a node's shipped parameter file.
+pub fn params_file_header(node: &str) -> String {
+    format!(
+        "ROS 2 parameters of {node}, every one at its default:\n  {node} --ros-args --params-file config/{node}.yaml\n\
+         Written from the node's parameter specs in src/ by `cds_reach params write`; edit those, not this\n\
+         file (a test fails when the two differ). Your own overrides go in your own file, given after it:\n  \
+         {node} --ros-args --params-file config/{node}.yaml --params-file my_{node}.yaml"
+    )
 }
 
 #[cfg(test)]

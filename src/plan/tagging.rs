@@ -89,9 +89,22 @@ pub struct TaggingParams {
     pub pass_height: f64,
 }
 
+/// The cylinders' margin for the robot hand around the palm point [m] (the human-study
+/// scenes set 0.025: `planner_margin`).
+pub const MARGIN: f64 = 0.05;
+/// Palm centre to obstacle centre along x at the via point, d_safety [m]: people's
+/// 0.142 ± 0.01 m (seed 002 §4.2) scaled by 0.5 for the iCub.
+pub const SAFETY_DISTANCE: f64 = 0.071;
+/// |c.x − x_path| counted as on the line [m].
+pub const TIE_BAND: f64 = 0.005;
+/// The via point's height above the obstacle's top [m].
+pub const PASS_HEIGHT: f64 = 0.04;
+
 impl Default for TaggingParams {
+    /// The numbers above, the one place they are written (the planner's parameters and the
+    /// synthesiser take them from here).
     fn default() -> Self {
-        Self { margin: 0.05, safety_distance: 0.071, tie_band: 0.005, pass_height: 0.04 }
+        Self { margin: MARGIN, safety_distance: SAFETY_DISTANCE, tie_band: TIE_BAND, pass_height: PASS_HEIGHT }
     }
 }
 

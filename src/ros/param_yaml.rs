@@ -16,6 +16,8 @@ use std::path::{Path, PathBuf};
 use ros2_client::ParameterValue;
 use thiserror::Error;
 
+use super::params::ParamSpec;
+
 /// A parameter file that cannot be used, naming the file and the key.
 #[derive(Debug, Error)]
 pub enum ParamFileError {
@@ -147,6 +149,69 @@ pub fn yaml_to_parameter(v: &serde_yaml::Value) -> Result<ParameterValue, String
     })
 }
 
+/// The parameter file of the node `name` that sets every parameter of `specs` to its default,
+/// each under its doc as a comment, dotted names nested (`perturbation.object` under
+/// `perturbation:`), and `use_sim_time: true` when the node runs on the simulator's clock.
+/// What [`parse_for_node`] reads back is the specs' defaults, value for value.
+pub fn write_for_node(name: &str, specs: &[ParamSpec], sim_time: bool, header: &str) -> String {
+    let mut out = String::new();
+    for line in header.lines() {
+        out.push_str(&format!("# {line}\n").replace("# \n", "#\n"));
+    }
+    out.push_str(&format!("{name}:\n  ros__parameters:\n"));
+    let mut group: Option<&str> = None;
+    for spec in specs {
+        let (prefix, key) = match spec.name.rsplit_once('.') {
+            Some((prefix, key)) => (Some(prefix), key),
+            None => (None, spec.name),
+        };
+        if prefix != group {
+            if let Some(prefix) = prefix {
+                out.push_str(&format!("    {prefix}:\n"));
+            }
+            group = prefix;
+        }
+        let indent = if prefix.is_some() { "      " } else { "    " };
+        out.push_str(&format!("{indent}# {}\n", spec.doc));
+        out.push_str(&format!("{indent}{key}: {}\n", yaml_value(&spec.default)));
+    }
+    if sim_time {
+        out.push_str("    # the simulator's /clock\n    use_sim_time: true\n");
+    }
+    out
+}
+
+/// A parameter value in YAML flow style, read back as the same type (a double keeps its
+/// point, a string that YAML would read as something else is quoted).
+fn yaml_value(v: &ParameterValue) -> String {
+    let double = |x: &f64| format!("{x:?}");
+    let list = |items: Vec<String>| format!("[{}]", items.join(", "));
+    match v {
+        ParameterValue::Boolean(b) => b.to_string(),
+        ParameterValue::Integer(i) => i.to_string(),
+        ParameterValue::Double(x) => double(x),
+        ParameterValue::String(s) => yaml_string(s),
+        ParameterValue::BooleanArray(v) => list(v.iter().map(bool::to_string).collect()),
+        ParameterValue::IntegerArray(v) => list(v.iter().map(i64::to_string).collect()),
+        ParameterValue::DoubleArray(v) => list(v.iter().map(double).collect()),
+        ParameterValue::StringArray(v) => list(v.iter().map(|s| yaml_string(s)).collect()),
+        ParameterValue::ByteArray(v) => list(v.iter().map(u8::to_string).collect()),
+        ParameterValue::NotSet => "~".into(),
+    }
+}
+
+/// A string bare when YAML reads it back as that string, else single-quoted.
+fn yaml_string(s: &str) -> String {
+    let plain = !s.is_empty()
+        && s.chars().all(|c| c.is_alphanumeric() || "/._-+".contains(c))
+        && matches!(serde_yaml::from_str::<serde_yaml::Value>(s), Ok(serde_yaml::Value::String(ref r)) if r == s);
+    if plain {
+        s.to_string()
+    } else {
+        format!("'{}'", s.replace('\'', "''"))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -202,5 +267,32 @@ other:
         assert!(e.contains("ros__parameters"), "{e}");
         let e = parse_for_node("vision: [\n", Path::new("cfg.yaml"), "/", "vision").unwrap_err().to_string();
         assert!(e.contains("cfg.yaml") && e.contains("YAML"), "{e}");
+    }
+
+    #[test]
+    fn a_written_file_reads_back_as_the_specs_defaults() {
+        let specs = vec![
+            ParamSpec::f64("rate", 100.0, "a rate [Hz]"),
+            ParamSpec::f64("small", 1e-6, "tiny"),
+            ParamSpec::string("empty", "", "nothing"),
+            ParamSpec::string("yes", "true", "a string YAML would read as a bool"),
+            ParamSpec::string("path", "config/models/arm_ds.yaml", "a file"),
+            ParamSpec::f64_array("none", &[], "no values"),
+            ParamSpec::f64_array("q", &[1.0, -0.5], "two"),
+            ParamSpec::string_array("labels", &["a b", "it's"], "strings"),
+            ParamSpec::bool("on", true, "a switch"),
+            ParamSpec::i64("count", 3, "integer"),
+            ParamSpec::string("group.object", "target", "nested"),
+            ParamSpec::f64("group.distance", 0.12, "nested too"),
+        ];
+        let text = write_for_node("n", &specs, true, "header line\n\nafter a blank");
+        assert!(text.starts_with("# header line\n#\n# after a blank\nn:\n"), "{text}");
+        let back = parse_for_node(&text, Path::new("n.yaml"), "/", "n").unwrap();
+        for spec in &specs {
+            let (_, value) =
+                back.iter().find(|(k, _)| k == spec.name).unwrap_or_else(|| panic!("{}: {text}", spec.name));
+            assert_eq!(spec.accept(value).as_ref(), Ok(&spec.default), "{}: {text}", spec.name);
+        }
+        assert!(back.contains(&("use_sim_time".into(), ParameterValue::Boolean(true))));
     }
 }

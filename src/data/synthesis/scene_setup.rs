@@ -10,9 +10,6 @@ use crate::plan::ObjectCylinder;
 use crate::robot::icub::REACH_DOF;
 use crate::sim::scene::{Role, Scene, SceneObject};
 
-/// The planner's cylinder margin when a scene gives none [m] (forward_planner's default).
-const DEFAULT_MARGIN: f64 = 0.05;
-
 #[derive(Debug, Clone)]
 pub struct SceneSetup {
     pub name: String,
@@ -84,7 +81,7 @@ impl SceneSetup {
             target: cylinder(target),
             target_volume_centre: Point3::new(target.xy[0], target.xy[1], top + target.shape.volume_centroid_height()),
             obstacle,
-            margin: scene.planner_margin.unwrap_or(DEFAULT_MARGIN),
+            margin: scene.planner_margin.unwrap_or(crate::plan::tagging::MARGIN),
             start_posture: reach_posture(&scene.posture),
         })
     }

@@ -5,11 +5,12 @@
 //! The rest posture is the posture the reach started from (so the hand keeps the orientation
 //! it had: palm-position IK leaves it free), or, with a posture model `P(q | x)` (q: torso
 //! pitch, torso yaw, shoulder abduction, shoulder flexion), `E[q | x]` at the new palm
-//! position for those four joints, held with a higher weight. With a hand orientation
-//! (`hand_orientation`, the palm frame the grasp configuration was found for), the IK turns
-//! the hand toward it as far as the palm position leaves it free, ahead of the rest posture:
-//! a grasp holds only for the hand orientation it was made for. A segment that gives its own
-//! hand orientation (the planner's grasp from the side it chose) takes its place.
+//! position for those four joints, held with a higher weight. With a hand orientation (the
+//! segment's: the palm frame of the planner's grasp from the side it chose, its parameter
+//! `grasp_orientation` the one place the grasp's orientation is set), the IK turns the hand
+//! toward it as far as the palm position leaves it free, ahead of the rest posture: a grasp
+//! holds only for the hand orientation it was made for. A segment without one leaves the hand
+//! free (or to the solver's own orientation, if it was built with one).
 
 use nalgebra::{Point3, SVector, UnitQuaternion, Vector3};
 
@@ -17,24 +18,10 @@ use super::level::DsLevel;
 use super::node::Embodiment;
 use crate::ds::posture::PostureModel;
 use crate::nodes::first_command::Need;
-use crate::robot::grasp::unit_quaternion;
 use crate::robot::icub::REACH_DOF;
 use crate::robot::rest_posture::POSTURE_JOINTS;
 use crate::robot::{HandOrientation, IkOutcome, IkSolver};
 use crate::types::Segment;
-
-pub use crate::robot::grasp::GRASP_HAND_ORIENTATION;
-
-/// The `hand_orientation` parameter: a quaternion `[w, x, y, z]` of the palm frame in the
-/// root frame, or empty for none (normalised; zero, non-finite or of another length is an
-/// error).
-pub fn hand_orientation(wxyz: &[f64]) -> Result<Option<HandOrientation>, String> {
-    if wxyz.is_empty() {
-        return Ok(None);
-    }
-    let q = unit_quaternion(wxyz).map_err(|e| format!("hand_orientation: {e}"))?;
-    Ok(Some(HandOrientation::new(q)))
-}
 
 /// Rest weight of the joints a posture model sets (the others keep 1).
 const POSTURE_WEIGHT: f64 = 4.0;
@@ -252,15 +239,5 @@ mod tests {
         assert!(with_segment.angle_to(&turned) < 0.5 * own.angle_to(&turned), "turned toward the segment's");
         let without = hand_after(&mut c, None, 200);
         assert!(without.angle_to(&own) < without.angle_to(&turned), "back toward the node's own");
-    }
-
-    #[test]
-    fn hand_orientation_parameter_is_a_quaternion_or_nothing() {
-        assert_eq!(hand_orientation(&[]), Ok(None));
-        let o = hand_orientation(&[0.0, 0.0, 0.0, 2.0]).unwrap().unwrap();
-        assert!((o.target.quaternion().k - 1.0).abs() < 1e-12, "normalised");
-        assert!(hand_orientation(&[0.0; 4]).unwrap_err().contains("non-zero"));
-        assert!(hand_orientation(&[f64::NAN, 0.0, 0.0, 1.0]).is_err());
-        assert!(hand_orientation(&[1.0, 0.0, 0.0]).unwrap_err().contains("3 values"));
     }
 }

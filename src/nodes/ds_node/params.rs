@@ -7,7 +7,7 @@ use crate::ds::dynamics::FixedDynamics;
 use crate::ros::{NodeShell, ParamSpec};
 use crate::types::Gains;
 
-use super::arm::{hand_orientation, ArmCore, ArmEmbodiment};
+use super::arm::{ArmCore, ArmEmbodiment};
 use super::gaze::{GazeCore, GazeEmbodiment};
 use super::hand::{HandCore, HandEmbodiment};
 use super::level::DsLevel;
@@ -23,7 +23,8 @@ pub fn gaze_specs() -> Vec<ParamSpec> {
     specs
 }
 
-/// `arm_ds`'s parameters: the shared ones, the IK's rest posture and hand orientation.
+/// `arm_ds`'s parameters: the shared ones, the IK's rest posture (the hand orientation comes
+/// with each segment: the planner's `grasp_orientation`).
 pub fn arm_specs() -> Vec<ParamSpec> {
     let mut specs = specs("config/models/arm_ds.yaml", 0.003);
     specs.push(ParamSpec::string(
@@ -36,14 +37,6 @@ pub fn arm_specs() -> Vec<ParamSpec> {
         "",
         "rest-posture model P(x, q) file (seed 002 §3.3, `train models`); empty: none",
     ));
-    specs.push(
-        ParamSpec::f64_array(
-            "hand_orientation",
-            &super::arm::GRASP_HAND_ORIENTATION,
-            "palm frame the IK turns the hand toward, quaternion [w, x, y, z] in root_link ([] = free)",
-        )
-        .with_range(-1.0, 1.0),
-    );
     specs
 }
 
@@ -125,10 +118,9 @@ pub fn gaze_node(shell: &NodeShell) -> anyhow::Result<DsNode<GazeEmbodiment>> {
 }
 
 /// `arm_ds` as its parameters describe it: the arm DS, the right reach chain's IK with its
-/// hand orientation and rest posture (`start`, `home`, a posture model).
+/// rest posture (`start`, `home`, a posture model).
 pub fn arm_node(shell: &NodeShell) -> anyhow::Result<DsNode<ArmEmbodiment>> {
-    let mut solver = IkSolver::new(Icub::load_default()?.right_reach_chain()?, IkSettings::default());
-    solver.orientation = hand_orientation(&shell.param_f64_array("hand_orientation")).map_err(anyhow::Error::msg)?;
+    let solver = IkSolver::new(Icub::load_default()?.right_reach_chain()?, IkSettings::default());
     let rest = match shell.param_string("rest_posture").as_str() {
         "start" => None,
         "home" => Some(default_rest()),

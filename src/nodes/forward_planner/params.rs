@@ -11,15 +11,16 @@ use crate::robot::grasp::{HAND_GRASP, HAND_OPEN};
 use crate::ros::{NodeShell, ParamSpec};
 
 pub fn specs() -> Vec<ParamSpec> {
+    let tagging = TaggingParams::default();
     vec![
-        ParamSpec::f64("margin", 0.05, "cylinder expansion in radius and height (the hand around the palm point) [m]").with_range(0.0, 0.3),
-        ParamSpec::f64("safety_distance", 0.071, "via point: palm centre to obstacle centre along x [m]").with_range(0.001, 0.5),
+        ParamSpec::f64("margin", tagging.margin, "cylinder expansion in radius and height (the hand around the palm point) [m]; the human-study scenes: 0.025").with_range(0.0, 0.3),
+        ParamSpec::f64("safety_distance", tagging.safety_distance, "via point: palm centre to obstacle centre along x, d_safety [m] (people's 0.142 m x 0.5)").with_range(0.001, 0.5),
         ParamSpec::f64(
             "pass_height",
-            0.04,
+            tagging.pass_height,
             "via point height above the obstacle's top (the forearm passes over it) [m]",
         ).with_range(0.0, 0.3),
-        ParamSpec::f64("tie_band", 0.005, "|obstacle x − path x| counted as on the line (passed anterior) [m]").with_range(0.0, 0.1),
+        ParamSpec::f64("tie_band", tagging.tie_band, "|obstacle x − path x| counted as on the line (passed anterior) [m]").with_range(0.0, 0.1),
         ParamSpec::string("target_label", "target", "the object to grasp (never tagged)"),
         ParamSpec::f64_array(
             "grasp_offset",
