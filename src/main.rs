@@ -1,5 +1,5 @@
-//! `cds_reach`: the user commands of the suite (bags now; train, ds, kin, plan … as
-//! their issues land).
+//! `cds_reach`: the user commands of the suite: demo and suite, bags, demonstrations,
+//! training, the planner, parameter files, kinematics.
 
 use std::io::Write;
 

@@ -407,7 +407,7 @@ proptest! {
     fn demonstration_csv_never_panics((seed, edits) in case(seeds(files_in(&corpus("csv"), &["csv"])).len())) {
         let seeds = seeds(files_in(&corpus("csv"), &["csv"]));
         let t = text(&mutate(&seeds[seed].1, &edits));
-        if let Ok(set) = cds_reach::data::demo_csv::parse_demo_csv(&t, "fuzz.csv") {
+        if let Ok(set) = cds_reach::data::demonstration::trajectory_csv::parse_demo_csv(&t, "fuzz.csv") {
             let _ = set.bounding_box();
             for n in 0..set.demos.len() {
                 let _ = set.velocities(n);
@@ -669,7 +669,7 @@ fn every_seed_is_valid() {
         assert!(ok, "{name} does not decode as its type");
     }
     for (name, b) in seeds(files_in(&corpus("csv"), &["csv"])) {
-        assert!(cds_reach::data::demo_csv::parse_demo_csv(&text(&b), &name).is_ok(), "{name}");
+        assert!(cds_reach::data::demonstration::trajectory_csv::parse_demo_csv(&text(&b), &name).is_ok(), "{name}");
     }
     for (name, b) in param_seeds() {
         let ok = cds_reach::nodes::parameter_specs().iter().any(|(node, _)| {

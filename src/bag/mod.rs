@@ -1,7 +1,9 @@
 //! rosbag2 bags in MCAP storage: a folder with `metadata.yaml` and one `.mcap` file
 //! whose schemas are the ROS 2 message definitions (`ros2msg`), so that `ros2 bag`,
-//! Foxglove, `rosbags` and `mcap` read them without our code.
+//! Foxglove, `rosbags` and `mcap` read them without our code; a bag of the running suite read
+//! as an eye–arm–hand demonstration ([`demonstration`]).
 
+pub mod demonstration;
 pub mod error;
 pub mod metadata;
 pub mod play;

@@ -10,8 +10,8 @@ use anyhow::{bail, Context};
 use clap::{Args, Subcommand};
 use indicatif::ProgressBar;
 
-use crate::data::demo_csv::read_demo_files;
-use crate::data::demos::{Demo, DemoSet};
+use crate::data::demonstration::trajectory::{Demo, DemoSet};
+use crate::data::demonstration::trajectory_csv::read_demo_files;
 use crate::data::model_file::{
     dynamics_state, load_dynamics, load_model, CouplingSpec, CvScore, FitObjective, GmmData, LoadedModel, LyapunovRows,
     ModelFile, ModelKind, StateDefinition, StatePart, TrainingMetadata, WarpData, FORMAT, VERSION,

@@ -5,8 +5,8 @@ use std::path::PathBuf;
 use clap::{Args, Subcommand};
 
 use super::values;
+use crate::data::demonstration::synthesis::{synthesise, SynthesisConfig};
 use crate::data::demonstration::{read_recordings, write_recording};
-use crate::data::synthesis::{synthesise, SynthesisConfig};
 
 #[derive(Debug, Subcommand)]
 pub enum DemosCommand {
@@ -73,7 +73,7 @@ pub fn run(cmd: DemosCommand) -> anyhow::Result<()> {
             let chain = icub.right_reach_chain()?;
             let mut recording = crate::data::demonstration::Recording::default();
             for bag in &bags {
-                let r = crate::recorded_demonstration::import_bag(bag, &chain)?;
+                let r = crate::bag::demonstration::import_bag(bag, &chain)?;
                 println!("{}: {} samples", bag.display(), r.n_samples());
                 recording.extend(r);
             }

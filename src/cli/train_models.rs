@@ -1,16 +1,17 @@
 //! `cds_reach train models`: regenerates config/models/ from demonstrations.
 
+use crate::types::HAND_DOF;
 use std::path::PathBuf;
 
 use anyhow::Context;
 use clap::Args;
 
 use super::values;
+use crate::data::demonstration::synthesis::{synthesise, SynthesisConfig};
 use crate::data::demonstration::{read_recordings, write_recording};
 use crate::data::hand_configurations::HandConfigurations;
 use crate::data::model_file::ModelFile;
 use crate::data::starter_models::starter_set;
-use crate::data::synthesis::{synthesise, SynthesisConfig};
 use crate::ds::coupling::CouplingFn;
 use crate::learn::model_set::{n_steps, train_model_set, ModelSetConfig, PsiScore};
 use crate::learn::seds::lyapunov::MetricConfig;
@@ -155,7 +156,7 @@ pub fn run(a: &TrainModelsArgs) -> anyhow::Result<()> {
             r.file, r.n_demos, r.n_points, r.k, r.setting, r.error, r.seconds
         );
     }
-    let fmt = |h: &Option<[f64; 9]>| h.map(|h| format!("{:.3?}", h)).unwrap_or_else(|| "none".into());
+    let fmt = |h: &Option<[f64; HAND_DOF]>| h.map(|h| format!("{:.3?}", h)).unwrap_or_else(|| "none".into());
     println!(
         "\nhand configuration passing an obstacle: {}\nhand configuration of the grasp:        {}",
         fmt(&set.hand_passing),
@@ -176,7 +177,7 @@ pub fn run(a: &TrainModelsArgs) -> anyhow::Result<()> {
 }
 
 /// The coordinate along which a demonstration set spreads most (the projection plotted).
-fn widest(set: &crate::data::demos::DemoSet) -> usize {
+fn widest(set: &crate::data::demonstration::trajectory::DemoSet) -> usize {
     let (lo, hi) = set.bounding_box();
     (0..set.dim).max_by(|a, b| (hi[*a] - lo[*a]).total_cmp(&(hi[*b] - lo[*b]))).unwrap_or(0)
 }

@@ -14,6 +14,7 @@
 //! grasp: [0.06, 0.88, …]
 //! ```
 
+use crate::types::HAND_DOF;
 use std::path::Path;
 
 use serde::{Deserialize, Serialize};
@@ -47,7 +48,7 @@ pub struct HandConfigurations {
 }
 
 impl HandConfigurations {
-    pub fn new(source: &str, passing: Option<[f64; 9]>, grasp: [f64; 9]) -> Self {
+    pub fn new(source: &str, passing: Option<[f64; HAND_DOF]>, grasp: [f64; HAND_DOF]) -> Self {
         HandConfigurations {
             format: FORMAT.into(),
             version: VERSION,
@@ -61,7 +62,7 @@ impl HandConfigurations {
 
     /// The passing configuration, if any, and the grasp, checked: the format and version,
     /// the joints by name and order, nine finite angles in [`ANGLE_RANGE`] each.
-    pub fn configurations(&self) -> Result<(Option<[f64; 9]>, [f64; 9])> {
+    pub fn configurations(&self) -> Result<(Option<[f64; HAND_DOF]>, [f64; HAND_DOF])> {
         let bad = |message: String| CdsError::Parse { path: "<hand configurations>".into(), message };
         if self.format != FORMAT || self.version != VERSION {
             return Err(bad(format!(
@@ -80,11 +81,12 @@ impl HandConfigurations {
                 RIGHT_HAND.join(", ")
             )));
         }
-        if self.joints.len() != 9 {
+        if self.joints.len() != HAND_DOF {
             return Err(bad(format!("joints: {} names, expected 9", self.joints.len())));
         }
-        let angles = |field: &str, v: &[f64]| -> Result<[f64; 9]> {
-            let a: [f64; 9] = v.try_into().map_err(|_| bad(format!("{field}: {} angles, expected 9", v.len())))?;
+        let angles = |field: &str, v: &[f64]| -> Result<[f64; HAND_DOF]> {
+            let a: [f64; HAND_DOF] =
+                v.try_into().map_err(|_| bad(format!("{field}: {} angles, expected {HAND_DOF}", v.len())))?;
             match a.iter().position(|x| !(ANGLE_RANGE.0..=ANGLE_RANGE.1).contains(x)) {
                 Some(i) => Err(bad(format!(
                     "{field}: {} ({}) is {} rad, outside [{}, {}]",
@@ -104,7 +106,7 @@ impl HandConfigurations {
     }
 
     /// Reads and checks a file; the error names it.
-    pub fn load(path: &Path) -> Result<(Option<[f64; 9]>, [f64; 9])> {
+    pub fn load(path: &Path) -> Result<(Option<[f64; HAND_DOF]>, [f64; HAND_DOF])> {
         let text = std::fs::read_to_string(path).map_err(|source| CdsError::Io { path: path.into(), source })?;
         Self::parse(&text).and_then(|file| file.configurations()).map_err(|e| match e {
             CdsError::Parse { message, .. } => CdsError::Parse { path: path.into(), message },

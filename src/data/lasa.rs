@@ -5,8 +5,8 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::data::demo_csv::read_demo_csv;
-use crate::data::demos::DemoSet;
+use crate::data::demonstration::trajectory::DemoSet;
+use crate::data::demonstration::trajectory_csv::read_demo_csv;
 use crate::ds::error::{CdsError, Result};
 
 /// Shape names listed in `<dir>/shapes.txt`.

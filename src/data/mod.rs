@@ -1,11 +1,10 @@
-//! Data in and out of files: eye–arm–hand demonstrations (`demonstration`), DS demonstrations (CSV), the LASA set, model files, hand configurations, synthetic toys.
+//! Data in and out of files: demonstrations (`demonstration`: the trajectories a DS learns from
+//! in their CSV, the eye–arm–hand recordings in theirs, and the synthesised study), the LASA
+//! set, model files, hand configurations, the starter models, seeded random models.
 
-pub mod demo_csv;
 pub mod demonstration;
-pub mod demos;
 pub mod hand_configurations;
 pub mod lasa;
 pub mod model_file;
+pub mod random_models;
 pub mod starter_models;
-pub mod synthesis;
-pub mod synthetic;

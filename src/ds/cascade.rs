@@ -1,12 +1,50 @@
 //! Coupled reproduction, Algorithm 1 of seed 002: a master DS leads; every slave
 //! follows the state its coupling infers from its master.
 
-use nalgebra::DVector;
+use nalgebra::{DVector, SVector, Vector3};
 
 use crate::ds::coupling::{Coupling, FixedCoupling};
 use crate::ds::dynamics::{DynamicsModel, FixedDynamics, MAX_STATE_DIM};
 use crate::ds::error::{CdsError, Result};
 use crate::types::{Gains, HandOffset, PalmOffset, RetinalError, HAND_DOF};
+
+/// Algorithm 1's update of one slave level, written once for the reproduction
+/// ([`CdsChain`], [`EyeArmHandCds`]) and the DS nodes (`nodes::ds_node::level`):
+///
+/// ```text
+///   Δξ = β (ξ − ξ̃)          ξ̃: the coupling's desired state
+///   ξ̇  = α f̂(Δξ)            f̂ the learned DS (`velocity` writes f̂(Δξ) into its second slice)
+///   ξ  ← ξ + ξ̇ Δt
+/// ```
+///
+/// `delta` and `xi_dot` are scratch of ξ's length (allocation-free); `xi_dot` holds ξ̇ after
+/// the call. A ξ̇ that is not finite (a model pushed far outside its data) is not applied:
+/// ξ stays, and the call returns false.
+#[inline]
+pub fn slave_update(
+    xi: &mut [f64],
+    desired: &[f64],
+    gains: Gains,
+    dt: f64,
+    delta: &mut [f64],
+    xi_dot: &mut [f64],
+    velocity: impl FnOnce(&[f64], &mut [f64]),
+) -> bool {
+    for ((d, x), t) in delta.iter_mut().zip(xi.iter()).zip(desired) {
+        *d = (x - t) * gains.beta;
+    }
+    velocity(delta, xi_dot);
+    for v in xi_dot.iter_mut() {
+        *v *= gains.alpha;
+    }
+    if !xi_dot.iter().all(|v| v.is_finite()) {
+        return false;
+    }
+    for (x, v) in xi.iter_mut().zip(xi_dot.iter()) {
+        *x += v * dt;
+    }
+    true
+}
 
 /// Algorithm 1 for one slave, per cycle:
 /// `ξ̃ = E[ξ | Ψ(ξ_master)]`, `Δξ = ξ − ξ̃`, `ξ̇ = f̂(β Δξ)`, `ξ ← ξ + α ξ̇ Δt`,
@@ -106,13 +144,8 @@ impl CdsChain {
             }
             all = false;
             s.coupling.desired_into(master.as_slice(), &mut desired[..d]);
-            for j in 0..d {
-                delta[j] = s.gains.beta * (x[j] - desired[j]);
-            }
-            s.ds.gmr().predict_into(&delta[..d], &mut v[..d]);
-            for j in 0..d {
-                x[j] += s.gains.alpha * v[j] * dt;
-            }
+            let f = |delta: &[f64], v: &mut [f64]| s.ds.gmr().predict_into(delta, v);
+            slave_update(x.as_mut_slice(), &desired[..d], s.gains, dt, &mut delta[..d], &mut v[..d], f);
         }
         all
     }
@@ -183,15 +216,23 @@ impl<const PA: usize, const PH: usize> EyeArmHandCds<PA, PH> {
         let arm = &mut s.arm.m;
         if arm.norm() >= tolerance {
             all = false;
-            let delta = (*arm - self.eye_arm.desired(&s.eye.px)) * gains.beta;
-            *arm += self.arm.velocity(&delta) * (gains.alpha * dt);
+            let desired = self.eye_arm.desired(&s.eye.px);
+            let (mut delta, mut v) = (Vector3::zeros(), Vector3::zeros());
+            let f = |d: &[f64], v: &mut [f64]| {
+                v.copy_from_slice(self.arm.velocity(&Vector3::from_column_slice(d)).as_slice())
+            };
+            slave_update(arm.as_mut_slice(), desired.as_slice(), gains, dt, delta.as_mut_slice(), v.as_mut_slice(), f);
         }
         let LevelSettings { gains, tolerance } = self.hand_level;
         let hand = &mut s.hand.rad;
         if hand.norm() >= tolerance {
             all = false;
-            let delta = (*hand - self.arm_hand.desired(&s.arm.m)) * gains.beta;
-            *hand += self.hand.velocity(&delta) * (gains.alpha * dt);
+            let desired = self.arm_hand.desired(&s.arm.m);
+            let (mut delta, mut v) = (SVector::<f64, HAND_DOF>::zeros(), SVector::<f64, HAND_DOF>::zeros());
+            let f = |d: &[f64], v: &mut [f64]| {
+                v.copy_from_slice(self.hand.velocity(&SVector::<f64, HAND_DOF>::from_column_slice(d)).as_slice())
+            };
+            slave_update(hand.as_mut_slice(), desired.as_slice(), gains, dt, delta.as_mut_slice(), v.as_mut_slice(), f);
         }
         all
     }
@@ -333,7 +374,7 @@ mod tests {
         }
         assert!((f.eye.px - SVector::<f64, 2>::from_column_slice(s[0].as_slice())).norm() < 1e-9);
         assert!((f.arm.m - SVector::<f64, 3>::from_column_slice(s[1].as_slice())).norm() < 1e-9);
-        assert!((f.hand.rad - SVector::<f64, 9>::from_column_slice(s[2].as_slice())).norm() < 1e-9);
+        assert!((f.hand.rad - SVector::<f64, HAND_DOF>::from_column_slice(s[2].as_slice())).norm() < 1e-9);
         assert!(chain.to_eye_arm_hand::<2, 1>().is_err());
     }
 

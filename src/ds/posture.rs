@@ -51,7 +51,7 @@ impl PostureModel {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::data::synthetic::random_gmm;
+    use crate::data::random_models::random_gmm;
     use nalgebra::DVector;
 
     #[test]

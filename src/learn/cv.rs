@@ -2,7 +2,7 @@
 //! demonstrations: SEDS over the number of components × the objective, EM couplings over
 //! the number of components.
 
-use crate::data::demos::DemoSet;
+use crate::data::demonstration::trajectory::DemoSet;
 use crate::data::model_file::{CvScore, FitObjective};
 use crate::ds::coupling::CouplingFn;
 use crate::ds::error::{CdsError, Result};

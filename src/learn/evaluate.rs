@@ -1,7 +1,7 @@
 //! How well a velocity field reproduces demonstrations (seed 002 §4.1 uses the RMSE
 //! between recorded and retrieved trajectories), and how often it reaches its attractor.
 
-use crate::data::demos::DemoSet;
+use crate::data::demonstration::trajectory::DemoSet;
 use crate::ds::error::Result;
 use crate::ds::rollout::{rollout, RolloutConfig, VelocityField};
 use crate::learn::metrics::{dtw, rmse_resampled};

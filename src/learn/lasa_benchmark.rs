@@ -10,7 +10,7 @@ use nalgebra::{DMatrix, DVector};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use crate::data::demos::DemoSet;
+use crate::data::demonstration::trajectory::DemoSet;
 use crate::data::model_file::FitObjective;
 use crate::ds::error::{CdsError, Result};
 use crate::ds::gmm::Gmm;

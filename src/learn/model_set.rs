@@ -9,8 +9,8 @@
 use std::time::Instant;
 
 use crate::data::demonstration::extract::{self, CouplingDemos, Level};
+use crate::data::demonstration::trajectory::DemoSet;
 use crate::data::demonstration::Recording;
-use crate::data::demos::DemoSet;
 use crate::data::model_file::{
     dynamics_state, CouplingSpec, CvScore, FitObjective, GmmData, LyapunovRows, ModelFile, ModelKind, StateDefinition,
     StatePart, TrainingMetadata, WarpData, FORMAT, VERSION,
@@ -353,7 +353,7 @@ fn train_posture(recording: &Recording, cfg: &ModelSetConfig) -> Result<(ModelFi
     let seconds = start.elapsed().as_secs_f64();
     let source = DemoSet::new(
         7,
-        vec![crate::data::demos::Demo {
+        vec![crate::data::demonstration::trajectory::Demo {
             t: (0..data.ncols()).map(|i| i as f64).collect(),
             x: data.as_slice().to_vec(),
         }],
@@ -513,8 +513,8 @@ fn retrieval_differences(coupling: &crate::ds::coupling::Coupling, demos: &Coupl
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::data::demonstration::synthesis::{synthesise, SynthesisConfig};
     use crate::data::model_file::LoadedModel;
-    use crate::data::synthesis::{synthesise, SynthesisConfig};
 
     #[test]
     fn a_small_set_trains_loads_and_its_couplings_pass_through_the_origin() {

@@ -5,7 +5,7 @@ use std::time::Instant;
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::data::demos::DemoSet;
+use crate::data::demonstration::trajectory::DemoSet;
 use crate::ds::coupling::CouplingFn;
 use crate::ds::dynamics::DynamicsModel;
 use crate::ds::error::{CdsError, Result};
@@ -322,7 +322,7 @@ pub fn relative_to_end(demos: &DemoSet, tol: f64) -> Result<DemoSet> {
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
-    use crate::data::demos::Demo;
+    use crate::data::demonstration::trajectory::Demo;
     use crate::ds::cascade::test_models::stable_ds;
     use crate::ds::rollout::{rollout, RolloutConfig};
     use crate::learn::cv::grid_search;

@@ -18,7 +18,7 @@ use nalgebra::{DMatrix, DVector};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use crate::data::demos::{Demo, DemoSet};
+use crate::data::demonstration::trajectory::{Demo, DemoSet};
 use crate::ds::diffeomorphism::{largest_strength, LocalTranslation, LocalTranslations};
 use crate::ds::error::{CdsError, Result};
 

@@ -13,6 +13,6 @@ pub mod via_points;
 
 pub use arm_clearance::{ArmFit, ArmModel, IkArm};
 pub use grasp_choice::{GraspChoice, GraspChoiceParams};
-pub use shape::ObjectCylinder;
+pub use shape::{ObjectCylinder, SeenObject};
 pub use tagging::{first_obstacle, tag_objects, CollisionKind, ObstacleTag, PassSide, TaggingError, TaggingParams};
 pub use via_points::{approach_point, approach_point_between, via_point};

@@ -35,3 +35,20 @@ impl ObjectCylinder {
         (Cylinder::new(0.5 * self.height, self.radius), pose)
     }
 }
+
+/// One object as the planner sees it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SeenObject {
+    pub label: String,
+    /// The volume centre of the object, root frame (m).
+    pub centre: Point3<f64>,
+    pub radius: f64,
+    pub height: f64,
+}
+
+impl SeenObject {
+    /// The cylinder enclosing the object.
+    pub fn cylinder(&self) -> ObjectCylinder {
+        ObjectCylinder { centre: self.centre, radius: self.radius, height: self.height }
+    }
+}

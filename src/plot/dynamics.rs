@@ -7,7 +7,7 @@ use std::path::Path;
 use nalgebra::{DMatrix, DVector};
 use plotters::prelude::*;
 
-use crate::data::demos::DemoSet;
+use crate::data::demonstration::trajectory::DemoSet;
 use crate::ds::coupling::Coupling;
 use crate::ds::dynamics::DynamicsModel;
 use crate::ds::error::{CdsError, Result};

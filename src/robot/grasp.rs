@@ -13,6 +13,7 @@
 //! which side leaves the arm clear of the other objects is the planner's choice
 //! (`plan::grasp_choice`).
 
+use crate::types::HAND_DOF;
 use nalgebra::{Point3, Quaternion, UnitQuaternion, Vector3};
 
 /// Palm goal minus the target's volume centre for the hand the arm IK brings beside a
@@ -29,13 +30,13 @@ pub const GRASP_OFFSET: [f64; 3] = [0.035, 0.040, -0.005];
 pub const GRASP_HAND_ORIENTATION: [f64; 4] = [0.2088, -0.0609, 0.7089, -0.6709];
 
 /// Open hand (every joint at its lower limit but the thumb opposed), rad, iCub hand order (`names::RIGHT_HAND`).
-pub const HAND_OPEN: [f64; 9] = [0.0, 0.6, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+pub const HAND_OPEN: [f64; HAND_DOF] = [0.0, 0.6, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
 /// Wrap grasp of a champagne glass's flute from the side, rad, iCub hand order (`names::RIGHT_HAND`): found in
 /// MuJoCo by a random search over the closing hand and the glass's place beside the palm
 /// (the arm in the posture the CDS brings it to), chosen as the configuration that held the
 /// glass through the lift over the widest patch of places (22 of a 4 × 3 × 3 grid of palm
 /// offsets 3–4.5 cm × 3.5–4.5 cm × 6–7.6 cm).
-pub const HAND_GRASP: [f64; 9] = [0.06, 0.89, 0.75, 0.19, 0.22, 0.79, 1.24, 1.04, 0.71];
+pub const HAND_GRASP: [f64; HAND_DOF] = [0.06, 0.89, 0.75, 0.19, 0.22, 0.79, 1.24, 1.04, 0.71];
 
 /// A grasp of an upright object: the palm's goal relative to the object's volume centre and
 /// the hand's orientation, both in the root frame.

@@ -1,6 +1,7 @@
 //! Joint and frame names of the iCub model (as in the official iCub URDF, `icub-models`),
 //! and the couplings between the model's joints and the iCub's motor-level commands.
 
+use crate::types::HAND_DOF;
 use crate::types::{Side, Stereo};
 
 /// Torso, in chain order from the waist (the iCub torso *port* lists them yaw, roll, pitch).
@@ -66,15 +67,15 @@ pub const RIGHT_HAND_MIMIC: [(&str, &str, f64); 10] = [
 /// iCub motor angle = factor × model joint angle, per [`RIGHT_HAND`] entry (iKin
 /// `iCubFinger`: abduction is spread over three fingers, distal motors drive two phalanges,
 /// the pinky motor drives six joints of ring and little).
-pub const HAND_MOTOR_FACTOR: [f64; 9] = [3.0, 1.0, 1.0, 2.0, 1.0, 2.0, 1.0, 2.0, 3.0];
+pub const HAND_MOTOR_FACTOR: [f64; HAND_DOF] = [3.0, 1.0, 1.0, 2.0, 1.0, 2.0, 1.0, 2.0, 3.0];
 
 /// iCub motor-level hand command from the model's nine joint angles.
-pub fn hand_motor_from_joint(joint: &[f64; 9]) -> [f64; 9] {
+pub fn hand_motor_from_joint(joint: &[f64; HAND_DOF]) -> [f64; HAND_DOF] {
     std::array::from_fn(|i| joint[i] * HAND_MOTOR_FACTOR[i])
 }
 
 /// The model's nine hand joint angles from an iCub motor-level command.
-pub fn hand_joint_from_motor(motor: &[f64; 9]) -> [f64; 9] {
+pub fn hand_joint_from_motor(motor: &[f64; HAND_DOF]) -> [f64; HAND_DOF] {
     std::array::from_fn(|i| motor[i] / HAND_MOTOR_FACTOR[i])
 }
 

@@ -1,14 +1,12 @@
-//! One type per concept shared by the nodes: sides, the camera model, frames and poses,
+//! One type per concept shared by the nodes: sides, the camera model,
 //! the typed DS states (pixels, metres, radians) and their gains, the task segment.
 
 pub mod camera;
 pub mod ds_state;
-pub mod frames;
 pub mod segment;
 pub mod side;
 
 pub use camera::PinholeCamera;
 pub use ds_state::{Gains, HandOffset, PalmOffset, RetinalError, HAND_DOF};
-pub use frames::{CameraFrame, Pose, RootFrame};
 pub use segment::{Segment, SegmentKind};
 pub use side::{Side, Stereo};

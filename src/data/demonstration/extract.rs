@@ -24,10 +24,11 @@
 //!   preshape is coupled to the distance from the target (§3.2.1, Haggard and Wing).
 //! * The **posture model** pairs the palm position with the four posture joints (§3.3).
 
+use crate::types::HAND_DOF;
 use nalgebra::DMatrix;
 
 use super::{GazeTarget, Recording, Sample, Segment, Trial};
-use crate::data::demos::{Demo, DemoSet};
+use crate::data::demonstration::trajectory::{Demo, DemoSet};
 use crate::ds::error::{CdsError, Result};
 
 /// The three DS levels.
@@ -295,9 +296,9 @@ pub fn posture_data(recording: &Recording, stride: usize) -> Result<DMatrix<f64>
 /// the mean over trials of the hand at the end of each via and each target segment
 /// (seed 002 §4.2: "a predefined set of the final hand configurations obtained from human
 /// trials"). None for a segment kind no trial has.
-pub fn hand_configurations(recording: &Recording) -> (Option<[f64; 9]>, Option<[f64; 9]>) {
+pub fn hand_configurations(recording: &Recording) -> (Option<[f64; HAND_DOF]>, Option<[f64; HAND_DOF]>) {
     let mean = |segment: Segment| {
-        let ends: Vec<[f64; 9]> = recording
+        let ends: Vec<[f64; HAND_DOF]> = recording
             .trials
             .iter()
             .flat_map(|t| runs(&t.samples, |s| s.segment).into_iter().map(move |(l, r)| (l, t.samples[r.end - 1].hand)))

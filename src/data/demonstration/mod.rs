@@ -1,11 +1,22 @@
-//! Eye–arm–hand demonstrations (seed 002 §2, §3.2.1): what a recording of a person or of the
-//! running suite holds per sample, the CSV format it is written in
-//! (docs/demonstration_format.md), and the demonstrations each model learns from.
+//! Demonstrations, in two formats:
+//!
+//! - the **trajectories** a dynamical system learns from, `{ξₜⁿ, ξ̇ₜⁿ}` (seed 002 §3.1;
+//!   [`trajectory`]), in their CSV `demo, t, x1 … xd` ([`trajectory_csv`]; the LASA
+//!   handwriting set's too);
+//! - **eye–arm–hand recordings** (seed 002 §2, §3.2.1): what a recording of a person or of the
+//!   running suite holds per sample (this module's types), the CSV it is written in ([`csv`],
+//!   [`columns`], docs/demonstration_format.md), and the trajectories each model learns from
+//!   ([`extract`]). The synthesised human study writes them ([`synthesis`]); a bag of the
+//!   running suite reads as one (`bag::demonstration`).
 
 pub mod columns;
 pub mod csv;
 pub mod extract;
+pub mod synthesis;
+pub mod trajectory;
+pub mod trajectory_csv;
 
+use crate::types::HAND_DOF;
 use std::fmt;
 use std::str::FromStr;
 
@@ -65,7 +76,7 @@ pub struct Sample {
     pub gaze: [f64; 2],
     pub palm: [f64; 3],
     /// The nine hand joints (`robot::names::RIGHT_HAND` order).
-    pub hand: [f64; 9],
+    pub hand: [f64; HAND_DOF],
     /// Torso pitch, torso yaw, shoulder abduction, shoulder flexion.
     pub posture: [f64; 4],
     pub target: [f64; 3],

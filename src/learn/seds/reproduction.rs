@@ -32,7 +32,7 @@ use argmin::solver::quasinewton::LBFGS;
 use nalgebra::{DMatrix, DVector};
 use rayon::prelude::*;
 
-use crate::data::demos::DemoSet;
+use crate::data::demonstration::trajectory::DemoSet;
 use crate::ds::error::{CdsError, Result};
 use crate::ds::gmm::Gmm;
 use crate::ds::lyapunov::LyapunovMetric;
@@ -557,7 +557,7 @@ mod tests {
                     let (a, b) = (x[0], x[1]);
                     x = vec![a + 0.02 * (-0.7 * a + 2.0 * b), b + 0.02 * (-2.0 * a - 0.7 * b + 0.3 * a * a / 4.0)];
                 }
-                crate::data::demos::Demo { t, x: pts }
+                crate::data::demonstration::trajectory::Demo { t, x: pts }
             })
             .collect();
         DemoSet::new(2, demos, "spirals").unwrap()

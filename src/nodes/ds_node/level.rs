@@ -1,10 +1,6 @@
-//! One DS of the CDS as a node runs it (seed 002 Algorithm 1, one level):
-//!
-//! ```text
-//!   Δξ = β (ξ − ξ̃)        ξ̃: the coupling's desired state (0 for the master, the gaze)
-//!   ξ̇  = f̂(Δξ)            the learned DS, attractor at the origin
-//!   ξ  ← ξ + α ξ̇ Δt
-//! ```
+//! One DS of the CDS as a node runs it: Algorithm 1's update of one level
+//! ([`slave_update`], seed 002 Algorithm 1), with ξ̃ the coupling's desired state (0 for the
+//! master, the gaze).
 //!
 //! The state is an offset from the current goal. When the goal moves (a new segment, a
 //! perturbed object), the state moves the other way so that the point in task space is
@@ -13,6 +9,7 @@
 
 use nalgebra::SVector;
 
+use crate::ds::cascade::slave_update;
 use crate::ds::dynamics::FixedDynamics;
 use crate::types::Gains;
 
@@ -78,14 +75,23 @@ impl<const D: usize> DsLevel<D> {
         }
     }
 
-    /// One step of `dt` seconds; nothing before the state is set.
+    /// One step of `dt` seconds ([`slave_update`]); nothing before the state is set. A
+    /// velocity that is not finite leaves the state and the last velocity as they were.
     pub fn step(&mut self, dt: f64) -> Option<&SVector<f64, D>> {
         let s = self.state.as_mut()?;
-        let delta = (*s - self.desired) * self.gains.beta;
-        let v = self.ds.velocity(&delta) * self.gains.alpha;
-        if v.iter().all(|x| x.is_finite()) {
+        let (mut delta, mut v) = (SVector::<f64, D>::zeros(), SVector::<f64, D>::zeros());
+        let ds = &self.ds;
+        let f = |d: &[f64], v: &mut [f64]| v.copy_from_slice(ds.velocity(&SVector::from_column_slice(d)).as_slice());
+        if slave_update(
+            s.as_mut_slice(),
+            self.desired.as_slice(),
+            self.gains,
+            dt,
+            delta.as_mut_slice(),
+            v.as_mut_slice(),
+            f,
+        ) {
             self.velocity = v;
-            *s += v * dt;
         }
         Some(s)
     }

@@ -31,24 +31,15 @@
 //! - Re-plan: whenever an object estimate moved by more than `replan_distance` since the
 //!   last plan. Once the palm is within `hold_distance` of the target (the grasp is under
 //!   way) no new tag is made.
-//! - Near the hand, vision's estimates drift and jump by centimetres (the hand occludes part
-//!   of the object's silhouette and its centroid slides): within `hold_distance` of the palm
-//!   an object keeps the position it had when the palm came that near, so that the palm does
-//!   not chase, and push, the object it is about to grasp, unless one estimate differs from
-//!   the one before by more than `jump_distance` along the table (a perturbation: the object
-//!   jumps between two frames, an occlusion slides over several; the objects stand on the
-//!   table, so a jump in height is the hand hiding part of the silhouette — measured in the
-//!   closed-loop bags: the perturbations move 5 cm with |Δz| < 2 mm, the occlusions jump 3.5–7 cm
-//!   mostly in z with the palm 3–9 cm away, and one taken for a perturbation at 6.4 cm lifted
-//!   the grasp pose 4 cm up the flute). Within `grasp_distance` the hand hides
-//!   the object and its estimates jump as well (measured: 3–5 cm between frames once the
-//!   palm is beside the glass), so there the position is kept whatever vision says: the
-//!   buffered position of the last good view (line 220).
+//! - Near the hand, vision's estimates are held where the hand hides them ([`super::occlusion`]).
 
+use crate::types::HAND_DOF;
 use nalgebra::{Point3, UnitQuaternion, Vector3};
 
+use super::occlusion::{Occlusion, OcclusionSettings};
 use super::prediction::ReachPredictor;
 use crate::plan::grasp_choice::{choose, GraspChoice, GraspChoiceParams};
+pub use crate::plan::SeenObject;
 use crate::plan::{
     approach_point, approach_point_between, tag_objects, via_point, ArmModel, CollisionKind, ObjectCylinder, PassSide,
     TaggingError, TaggingParams,
@@ -57,23 +48,6 @@ use crate::robot::grasp::Grasp;
 use crate::robot::grasp::{HAND_GRASP, HAND_OPEN};
 use crate::types::RetinalError;
 pub use crate::types::{Segment, SegmentKind};
-
-/// One object as the planner sees it.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SeenObject {
-    pub label: String,
-    /// The volume centre of the object, root frame (m).
-    pub centre: Point3<f64>,
-    pub radius: f64,
-    pub height: f64,
-}
-
-impl SeenObject {
-    /// The cylinder enclosing the object.
-    pub fn cylinder(&self) -> ObjectCylinder {
-        ObjectCylinder { centre: self.centre, radius: self.radius, height: self.height }
-    }
-}
 
 /// The tag of one object (for `/planner/obstacles`).
 #[derive(Debug, Clone, PartialEq)]
@@ -127,8 +101,8 @@ pub struct PlannerSettings {
     /// `switch_distance`, and the lift never began).
     pub lift_distance: f64,
     pub replan_distance: f64,
-    pub hand_preshape: [f64; 9],
-    pub hand_grasp: [f64; 9],
+    pub hand_preshape: [f64; HAND_DOF],
+    pub hand_grasp: [f64; HAND_DOF],
     /// Objects closer than this to the palm keep their position (m) ...
     pub hold_distance: f64,
     /// ... unless the estimate jumps by more than this along the table (in x, y) from one
@@ -157,6 +131,17 @@ impl Default for PlannerSettings {
             hold_distance: 0.12,
             jump_distance: 0.035,
             grasp_distance: 0.06,
+        }
+    }
+}
+
+impl PlannerSettings {
+    /// Where vision's estimates are held near the hand.
+    pub fn occlusion(&self) -> OcclusionSettings {
+        OcclusionSettings {
+            hold_distance: self.hold_distance,
+            jump_distance: self.jump_distance,
+            grasp_distance: self.grasp_distance,
         }
     }
 }
@@ -232,11 +217,8 @@ pub struct PlannerCore<A: ArmModel> {
     approached: bool,
     segment_counter: u32,
     predicted_path: Vec<Point3<f64>>,
-    tracked: Vec<SeenObject>,
-    last_raw: Vec<SeenObject>,
-    /// The target was within `hold_distance` of the palm when it was last seen: if it is
-    /// unseen now, the hand may be hiding it.
-    target_near_palm: bool,
+    /// Vision's estimates near the hand, held where it hides them.
+    occlusion: Occlusion,
 }
 
 impl<A: ArmModel> PlannerCore<A> {
@@ -255,51 +237,8 @@ impl<A: ArmModel> PlannerCore<A> {
             approached: false,
             segment_counter: 0,
             predicted_path: Vec::new(),
-            tracked: Vec::new(),
-            last_raw: Vec::new(),
-            target_near_palm: false,
+            occlusion: Occlusion::default(),
         }
-    }
-
-    /// The estimates, with objects near the palm held where they were unless they jumped.
-    fn track(&mut self, objects: &[SeenObject], palm: Option<Point3<f64>>) -> Vec<SeenObject> {
-        let (hold, jump, grasp) =
-            (self.settings.hold_distance, self.settings.jump_distance, self.settings.grasp_distance);
-        let mut out = Vec::with_capacity(objects.len());
-        for o in objects {
-            let jumped = self
-                .last_raw
-                .iter()
-                .find(|r| r.label == o.label)
-                .is_some_and(|r| (r.centre - o.centre).xy().norm() > jump);
-            let kept = self.tracked.iter().find(|t| t.label == o.label).filter(|t| {
-                let near = palm.map(|p| (p - t.centre).norm());
-                near.is_some_and(|d| d < grasp || (d < hold && !jumped))
-            });
-            out.push(kept.cloned().unwrap_or_else(|| o.clone()));
-        }
-        self.last_raw = objects.to_vec();
-        // an object vision lost for a while (hidden by the hand) keeps its held position for
-        // when it is seen again
-        let unseen: Vec<SeenObject> =
-            self.tracked.drain(..).filter(|t| !objects.iter().any(|o| o.label == t.label)).collect();
-        self.tracked = out.iter().cloned().chain(unseen).collect();
-        out
-    }
-
-    /// The target as seen now, or, hidden by the hand near the palm (within `hold_distance`,
-    /// now and when it was last seen), where it was held when last seen. A target that
-    /// vanished far from the hand is lost, even once the palm comes near where it stood.
-    fn target_estimate(&mut self, inputs: &PlannerInputs<'_>) -> Result<SeenObject, PlanError> {
-        let label = &self.settings.target_label;
-        let hold = self.settings.hold_distance;
-        let near_palm = |c: &Point3<f64>| inputs.palm.is_some_and(|p| (p - c).norm() < hold);
-        if let Some(seen) = inputs.objects.iter().find(|o| o.label == *label) {
-            self.target_near_palm = near_palm(&seen.centre);
-            return Ok(seen.clone());
-        }
-        let hidden = self.tracked.iter().find(|t| t.label == *label && self.target_near_palm && near_palm(&t.centre));
-        hidden.cloned().ok_or_else(|| PlanError::NoTarget(label.clone()))
     }
 
     /// The current segment, if any.
@@ -333,10 +272,14 @@ impl<A: ArmModel> PlannerCore<A> {
 
     /// One cycle: re-plan if the objects moved, advance the segment if it is done.
     pub fn step(&mut self, inputs: &PlannerInputs<'_>) -> Result<PlannerOutputs, PlanError> {
-        let tracked = self.track(inputs.objects, inputs.palm);
+        let held = self.settings.occlusion();
+        let tracked = self.occlusion.track(inputs.objects, inputs.palm, &held);
         let inputs = &PlannerInputs { objects: &tracked, ..inputs.clone() };
         let mut out = PlannerOutputs::default();
-        let target = self.target_estimate(inputs)?;
+        let target = self
+            .occlusion
+            .target_estimate(inputs.objects, inputs.palm, &self.settings.target_label, held.hold_distance)
+            .ok_or_else(|| PlanError::NoTarget(self.settings.target_label.clone()))?;
         let target = &target;
         let preferred = self.settings.grasp.palm_goal(&target.centre);
         if self.needs_plan(inputs.objects) {

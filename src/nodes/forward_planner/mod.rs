@@ -4,8 +4,11 @@
 pub mod adapter;
 pub mod core;
 pub mod give_up;
+pub mod log;
 pub mod markers;
+pub mod occlusion;
 pub mod params;
 pub mod prediction;
 pub mod resend;
 pub mod setup;
+pub mod shell;

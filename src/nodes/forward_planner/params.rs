@@ -1,5 +1,6 @@
 //! The planner's ROS parameters (`config/forward_planner.yaml`).
 
+use crate::types::HAND_DOF;
 use nalgebra::Vector3;
 
 use super::core::PlannerSettings;
@@ -155,11 +156,11 @@ pub fn settings(shell: &NodeShell) -> anyhow::Result<PlannerSettings> {
 /// mean grasp (≤ 0.023 rad less closed) 39 of 40, then 17 of the 20 without an obstacle —
 /// demonstrations record where the fingers meet the glass, a position-controlled hand needs to
 /// aim a little beyond it to squeeze.
-fn hand_configurations(shell: &NodeShell) -> anyhow::Result<([f64; 9], [f64; 9])> {
-    let preshape = array::<9>(shell, "hand_preshape")?;
+fn hand_configurations(shell: &NodeShell) -> anyhow::Result<([f64; HAND_DOF], [f64; HAND_DOF])> {
+    let preshape = array::<HAND_DOF>(shell, "hand_preshape")?;
     let file = shell.param_string("hand_configurations");
     if file.is_empty() {
-        return Ok((preshape, array::<9>(shell, "hand_grasp")?));
+        return Ok((preshape, array::<HAND_DOF>(shell, "hand_grasp")?));
     }
     let (passing, grasp) = HandConfigurations::load(&crate::paths::resolve(&file))
         .map_err(|e| anyhow::anyhow!("parameter hand_configurations: {e}"))?;

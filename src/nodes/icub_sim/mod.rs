@@ -10,3 +10,4 @@ pub mod lock_step;
 pub mod pacing;
 pub mod params;
 pub mod schedule;
+pub mod shell;

@@ -57,6 +57,17 @@ pub enum VisionReport {
     BadImage { stamp_ns: i64, camera: Side, error: crate::vision::error::ImageError },
 }
 
+impl VisionReport {
+    /// The fault of a pair whose images the pipeline refused (wrong encoding, size, step,
+    /// truncated data), if it did: its kind (camera and error, for logging once) and text.
+    pub fn image_fault(&self) -> Option<(String, String)> {
+        let VisionReport::BadImage { camera, error, .. } = self else {
+            return None;
+        };
+        Some((format!("image/{camera}/{:?}", std::mem::discriminant(error)), format!("bad {camera} image: {error}")))
+    }
+}
+
 /// The node's state between messages.
 pub struct VisionCore {
     pipeline: StereoPipeline,

@@ -155,6 +155,7 @@ pub fn synthesise(config: &SynthesisConfig, mut progress: impl FnMut()) -> Resul
 mod tests {
     use super::*;
     use crate::data::demonstration::{GazeTarget, Segment, Trial};
+    use crate::types::HAND_DOF;
 
     fn config() -> SynthesisConfig {
         let scenes = ["human_obs3", "human_obs7", "no_obstacle"]
@@ -224,7 +225,7 @@ mod tests {
         for trial in &rec.trials {
             let s = &trial.samples;
             let grasp = s.last().unwrap().hand;
-            let opening = |h: &[f64; 9]| (0..9).map(|j| (h[j] - grasp[j]).abs()).sum::<f64>();
+            let opening = |h: &[f64; HAND_DOF]| (0..HAND_DOF).map(|j| (h[j] - grasp[j]).abs()).sum::<f64>();
             let widest = (0..s.len()).max_by(|a, b| opening(&s[*a].hand).total_cmp(&opening(&s[*b].hand))).unwrap();
             let goal = s.last().unwrap().palm;
             let dist = |i: usize| (0..3).map(|j| (s[i].palm[j] - goal[j]).powi(2)).sum::<f64>().sqrt();

@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use crate::data::demos::{Demo, DemoSet};
+use crate::data::demonstration::trajectory::{Demo, DemoSet};
 use crate::ds::error::{CdsError, Result};
 
 /// Parses CSV text (`origin` names it in errors).

@@ -1,5 +1,6 @@
 //! One synthesised reach-and-grasp of the iCub scene (see `synthesis` for the model).
 
+use crate::types::HAND_DOF;
 use nalgebra::{Point3, Vector2};
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
@@ -25,7 +26,7 @@ pub struct Subject {
     pub speed: f64,
     pub safety_distance: f64,
     /// The person's grasp of the glass.
-    pub grasp: [f64; 9],
+    pub grasp: [f64; HAND_DOF],
     /// Offsets of the preferred posture (torso pitch, yaw, shoulder abduction, flexion).
     pub rest_offset: [f64; 4],
     /// Palm distance from its goal at which the hand begins to close [m].
@@ -152,7 +153,7 @@ pub fn synthesise_trial(
 
     // the hand: relaxed → open for passing (or until the palm comes within the closure
     // distance) → closing with the palm's distance → the grasp on arrival
-    let relaxed: [f64; 9] = std::array::from_fn(|j| HAND_OPEN[j] + 0.3 * (subject.grasp[j] - HAND_OPEN[j]));
+    let relaxed: [f64; HAND_DOF] = std::array::from_fn(|j| HAND_OPEN[j] + 0.3 * (subject.grasp[j] - HAND_OPEN[j]));
     let target_start = pass_time.unwrap_or(onset);
     let closure = subject.closure_distance;
     let distance = |t: f64| (plan.at(t) - goal).norm();
@@ -160,10 +161,10 @@ pub fn synthesise_trial(
     let open_by = pass_time.unwrap_or(peak);
     // the fingers do not move in lockstep: each starts late by its own part of the opening
     // (of its time) or of the closing (of the closure distance), and all arrive together
-    let lag: [f64; 9] = std::array::from_fn(|_| rng.random_range(0.0..human::FINGER_LAG_MAX));
-    let grasp: [f64; 9] = subject.grasp.map(|g| (g + normal(rng, 0.0, human::GRASP_TRIAL_SD)).max(0.0));
+    let lag: [f64; HAND_DOF] = std::array::from_fn(|_| rng.random_range(0.0..human::FINGER_LAG_MAX));
+    let grasp: [f64; HAND_DOF] = subject.grasp.map(|g| (g + normal(rng, 0.0, human::GRASP_TRIAL_SD)).max(0.0));
     let staggered = |s: f64, j: usize| minimum_jerk((s - lag[j]) / (1.0 - lag[j]));
-    let hand_at = |t: f64| -> [f64; 9] {
+    let hand_at = |t: f64| -> [f64; HAND_DOF] {
         if t < peak {
             let s = (t - onset) / (open_by - onset);
             std::array::from_fn(|j| relaxed[j] + (HAND_OPEN[j] - relaxed[j]) * staggered(s, j))

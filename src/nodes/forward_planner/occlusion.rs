@@ -1,0 +1,91 @@
+//! Vision's estimates near the hand, as the planner keeps them.
+//!
+//! Near the hand, vision's estimates drift and jump by centimetres (the hand occludes part
+//! of the object's silhouette and its centroid slides): within `hold_distance` of the palm
+//! an object keeps the position it had when the palm came that near, so that the palm does
+//! not chase, and push, the object it is about to grasp, unless one estimate differs from
+//! the one before by more than `jump_distance` along the table (a perturbation: the object
+//! jumps between two frames, an occlusion slides over several; the objects stand on the
+//! table, so a jump in height is the hand hiding part of the silhouette — measured in the
+//! closed-loop bags: the perturbations move 5 cm with |Δz| < 2 mm, the occlusions jump 3.5–7 cm
+//! mostly in z with the palm 3–9 cm away, and one taken for a perturbation at 6.4 cm lifted
+//! the grasp pose 4 cm up the flute). Within `grasp_distance` the hand hides
+//! the object and its estimates jump as well (measured: 3–5 cm between frames once the
+//! palm is beside the glass), so there the position is kept whatever vision says: the
+//! buffered position of the last good view (line 220).
+
+use nalgebra::Point3;
+
+use crate::plan::SeenObject;
+
+/// Where estimates are held (the planner's parameters).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OcclusionSettings {
+    /// Objects this near the palm keep their position (m)…
+    pub hold_distance: f64,
+    /// …unless an estimate jumps this far along the table in one cycle (m).
+    pub jump_distance: f64,
+    /// This near, the hand hides the object: kept whatever vision says (m).
+    pub grasp_distance: f64,
+}
+
+/// The estimates as the planner keeps them between cycles.
+#[derive(Debug, Clone, Default)]
+pub struct Occlusion {
+    tracked: Vec<SeenObject>,
+    last_raw: Vec<SeenObject>,
+    /// The target was within `hold_distance` of the palm when it was last seen: if it is
+    /// unseen now, the hand may be hiding it.
+    target_near_palm: bool,
+}
+
+impl Occlusion {
+    /// The estimates, with objects near the palm held where they were unless they jumped.
+    pub fn track(
+        &mut self,
+        objects: &[SeenObject],
+        palm: Option<Point3<f64>>,
+        s: &OcclusionSettings,
+    ) -> Vec<SeenObject> {
+        let (hold, jump, grasp) = (s.hold_distance, s.jump_distance, s.grasp_distance);
+        let mut out = Vec::with_capacity(objects.len());
+        for o in objects {
+            let jumped = self
+                .last_raw
+                .iter()
+                .find(|r| r.label == o.label)
+                .is_some_and(|r| (r.centre - o.centre).xy().norm() > jump);
+            let kept = self.tracked.iter().find(|t| t.label == o.label).filter(|t| {
+                let near = palm.map(|p| (p - t.centre).norm());
+                near.is_some_and(|d| d < grasp || (d < hold && !jumped))
+            });
+            out.push(kept.cloned().unwrap_or_else(|| o.clone()));
+        }
+        self.last_raw = objects.to_vec();
+        // an object vision lost for a while (hidden by the hand) keeps its held position for
+        // when it is seen again
+        let unseen: Vec<SeenObject> =
+            self.tracked.drain(..).filter(|t| !objects.iter().any(|o| o.label == t.label)).collect();
+        self.tracked = out.iter().cloned().chain(unseen).collect();
+        out
+    }
+
+    /// The target `label` as seen now among `objects` (the tracked estimates), or, hidden by
+    /// the hand near the palm (within `hold_distance`, now and when it was last seen), where it
+    /// was held when last seen; None when it is lost. A target that vanished far from the hand
+    /// is lost, even once the palm comes near where it stood.
+    pub fn target_estimate(
+        &mut self,
+        objects: &[SeenObject],
+        palm: Option<Point3<f64>>,
+        label: &str,
+        hold_distance: f64,
+    ) -> Option<SeenObject> {
+        let near_palm = |c: &Point3<f64>| palm.is_some_and(|p| (p - c).norm() < hold_distance);
+        if let Some(seen) = objects.iter().find(|o| o.label == label) {
+            self.target_near_palm = near_palm(&seen.centre);
+            return Some(seen.clone());
+        }
+        self.tracked.iter().find(|t| t.label == label && self.target_near_palm && near_palm(&t.centre)).cloned()
+    }
+}
