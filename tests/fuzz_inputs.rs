@@ -488,7 +488,7 @@ fn sample_messages() -> Vec<(&'static str, RawCdr)> {
             confidence: 0.9,
         }],
     };
-    let raw = |r: Result<RawCdr, String>| r.expect("serialise");
+    let raw = |r: Result<RawCdr, cds_reach::ros::raw::CdrError>| r.expect("serialise");
     vec![
         (
             "JointState",

@@ -13,11 +13,11 @@ use std::path::Path;
 use std::process::Command;
 
 use cds_reach::data::lasa::{lasa_shapes, load_lasa_shape};
-use cds_reach::learn::lasa_benchmark::{benchmark_shape, BenchmarkSettings};
+use cds_reach::learn::lasa::benchmark::{benchmark_shape, BenchmarkSettings};
+use cds_reach::learn::lasa::warp::WarpSettings;
 use cds_reach::learn::seds::lyapunov::MetricConfig;
 use cds_reach::learn::seds::objective::Objective;
 use cds_reach::learn::train::{CandidateGrid, DsTrainConfig, LyapunovChoice, Refinement};
-use cds_reach::learn::warp::WarpSettings;
 
 fn lasa_csv(dir: &Path) {
     let root = env!("CARGO_MANIFEST_DIR");

@@ -21,13 +21,13 @@ use crate::ds::rollout::{rollout, RolloutConfig};
 use crate::learn::cv::{coupling_grid_search, folds, grid_search, CouplingData};
 use crate::learn::evaluate::score_reproduction;
 use crate::learn::gmm::em::{fit_em, EmConfig};
+use crate::learn::lasa::warp::WarpSettings;
 use crate::learn::seds::fit::SedsConfig;
 use crate::learn::seds::lyapunov::MetricConfig;
 use crate::learn::seds::objective::Objective;
 use crate::learn::train::{
     coupling_data, train_dynamics, train_dynamics_selected, CandidateGrid, DsTrainConfig, LyapunovChoice, Refinement,
 };
-use crate::learn::warp::WarpSettings;
 use crate::plot::dynamics::{plot_regression, plot_streamlines, RegressionSource};
 
 const TOOL: &str = concat!("cds_reach ", env!("CARGO_PKG_VERSION"));

@@ -1,6 +1,7 @@
 //! LASA handwriting benchmark of the SEDS core (issue 3, item 7).
 //!
-//! The benchmark itself is [`crate::learn::lasa_benchmark`]; this command runs it over the
+//! The benchmark itself is [`crate::learn::lasa::benchmark`], its table [`crate::learn::lasa::table`];
+//! this command runs it over the
 //! shapes, adds the largest relative difference of our GMR to the `gmr` Python package on
 //! the SEDS model, and prints and writes the markdown table.
 //!
@@ -20,12 +21,13 @@ use super::values;
 use crate::data::lasa::{lasa_shapes, load_lasa_shape};
 use crate::ds::gmm::Gmm;
 use crate::ds::gmr::Gmr;
-use crate::learn::lasa_benchmark::{benchmark_shape, BenchmarkSettings, CvGrid, LearnerScores, ShapeScores};
+use crate::learn::lasa::benchmark::{benchmark_shape, BenchmarkSettings, CvGrid, ShapeScores};
+use crate::learn::lasa::table::{mean_line, shape_line, table_header, Totals};
+use crate::learn::lasa::warp::WarpSettings;
 use crate::learn::seds::fit::SedsConfig;
 use crate::learn::seds::lyapunov::MetricConfig;
 use crate::learn::seds::objective::Objective;
 use crate::learn::train::{CandidateGrid, DsTrainConfig, LyapunovChoice, Refinement};
-use crate::learn::warp::WarpSettings;
 
 /// `cds_reach lasa`: arguments.
 #[derive(Debug, Args)]
@@ -101,38 +103,6 @@ pub struct LasaArgs {
     python: Option<String>,
     #[arg(long, default_value = "out/lasa_results.md")]
     out: PathBuf,
-}
-
-/// Running sums of one learner's scores over the shapes.
-#[derive(Debug, Clone, Copy, Default)]
-struct Totals {
-    rmse: f64,
-    vel: f64,
-    dtw: f64,
-    reach: f64,
-    seconds: f64,
-    /// The V = |ξ|² lower bound (shape scores only).
-    bound: f64,
-}
-
-impl Totals {
-    fn add(&mut self, s: &LearnerScores) {
-        self.rmse += s.reproduction.rmse;
-        self.vel += s.reproduction.velocity_rms;
-        self.dtw += s.reproduction.dtw;
-        self.reach += s.reach;
-        self.seconds += s.train_seconds;
-    }
-    fn mean(&self, n: f64) -> Totals {
-        Totals {
-            rmse: self.rmse / n,
-            vel: self.vel / n,
-            dtw: self.dtw / n,
-            reach: self.reach / n,
-            seconds: self.seconds / n,
-            bound: self.bound / n,
-        }
-    }
 }
 
 /// Largest relative difference between our GMR and the `gmr` package on `points`.
@@ -213,64 +183,6 @@ fn settings(a: &LasaArgs) -> BenchmarkSettings {
             }),
         }),
     }
-}
-
-fn table_header(cv: bool) -> &'static str {
-    if cv {
-        "| shape | SEDS RMSE | vel. err | DTW | reach | train [s] | CV K/obj | CV-choice RMSE | CV-choice reach | baseline RMSE | baseline vel. | baseline DTW | baseline reach | GMR vs gmr (rel.) | Lyapunov bound |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
-    } else {
-        "| shape | SEDS RMSE | vel. err | DTW | reach | train [s] | baseline RMSE | baseline vel. | baseline DTW | baseline reach | GMR vs gmr (rel.) | Lyapunov bound |\n|---|---|---|---|---|---|---|---|---|---|---|---|"
-    }
-}
-
-fn shape_line(shape: &str, r: &ShapeScores, peer: f64) -> String {
-    let (s, b) = (&r.seds, &r.baseline);
-    let seds = format!(
-        "| {shape} | {:.2} | {:.2} | {:.2} | {:.0} % | {:.2} |",
-        s.reproduction.rmse,
-        s.reproduction.velocity_rms,
-        s.reproduction.dtw,
-        100.0 * s.reach,
-        s.train_seconds
-    );
-    let cv = match &r.cv {
-        Some(c) => {
-            format!(" {}/{} | {:.2} | {:.0} % |", c.k, c.objective, c.scores.reproduction.rmse, 100.0 * c.scores.reach)
-        }
-        None => String::new(),
-    };
-    let baseline = format!(
-        " {:.2} | {:.2} | {:.2} | {:.0} % | {:.1e} | {:.2} |",
-        b.reproduction.rmse,
-        b.reproduction.velocity_rms,
-        b.reproduction.dtw,
-        100.0 * b.reach,
-        peer,
-        r.lyapunov_bound
-    );
-    seds + &cv + &baseline
-}
-
-fn mean_line(cv: bool, s: &Totals, c: &Totals, b: &Totals, worst_peer: f64) -> String {
-    let seds = format!(
-        "| **mean** | {:.2} | {:.2} | {:.2} | {:.1} % | {:.2} |",
-        s.rmse,
-        s.vel,
-        s.dtw,
-        100.0 * s.reach,
-        s.seconds
-    );
-    let cv = if cv { format!(" | {:.2} | {:.1} % |", c.rmse, 100.0 * c.reach) } else { String::new() };
-    let baseline = format!(
-        " {:.2} | {:.2} | {:.2} | {:.1} % | {:.1e} (max) | {:.2} |",
-        b.rmse,
-        b.vel,
-        b.dtw,
-        100.0 * b.reach,
-        worst_peer,
-        s.bound
-    );
-    seds + &cv + &baseline
 }
 
 pub fn run(a: LasaArgs) -> anyhow::Result<()> {

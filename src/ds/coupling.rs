@@ -47,14 +47,14 @@ impl CouplingFn {
 }
 
 impl std::str::FromStr for CouplingFn {
-    type Err = String;
-    fn from_str(s: &str) -> std::result::Result<Self, String> {
+    type Err = crate::types::UnknownName;
+    fn from_str(s: &str) -> std::result::Result<Self, Self::Err> {
         match s {
             "norm" => Ok(CouplingFn::Norm),
             "identity" => Ok(CouplingFn::Identity),
             other => match other.strip_prefix("component:").map(str::parse::<usize>) {
                 Some(Ok(i)) => Ok(CouplingFn::Component(i)),
-                _ => Err(format!("unknown coupling function '{other}' (norm, identity, component:<i>)")),
+                _ => Err(crate::types::UnknownName::new("coupling function", other, "norm, identity, component:<i>")),
             },
         }
     }

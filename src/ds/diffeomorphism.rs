@@ -19,7 +19,7 @@
 //! becomes `ẏ = J_φ(y)⁻¹ f(φ(y))`: then `d/dt φ(y) = f(φ(y))`, so y follows φ⁻¹ of z's
 //! trajectory, reaches 0 from everywhere, and `V(φ(y))` is its Lyapunov function. The
 //! translations are fitted so that the demonstrations, mapped by φ, are easy for SEDS
-//! (`crate::learn::warp`); [`crate::ds::dynamics::DynamicsModel::with_warp`] runs the result.
+//! (`crate::learn::lasa::warp`); [`crate::ds::dynamics::DynamicsModel::with_warp`] runs the result.
 
 use nalgebra::{DMatrix, DVector, SMatrix, SVector};
 

@@ -12,10 +12,10 @@ use crate::ds::error::{CdsError, Result};
 use crate::ds::gmm::Gmm;
 use crate::ds::lyapunov::LyapunovMetric;
 use crate::learn::gmm::em::{fit_em, EmConfig};
+use crate::learn::lasa::warp::{fit_straightening, warp_demos, WarpSettings};
 use crate::learn::seds::fit::{fit_seds_at, SedsConfig, SedsFit};
 use crate::learn::seds::lyapunov::{estimate_metric, MetricConfig};
 use crate::learn::seds::reproduction::{refine_on_reproduction, ReproductionSettings};
-use crate::learn::warp::{fit_straightening, warp_demos, WarpSettings};
 
 /// Which Lyapunov function the trained model is made stable under.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -37,7 +37,7 @@ pub struct DsTrainConfig {
     pub attractor_tolerance: f64,
     pub lyapunov: LyapunovChoice,
     /// Learn on the demonstrations straightened by a diffeomorphism fitted to them
-    /// ([`crate::learn::warp`]; honoured by [`train_dynamics_selected`]).
+    /// ([`crate::learn::lasa::warp`]; honoured by [`train_dynamics_selected`]).
     pub warp: Option<WarpSettings>,
 }
 
@@ -146,7 +146,7 @@ pub type Candidate = (crate::learn::seds::objective::Objective, u64, f64);
 /// the reproduction error, so one optimisation from one start lands in a basin that
 /// reproduces some shapes 2–3× worse than another does. Returns the chosen model and
 /// each candidate's (objective, seed, RMSE). With `cfg.warp` all of it happens on the
-/// demonstrations straightened by a fitted diffeomorphism φ ([`crate::learn::warp`]), and
+/// demonstrations straightened by a fitted diffeomorphism φ ([`crate::learn::lasa::warp`]), and
 /// the model carries φ (the RMSEs are then those of the straightened demonstrations).
 pub fn train_dynamics_selected(
     demos: &DemoSet,

@@ -76,24 +76,33 @@ impl SerializerAdapter<RawCdr> for RawCdrAdapter {
     }
 }
 
+/// A typed message that does not go to or come from CDR.
+#[derive(Debug, thiserror::Error)]
+pub enum CdrError {
+    #[error("message shorter than its CDR header")]
+    NoHeader,
+    #[error("CDR: {0}")]
+    Cdr(String),
+}
+
 /// Serialises a typed message to rosbag2's raw form (CDR LE with header).
-pub fn to_raw<M: serde::Serialize>(msg: &M) -> Result<RawCdr, String> {
+pub fn to_raw<M: serde::Serialize>(msg: &M) -> Result<RawCdr, CdrError> {
     let mut v = vec![0x00, 0x01, 0x00, 0x00];
-    let body = cdr_encoding::to_vec::<M, byteorder::LittleEndian>(msg).map_err(|e| e.to_string())?;
+    let body = cdr_encoding::to_vec::<M, byteorder::LittleEndian>(msg).map_err(|e| CdrError::Cdr(e.to_string()))?;
     v.extend_from_slice(&body);
     Ok(RawCdr(v))
 }
 
 /// Deserialises rosbag2's raw form into a typed message.
-pub fn from_raw<M: serde::de::DeserializeOwned>(raw: &RawCdr) -> Result<M, String> {
-    let header = raw.0.get(..2).ok_or("message shorter than its CDR header")?;
+pub fn from_raw<M: serde::de::DeserializeOwned>(raw: &RawCdr) -> Result<M, CdrError> {
+    let header = raw.0.get(..2).ok_or(CdrError::NoHeader)?;
     let payload = raw.payload();
     let r = if header == RepresentationIdentifier::CDR_BE.to_bytes() {
         cdr_encoding::from_bytes::<M, byteorder::BigEndian>(payload)
     } else {
         cdr_encoding::from_bytes::<M, byteorder::LittleEndian>(payload)
     };
-    r.map(|(m, _)| m).map_err(|e| e.to_string())
+    r.map(|(m, _)| m).map_err(|e| CdrError::Cdr(e.to_string()))
 }
 
 #[cfg(test)]

@@ -31,12 +31,12 @@ pub enum RendererKind {
 }
 
 impl std::str::FromStr for RendererKind {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
+    type Err = crate::types::UnknownName;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
         match s {
             "raycast" => Ok(RendererKind::RayCast),
             "opengl" => Ok(RendererKind::OpenGl),
-            other => Err(format!("renderer `{other}`: expected raycast or opengl")),
+            other => Err(crate::types::UnknownName::new("renderer", other, "raycast, opengl")),
         }
     }
 }

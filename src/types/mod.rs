@@ -5,8 +5,10 @@ pub mod camera;
 pub mod ds_state;
 pub mod segment;
 pub mod side;
+pub mod unknown_name;
 
 pub use camera::PinholeCamera;
 pub use ds_state::{Gains, HandOffset, PalmOffset, RetinalError, HAND_DOF};
 pub use segment::{Segment, SegmentKind};
 pub use side::{Side, Stereo};
+pub use unknown_name::UnknownName;

@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 
 use super::columns::{self, Column, Quantity};
 use super::{GazeTarget, Recording, Sample, Segment, Trial};
+use crate::types::UnknownName;
 
 /// What can be wrong with a demonstration file.
 #[derive(Debug, thiserror::Error)]
@@ -127,9 +128,12 @@ pub fn parse_recording(text: &str, file: &Path) -> Result<Recording, Demonstrati
         if trial_name.is_empty() {
             return Err(value_err(columns::TRIAL.name, "empty".into()));
         }
-        let segment: Segment = label(columns::SEGMENT.name).parse().map_err(|e| value_err(columns::SEGMENT.name, e))?;
-        let gaze_target: GazeTarget =
-            label(columns::GAZE_TARGET.name).parse().map_err(|e| value_err(columns::GAZE_TARGET.name, e))?;
+        let segment: Segment = label(columns::SEGMENT.name)
+            .parse()
+            .map_err(|e: UnknownName| value_err(columns::SEGMENT.name, e.to_string()))?;
+        let gaze_target: GazeTarget = label(columns::GAZE_TARGET.name)
+            .parse()
+            .map_err(|e: UnknownName| value_err(columns::GAZE_TARGET.name, e.to_string()))?;
         let t = required(columns::TIME.name)?;
         let obstacle: Vec<Option<f64>> = columns::OBSTACLE.iter().map(|c| number(c.name)).collect::<Result<_, _>>()?;
         let obstacle = match obstacle.as_slice() {

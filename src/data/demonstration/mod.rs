@@ -48,11 +48,11 @@ macro_rules! label {
             }
         }
         impl FromStr for $t {
-            type Err = String;
-            fn from_str(s: &str) -> Result<Self, String> {
+            type Err = crate::types::UnknownName;
+            fn from_str(s: &str) -> Result<Self, Self::Err> {
                 match s {
                     $($s => Ok(Self::$v),)+
-                    other => Err(format!("`{other}` is none of {}", [$($s),+].join(", "))),
+                    other => Err(crate::types::UnknownName::new(stringify!($t), other, [$($s),+].join(", "))),
                 }
             }
         }

@@ -30,12 +30,12 @@ pub enum Objective {
 }
 
 impl std::str::FromStr for Objective {
-    type Err = String;
-    fn from_str(s: &str) -> std::result::Result<Self, String> {
+    type Err = crate::types::UnknownName;
+    fn from_str(s: &str) -> std::result::Result<Self, Self::Err> {
         match s.to_ascii_lowercase().as_str() {
             "likelihood" | "lik" => Ok(Objective::Likelihood),
             "mse" => Ok(Objective::Mse),
-            other => Err(format!("unknown objective '{other}' (expected likelihood or mse)")),
+            other => Err(crate::types::UnknownName::new("objective", other, "likelihood, mse")),
         }
     }
 }

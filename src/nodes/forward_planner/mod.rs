@@ -5,7 +5,6 @@ pub mod adapter;
 pub mod core;
 pub mod give_up;
 pub mod log;
-pub mod markers;
 pub mod occlusion;
 pub mod params;
 pub mod prediction;

@@ -3,11 +3,12 @@
 //! segments out; the give-up and resend rules and what is logged once are pure
 //! ([`super::give_up`], [`super::resend`], [`super::log`]).
 
+use super::adapter::{self, markers};
 use super::core::{PlanError, PlannerCore, PlannerInputs, Segment};
 use super::give_up::GiveUpRule;
 use super::log::{FailureRun, GraspSide};
 use super::resend::ResendRule;
-use super::{adapter, markers, params, setup};
+use super::{params, setup};
 use crate::msgs::cds_reach_msgs::{DsState, ObjectEstimates, ObstacleTags, TaskSegment};
 use crate::msgs::sensor_msgs::JointState;
 use crate::msgs::visualization_msgs::MarkerArray;

@@ -2,10 +2,7 @@
 //! with a controller, real-time pacing, commands per part.
 
 pub mod adapter;
-pub mod camera_outlet;
-pub mod command_intake;
 pub mod commands;
-pub mod compressor;
 pub mod lock_step;
 pub mod pacing;
 pub mod params;

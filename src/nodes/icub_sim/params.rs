@@ -39,7 +39,7 @@ pub fn specs() -> Vec<ParamSpec> {
             "camera images: raycast (CPU) or opengl (feature `opengl`, EGL device)",
         )
         .with_check(|v| match v {
-            ros2_client::ParameterValue::String(s) => s.parse::<RendererKind>().map(|_| ()),
+            ros2_client::ParameterValue::String(s) => s.parse::<RendererKind>().map(|_| ()).map_err(|e| e.to_string()),
             _ => Err("expected a string".into()),
         }),
         ParamSpec::f64("max_duration", 0.0, "stop after this much sim time [s]; 0 = run until stopped")

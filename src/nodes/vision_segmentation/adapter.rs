@@ -29,21 +29,34 @@ pub fn camera(info: &CameraInfo) -> PinholeCamera {
     PinholeCamera::from_k(info.width, info.height, &info.k)
 }
 
-fn joint(js: &JointState, name: &str) -> Result<f64, String> {
-    let i = js.name.iter().position(|n| n == name).ok_or_else(|| format!("a joint state without `{name}`"))?;
-    let q = js.position.get(i).copied().ok_or_else(|| {
-        format!("a joint state with {} names but {} positions (none for `{name}`)", js.name.len(), js.position.len())
+/// Why a joint state gives no head reading.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum HeadReadingError {
+    #[error("a joint state without `{0}`")]
+    Missing(&'static str),
+    #[error("a joint state with {names} names but {positions} positions (none for `{joint}`)")]
+    NoPosition { joint: &'static str, names: usize, positions: usize },
+    #[error("a joint state with `{joint}` = {value}")]
+    NotFinite { joint: &'static str, value: f64 },
+}
+
+fn joint(js: &JointState, name: &'static str) -> Result<f64, HeadReadingError> {
+    let i = js.name.iter().position(|n| n == name).ok_or(HeadReadingError::Missing(name))?;
+    let q = js.position.get(i).copied().ok_or(HeadReadingError::NoPosition {
+        joint: name,
+        names: js.name.len(),
+        positions: js.position.len(),
     })?;
     if q.is_finite() {
         Ok(q)
     } else {
-        Err(format!("a joint state with `{name}` = {q}"))
+        Err(HeadReadingError::NotFinite { joint: name, value: q })
     }
 }
 
 /// The torso and head joints of a joint state; the reason when it lacks any of them (a
 /// missing name, a shorter position array, a value that is not finite).
-pub fn head_reading(js: &JointState) -> Result<HeadReading, String> {
+pub fn head_reading(js: &JointState) -> Result<HeadReading, HeadReadingError> {
     let get = |n| joint(js, n);
     let torso = [get(names::TORSO[0])?, get(names::TORSO[1])?, get(names::TORSO[2])?];
     let head = HeadJoints {

@@ -68,6 +68,17 @@ impl VisionReport {
     }
 }
 
+/// A `camera_info` that is no calibration (the one before is kept).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error(
+    "{side} camera_info {}×{} with fx {}, fy {}, cx {}, cy {} is no calibration; the one before is kept",
+    camera.width, camera.height, camera.fx, camera.fy, camera.cx, camera.cy
+)]
+pub struct NoCalibration {
+    pub side: Side,
+    pub camera: PinholeCamera,
+}
+
 /// The node's state between messages.
 pub struct VisionCore {
     pipeline: StereoPipeline,
@@ -100,12 +111,9 @@ impl VisionCore {
 
     /// Uses the calibration of a camera when it is valid; otherwise keeps the one before
     /// and says why.
-    pub fn on_camera(&mut self, side: Side, camera: PinholeCamera) -> Result<(), String> {
+    pub fn on_camera(&mut self, side: Side, camera: PinholeCamera) -> Result<(), NoCalibration> {
         if !camera.is_valid() {
-            return Err(format!(
-                "{side} camera_info {}×{} with fx {}, fy {}, cx {}, cy {} is no calibration; the one before is kept",
-                camera.width, camera.height, camera.fx, camera.fy, camera.cx, camera.cy
-            ));
+            return Err(NoCalibration { side, camera });
         }
         self.intrinsics[side] = camera;
         Ok(())

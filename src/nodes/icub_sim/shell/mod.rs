@@ -3,12 +3,16 @@
 //! readings out through the adapter and the camera outlet, commands and perturbations in
 //! through the command intake.
 
+pub mod camera_outlet;
+pub mod command_intake;
+pub mod compressor;
+
 use std::time::{Duration, Instant};
 
-use super::camera_outlet::{CameraFrame, CameraOutlet, Picture};
-use super::command_intake::{CommandIntake, Incoming};
+use self::camera_outlet::{CameraFrame, CameraOutlet, Picture};
+use self::command_intake::{CommandIntake, Incoming};
+use self::compressor::Compressor;
 use super::commands::apply_command;
-use super::compressor::Compressor;
 use super::{adapter, lock_step::LockStep, pacing::Pacer, params, schedule::PublishSchedule};
 use crate::msgs::cds_reach_msgs::{Perturbation, SimGroundTruth};
 use crate::msgs::rosgraph_msgs::Clock;

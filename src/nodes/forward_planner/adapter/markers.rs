@@ -4,11 +4,11 @@
 //! obstacle, grey for an untagged one, green for the target), one SPHERE per via point and
 //! one LINE_STRIP of the predicted palm path.
 
-use super::core::{Plan, PlannedObject};
 use crate::msgs::builtin_interfaces::Time;
 use crate::msgs::geometry_msgs::{Point, Pose, Vector3};
 use crate::msgs::std_msgs::{ColorRGBA, Header};
 use crate::msgs::visualization_msgs::{Marker, MarkerArray};
+use crate::nodes::forward_planner::core::{Plan, PlannedObject};
 use crate::plan::CollisionKind;
 use crate::robot::names;
 
@@ -90,8 +90,8 @@ pub fn markers(plan: &Plan, stamp: Time) -> MarkerArray {
 mod tests {
     use nalgebra::Point3;
 
-    use super::super::core::{PlannerCore, PlannerInputs, PlannerSettings, SeenObject, Tag};
     use super::*;
+    use crate::nodes::forward_planner::core::{PlannerCore, PlannerInputs, PlannerSettings, SeenObject, Tag};
     use crate::plan::GraspChoice;
     use crate::plan::{ArmModel, ObjectCylinder, PassSide, TaggingParams};
     use crate::robot::grasp::Grasp;
@@ -190,7 +190,11 @@ mod tests {
         let margin = 0.025;
         let settings =
             PlannerSettings { tagging: TaggingParams { margin, ..Default::default() }, ..Default::default() };
-        let mut p = PlannerCore::new(settings, super::super::prediction::tests::starter_predictor(), AlwaysReachable);
+        let mut p = PlannerCore::new(
+            settings,
+            crate::nodes::forward_planner::prediction::tests::starter_predictor(),
+            AlwaysReachable,
+        );
         let object = |label: &str, x: f64, y: f64| SeenObject {
             label: label.into(),
             centre: Point3::new(x, y, 0.0),

@@ -16,7 +16,7 @@ use std::thread::JoinHandle;
 use crossbeam_channel::{bounded, Sender};
 use ros2_client::Publisher;
 
-use super::adapter;
+use super::super::adapter;
 use super::compressor::Compressor;
 use crate::msgs::sensor_msgs::{CameraInfo, Image};
 use crate::sim::camera_view::CameraView;

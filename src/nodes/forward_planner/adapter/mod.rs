@@ -1,6 +1,8 @@
 //! The planner's messages: object estimates in; `/planner/obstacles` and `/planner/segment`
 //! out.
 
+pub mod markers;
+
 use nalgebra::{Point3, Vector3};
 
 use super::core::{Plan, SeenObject, Segment, SegmentKind};
