@@ -3,7 +3,7 @@
 
 use std::hint::black_box;
 
-use cds_reach::data::synthetic::{random_gmm, random_stable_dynamics};
+use cds_reach::data::random_models::{random_gmm, random_stable_dynamics};
 use cds_reach::ds::cascade::{CdsChain, CdsState, SlaveLevel};
 use cds_reach::ds::coupling::{Coupling, CouplingFn};
 use cds_reach::ds::dynamics::DynamicsModel;

@@ -4,7 +4,7 @@
 use std::hint::black_box;
 use std::process::Command;
 
-use cds_reach::data::synthetic::random_stable_dynamics;
+use cds_reach::data::random_models::random_stable_dynamics;
 use cds_reach::ds::gmr::{FixedGmr, Gmr};
 use criterion::{criterion_group, Criterion};
 use nalgebra::SVector;

@@ -17,11 +17,11 @@
 use cds_reach::data::lasa::{lasa_shapes, load_lasa_shape};
 use cds_reach::ds::rollout::ShiftedGmr;
 use cds_reach::learn::evaluate::score_reproduction;
-use cds_reach::learn::lasa_benchmark::unconstrained_gmr;
+use cds_reach::learn::lasa::benchmark::unconstrained_gmr;
+use cds_reach::learn::lasa::warp::WarpSettings;
 use cds_reach::learn::seds::lyapunov::MetricConfig;
 use cds_reach::learn::seds::objective::Objective;
 use cds_reach::learn::train::{train_dynamics_selected, CandidateGrid, DsTrainConfig, LyapunovChoice, Refinement};
-use cds_reach::learn::warp::WarpSettings;
 
 fn main() -> anyhow::Result<()> {
     let args: Vec<String> = std::env::args().collect();

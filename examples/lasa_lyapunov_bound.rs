@@ -7,7 +7,7 @@
 //!   stable under V moves down V everywhere, so where a demonstration climbs V the DS cannot
 //!   follow it (best: the P with the largest share);
 //! * the lower bound on the reproduction RMSE of any DS stable under V
-//!   (`learn::lasa_benchmark::quadratic_lyapunov_bound`; best: the P with the lowest bound).
+//!   (`learn::lasa::benchmark::quadratic_lyapunov_bound`; best: the P with the lowest bound).
 //!
 //! ```text
 //! .venv/bin/python tests/peers/lasa_to_csv.py --out data/lasa
@@ -16,7 +16,7 @@
 
 use cds_reach::data::lasa::{lasa_shapes, load_lasa_shape};
 use cds_reach::ds::lyapunov::LyapunovMetric;
-use cds_reach::learn::lasa_benchmark::quadratic_lyapunov_bound;
+use cds_reach::learn::lasa::benchmark::quadratic_lyapunov_bound;
 use cds_reach::learn::seds::lyapunov::{estimate_metric, MetricConfig};
 use nalgebra::{DMatrix, Matrix2, Rotation2};
 

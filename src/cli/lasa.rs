@@ -5,8 +5,9 @@
 //! shapes, adds the largest relative difference of our GMR to the `gmr` Python package on
 //! the SEDS model, and prints and writes the markdown table.
 //!
-//! Reproduce: `.venv/bin/python tests/peers/lasa_to_csv.py --out data/lasa &&
-//!             cargo run --release -- lasa --data data/lasa --cv --out docs/lasa_results.md`
+//! Reproduce (the SEDS and CV columns of docs/results/seds_lasa.md):
+//! `.venv/bin/python tests/peers/lasa_to_csv.py --out data/lasa &&
+//!  cargo run --release -- lasa --data data/lasa --cv` (the table in out/lasa_results.md)
 
 use std::io::Write;
 use std::path::PathBuf;

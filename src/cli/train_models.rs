@@ -55,7 +55,7 @@ pub struct TrainModelsArgs {
     pub refine_levels: Vec<RefinedLevel>,
     /// The hand's two models (hand DS, arm→hand coupling) written: learned from the
     /// demonstrations (config/models/ holds those), or the starter's, tuned by hand on the
-    /// simulated iCub (README "Learning the dynamical systems").
+    /// simulated iCub (docs/results/seds_lasa.md, "The robot's six models").
     #[arg(long, value_enum, default_value = "learned")]
     pub hand: HandModels,
     /// Ψe of the eye→arm coupling: norm (seed 002 §4.1, ARCHITECTURE.md), identity,

@@ -1,9 +1,8 @@
 //! Hand-written but valid starter models: linear DS `ξ̇ = −k ξ` (SEDS form with `A = −k I`,
 //! stable by construction) and couplings through the origin, `E[ξ_slave | Ψ] = c Ψ`, each a
-//! single Gaussian. `cds_reach models starter` writes them; the learned set of
-//! `config/models/` keeps the hand's two (hand DS, arm→hand coupling: `train models --hand
-//! starter`), under which the simulated iCub's grasp holds where the learned closing pushes
-//! glasses over (README).
+//! single Gaussian. `cds_reach models starter` writes them; `train models --hand starter`
+//! puts the hand's two (hand DS, arm→hand coupling) in a learned set in place of the learned
+//! ones (the history of that choice: docs/results/loop.md).
 
 use crate::robot::grasp::{HAND_GRASP, HAND_OPEN};
 use nalgebra::{DMatrix, DVector};
