@@ -177,7 +177,7 @@ fn plots(scene: &Scene, r: &RunReport, s: &RunSeries, dir: &std::path::Path) -> 
     let arr = |p: &nalgebra::Point3<f64>| [p.x, p.y, p.z];
     let palm: Vec<[f64; 3]> = s.palm.iter().map(|(_, p)| arr(p)).collect();
     let predicted: Vec<Vec<[f64; 3]>> = s.predicted_paths.iter().map(|p| p.iter().map(arr).collect()).collect();
-    let margin = scene.planner_margin.unwrap_or(crate::plan::tagging::MARGIN);
+    let margin = scene.planner_margin.unwrap_or(crate::plan::passing::MARGIN);
     let mut obstacles = Vec::new();
     let mut target = None;
     for o in &scene.objects {

@@ -22,7 +22,7 @@ pub struct PlanArgs {
     /// The scene file.
     #[arg(long)]
     pub scene: PathBuf,
-    /// Cylinder margin (m); default: the scene's `planner_margin`, else the planner's default (plan::tagging::MARGIN).
+    /// Cylinder margin (m); default: the scene's `planner_margin`, else the planner's default (plan::passing::MARGIN).
     #[arg(long, value_parser = values::metres)]
     pub margin: Option<f64>,
     /// Print JSON instead of a table.
@@ -35,7 +35,7 @@ pub struct PlanArgs {
 /// The plan of a scene as JSON.
 pub fn plan_scene(args: &PlanArgs) -> anyhow::Result<serde_json::Value> {
     let scene = Scene::load(&args.scene)?;
-    let margin = args.margin.or(scene.planner_margin).unwrap_or(crate::plan::tagging::MARGIN);
+    let margin = args.margin.or(scene.planner_margin).unwrap_or(crate::plan::passing::MARGIN);
     anyhow::ensure!(margin.is_finite() && margin >= 0.0, "--margin must be a distance >= 0, got {margin}");
     let icub = Icub::load_default()?;
     let chain = icub.right_reach_chain()?;

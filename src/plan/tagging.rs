@@ -48,22 +48,13 @@
 //! Bounding boxes cull the segment and triangle tests before the exact parry queries; nothing is allocated
 //! except the returned vector.
 
-use nalgebra::{Isometry3, Point3, Vector3};
-use parry3d_f64::bounding_volume::{Aabb, BoundingVolume};
-use parry3d_f64::query::{self, PointQuery};
-use parry3d_f64::shape::{Cylinder, Segment, Shape, Triangle};
+use nalgebra::Point3;
+use parry3d_f64::query::PointQuery;
+use parry3d_f64::shape::Segment;
 
-use super::shape::ObjectCylinder;
+use super::passing::{PassSide, TaggingParams};
+use super::shape::{Grown, ObjectCylinder};
 use super::via_points::via_point;
-
-/// On which side of an obstacle the hand passes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum PassSide {
-    /// Away from the body (−x of the obstacle).
-    Anterior,
-    /// Toward the body (+x of the obstacle), between it and the body.
-    Ventral,
-}
 
 /// How an object threatens the reach.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -74,38 +65,6 @@ pub enum CollisionKind {
     Certain,
     /// The palm path misses it, but the forearm sweep between the path and the body meets it.
     Likely,
-}
-
-/// Tuning of [`tag_objects`].
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TaggingParams {
-    /// Added to the radius and to the half-height of each cylinder, ≥ 0 (default 0.05 m).
-    pub margin: f64,
-    /// Distance along x from the obstacle centre to the via point, ≥ 0 (default 0.071 m).
-    pub safety_distance: f64,
-    /// |c.x − x_path| at or below this counts as a tie and is passed anteriorly, ≥ 0 (default 0.005 m).
-    pub tie_band: f64,
-    /// Height of the via point above the obstacle's top (unscaled cylinder), ≥ 0 (default 0.04 m).
-    pub pass_height: f64,
-}
-
-/// The cylinders' margin for the robot hand around the palm point [m] (the human-study
-/// scenes set 0.025: `planner_margin`).
-pub const MARGIN: f64 = 0.05;
-/// Palm centre to obstacle centre along x at the via point, d_safety [m]: people's
-/// 0.142 ± 0.01 m (seed 002 §4.2) scaled by 0.5 for the iCub.
-pub const SAFETY_DISTANCE: f64 = 0.071;
-/// |c.x − x_path| counted as on the line [m].
-pub const TIE_BAND: f64 = 0.005;
-/// The via point's height above the obstacle's top [m].
-pub const PASS_HEIGHT: f64 = 0.04;
-
-impl Default for TaggingParams {
-    /// The numbers above, the one place they are written (the planner's parameters and the
-    /// synthesiser take them from here).
-    fn default() -> Self {
-        Self { margin: MARGIN, safety_distance: SAFETY_DISTANCE, tie_band: TIE_BAND, pass_height: PASS_HEIGHT }
-    }
 }
 
 /// The tag of one non-target object.
@@ -251,58 +210,11 @@ fn closest_approach(path: &[Point3<f64>], centre: &Point3<f64>) -> (usize, f64, 
     (nearest.0, best.0, best.1)
 }
 
-/// An object's cylinder grown by the margin, posed for parry (whose cylinders run along their local y).
-pub(super) struct Grown {
-    shape: Cylinder,
-    pose: Isometry3<f64>,
-    aabb: Aabb,
-}
-
-impl Grown {
-    pub(super) fn new(object: &ObjectCylinder, margin: f64) -> Self {
-        let object = object.grown(margin);
-        let half = Vector3::new(object.radius, object.radius, 0.5 * object.height);
-        let (shape, pose) = object.to_parry();
-        Self { shape, pose, aabb: Aabb::new(object.centre - half, object.centre + half) }
-    }
-
-    /// Exact test, for a shape given in root coordinates. Segment and triangle against a cylinder are
-    /// support-map pairs, which parry always supports, so `Err` cannot occur and reads as "no contact".
-    fn meets(&self, shape: &dyn Shape) -> bool {
-        matches!(query::intersection_test(&Isometry3::identity(), shape, &self.pose, &self.shape), Ok(true))
-    }
-
-    /// Certain collision: some path segment enters the grown cylinder.
-    pub(super) fn meets_path(&self, path: &[Point3<f64>]) -> bool {
-        path.windows(2).any(|pair| {
-            let (a, b) = (pair[0], pair[1]);
-            if !Aabb::new(a.inf(&b), a.sup(&b)).intersects(&self.aabb) {
-                false
-            } else if a == b {
-                self.shape.contains_point(&self.pose, &a)
-            } else {
-                self.meets(&Segment::new(a, b))
-            }
-        })
-    }
-
-    /// Likely collision: the forearm sweep between the path and the coronal plane meets the grown cylinder.
-    fn meets_sweep(&self, path: &[Point3<f64>]) -> bool {
-        let on_plane = |p: Point3<f64>| Point3::new(0.0, p.y, p.z);
-        path.windows(2).any(|pair| {
-            let (a, b) = (pair[0], pair[1]);
-            let (a0, b0) = (on_plane(a), on_plane(b));
-            let quad = Aabb::new(a.inf(&b).inf(&a0).inf(&b0), a.sup(&b).sup(&a0).sup(&b0));
-            quad.intersects(&self.aabb)
-                && (self.meets(&Triangle::new(a, b, b0)) || self.meets(&Triangle::new(a, b0, a0)))
-        })
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::plan::via_points::approach_point;
+    use nalgebra::Vector3;
 
     const LINE_X: f64 = -0.25;
     const PATH_Z: f64 = 0.05;

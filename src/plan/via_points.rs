@@ -3,8 +3,8 @@
 
 use nalgebra::Point3;
 
-use super::shape::ObjectCylinder;
-use super::tagging::{Grown, PassSide, TaggingParams};
+use super::passing::{PassSide, TaggingParams};
+use super::shape::{Grown, ObjectCylinder};
 
 /// The via point by which the palm passes `obstacle` on `side` (see the module doc).
 pub fn via_point(obstacle: &ObjectCylinder, side: PassSide, params: &TaggingParams) -> Point3<f64> {

@@ -45,7 +45,7 @@ pub const TRIAL_SPEED_SD: f64 = 0.06;
 pub const GAZE_LEAD_ONSET: (f64, f64) = (0.100, 0.250);
 /// Palm–obstacle safety distance, human 0.142 ± 0.01 m scaled by 0.5 for the iCub
 /// (seed 002 §4.2): mean and spread across subjects.
-pub const SAFETY_DISTANCE: (f64, f64) = (crate::plan::tagging::SAFETY_DISTANCE, 0.005);
+pub const SAFETY_DISTANCE: (f64, f64) = (crate::plan::passing::SAFETY_DISTANCE, 0.005);
 /// Probability that the obstacle is fixated, by position obs1 … obs8 (seed 002 Fig. 3b).
 pub const OBSTACLE_FIXATED: [f64; 8] = [1.0, 1.0, 1.0, 1.0, 0.8, 0.2, 0.0, 0.0];
 /// Palm distance from its goal [m] at which the grip aperture peaks and the hand begins to

@@ -81,7 +81,7 @@ impl SceneSetup {
             target: cylinder(target),
             target_volume_centre: Point3::new(target.xy[0], target.xy[1], top + target.shape.volume_centroid_height()),
             obstacle,
-            margin: scene.planner_margin.unwrap_or(crate::plan::tagging::MARGIN),
+            margin: scene.planner_margin.unwrap_or(crate::plan::passing::MARGIN),
             start_posture: reach_posture(&scene.posture),
         })
     }
