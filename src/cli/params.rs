@@ -6,8 +6,8 @@ use std::path::{Path, PathBuf};
 use anyhow::Context;
 use clap::Subcommand;
 
-use crate::nodes::{params_file_header, suite};
-use crate::ros::param_yaml::{parse_for_node, write_for_node};
+use crate::nodes::suite;
+use crate::ros::param_yaml::parse_for_node;
 
 #[derive(Debug, Subcommand)]
 pub enum ParamsCommand {
@@ -63,7 +63,7 @@ pub fn params_file(node: &str) -> anyhow::Result<String> {
         .iter()
         .find(|n| n.name == node)
         .with_context(|| format!("unknown node `{node}` (the suite's: {})", known.join(", ")))?;
-    Ok(write_for_node(n.name, &n.specs, n.sim_time, &params_file_header(n.name)))
+    Ok(n.params_file_text())
 }
 
 /// Writes every node's file into `dir`; the files written.
@@ -73,8 +73,7 @@ pub fn write_all(dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
         .iter()
         .map(|n| {
             let file = dir.join(format!("{}.yaml", n.name));
-            let text = write_for_node(n.name, &n.specs, n.sim_time, &params_file_header(n.name));
-            std::fs::write(&file, text).with_context(|| format!("writing {}", file.display()))?;
+            std::fs::write(&file, n.params_file_text()).with_context(|| format!("writing {}", file.display()))?;
             Ok(file)
         })
         .collect()
@@ -87,7 +86,7 @@ pub fn check_all(dir: &Path) -> anyhow::Result<Vec<String>> {
     for n in suite() {
         let file = dir.join(format!("{}.yaml", n.name));
         let shipped = std::fs::read_to_string(&file).with_context(|| format!("reading {}", file.display()))?;
-        let written = write_for_node(n.name, &n.specs, n.sim_time, &params_file_header(n.name));
+        let written = n.params_file_text();
         differences.extend(differences_of(&file, n.name, &shipped, &written)?);
     }
     Ok(differences)

@@ -27,6 +27,11 @@ impl SuiteNode {
     pub fn params_file(&self) -> std::path::PathBuf {
         crate::paths::config_dir().join(format!("{}.yaml", self.name))
     }
+
+    /// Its parameter file's text, every parameter at its default (`cds_reach params write`).
+    pub fn params_file_text(&self) -> String {
+        crate::ros::param_yaml::write_for_node(self.name, &self.specs, self.sim_time, &params_file_header(self.name))
+    }
 }
 
 /// The suite's eight nodes, in start order: the one list every way of starting the suite

@@ -6,6 +6,11 @@ use crate::types::{Side, Stereo};
 
 /// Torso, in chain order from the waist (the iCub torso *port* lists them yaw, roll, pitch).
 pub const TORSO: [&str; 3] = ["torso_pitch", "torso_roll", "torso_yaw"];
+/// The right reach chain's joints, as the palm IK orders them: torso, then right arm.
+pub fn right_reach() -> [&'static str; 10] {
+    std::array::from_fn(|k| if k < TORSO.len() { TORSO[k] } else { RIGHT_ARM[k - TORSO.len()] })
+}
+
 /// Right arm, shoulder to wrist.
 pub const RIGHT_ARM: [&str; 7] = [
     "r_shoulder_pitch",

@@ -209,7 +209,7 @@ impl DsMessages for ArmEmbodiment {
     }
 
     fn reading(js: &JointState) -> Option<SVector<f64, REACH_DOF>> {
-        joints(js, &reach_joints())
+        joints(js, &names::right_reach())
     }
 
     fn commands(q: &SVector<f64, REACH_DOF>, stamp: Time) -> Vec<JointState> {
@@ -247,15 +247,6 @@ impl DsMessages for HandEmbodiment {
         let goal = self.core.goal().copied().unwrap_or_default();
         level_state(Self::LEVEL, &self.core.level, true, goal.as_slice(), self.core.closed(), segment_index, stamp)
     }
-}
-
-/// The reach chain's joints: torso, then right arm.
-fn reach_joints() -> [&'static str; REACH_DOF] {
-    let mut all = [""; REACH_DOF];
-    for (slot, name) in all.iter_mut().zip(names::TORSO.iter().chain(names::RIGHT_ARM.iter())) {
-        *slot = name;
-    }
-    all
 }
 
 /// A root-frame point message.

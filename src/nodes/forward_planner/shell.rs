@@ -36,7 +36,7 @@ pub fn run() -> anyhow::Result<()> {
     let tags_pub = shell.publisher::<ObstacleTags>("/planner/obstacles", QosPreset::LatchedState)?;
     let markers_pub = shell.publisher::<MarkerArray>("/planner/markers", QosPreset::LatchedState)?;
     let segment_pub = shell.publisher::<TaskSegment>("/planner/segment", QosPreset::LatchedState)?;
-    let reach_joints: Vec<&str> = names::TORSO.iter().chain(names::RIGHT_ARM.iter()).copied().collect();
+    let reach_joints = names::right_reach();
     let (mut estimates, mut palm, mut hand_at_goal) = (None::<ObjectEstimates>, None::<Point3<f64>>, false);
     let mut failures = FailureRun::default();
     let mut give_up = GiveUpRule::new(shell.param_f64("target_timeout"), shell.param_f64("unreachable_timeout"));
