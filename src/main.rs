@@ -34,6 +34,9 @@ enum Command {
     Kin(cli::kin::KinArgs),
     /// The forward planner on a scene file: tags, sides, via points, predicted path.
     Plan(cli::plan::PlanArgs),
+    /// A node's core on a recorded bag: `replay planner <bag>` (the segments for its inputs).
+    #[command(subcommand)]
+    Replay(cli::replay::ReplayCommand),
     /// Model files: `models starter` writes the hand-written starter set.
     #[command(subcommand)]
     Models(cli::models::ModelsCommand),
@@ -66,6 +69,7 @@ fn main() {
         Command::Models(c) => cli::models::run(c),
         Command::Plan(a) => cli::plan::run(&a),
         Command::Params(c) => cli::params::run(c),
+        Command::Replay(c) => cli::replay::run(c),
         Command::Suite(a) => cli::suite::run(a),
     };
     if let Err(e) = result {

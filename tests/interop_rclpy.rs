@@ -16,7 +16,7 @@ use cds_reach::msgs::sensor_msgs::{CameraInfo, CompressedImage, Image, JointStat
 use cds_reach::msgs::std_msgs::{ColorRGBA, Header, StringMsg};
 use cds_reach::msgs::visualization_msgs::{Marker, MarkerArray, MeshFile, UVCoordinate};
 use cds_reach::msgs::RosMessage;
-use cds_reach::ros::{NodeShell, ParamSpec, QosPreset};
+use cds_reach::ros::{NodeShell, ParamSource, ParamSpec, QosPreset};
 use common::Peer;
 use ros2_client::{Publisher, Subscription};
 

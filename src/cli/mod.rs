@@ -11,6 +11,7 @@ pub mod params;
 pub mod plan;
 pub mod probe;
 pub mod progress;
+pub mod replay;
 pub mod suite;
 pub mod train_models;
 pub mod values;

@@ -22,7 +22,7 @@ pub mod urdf_model;
 pub use chain::Chain;
 pub use error::KinError;
 pub use fixed_chain::FixedChain;
-pub use icub::{Icub, NamedChain};
+pub use icub::{Icub, NamedChain, REACH_DOF};
 pub use parts::Part;
 pub use solve::palm_ik::{HandOrientation, IkOutcome, IkSettings, IkSolver};
 pub use urdf_model::RobotModel;

@@ -15,7 +15,7 @@ pub mod shutdown;
 pub mod spin;
 
 pub use inbox::Inbox;
-pub use params::{ParamSpec, ParamType};
+pub use params::{ParamSource, ParamSpec, ParamTable, ParamType};
 pub use qos::QosPreset;
 pub use ros_args::RosArgs;
 pub use shell::{NodeShell, ShellError};

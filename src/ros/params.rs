@@ -149,6 +149,51 @@ impl ParamSpec {
 }
 
 /// Typed reads of parameter values.
+/// Where a node's code reads its parameters: the running node ([`super::NodeShell`]), or a
+/// [`ParamTable`] resolved from parameter files without DDS (the offline tools, such as
+/// `cds_reach replay planner`). A missing or mistyped value reads as NaN, 0, false or empty.
+pub trait ParamSource {
+    /// The current value of a declared parameter (its default when not set).
+    fn param(&self, name: &str) -> ParameterValue;
+
+    fn param_f64(&self, name: &str) -> f64 {
+        self.param(name).as_f64().unwrap_or(f64::NAN)
+    }
+    fn param_i64(&self, name: &str) -> i64 {
+        self.param(name).as_i64().unwrap_or_default()
+    }
+    fn param_bool(&self, name: &str) -> bool {
+        self.param(name).as_bool().unwrap_or_default()
+    }
+    fn param_string(&self, name: &str) -> String {
+        self.param(name).as_str().unwrap_or_default().to_string()
+    }
+    fn param_f64_array(&self, name: &str) -> Vec<f64> {
+        self.param(name).as_f64_slice().map(<[f64]>::to_vec).unwrap_or_default()
+    }
+    fn param_string_array(&self, name: &str) -> Vec<String> {
+        self.param(name).as_string_slice().map(<[String]>::to_vec).unwrap_or_default()
+    }
+}
+
+/// A node's parameters resolved once (defaults, then files, then `-p`), read without a node.
+#[derive(Debug, Clone, Default)]
+pub struct ParamTable {
+    values: Vec<(String, ParameterValue)>,
+}
+
+impl ParamTable {
+    pub fn new(values: Vec<(String, ParameterValue)>) -> Self {
+        ParamTable { values }
+    }
+}
+
+impl ParamSource for ParamTable {
+    fn param(&self, name: &str) -> ParameterValue {
+        self.values.iter().rev().find(|(n, _)| n == name).map_or(ParameterValue::NotSet, |(_, v)| v.clone())
+    }
+}
+
 pub trait ParamValueExt {
     fn as_f64(&self) -> Option<f64>;
     fn as_i64(&self) -> Option<i64>;

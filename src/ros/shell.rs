@@ -14,7 +14,7 @@ use thiserror::Error;
 
 use super::domain::{self, DomainError};
 use super::param_yaml::{self, ParamFileError};
-use super::params::{ParamSpec, ParamType, ParamValueExt};
+use super::params::{ParamSource, ParamSpec, ParamType};
 use super::qos::QosPreset;
 use super::ros_args::{RosArgs, RosArgsError};
 use super::rosout_layer;
@@ -249,30 +249,11 @@ impl NodeShell {
     }
 
     /// The current value of a declared parameter (defaults to its declaration).
-    pub fn param(&self, name: &str) -> ParameterValue {
+    fn current(&self, name: &str) -> ParameterValue {
         self.node
             .get_parameter(name)
             .or_else(|| self.specs.iter().find(|s| s.name == name).map(|s| s.default.clone()))
             .unwrap_or(ParameterValue::NotSet)
-    }
-
-    pub fn param_f64(&self, name: &str) -> f64 {
-        self.param(name).as_f64().unwrap_or(f64::NAN)
-    }
-    pub fn param_i64(&self, name: &str) -> i64 {
-        self.param(name).as_i64().unwrap_or_default()
-    }
-    pub fn param_bool(&self, name: &str) -> bool {
-        self.param(name).as_bool().unwrap_or_default()
-    }
-    pub fn param_string(&self, name: &str) -> String {
-        self.param(name).as_str().unwrap_or_default().to_string()
-    }
-    pub fn param_f64_array(&self, name: &str) -> Vec<f64> {
-        self.param(name).as_f64_slice().map(<[f64]>::to_vec).unwrap_or_default()
-    }
-    pub fn param_string_array(&self, name: &str) -> Vec<String> {
-        self.param(name).as_string_slice().map(<[String]>::to_vec).unwrap_or_default()
     }
 
     /// Nanoseconds on the node's clock: the latest `/clock` when `use_sim_time` is
@@ -310,6 +291,12 @@ impl NodeShell {
             })
             .map_err(ShellError::Signals)?;
         Ok(())
+    }
+}
+
+impl ParamSource for NodeShell {
+    fn param(&self, name: &str) -> ParameterValue {
+        self.current(name)
     }
 }
 

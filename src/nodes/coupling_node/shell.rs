@@ -4,7 +4,7 @@
 use crate::data::model_file::load_coupling;
 use crate::msgs::cds_reach_msgs::DsState;
 use crate::nodes::ds_node::adapter;
-use crate::ros::{spin::spin_every, NodeShell, ParamSpec, QosPreset};
+use crate::ros::{spin::spin_every, NodeShell, ParamSource, ParamSpec, QosPreset};
 
 use super::core::CouplingCore;
 

@@ -4,7 +4,7 @@ use std::time::Duration;
 
 use crate::data::model_file::load_dynamics;
 use crate::ds::dynamics::FixedDynamics;
-use crate::ros::{NodeShell, ParamSpec};
+use crate::ros::{NodeShell, ParamSource, ParamSpec};
 use crate::types::Gains;
 
 use super::arm::{ArmCore, ArmEmbodiment};

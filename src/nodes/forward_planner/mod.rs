@@ -8,6 +8,7 @@ pub mod log;
 pub mod occlusion;
 pub mod params;
 pub mod prediction;
+pub mod replay;
 pub mod resend;
 pub mod setup;
 pub mod shell;

@@ -3,13 +3,14 @@
 use crate::types::HAND_DOF;
 use nalgebra::Vector3;
 
+use super::adapter::intake::IntakeSettings;
 use super::core::PlannerSettings;
 use crate::data::hand_configurations::{HandConfigurations, ANGLE_RANGE};
 use crate::plan::grasp_choice::{GraspChoiceParams, GRASP_AZIMUTHS_DEG};
 use crate::plan::TaggingParams;
 use crate::robot::grasp::{unit_quaternion, Grasp, GRASP_HAND_ORIENTATION, GRASP_OFFSET};
 use crate::robot::grasp::{HAND_GRASP, HAND_OPEN};
-use crate::ros::{NodeShell, ParamSpec};
+use crate::ros::{ParamSource, ParamSpec};
 
 pub fn specs() -> Vec<ParamSpec> {
     let tagging = TaggingParams::default();
@@ -113,39 +114,39 @@ pub fn specs() -> Vec<ParamSpec> {
     ]
 }
 
-fn array<const N: usize>(shell: &NodeShell, name: &str) -> anyhow::Result<[f64; N]> {
-    let v = shell.param_f64_array(name);
+fn array<const N: usize>(params: &impl ParamSource, name: &str) -> anyhow::Result<[f64; N]> {
+    let v = params.param_f64_array(name);
     <[f64; N]>::try_from(v.as_slice())
         .map_err(|_| anyhow::anyhow!("parameter {name}: expected {N} numbers, got {}", v.len()))
 }
 
-pub fn settings(shell: &NodeShell) -> anyhow::Result<PlannerSettings> {
-    let margin = shell.param_f64("margin");
+pub fn settings(params: &impl ParamSource) -> anyhow::Result<PlannerSettings> {
+    let margin = params.param_f64("margin");
     anyhow::ensure!(margin.is_finite() && margin >= 0.0, "parameter margin: must be >= 0, got {margin}");
-    let (hand_preshape, hand_grasp) = hand_configurations(shell)?;
+    let (hand_preshape, hand_grasp) = hand_configurations(params)?;
     Ok(PlannerSettings {
         tagging: TaggingParams {
             margin,
-            safety_distance: shell.param_f64("safety_distance"),
-            tie_band: shell.param_f64("tie_band"),
-            pass_height: shell.param_f64("pass_height"),
+            safety_distance: params.param_f64("safety_distance"),
+            tie_band: params.param_f64("tie_band"),
+            pass_height: params.param_f64("pass_height"),
         },
-        target_label: shell.param_string("target_label"),
+        target_label: params.param_string("target_label"),
         grasp: Grasp {
-            offset: Vector3::from(array::<3>(shell, "grasp_offset")?),
-            hand: unit_quaternion(&shell.param_f64_array("grasp_orientation"))
+            offset: Vector3::from(array::<3>(params, "grasp_offset")?),
+            hand: unit_quaternion(&params.param_f64_array("grasp_orientation"))
                 .map_err(|e| anyhow::anyhow!("parameter grasp_orientation: {e}"))?,
         },
-        grasp_choice: grasp_choice(shell)?,
-        lift_height: shell.param_f64("lift_height"),
-        switch_distance: shell.param_f64("switch_distance"),
-        lift_distance: shell.param_f64("lift_distance"),
-        replan_distance: shell.param_f64("replan_distance"),
+        grasp_choice: grasp_choice(params)?,
+        lift_height: params.param_f64("lift_height"),
+        switch_distance: params.param_f64("switch_distance"),
+        lift_distance: params.param_f64("lift_distance"),
+        replan_distance: params.param_f64("replan_distance"),
         hand_preshape,
         hand_grasp,
-        hold_distance: shell.param_f64("hold_distance"),
-        jump_distance: shell.param_f64("jump_distance"),
-        grasp_distance: shell.param_f64("grasp_distance"),
+        hold_distance: params.param_f64("hold_distance"),
+        jump_distance: params.param_f64("jump_distance"),
+        grasp_distance: params.param_f64("grasp_distance"),
     })
 }
 
@@ -156,36 +157,37 @@ pub fn settings(shell: &NodeShell) -> anyhow::Result<PlannerSettings> {
 /// mean grasp (≤ 0.023 rad less closed) 39 of 40, then 17 of the 20 without an obstacle —
 /// demonstrations record where the fingers meet the glass, a position-controlled hand needs to
 /// aim a little beyond it to squeeze.
-fn hand_configurations(shell: &NodeShell) -> anyhow::Result<([f64; HAND_DOF], [f64; HAND_DOF])> {
-    let preshape = array::<HAND_DOF>(shell, "hand_preshape")?;
-    let file = shell.param_string("hand_configurations");
+fn hand_configurations(params: &impl ParamSource) -> anyhow::Result<([f64; HAND_DOF], [f64; HAND_DOF])> {
+    let preshape = array::<HAND_DOF>(params, "hand_preshape")?;
+    let file = params.param_string("hand_configurations");
     if file.is_empty() {
-        return Ok((preshape, array::<HAND_DOF>(shell, "hand_grasp")?));
+        return Ok((preshape, array::<HAND_DOF>(params, "hand_grasp")?));
     }
     let (passing, grasp) = HandConfigurations::load(&crate::paths::resolve(&file))
         .map_err(|e| anyhow::anyhow!("parameter hand_configurations: {e}"))?;
     Ok((passing.unwrap_or(preshape), grasp))
 }
 
-fn grasp_choice(shell: &NodeShell) -> anyhow::Result<GraspChoiceParams> {
-    let azimuths = shell.param_f64_array("grasp_azimuths_deg");
+fn grasp_choice(params: &impl ParamSource) -> anyhow::Result<GraspChoiceParams> {
+    let azimuths = params.param_f64_array("grasp_azimuths_deg");
     anyhow::ensure!(
         !azimuths.is_empty() && azimuths.iter().all(|a| a.is_finite() && a.abs() <= 180.0),
         "parameter grasp_azimuths_deg: want one or more angles in [-180, 180], got {azimuths:?}"
     );
     Ok(GraspChoiceParams {
         azimuths: azimuths.iter().map(|a| a.to_radians()).collect(),
-        arm_clearance: shell.param_f64("arm_clearance"),
-        max_orientation_error: shell.param_f64("max_orientation_error_deg").to_radians(),
-        way_clearance: shell.param_f64("way_clearance"),
+        arm_clearance: params.param_f64("arm_clearance"),
+        max_orientation_error: params.param_f64("max_orientation_error_deg").to_radians(),
+        way_clearance: params.param_f64("way_clearance"),
     })
 }
 
-/// `(radius, height)` of an object by label.
-pub fn object_size(shell: &NodeShell, label: &str) -> anyhow::Result<[f64; 2]> {
-    if label == shell.param_string("target_label") {
-        array::<2>(shell, "target_size")
-    } else {
-        array::<2>(shell, "obstacle_size")
-    }
+/// How the node's intake makes objects of vision's estimates.
+pub fn intake(params: &impl ParamSource) -> anyhow::Result<IntakeSettings> {
+    Ok(IntakeSettings {
+        target_label: params.param_string("target_label"),
+        silhouette_offset: params.param_f64("silhouette_offset"),
+        target_size: array::<2>(params, "target_size")?,
+        obstacle_size: array::<2>(params, "obstacle_size")?,
+    })
 }

@@ -3,8 +3,9 @@
 //! segments out; the give-up and resend rules and what is logged once are pure
 //! ([`super::give_up`], [`super::resend`], [`super::log`]).
 
+use super::adapter::intake::PlannerIntake;
 use super::adapter::{self, markers};
-use super::core::{PlanError, PlannerCore, PlannerInputs, Segment};
+use super::core::{PlanError, PlannerCore, Segment};
 use super::give_up::GiveUpRule;
 use super::log::{FailureRun, GraspSide};
 use super::resend::ResendRule;
@@ -12,11 +13,9 @@ use super::{params, setup};
 use crate::msgs::cds_reach_msgs::{DsState, ObjectEstimates, ObstacleTags, TaskSegment};
 use crate::msgs::sensor_msgs::JointState;
 use crate::msgs::visualization_msgs::MarkerArray;
-use crate::nodes::ds_node::adapter::joints;
-use crate::robot::{names, Icub};
-use crate::ros::{spin::spin_every, NodeShell, QosPreset};
+use crate::robot::Icub;
+use crate::ros::{spin::spin_every, NodeShell, ParamSource, QosPreset};
 use crate::types::Gains;
-use nalgebra::{Point3, SVector};
 
 /// Runs the node until shutdown.
 pub fn run() -> anyhow::Result<()> {
@@ -25,19 +24,14 @@ pub fn run() -> anyhow::Result<()> {
     let predictor =
         setup::predictor(&path("gaze_model"), &path("eye_arm_model"), &path("arm_model"), Gains::default())?;
     let icub = Icub::load_default()?;
-    let chain = icub.right_reach_chain()?;
     let mut core = PlannerCore::new(params::settings(&shell)?, predictor, crate::plan::IkArm::new(&icub)?);
-    let sizes = [("target", params::object_size(&shell, "target")?), ("", params::object_size(&shell, "obstacle")?)];
-    let target_label = shell.param_string("target_label");
-    let silhouette = shell.param_f64("silhouette_offset");
+    let mut intake = PlannerIntake::new(params::intake(&shell)?, icub.right_reach_chain()?);
     let mut objects_in = shell.inbox::<ObjectEstimates>("/vision/objects", QosPreset::Command)?;
     let mut joints_in = shell.inbox::<JointState>("/icub/joint_states", QosPreset::SensorData)?;
     let mut hand_in = shell.inbox::<DsState>("/cds/hand_state", QosPreset::Command)?;
     let tags_pub = shell.publisher::<ObstacleTags>("/planner/obstacles", QosPreset::LatchedState)?;
     let markers_pub = shell.publisher::<MarkerArray>("/planner/markers", QosPreset::LatchedState)?;
     let segment_pub = shell.publisher::<TaskSegment>("/planner/segment", QosPreset::LatchedState)?;
-    let reach_joints = names::right_reach();
-    let (mut estimates, mut palm, mut hand_at_goal) = (None::<ObjectEstimates>, None::<Point3<f64>>, false);
     let mut failures = FailureRun::default();
     let mut give_up = GiveUpRule::new(shell.param_f64("target_timeout"), shell.param_f64("unreachable_timeout"));
     let mut grasp_side = GraspSide::default();
@@ -51,27 +45,18 @@ pub fn run() -> anyhow::Result<()> {
 
     spin_every(&mut shell, period, |shell| {
         if let Some(o) = objects_in.latest() {
-            estimates = Some(o);
+            intake.objects(o);
         }
-        joints_in.drain(|js, _| {
-            if let Some(q) = joints::<10>(&js, &reach_joints) {
-                palm = Some(Point3::from(chain.fk(&SVector::from(q)).translation.vector));
-            }
-        });
+        joints_in.drain(|js, _| intake.joint_state(&js));
         if let Some(h) = hand_in.latest() {
-            hand_at_goal = h.attractor_reached;
+            intake.hand_state(&h);
         }
-        // no estimates at all (vision not up, or silent) is the target unseen
-        let none = ObjectEstimates::default();
-        let e = estimates.as_ref().unwrap_or(&none);
-        let size = |label: &str| if label == target_label { sizes[0].1 } else { sizes[1].1 };
-        let objects = adapter::seen_objects(e, silhouette, size);
-        let inputs =
-            PlannerInputs { objects: &objects, palm, eye: adapter::retinal_error(e, &target_label), hand_at_goal };
+        let objects = intake.seen();
+        let inputs = intake.inputs(&objects);
         let outcome = core.step(&inputs);
         if let Some(reason) = give_up.observe(shell.now_ns(), outcome.as_ref().err()) {
             tracing::warn!("reach stopped: {reason}");
-            send(core.stop(reason, palm), shell, &mut resend);
+            send(core.stop(reason, intake.palm()), shell, &mut resend);
         }
         match outcome {
             Ok(out) => {

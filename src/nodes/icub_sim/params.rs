@@ -1,6 +1,6 @@
 //! The simulator node's ROS parameters (`config/icub_sim.yaml`).
 
-use crate::ros::{NodeShell, ParamSpec};
+use crate::ros::{NodeShell, ParamSource, ParamSpec};
 use crate::sim::{RendererKind, SimConfig};
 
 use super::schedule::Rates;

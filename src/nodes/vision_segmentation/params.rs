@@ -2,7 +2,7 @@
 //! they make, with the object classes' colours and sizes taken from them.
 
 use crate::ros::params::interval;
-use crate::ros::{NodeShell, ParamSpec};
+use crate::ros::{NodeShell, ParamSource, ParamSpec};
 use crate::vision::pipeline::StereoPipelineConfig;
 use crate::vision::ColourClassConfig;
 

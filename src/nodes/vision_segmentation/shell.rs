@@ -17,7 +17,7 @@ use crate::msgs::std_msgs::Header;
 use crate::nodes::fault_log::FaultLog;
 use crate::robot::{names, solve::gaze::GazeKinematics, Icub};
 use crate::ros::compressed_image::{decompress, CompressedImageError};
-use crate::ros::{spin::spin_every, Inbox, NodeShell, QosPreset};
+use crate::ros::{spin::spin_every, Inbox, NodeShell, ParamSource, QosPreset};
 use crate::types::{PinholeCamera, Side, Stereo};
 use crate::vision::pipeline::StereoPipeline;
 

@@ -1,6 +1,7 @@
 //! The planner's messages: object estimates in; `/planner/obstacles` and `/planner/segment`
 //! out.
 
+pub mod intake;
 pub mod markers;
 
 use nalgebra::{Point3, Vector3};

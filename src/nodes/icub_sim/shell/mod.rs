@@ -20,7 +20,7 @@ use crate::msgs::sensor_msgs::{CameraInfo, CompressedImage, Image, JointState};
 use crate::nodes::fault_log::FaultLog;
 use crate::robot::Part;
 use crate::ros::compressed_image::Codec;
-use crate::ros::{NodeShell, QosPreset};
+use crate::ros::{NodeShell, ParamSource, QosPreset};
 use crate::sim::{IcubSim, Scene};
 use crate::types::{Side, Stereo};
 
