@@ -2,48 +2,29 @@
 //! grasp target, tag the objects in its way, make each tagged obstacle an intermediary
 //! target (via point), and hand the CDS nodes one task segment at a time.
 //!
-//! - Prediction: [`super::prediction`], always toward the grasp target's centre (line 383),
-//!   never toward the current via point, so that a via point cannot remove the collision
-//!   that created it.
-//! - Tags: [`crate::plan::tagging`]. A tagged obstacle keeps its tag for the rest of the reach;
-//!   when it moves, its via point moves with it (same side). Untagged objects are checked
-//!   again at every re-plan (one may jump onto the path). The target is never tagged.
-//! - Segments: one per tagged obstacle not yet passed (gaze on the obstacle, palm to the
-//!   via point, hand to the passing preshape), then the target (gaze on it, palm to the
-//!   grasp pose, hand to the grasp), then the lift. A stable DS never passes its attractor,
-//!   so a via segment ends on distance: when the palm is within `switch_distance` of the via
-//!   point and abreast of it on the way on to the target, or when it leaves the via point
-//!   again after its closest approach (line 211).
-//! - Approach: when the straight way from the last via point to the grasp pose would cut back
-//!   through the obstacle just passed, a segment toward the target's approach point comes
-//!   first (gaze on the target, hand open), ended the same way as a via segment; so does one
-//!   when the palm's way is clear but the arm on it would come nearer than `way_clearance` to
-//!   an object (the forearm trailing over the obstacle as the palm comes down). Once the
-//!   grasp segment has begun, no approach segment comes back.
-//! - A passed obstacle keeps the position it had when the palm passed it: behind the arm,
-//!   vision's estimates of it drift by centimetres (measured: the approach point moved 3 cm
-//!   in x and the estimate once sank below the table while the forearm hid the flute).
-//! - Grasp side: on every re-plan before the grasp is under way, the side from which the hand
-//!   grasps the target is chosen so that the arm's grasp posture keeps clear of the other
-//!   objects ([`crate::plan::grasp_choice`]); the grasp pose and the hand orientation of the
-//!   approach, grasp and lift segments follow it (the via segments keep the untouched grasp's
-//!   hand orientation, so the hand does not turn near the obstacle it passes).
-//! - Re-plan: whenever an object estimate moved by more than `replan_distance` since the
-//!   last plan. Once the palm is within `hold_distance` of the target (the grasp is under
-//!   way) no new tag is made.
-//! - Near the hand, vision's estimates are held where the hand hides them ([`super::occlusion`]).
+//! One cycle, in order:
+//! 1. Near the hand, vision's estimates are held where the hand hides them ([`super::occlusion`]).
+//! 2. Re-plan whenever an object estimate moved by more than `replan_distance` since the last
+//!    plan: predict the reach ([`super::prediction`]), always toward the grasp target's centre
+//!    (line 383), never toward the current via point, so that a via point cannot remove the
+//!    collision that created it; tag the objects on it ([`crate::plan::tagging`]; the target is
+//!    never tagged) into the reach's memory ([`super::tag_memory`]: tags are kept, passed
+//!    obstacles stay where they were passed, no new tag once the palm is within
+//!    `hold_distance` of the target); choose the side the hand grasps from and judge the ways
+//!    down to it ([`super::grasp_side`]).
+//! 3. The segment the reach is in: via points, approach, grasp, lift ([`super::sequencer`]).
 
 use crate::types::HAND_DOF;
-use nalgebra::{Point3, UnitQuaternion, Vector3};
+use nalgebra::Point3;
 
+use super::grasp_side::{choose_side, judge_ways_down};
 use super::occlusion::{Occlusion, OcclusionSettings};
 use super::prediction::ReachPredictor;
-use crate::plan::grasp_choice::{choose, GraspChoice, GraspChoiceParams};
+use super::sequencer::SegmentSequencer;
+use super::tag_memory::TagMemory;
+use crate::plan::grasp_choice::{GraspChoice, GraspChoiceParams};
 pub use crate::plan::SeenObject;
-use crate::plan::{
-    approach_point, approach_point_between, tag_objects, via_point, ArmModel, CollisionKind, ObjectCylinder, PassSide,
-    TaggingError, TaggingParams,
-};
+use crate::plan::{tag_objects, ArmModel, CollisionKind, ObjectCylinder, PassSide, TaggingError, TaggingParams};
 use crate::robot::grasp::Grasp;
 use crate::robot::grasp::{HAND_GRASP, HAND_OPEN};
 use crate::types::RetinalError;
@@ -177,48 +158,19 @@ pub enum PlanError {
     Tagging(#[from] TaggingError),
 }
 
-#[derive(Debug, Clone)]
-struct Memory {
-    label: String,
-    kind: CollisionKind,
-    side: Option<PassSide>,
-    /// The obstacle's cylinder where it was when tagged (or last moved).
-    cylinder: ObjectCylinder,
-    clearance: f64,
-    order: usize,
-    passed: bool,
-    /// When it was passed (counts passes), to find the obstacle passed last.
-    passed_as: u32,
-    /// On the straight way from its via point down to the grasp pose the arm would come
-    /// nearer than `way_clearance` to an object (judged at each re-plan).
-    arm_blocked: bool,
-}
-
-impl Memory {
-    fn seen(&mut self, o: &SeenObject) {
-        self.cylinder = o.cylinder();
-    }
-}
-
 /// The planner between cycles.
 pub struct PlannerCore<A: ArmModel> {
     pub settings: PlannerSettings,
     predictor: ReachPredictor,
     arm: A,
-    memory: Vec<Memory>,
+    memory: TagMemory,
     planned_positions: Vec<(String, Point3<f64>)>,
-    current: Option<Segment>,
     /// The side the target is grasped from (chosen at each re-plan until the grasp is under way).
     grasp: Option<GraspChoice>,
-    closest_to_goal: f64,
-    stalled_cycles: u32,
-    passes: u32,
-    /// The palm has been at the approach point of this grasp.
-    approached: bool,
-    segment_counter: u32,
     predicted_path: Vec<Point3<f64>>,
     /// Vision's estimates near the hand, held where it hides them.
     occlusion: Occlusion,
+    sequencer: SegmentSequencer,
 }
 
 impl<A: ArmModel> PlannerCore<A> {
@@ -227,47 +179,25 @@ impl<A: ArmModel> PlannerCore<A> {
             settings,
             predictor,
             arm,
-            memory: Vec::new(),
+            memory: TagMemory::default(),
             planned_positions: Vec::new(),
-            current: None,
             grasp: None,
-            closest_to_goal: f64::INFINITY,
-            stalled_cycles: 0,
-            passes: 0,
-            approached: false,
-            segment_counter: 0,
             predicted_path: Vec::new(),
             occlusion: Occlusion::default(),
+            sequencer: SegmentSequencer::default(),
         }
     }
 
     /// The current segment, if any.
     pub fn segment(&self) -> Option<&Segment> {
-        self.current.as_ref()
+        self.sequencer.current()
     }
 
     /// Gives the reach up for `reason` (when the [`super::give_up`] rule says so): a stop
     /// segment with the current segment's targets, the palm goal where the palm is. The next
     /// plan that succeeds makes a segment of another kind, and the reach goes on from there.
     pub fn stop(&mut self, reason: String, palm: Option<Point3<f64>>) -> Segment {
-        let base = self.current.take();
-        self.segment_counter += 1;
-        self.closest_to_goal = f64::INFINITY;
-        self.stalled_cycles = 0;
-        let seg = Segment {
-            index: self.segment_counter,
-            kind: SegmentKind::Stop,
-            visual_target: base
-                .as_ref()
-                .map_or_else(|| self.settings.target_label.clone(), |b| b.visual_target.clone()),
-            visual_target_position: base.as_ref().map_or(Point3::origin(), |b| b.visual_target_position),
-            palm_goal: palm.or(base.as_ref().map(|b| b.palm_goal)).unwrap_or(Point3::origin()),
-            hand_configuration: base.as_ref().map_or(self.settings.hand_preshape, |b| b.hand_configuration),
-            hand_orientation: base.as_ref().map_or(Some(self.settings.grasp.hand), |b| b.hand_orientation),
-            reason,
-        };
-        self.current = Some(seg.clone());
-        seg
+        self.sequencer.stop(&self.settings, reason, palm)
     }
 
     /// One cycle: re-plan if the objects moved, advance the segment if it is done.
@@ -289,85 +219,23 @@ impl<A: ArmModel> PlannerCore<A> {
             let eye = inputs.eye.unwrap_or_default();
             // the path ends in the target (line 383); the grasp pose beside it is the arm's goal
             self.predicted_path = self.predictor.predict(eye, palm, target.centre);
-            // the grasp is under way: nothing is left to pass (late estimates of objects
-            // behind the moving arm are unreliable, and they must not add a via point now)
-            self.update_tags(inputs.objects, !grasping)?;
+            let objects = inputs.objects;
+            let index = objects.iter().position(|o| o.label == self.settings.target_label);
+            let cylinders: Vec<ObjectCylinder> = objects.iter().map(SeenObject::cylinder).collect();
+            let tags = tag_objects(&self.predicted_path, &cylinders, index, &self.settings.tagging)?;
+            // the grasp is under way: nothing is left to pass
+            self.memory.update(&tags, objects, !grasping);
             if !grasping || self.grasp.is_none() {
-                self.grasp = Some(self.choose_grasp(target));
-                self.judge_ways_down(target);
+                let choice = choose_side(&self.arm, &self.settings, &self.memory, self.grasp, target);
+                judge_ways_down(&self.arm, &self.settings, &mut self.memory, &choice, target);
+                self.grasp = Some(choice);
             }
-            self.planned_positions = inputs.objects.iter().map(|o| (o.label.clone(), o.centre)).collect();
-            out.plan = Some(self.plan(target, inputs.objects));
+            self.planned_positions = objects.iter().map(|o| (o.label.clone(), o.centre)).collect();
+            out.plan = Some(self.plan(target, objects));
         }
         let grasp = self.grasp.map_or(self.settings.grasp, |g| g.grasp);
-        let mut seg = self.next_segment(inputs, target, &grasp);
-        let changed = self.current.as_ref().is_none_or(|c| {
-            c.kind != seg.kind
-                || c.visual_target != seg.visual_target
-                || (c.palm_goal - seg.palm_goal).norm() > GOAL_RESOLUTION
-                || c.hand_configuration != seg.hand_configuration
-                || orientation_differs(c.hand_orientation, seg.hand_orientation)
-        });
-        if changed {
-            if self.current.as_ref().is_none_or(|c| c.kind != seg.kind || c.visual_target != seg.visual_target) {
-                self.segment_counter += 1;
-                self.closest_to_goal = f64::INFINITY;
-                self.stalled_cycles = 0;
-            }
-            seg.index = self.segment_counter;
-            self.current = Some(seg.clone());
-            out.segment = Some(seg);
-        }
+        out.segment = self.sequencer.step(&self.settings, &mut self.memory, inputs, target, &grasp);
         Ok(out)
-    }
-
-    /// The side to grasp `target` from, with the arm kept clear of every other object seen
-    /// so far, where it was last seen (one hidden by the arm is still there). The side chosen
-    /// before stays while it still keeps the arm clear, so that the hand does not turn back
-    /// and forth with the estimates' jitter.
-    fn choose_grasp(&self, target: &SeenObject) -> GraspChoice {
-        let others: Vec<ObjectCylinder> = self.memory.iter().map(|m| m.cylinder).collect();
-        let fit = |g: &Grasp| self.arm.fit(&g.palm_goal(&target.centre), &g.hand, &others);
-        let params = &self.settings.grasp_choice;
-        if let Some(current) = self.grasp {
-            let refit = fit(&current.grasp);
-            let still = refit.is_some_and(|f| {
-                f.clearance >= params.arm_clearance && f.orientation_error <= params.max_orientation_error
-            });
-            if still {
-                return GraspChoice { fit: refit, ..current };
-            }
-        }
-        choose(&self.settings.grasp, params, fit)
-    }
-
-    /// For each tagged obstacle not yet passed: whether the arm, on the straight way from its
-    /// via point to the grasp pose, keeps `way_clearance` from every object seen so far. The
-    /// way is judged at `WAY_DOWN_SAMPLES` palm positions between them (excluding both ends:
-    /// the grasp posture is the grasp choice's), each posture by palm IK with the grasp's hand
-    /// orientation, toward which the arm turns the hand on the way.
-    fn judge_ways_down(&mut self, target: &SeenObject) {
-        let Some(choice) = self.grasp else { return };
-        let grasp = choice.grasp.palm_goal(&target.centre);
-        let others: Vec<ObjectCylinder> = self.memory.iter().map(|m| m.cylinder).collect();
-        let wanted = self.settings.grasp_choice.way_clearance;
-        let judged: Vec<Option<bool>> = self
-            .memory
-            .iter()
-            .map(|m| {
-                let via = self.via_point(m).filter(|_| m.kind != CollisionKind::None && !m.passed)?;
-                let blocked = (1..=WAY_DOWN_SAMPLES).any(|k| {
-                    let palm = via + (grasp - via) * (k as f64 / (WAY_DOWN_SAMPLES + 1) as f64);
-                    self.arm.fit(&palm, &choice.grasp.hand, &others).is_some_and(|f| f.clearance < wanted)
-                });
-                Some(blocked)
-            })
-            .collect();
-        for (m, blocked) in self.memory.iter_mut().zip(judged) {
-            if let Some(b) = blocked {
-                m.arm_blocked = b;
-            }
-        }
     }
 
     fn needs_plan(&self, objects: &[SeenObject]) -> bool {
@@ -382,63 +250,9 @@ impl<A: ArmModel> PlannerCore<A> {
         })
     }
 
-    /// Tagged obstacles keep their tag (and move their via point); the others are checked
-    /// against the new prediction.
-    fn update_tags(&mut self, objects: &[SeenObject], may_tag: bool) -> Result<(), TaggingError> {
-        let target = objects.iter().position(|o| o.label == self.settings.target_label);
-        let cylinders: Vec<ObjectCylinder> = objects.iter().map(SeenObject::cylinder).collect();
-        let tags = tag_objects(&self.predicted_path, &cylinders, target, &self.settings.tagging)?;
-        for tag in tags {
-            let o = &objects[tag.object];
-            match self.memory.iter_mut().find(|m| m.label == o.label) {
-                // passed: where it stood when the palm went by (behind the arm, vision's
-                // estimates of it drift by centimetres and the approach point with them)
-                Some(m) if m.passed => {}
-                Some(m) if m.kind != CollisionKind::None => m.seen(o),
-                Some(m) if may_tag || tag.kind == CollisionKind::None => {
-                    m.kind = tag.kind;
-                    m.side = tag.side;
-                    m.seen(o);
-                    m.clearance = tag.clearance;
-                    m.order = tag.closest_path_index;
-                }
-                Some(m) => m.seen(o),
-                None => self.memory.push(Memory {
-                    label: o.label.clone(),
-                    kind: tag.kind,
-                    side: tag.side,
-                    cylinder: o.cylinder(),
-                    clearance: tag.clearance,
-                    order: tag.closest_path_index,
-                    passed: false,
-                    passed_as: 0,
-                    arm_blocked: false,
-                }),
-            }
-        }
-        Ok(())
-    }
-
-    fn via_point(&self, m: &Memory) -> Option<Point3<f64>> {
-        m.side.map(|side| via_point(&m.cylinder, side, &self.settings.tagging))
-    }
-
     fn plan(&self, target: &SeenObject, objects: &[SeenObject]) -> Plan {
         let grasp = self.grasp.unwrap_or(GraspChoice { azimuth: 0.0, grasp: self.settings.grasp, fit: None });
         let grasp_pose = grasp.grasp.palm_goal(&target.centre);
-        let tags = self
-            .memory
-            .iter()
-            .map(|m| Tag {
-                label: m.label.clone(),
-                kind: m.kind,
-                side: m.side,
-                position: m.cylinder.centre,
-                via_point: self.via_point(m),
-                clearance: m.clearance,
-                passed: m.passed,
-            })
-            .collect();
         let m = self.settings.tagging.margin;
         let objects = objects
             .iter()
@@ -448,170 +262,20 @@ impl<A: ArmModel> PlannerCore<A> {
                 PlannedObject { label: o.label.clone(), target, cylinder }
             })
             .collect();
-        Plan { tags, predicted_path: self.predicted_path.clone(), grasp_pose, grasp, objects }
-    }
-
-    /// The approach point on the way on from the via point of `m` to the grasp pose, if the
-    /// straight way would cut back through `m`'s obstacle (seen or held estimate), or the arm
-    /// on it would come too near an object.
-    fn approach_after(&self, m: &Memory, grasp: &Point3<f64>) -> Option<Point3<f64>> {
-        let via = self.via_point(m)?;
-        approach_point(&via, grasp, &m.cylinder, self.settings.tagging.margin)
-            .or_else(|| m.arm_blocked.then(|| approach_point_between(&via, grasp)))
-    }
-
-    /// Whether the palm is done with the current via or approach segment: near its goal and
-    /// abreast of it on the way on to `onward`, or leaving it again after its closest
-    /// approach, or no longer getting closer near it.
-    fn waypoint_done(&mut self, palm: Point3<f64>, goal: Point3<f64>, onward: Point3<f64>) -> bool {
-        let d = (palm - goal).norm();
-        if d < self.closest_to_goal - STALL_PROGRESS {
-            self.closest_to_goal = d;
-            self.stalled_cycles = 0;
-        } else {
-            self.stalled_cycles += 1;
-        }
-        // a stable DS closes in on its attractor ever more slowly, and the servos leave
-        // a few millimetres: near the goal and no longer getting closer is there
-        let stalled = self.closest_to_goal < STALL_RADIUS && self.stalled_cycles >= STALL_CYCLES;
-        let leaving = self.closest_to_goal < 2.0 * self.settings.switch_distance && d > self.closest_to_goal + 0.005;
-        // abreast of the goal along the way on (horizontal), so that the next segment does
-        // not cut the corner back past the obstacle
-        let way_on = Vector3::new(onward.x - goal.x, onward.y - goal.y, 0.0);
-        let ahead = way_on.try_normalize(1e-9).map_or(0.0, |u| (palm - goal).dot(&u));
-        let arrived = d < self.settings.switch_distance && ahead >= -ABREAST_TOLERANCE;
-        arrived || leaving || stalled
-    }
-
-    /// The segment the reach is in: the first tagged obstacle not yet passed, else the
-    /// approach point after it (if the way on needs one), else the target, else (hand closed
-    /// at the grasp) the lift.
-    fn next_segment(&mut self, inputs: &PlannerInputs<'_>, target: &SeenObject, chosen: &Grasp) -> Segment {
-        let grasp = chosen.palm_goal(&target.centre);
-        if let (Some(cur), Some(palm)) = (self.current.clone(), inputs.palm) {
-            match cur.kind {
-                SegmentKind::Via => {
-                    let onward = self
-                        .memory
-                        .iter()
-                        .find(|m| m.label == cur.visual_target)
-                        .and_then(|m| self.approach_after(m, &grasp))
-                        .unwrap_or(grasp);
-                    if self.waypoint_done(palm, cur.palm_goal, onward) {
-                        self.passes += 1;
-                        let pass = self.passes;
-                        if let Some(m) = self.memory.iter_mut().find(|m| m.label == cur.visual_target) {
-                            m.passed = true;
-                            m.passed_as = pass;
-                        }
-                        self.approached = false;
-                    }
-                }
-                SegmentKind::Approach => {
-                    if self.waypoint_done(palm, cur.palm_goal, grasp) {
-                        self.approached = true;
-                    }
-                }
-                // the grasp under way does not turn back to an approach point
-                SegmentKind::Grasp | SegmentKind::Lift => self.approached = true,
-                SegmentKind::Stop => {}
-            }
-        }
-        let lifting = self.current.as_ref().is_some_and(|c| c.kind == SegmentKind::Lift);
-        let at_grasp = self.current.as_ref().is_some_and(|c| c.kind == SegmentKind::Grasp)
-            && inputs.palm.is_some_and(|p| (p - grasp).norm() < self.settings.lift_distance)
-            && inputs.hand_at_goal;
-        if lifting || at_grasp {
-            return Segment {
-                index: 0,
-                kind: SegmentKind::Lift,
-                visual_target: target.label.clone(),
-                visual_target_position: target.centre,
-                palm_goal: self
-                    .current
-                    .as_ref()
-                    .filter(|c| c.kind == SegmentKind::Lift)
-                    .map(|c| c.palm_goal)
-                    // lift_height above where the hand holds the target, which is within
-                    // the switch distance of the grasp pose, not on it
-                    .unwrap_or(inputs.palm.unwrap_or(grasp) + Vector3::z() * self.settings.lift_height),
-                hand_configuration: self.settings.hand_grasp,
-                hand_orientation: Some(chosen.hand),
-                reason: String::new(),
-            };
-        }
-        let via = self
-            .memory
-            .iter()
-            .filter(|m| m.kind != CollisionKind::None && !m.passed)
-            .min_by_key(|m| m.order)
-            .and_then(|m| Some((m, self.via_point(m)?)));
-        if let Some((m, via)) = via {
-            return Segment {
-                index: 0,
-                kind: SegmentKind::Via,
-                visual_target: m.label.clone(),
-                visual_target_position: m.cylinder.centre,
-                palm_goal: via,
-                hand_configuration: self.settings.hand_preshape,
-                hand_orientation: Some(self.settings.grasp.hand),
-                reason: String::new(),
-            };
-        }
-        let approach = if self.approached {
-            None
-        } else {
-            self.memory
-                .iter()
-                .filter(|m| m.kind != CollisionKind::None && m.passed)
-                .max_by_key(|m| m.passed_as)
-                .and_then(|m| self.approach_after(m, &grasp))
-        };
-        Segment {
-            index: 0,
-            kind: if approach.is_some() { SegmentKind::Approach } else { SegmentKind::Grasp },
-            visual_target: target.label.clone(),
-            visual_target_position: target.centre,
-            palm_goal: approach.unwrap_or(grasp),
-            hand_configuration: if approach.is_some() { self.settings.hand_preshape } else { self.settings.hand_grasp },
-            hand_orientation: Some(chosen.hand),
-            reason: String::new(),
+        Plan {
+            tags: self.memory.tags(&self.settings.tagging),
+            predicted_path: self.predicted_path.clone(),
+            grasp_pose,
+            grasp,
+            objects,
         }
     }
 }
-
-/// Progress toward a via point smaller than this does not count (m) ...
-const STALL_PROGRESS: f64 = 0.001;
-/// ... for this many planner cycles (0.5 s at 50 Hz), within this distance of the via point
-/// (the forearm may hold the palm there against the obstacle): the palm has arrived.
-const STALL_CYCLES: u32 = 25;
-const STALL_RADIUS: f64 = 0.05;
-
-/// The palm counts as abreast of a via point within this distance behind it (m).
-const ABREAST_TOLERANCE: f64 = 0.003;
-
-/// A segment's palm goal that moves less than this is not published again (m): vision's
-/// estimates jitter by a few millimetres.
-const GOAL_RESOLUTION: f64 = 0.005;
-/// Nor a hand orientation that turns less than this (rad).
-const ORIENTATION_RESOLUTION: f64 = 1e-3;
-
-/// Whether two segments' hand orientations differ by more than [`ORIENTATION_RESOLUTION`]
-/// (one given and the other not counts as a difference).
-fn orientation_differs(a: Option<UnitQuaternion<f64>>, b: Option<UnitQuaternion<f64>>) -> bool {
-    match (a, b) {
-        (Some(a), Some(b)) => a.angle_to(&b) > ORIENTATION_RESOLUTION,
-        (None, None) => false,
-        _ => true,
-    }
-}
-
-/// Palm positions at which the way from a via point down to the grasp pose is judged.
-const WAY_DOWN_SAMPLES: usize = 3;
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::Vector3;
 
     struct AlwaysReachable;
     impl ArmModel for AlwaysReachable {
@@ -670,7 +334,10 @@ mod tests {
         inputs.palm = Some(Point3::new(-0.31, 0.0, VIA_Z));
         let seg = p.step(&inputs).unwrap().segment.expect("target segment");
         assert_eq!((seg.kind, seg.visual_target.as_str(), seg.index), (SegmentKind::Grasp, "target", 2));
-        assert!(p.memory[0].kind == CollisionKind::Certain, "a passed obstacle keeps its tag");
+        assert!(
+            p.memory.iter().next().is_some_and(|m| m.kind == CollisionKind::Certain),
+            "a passed obstacle keeps its tag"
+        );
         // at the grasp with the hand closed: lift 5 cm
         inputs.palm = Some(Point3::new(-0.25, -0.10, 0.0));
         inputs.hand_at_goal = true;

@@ -4,11 +4,14 @@
 pub mod adapter;
 pub mod core;
 pub mod give_up;
+pub mod grasp_side;
 pub mod log;
 pub mod occlusion;
 pub mod params;
 pub mod prediction;
 pub mod replay;
 pub mod resend;
+pub mod sequencer;
 pub mod setup;
 pub mod shell;
+pub mod tag_memory;

@@ -73,7 +73,7 @@ pub fn replay(bag: &Path, params: &impl ParamSource) -> Result<Replay, ReplayErr
     let predictor =
         setup::predictor(&path("gaze_model"), &path("eye_arm_model"), &path("arm_model"), Gains::default())?;
     let icub = Icub::load_default().map_err(anyhow::Error::from)?;
-    let arm = crate::plan::IkArm::new(&icub).map_err(anyhow::Error::from)?;
+    let arm = crate::plan::IkArm::new(&icub)?;
     let mut core = PlannerCore::new(params::settings(params)?, predictor, arm);
     let chain = icub.right_reach_chain().map_err(anyhow::Error::from)?;
     let mut intake = PlannerIntake::new(params::intake(params)?, chain);
