@@ -116,7 +116,7 @@ impl MessageDefinition {
                 continue;
             }
             let fname = rest.split_whitespace().next().ok_or_else(|| err("missing field name"))?;
-            let (base, arity) = parse_field_type(ty, package).map_err(|r| err(&r))?;
+            let (base, arity) = parse_field_type(ty, package).map_err(|r| err(&r.to_string()))?;
             fields.push(Field { name: fname.to_string(), base, arity });
         }
         Ok(MessageDefinition {
@@ -129,17 +129,30 @@ impl MessageDefinition {
     }
 }
 
-fn parse_field_type(ty: &str, package: &str) -> Result<(BaseType, Arity), String> {
+/// Why a field's type cannot be read.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+enum FieldTypeError {
+    #[error("unclosed `[`")]
+    Unclosed,
+    #[error("bad bound `{0}`")]
+    Bound(String),
+    #[error("bad array size `{0}`")]
+    Size(String),
+    #[error("bad type `{0}`")]
+    Type(String),
+}
+
+fn parse_field_type(ty: &str, package: &str) -> Result<(BaseType, Arity), FieldTypeError> {
     let (elem, arity) = match ty.find('[') {
         None => (ty, Arity::Scalar),
         Some(open) => {
-            let inner = ty[open + 1..].strip_suffix(']').ok_or("unclosed `[`")?;
+            let inner = ty[open + 1..].strip_suffix(']').ok_or(FieldTypeError::Unclosed)?;
             let arity = if inner.is_empty() {
                 Arity::Unbounded
             } else if let Some(n) = inner.strip_prefix("<=") {
-                Arity::Bounded(n.parse().map_err(|_| format!("bad bound `{n}`"))?)
+                Arity::Bounded(n.parse().map_err(|_| FieldTypeError::Bound(n.into()))?)
             } else {
-                Arity::Fixed(inner.parse().map_err(|_| format!("bad array size `{inner}`"))?)
+                Arity::Fixed(inner.parse().map_err(|_| FieldTypeError::Size(inner.into()))?)
             };
             (&ty[..open], arity)
         }
@@ -152,7 +165,7 @@ fn parse_field_type(ty: &str, package: &str) -> Result<(BaseType, Arity), String
     let base = match elem.split('/').collect::<Vec<_>>().as_slice() {
         [n] => BaseType::Message { package: package.to_string(), name: n.to_string() },
         [p, n] | [p, "msg", n] => BaseType::Message { package: p.to_string(), name: n.to_string() },
-        _ => return Err(format!("bad type `{elem}`")),
+        _ => return Err(FieldTypeError::Type(elem.into())),
     };
     Ok((base, arity))
 }

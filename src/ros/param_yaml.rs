@@ -94,7 +94,8 @@ fn flatten(
         if val.is_mapping() {
             flatten(val, &full, node_key, out, bad)?;
         } else {
-            let pv = yaml_to_parameter(val).map_err(|reason| bad(&format!("{node_key}.{full}"), &reason))?;
+            let pv =
+                yaml_to_parameter(val).map_err(|reason| bad(&format!("{node_key}.{full}"), &reason.to_string()))?;
             out.push((full, pv));
         }
     }
@@ -119,13 +120,28 @@ pub fn node_pattern_matches(pattern: &str, namespace: &str, name: &str) -> bool 
     p == fqn || (!pattern.starts_with('/') && p == name) || (ns.is_empty() && p == name)
 }
 
+/// Why a YAML value is not a parameter value.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum NotAParameter {
+    #[error("number out of range")]
+    NumberOutOfRange,
+    #[error("an array must hold values of one type (bool, integer, double or string)")]
+    MixedArray,
+    #[error("a parameter needs a value")]
+    Null,
+    #[error("unexpected mapping")]
+    Mapping,
+    #[error("tagged YAML values are not parameters")]
+    Tagged,
+}
+
 /// One YAML value as a ROS parameter value; arrays must be of one type.
-pub fn yaml_to_parameter(v: &serde_yaml::Value) -> Result<ParameterValue, String> {
+pub fn yaml_to_parameter(v: &serde_yaml::Value) -> Result<ParameterValue, NotAParameter> {
     use serde_yaml::Value as Y;
     Ok(match v {
         Y::Bool(b) => ParameterValue::Boolean(*b),
         Y::Number(n) if n.is_i64() => ParameterValue::Integer(n.as_i64().unwrap_or_default()),
-        Y::Number(n) => ParameterValue::Double(n.as_f64().ok_or("number out of range")?),
+        Y::Number(n) => ParameterValue::Double(n.as_f64().ok_or(NotAParameter::NumberOutOfRange)?),
         Y::String(s) => ParameterValue::String(s.clone()),
         Y::Sequence(items) => {
             if items.is_empty() {
@@ -140,12 +156,12 @@ pub fn yaml_to_parameter(v: &serde_yaml::Value) -> Result<ParameterValue, String
             } else if items.iter().all(Y::is_string) {
                 ParameterValue::StringArray(items.iter().filter_map(|s| s.as_str().map(str::to_string)).collect())
             } else {
-                return Err("an array must hold values of one type (bool, integer, double or string)".into());
+                return Err(NotAParameter::MixedArray);
             }
         }
-        Y::Null => return Err("a parameter needs a value".into()),
-        Y::Mapping(_) => return Err("unexpected mapping".into()),
-        Y::Tagged(_) => return Err("tagged YAML values are not parameters".into()),
+        Y::Null => return Err(NotAParameter::Null),
+        Y::Mapping(_) => return Err(NotAParameter::Mapping),
+        Y::Tagged(_) => return Err(NotAParameter::Tagged),
     })
 }
 

@@ -37,7 +37,39 @@ impl ParamType {
 }
 
 /// A value check beyond the type: returns the reason for refusing.
-pub type ParamCheck = fn(&ParameterValue) -> Result<(), String>;
+pub type ParamCheck = fn(&ParameterValue) -> Result<(), CheckFailed>;
+
+/// Why a value check refused a value (the reason a parameter client is told).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{0}")]
+pub struct CheckFailed(pub String);
+
+impl From<&str> for CheckFailed {
+    fn from(reason: &str) -> Self {
+        CheckFailed(reason.into())
+    }
+}
+
+/// Why a parameter value is refused (at start from a file or `-p`, or set while running).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ParamRefused {
+    #[error("`{0}` is not a parameter of this node")]
+    Unknown(String),
+    #[error("parameter `{0}` is read-only: it applies at start (start the node with -p {0}:=…)")]
+    ReadOnly(String),
+    #[error("use_sim_time must be a bool")]
+    SimTimeNotBool,
+    #[error("parameter `{name}` is of type {expected:?}, got {got:?}")]
+    WrongType { name: String, expected: Option<ParamType>, got: Option<ParamType> },
+    #[error("parameter `{name}` must be finite, got {value}")]
+    NotFinite { name: String, value: f64 },
+    #[error("parameter `{0}` must hold finite numbers")]
+    NotFiniteElement(String),
+    #[error("parameter `{name}` must lie in [{lo}, {hi}]")]
+    OutOfRange { name: String, lo: f64, hi: f64 },
+    #[error("parameter `{name}`: {reason}")]
+    Check { name: String, reason: CheckFailed },
+}
 
 /// One declared parameter of a node.
 #[derive(Debug, Clone)]
@@ -97,7 +129,7 @@ impl ParamSpec {
 
     /// `value` converted to this parameter's type (an integer is taken for a double,
     /// as users write `gain:=1`), or the reason it cannot be.
-    pub fn accept(&self, value: &ParameterValue) -> Result<ParameterValue, String> {
+    pub fn accept(&self, value: &ParameterValue) -> Result<ParameterValue, ParamRefused> {
         let value = match (self.param_type(), value) {
             (Some(ParamType::Double), ParameterValue::Integer(i)) => ParameterValue::Double(*i as f64),
             (Some(ParamType::DoubleArray), ParameterValue::IntegerArray(v)) => {
@@ -113,21 +145,16 @@ impl ParamSpec {
             _ => value.clone(),
         };
         if ParamType::of(&value) != self.param_type() {
-            return Err(format!(
-                "parameter `{}` is of type {:?}, got {:?}",
-                self.name,
-                self.param_type(),
-                ParamType::of(&value)
-            ));
+            return Err(self.wrong_type(&value));
         }
         if let ParameterValue::Double(x) = &value {
             if !x.is_finite() {
-                return Err(format!("parameter `{}` must be finite, got {x}", self.name));
+                return Err(ParamRefused::NotFinite { name: self.name.into(), value: *x });
             }
         }
         if let ParameterValue::DoubleArray(xs) = &value {
             if xs.iter().any(|x| !x.is_finite()) {
-                return Err(format!("parameter `{}` must hold finite numbers", self.name));
+                return Err(ParamRefused::NotFiniteElement(self.name.into()));
             }
         }
         if let Some((lo, hi)) = self.range {
@@ -138,13 +165,18 @@ impl ParamSpec {
                 _ => false,
             };
             if outside {
-                return Err(format!("parameter `{}` must lie in [{lo}, {hi}]", self.name));
+                return Err(ParamRefused::OutOfRange { name: self.name.into(), lo, hi });
             }
         }
         if let Some(check) = self.check {
-            check(&value).map_err(|r| format!("parameter `{}`: {r}", self.name))?;
+            check(&value).map_err(|reason| ParamRefused::Check { name: self.name.into(), reason })?;
         }
         Ok(value)
+    }
+
+    /// `value` is not of this parameter's type.
+    pub fn wrong_type(&self, value: &ParameterValue) -> ParamRefused {
+        ParamRefused::WrongType { name: self.name.into(), expected: self.param_type(), got: ParamType::of(value) }
     }
 }
 
@@ -244,19 +276,19 @@ impl ParamValueExt for ParameterValue {
 }
 
 /// A `[lo, hi]` pair with `lo <= hi` (a colour range, a size interval).
-pub fn interval(v: &ParameterValue) -> Result<(), String> {
+pub fn interval(v: &ParameterValue) -> Result<(), CheckFailed> {
     match v.as_f64_slice() {
         Some([lo, hi]) if lo <= hi => Ok(()),
-        Some([lo, hi]) => Err(format!("expected [lo, hi] with lo <= hi, got [{lo}, {hi}]")),
-        _ => Err("expected two numbers [lo, hi]".into()),
+        Some([lo, hi]) => Err(CheckFailed(format!("expected [lo, hi] with lo <= hi, got [{lo}, {hi}]"))),
+        _ => Err(CheckFailed("expected two numbers [lo, hi]".into())),
     }
 }
 
 /// Positive number check.
-pub fn positive(v: &ParameterValue) -> Result<(), String> {
+pub fn positive(v: &ParameterValue) -> Result<(), CheckFailed> {
     match v.as_f64() {
         Some(x) if x > 0.0 => Ok(()),
-        _ => Err("must be > 0".into()),
+        _ => Err(CheckFailed("must be > 0".into())),
     }
 }
 
@@ -268,9 +300,9 @@ mod tests {
     fn accepts_coerces_and_refuses() {
         let s = ParamSpec::f64("gain", 1.0, "").with_check(positive);
         assert_eq!(s.accept(&ParameterValue::Integer(2)).unwrap(), ParameterValue::Double(2.0));
-        assert!(s.accept(&ParameterValue::String("x".into())).unwrap_err().contains("type"));
-        assert!(s.accept(&ParameterValue::Double(-1.0)).unwrap_err().contains("> 0"));
-        assert!(s.accept(&ParameterValue::Double(f64::NAN)).unwrap_err().contains("finite"));
+        assert!(s.accept(&ParameterValue::String("x".into())).unwrap_err().to_string().contains("type"));
+        assert!(s.accept(&ParameterValue::Double(-1.0)).unwrap_err().to_string().contains("> 0"));
+        assert!(s.accept(&ParameterValue::Double(f64::NAN)).unwrap_err().to_string().contains("finite"));
         let b = ParamSpec::bool("on", true, "");
         assert!(b.accept(&ParameterValue::Integer(1)).is_err());
     }
@@ -278,12 +310,12 @@ mod tests {
     #[test]
     fn ranges_hold_for_integers_and_array_elements_and_intervals_are_ordered() {
         let w = ParamSpec::i64("width", 320, "").with_range(8.0, 4096.0);
-        assert!(w.accept(&ParameterValue::Integer(5000)).unwrap_err().contains("[8, 4096]"));
+        assert!(w.accept(&ParameterValue::Integer(5000)).unwrap_err().to_string().contains("[8, 4096]"));
         assert!(w.accept(&ParameterValue::Integer(64)).is_ok());
         let c = ParamSpec::f64_array("chroma", &[0.2, 0.4], "").with_range(0.0, 1.0).with_check(interval);
-        assert!(c.accept(&ParameterValue::DoubleArray(vec![0.2, 1.5])).unwrap_err().contains("[0, 1]"));
-        assert!(c.accept(&ParameterValue::DoubleArray(vec![0.6, 0.4])).unwrap_err().contains("lo <= hi"));
-        assert!(c.accept(&ParameterValue::DoubleArray(vec![0.6])).unwrap_err().contains("two numbers"));
+        assert!(c.accept(&ParameterValue::DoubleArray(vec![0.2, 1.5])).unwrap_err().to_string().contains("[0, 1]"));
+        assert!(c.accept(&ParameterValue::DoubleArray(vec![0.6, 0.4])).unwrap_err().to_string().contains("lo <= hi"));
+        assert!(c.accept(&ParameterValue::DoubleArray(vec![0.6])).unwrap_err().to_string().contains("two numbers"));
         assert!(c.accept(&ParameterValue::DoubleArray(vec![0.1, 0.4])).is_ok());
     }
 }

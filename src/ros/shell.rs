@@ -14,7 +14,7 @@ use thiserror::Error;
 
 use super::domain::{self, DomainError};
 use super::param_yaml::{self, ParamFileError};
-use super::params::{ParamSource, ParamSpec, ParamType};
+use super::params::{ParamRefused, ParamSource, ParamSpec, ParamType};
 use super::qos::QosPreset;
 use super::ros_args::{RosArgs, RosArgsError};
 use super::rosout_layer;
@@ -31,7 +31,7 @@ pub enum ShellError {
     #[error(transparent)]
     ParamFile(#[from] ParamFileError),
     #[error("{source_name}: {reason}")]
-    Param { source_name: String, reason: String },
+    Param { source_name: String, reason: ParamRefused },
     #[error(transparent)]
     Domain(#[from] DomainError),
     #[error("cannot create node {name}: {reason}")]
@@ -71,7 +71,7 @@ pub fn resolve_parameters(
         for (key, value) in assignments {
             if key == "use_sim_time" {
                 let ParameterValue::Boolean(_) = value else {
-                    return Err(ShellError::Param { source_name, reason: "use_sim_time must be a bool".into() });
+                    return Err(ShellError::Param { source_name, reason: ParamRefused::SimTimeNotBool });
                 };
                 values.retain(|(n, _)| n != "use_sim_time");
                 values.push((key, value));
@@ -156,7 +156,7 @@ impl NodeShell {
         let mut options = NodeOptions::new().enable_rosout(false).start_parameter_services(true).parameter_validator(
             Box::new(move |pname: &str, value: &ParameterValue| {
                 let live = validator_running.load(std::sync::atomic::Ordering::Acquire);
-                validate_set(&validator_specs, pname, value, live)
+                validate_set(&validator_specs, pname, value, live).map_err(|e| e.to_string())
             }),
         );
         for (pname, value) in &values {
@@ -302,20 +302,19 @@ impl ParamSource for NodeShell {
 
 /// The validator of the node's parameters: `running` false while they are declared (every
 /// parameter may be set then), true for a set over the parameter services.
-fn validate_set(specs: &[ParamSpec], name: &str, value: &ParameterValue, running: bool) -> Result<(), String> {
+fn validate_set(specs: &[ParamSpec], name: &str, value: &ParameterValue, running: bool) -> Result<(), ParamRefused> {
     if name == "use_sim_time" {
         return match value {
             ParameterValue::Boolean(_) => Ok(()),
-            _ => Err("use_sim_time must be a bool".into()),
+            _ => Err(ParamRefused::SimTimeNotBool),
         };
     }
-    let spec =
-        specs.iter().find(|s| s.name == name).ok_or_else(|| format!("`{name}` is not a parameter of this node"))?;
+    let spec = specs.iter().find(|s| s.name == name).ok_or_else(|| ParamRefused::Unknown(name.into()))?;
     if running && !spec.live {
-        return Err(format!("parameter `{name}` is read-only: it applies at start (start the node with -p {name}:=…)"));
+        return Err(ParamRefused::ReadOnly(name.into()));
     }
     if ParamType::of(value) != spec.param_type() {
-        return Err(format!("parameter `{name}` is of type {:?}, got {:?}", spec.param_type(), ParamType::of(value)));
+        return Err(spec.wrong_type(value));
     }
     spec.accept(value).map(|_| ())
 }
@@ -354,7 +353,7 @@ mod tests {
         assert!(e.contains("bad.yaml") && e.contains("rate_hz"), "{e}");
     }
 
-    fn validate_live_set(specs: &[ParamSpec], name: &str, value: &ParameterValue) -> Result<(), String> {
+    fn validate_live_set(specs: &[ParamSpec], name: &str, value: &ParameterValue) -> Result<(), ParamRefused> {
         validate_set(specs, name, value, true)
     }
 
@@ -362,16 +361,19 @@ mod tests {
     fn live_sets_are_type_checked() {
         let s = specs();
         assert!(validate_live_set(&s, "gain", &ParameterValue::Double(3.0)).is_ok());
-        assert!(validate_live_set(&s, "gain", &ParameterValue::String("a".into())).unwrap_err().contains("type"));
+        assert!(validate_live_set(&s, "gain", &ParameterValue::String("a".into()))
+            .unwrap_err()
+            .to_string()
+            .contains("type"));
         assert!(validate_live_set(&s, "nope", &ParameterValue::Double(3.0)).is_err());
     }
 
     #[test]
     fn a_live_set_outside_the_range_or_of_a_read_only_parameter_is_refused_with_the_reason() {
         let s = specs();
-        let outside = validate_live_set(&s, "gain", &ParameterValue::Double(11.0)).unwrap_err();
+        let outside = validate_live_set(&s, "gain", &ParameterValue::Double(11.0)).unwrap_err().to_string();
         assert!(outside.contains("[0, 10]"), "{outside}");
-        let read_only = validate_live_set(&s, "rate_hz", &ParameterValue::Integer(10)).unwrap_err();
+        let read_only = validate_live_set(&s, "rate_hz", &ParameterValue::Integer(10)).unwrap_err().to_string();
         assert!(read_only.contains("read-only") && read_only.contains("-p rate_hz:="), "{read_only}");
         assert!(validate_set(&s, "rate_hz", &ParameterValue::Integer(10), false).is_ok(), "declared at start");
     }

@@ -1,5 +1,6 @@
 //! The simulator node's ROS parameters (`config/icub_sim.yaml`).
 
+use crate::ros::params::CheckFailed;
 use crate::ros::{NodeShell, ParamSource, ParamSpec};
 use crate::sim::{RendererKind, SimConfig};
 
@@ -39,7 +40,9 @@ pub fn specs() -> Vec<ParamSpec> {
             "camera images: raycast (CPU) or opengl (feature `opengl`, EGL device)",
         )
         .with_check(|v| match v {
-            ros2_client::ParameterValue::String(s) => s.parse::<RendererKind>().map(|_| ()).map_err(|e| e.to_string()),
+            ros2_client::ParameterValue::String(s) => {
+                s.parse::<RendererKind>().map(|_| ()).map_err(|e| CheckFailed(e.to_string()))
+            }
             _ => Err("expected a string".into()),
         }),
         ParamSpec::f64("max_duration", 0.0, "stop after this much sim time [s]; 0 = run until stopped")
@@ -80,10 +83,10 @@ pub fn specs() -> Vec<ParamSpec> {
 
 /// A real-time factor the pacing can follow: 0.01 to 100, or <= 0 for as fast as possible
 /// (a tiny factor would sleep for hours between two steps, a huge one is free running).
-fn real_time_factor(v: &ros2_client::ParameterValue) -> Result<(), String> {
+fn real_time_factor(v: &ros2_client::ParameterValue) -> Result<(), CheckFailed> {
     match v {
         ros2_client::ParameterValue::Double(x) if *x <= 0.0 || (0.01..=100.0).contains(x) => Ok(()),
-        _ => Err("must be <= 0 (as fast as possible) or within [0.01, 100]".into()),
+        _ => Err(CheckFailed("must be <= 0 (as fast as possible) or within [0.01, 100]".into())),
     }
 }
 
@@ -139,7 +142,7 @@ mod tests {
         let spec = |n: &str| specs.iter().find(|s| s.name == n).expect("declared");
         let rtf = spec("real_time_factor");
         // 1e-6 slept 17 minutes between two 1 ms steps
-        assert!(rtf.accept(&Double(1e-6)).unwrap_err().contains("[0.01, 100]"));
+        assert!(rtf.accept(&Double(1e-6)).unwrap_err().to_string().contains("[0.01, 100]"));
         assert!(rtf.accept(&Double(0.0)).is_ok() && rtf.accept(&Double(-1.0)).is_ok(), "as fast as possible");
         assert!(rtf.accept(&Double(2.0)).is_ok() && rtf.live, "set live");
         // 1e12 s panicked in Duration::from_secs_f64 ... or waited for ever
