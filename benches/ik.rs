@@ -1,7 +1,7 @@
 //! IK timing: palm position over torso + right arm (10 DoF) with the rest posture, on
 //! reachable targets (FK of random configurations), from the rest posture; and one control
 //! cycle of arm_ds (warm start, 2 mm step) without and with the hand-orientation task.
-use cds_reach::robot::{HandOrientation, Icub, IkSettings, IkSolver, NamedChain};
+use cds_reach::robot::{Icub, IkSettings, IkSolver, NamedChain, OrientationTask};
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::{Point3, SVector};
 use rand::{Rng, SeedableRng};
@@ -59,7 +59,7 @@ fn bench_ik(c: &mut Criterion) {
         })
     });
     let mut oriented = solver.clone();
-    oriented.orientation = Some(HandOrientation::new(solver.chain.fk(&steps[0].1).rotation));
+    oriented.orientation = Some(OrientationTask::new(solver.chain.fk(&steps[0].1).rotation));
     c.bench_function("ik_control_cycle_warm_with_hand_orientation", |b| {
         b.iter(|| {
             k = (k + 1) % steps.len();

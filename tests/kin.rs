@@ -2,7 +2,7 @@
 
 use cds_reach::robot::icub::REACH_DOF;
 use cds_reach::robot::solve::gaze::{Fixation, GazeKinematics, HeadJoints};
-use cds_reach::robot::{names, Chain, FixedChain, HandOrientation, Icub, IkOutcome, IkSettings, IkSolver, NamedChain};
+use cds_reach::robot::{names, Chain, FixedChain, Icub, IkOutcome, IkSettings, IkSolver, NamedChain, OrientationTask};
 use nalgebra::{Point3, SVector, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -127,7 +127,7 @@ fn ik_with_a_hand_orientation_turns_the_hand_and_keeps_the_position() {
     let target = Point3::from(goal.translation.vector);
     let angle_to_goal = |q| (solver.chain.fk(q).rotation.inverse() * goal.rotation).angle();
     let plain = *solver.solve(&target, &rest(), &rest()).q();
-    solver.orientation = Some(HandOrientation::new(goal.rotation));
+    solver.orientation = Some(OrientationTask::new(goal.rotation));
     // warm-started from the last solution, as the arm node does every cycle
     let mut q = rest();
     for _ in 0..20 {

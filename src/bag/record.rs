@@ -174,6 +174,15 @@ impl QueueBudget {
     }
 }
 
+/// Why a topic is not recorded.
+#[derive(Debug, thiserror::Error)]
+enum NotRecorded {
+    #[error(transparent)]
+    Bag(#[from] BagError),
+    #[error("DDS: {0}")]
+    Dds(#[from] rustdds::dds::CreateError),
+}
+
 /// Subscribes to the DDS topic `(dds_name, dds_type)` for the bag: its ROS type is resolved
 /// and added to the writer first, so that a topic that cannot be written gets no reader (one
 /// whose reader is refused stays in the bag with no messages).
@@ -184,17 +193,12 @@ fn subscribe(
     (dds_name, dds_type): (&str, &str),
     (topic, ros_type): (&str, &str),
     qos: ReaderQos,
-) -> Result<rustdds::no_key::SimpleDataReader<RawCdr, RawCdrAdapter>, String> {
-    writer
-        .add_topic(topic, ros_type, qos_entry(qos.reliable, qos.transient_local, READER_DEPTH as u32))
-        .map_err(|e| e.to_string())?;
+) -> Result<rustdds::no_key::SimpleDataReader<RawCdr, RawCdrAdapter>, NotRecorded> {
+    writer.add_topic(topic, ros_type, qos_entry(qos.reliable, qos.transient_local, READER_DEPTH as u32))?;
     let reader_qos = qos.policies();
-    let dds_topic = participant
-        .create_topic(dds_name.to_string(), dds_type.to_string(), &reader_qos, TopicKind::NoKey)
-        .map_err(|e| e.to_string())?;
-    subscriber
-        .create_simple_datareader_no_key::<RawCdr, RawCdrAdapter>(&dds_topic, Some(reader_qos))
-        .map_err(|e| e.to_string())
+    let dds_topic =
+        participant.create_topic(dds_name.to_string(), dds_type.to_string(), &reader_qos, TopicKind::NoKey)?;
+    Ok(subscriber.create_simple_datareader_no_key::<RawCdr, RawCdrAdapter>(&dds_topic, Some(reader_qos))?)
 }
 
 /// How often the recorder looks for new topics.
@@ -265,7 +269,7 @@ pub fn record(
                     Ok(r) => r,
                     Err(reason) => {
                         tracing::warn!("not recording {topic} [{ros_type}]: {reason}");
-                        skipped.insert(topic, reason);
+                        skipped.insert(topic, reason.to_string());
                         continue;
                     }
                 };

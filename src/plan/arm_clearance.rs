@@ -9,7 +9,7 @@ use super::shape::ObjectCylinder;
 use crate::robot::icub::REACH_DOF;
 use crate::robot::link_shapes::ChainShapes;
 use crate::robot::rest_posture::default_rest;
-use crate::robot::{names, HandOrientation, Icub, IkSettings, IkSolver};
+use crate::robot::{names, Icub, IkSettings, IkSolver, OrientationTask};
 
 /// How the arm fits a grasp posture.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -70,7 +70,7 @@ impl ArmModel for IkArm {
 
     fn fit(&self, palm_goal: &Point3<f64>, hand: &UnitQuaternion<f64>, others: &[ObjectCylinder]) -> Option<ArmFit> {
         let mut solver = self.solver.clone();
-        solver.orientation = Some(HandOrientation::new(*hand));
+        solver.orientation = Some(OrientationTask::new(*hand));
         let rest = default_rest();
         let outcome = solver.solve(palm_goal, &rest, &rest);
         if outcome.distance() > self.tolerance {

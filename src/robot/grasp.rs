@@ -49,11 +49,7 @@ pub struct Grasp {
 impl Default for Grasp {
     /// The champagne-glass grasp of [`GRASP_OFFSET`] and [`GRASP_HAND_ORIENTATION`].
     fn default() -> Self {
-        let [w, x, y, z] = GRASP_HAND_ORIENTATION;
-        Grasp {
-            offset: Vector3::from(GRASP_OFFSET),
-            hand: UnitQuaternion::from_quaternion(Quaternion::new(w, x, y, z)),
-        }
+        Grasp { offset: Vector3::from(GRASP_OFFSET), hand: grasp_hand_orientation() }
     }
 }
 
@@ -71,15 +67,30 @@ impl Grasp {
     }
 }
 
+/// Why four numbers are not a hand orientation.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum NotAQuaternion {
+    #[error("{0} values, want a quaternion [w, x, y, z]")]
+    Length(usize),
+    #[error("{0:?}: want a finite, non-zero quaternion [w, x, y, z]")]
+    Degenerate(Vec<f64>),
+}
+
+/// [`GRASP_HAND_ORIENTATION`] as the rotation the code works with.
+pub fn grasp_hand_orientation() -> UnitQuaternion<f64> {
+    let [w, x, y, z] = GRASP_HAND_ORIENTATION;
+    UnitQuaternion::from_quaternion(Quaternion::new(w, x, y, z))
+}
+
 /// A quaternion given as `[w, x, y, z]` (a ROS parameter), normalised; zero, non-finite or
 /// of another length is an error naming what is wrong.
-pub fn unit_quaternion(wxyz: &[f64]) -> Result<UnitQuaternion<f64>, String> {
+pub fn unit_quaternion(wxyz: &[f64]) -> Result<UnitQuaternion<f64>, NotAQuaternion> {
     let &[w, x, y, z] = wxyz else {
-        return Err(format!("{} values, want a quaternion [w, x, y, z]", wxyz.len()));
+        return Err(NotAQuaternion::Length(wxyz.len()));
     };
     let q = Quaternion::new(w, x, y, z);
     if !(q.coords.iter().all(|c| c.is_finite()) && q.norm() > 1e-6) {
-        return Err(format!("{wxyz:?}: want a finite, non-zero quaternion [w, x, y, z]"));
+        return Err(NotAQuaternion::Degenerate(wxyz.to_vec()));
     }
     Ok(UnitQuaternion::from_quaternion(q))
 }
@@ -92,9 +103,9 @@ mod tests {
     fn quaternions_are_checked_and_normalised() {
         let q = unit_quaternion(&[0.0, 0.0, 0.0, 2.0]).unwrap();
         assert!((q.quaternion().k - 1.0).abs() < 1e-12);
-        assert!(unit_quaternion(&[0.0; 4]).unwrap_err().contains("non-zero"));
+        assert!(unit_quaternion(&[0.0; 4]).unwrap_err().to_string().contains("non-zero"));
         assert!(unit_quaternion(&[f64::NAN, 0.0, 0.0, 1.0]).is_err());
-        assert!(unit_quaternion(&[1.0, 0.0, 0.0]).unwrap_err().contains("3 values"));
+        assert!(unit_quaternion(&[1.0, 0.0, 0.0]).unwrap_err().to_string().contains("3 values"));
     }
 
     #[test]

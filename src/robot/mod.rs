@@ -24,5 +24,5 @@ pub use error::KinError;
 pub use fixed_chain::FixedChain;
 pub use icub::{Icub, NamedChain, REACH_DOF};
 pub use parts::Part;
-pub use solve::palm_ik::{HandOrientation, IkOutcome, IkSettings, IkSolver};
+pub use solve::palm_ik::{IkOutcome, IkSettings, IkSolver, OrientationTask};
 pub use urdf_model::RobotModel;

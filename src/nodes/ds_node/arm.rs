@@ -20,7 +20,7 @@ use crate::ds::posture::PostureModel;
 use crate::nodes::first_command::Need;
 use crate::robot::icub::REACH_DOF;
 use crate::robot::rest_posture::POSTURE_JOINTS;
-use crate::robot::{HandOrientation, IkOutcome, IkSolver};
+use crate::robot::{IkOutcome, IkSolver, OrientationTask};
 use crate::types::Segment;
 
 /// Rest weight of the joints a posture model sets (the others keep 1).
@@ -57,7 +57,7 @@ pub struct ArmCore {
     goal: Option<Point3<f64>>,
     last_q: Option<SVector<f64, REACH_DOF>>,
     /// The node's own hand orientation (the solver's at construction), for segments without one.
-    own_orientation: Option<HandOrientation>,
+    own_orientation: Option<OrientationTask>,
 }
 
 impl ArmCore {
@@ -103,7 +103,7 @@ impl ArmCore {
         self.goal = Some(goal);
         self.solver.orientation = match inputs.hand_orientation {
             Some(hand) => {
-                Some(HandOrientation { target: hand, ..self.own_orientation.unwrap_or(HandOrientation::new(hand)) })
+                Some(OrientationTask { target: hand, ..self.own_orientation.unwrap_or(OrientationTask::new(hand)) })
             }
             None => self.own_orientation,
         };
@@ -210,7 +210,7 @@ mod tests {
             Icub::load_default().expect("urdf").right_reach_chain().expect("chain"),
             IkSettings::default(),
         );
-        solver.orientation = Some(HandOrientation::new(own));
+        solver.orientation = Some(OrientationTask::new(own));
         ArmCore::new(level, solver, None, None)
     }
 

@@ -80,7 +80,7 @@ impl Default for IkSettings {
 
 /// The secondary task: turn the palm frame toward `target` (root frame).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct HandOrientation {
+pub struct OrientationTask {
     pub target: UnitQuaternion<f64>,
     /// Gain k_ω per iteration.
     pub gain: f64,
@@ -88,7 +88,7 @@ pub struct HandOrientation {
     pub damping: f64,
 }
 
-impl HandOrientation {
+impl OrientationTask {
     pub fn new(target: UnitQuaternion<f64>) -> Self {
         Self { target, gain: 0.3, damping: 0.05 }
     }
@@ -143,7 +143,7 @@ pub struct IkSolver<const N: usize> {
     /// Diagonal of W (rest-posture weights, ≥ 0).
     pub rest_weights: SVector<f64, N>,
     /// The hand orientation to keep as far as the position allows, if any.
-    pub orientation: Option<HandOrientation>,
+    pub orientation: Option<OrientationTask>,
 }
 
 impl<const N: usize> IkSolver<N> {
@@ -237,7 +237,7 @@ impl<const N: usize> IkSolver<N> {
     /// `z = Ĵ# (k_ω e_ω − J_ω J# e) + (I − Ĵ# Ĵ) rest` with `Ĵ = J_ω (I − J# J)` (module doc).
     #[allow(clippy::too_many_arguments)]
     fn orientation_step(
-        o: &HandOrientation,
+        o: &OrientationTask,
         rotation: &UnitQuaternion<f64>,
         jac: &SMatrix<f64, 3, N>,
         angular: &SMatrix<f64, 3, N>,

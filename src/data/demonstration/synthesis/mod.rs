@@ -31,7 +31,7 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::data::demonstration::Recording;
 use crate::robot::solve::gaze::GazeKinematics;
-use crate::robot::{HandOrientation, Icub, IkSettings, IkSolver, KinError};
+use crate::robot::{Icub, IkSettings, IkSolver, KinError, OrientationTask};
 use crate::types::PinholeCamera;
 use scene_setup::SceneSource;
 use trial::{synthesise_trial, Body, Subject};
@@ -126,9 +126,7 @@ pub fn synthesise(config: &SynthesisConfig, mut progress: impl FnMut()) -> Resul
     }
     let icub = Icub::load_default()?;
     let mut ik = IkSolver::new(icub.right_reach_chain()?, IkSettings::default());
-    let [w, x, y, z] = crate::robot::grasp::GRASP_HAND_ORIENTATION;
-    ik.orientation =
-        Some(HandOrientation::new(nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w, x, y, z))));
+    ik.orientation = Some(OrientationTask::new(crate::robot::grasp::grasp_hand_orientation()));
     let body = Body { ik, gaze: GazeKinematics::new(&icub)?, camera: right_camera(), rate_hz: config.rate_hz };
     let scenes: Vec<SceneSource> = config.scenes.iter().map(|f| SceneSource::read(f)).collect::<Result<_, _>>()?;
     let mut subject_rng = ChaCha8Rng::seed_from_u64(config.seed);
