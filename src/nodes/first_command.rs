@@ -43,6 +43,11 @@ impl FirstCommand {
         self.state = Wait::Commanded;
     }
 
+    /// No command has come yet and the wait has not been reported.
+    pub fn waiting(&self) -> bool {
+        self.state == Wait::Waiting
+    }
+
     /// At `now_ns`: once the node has commanded nothing for `patience`, the message to log
     /// naming the inputs of `needs` that are missing (None before that, and after it once).
     pub fn overdue(&mut self, now_ns: i64, needs: &[Need]) -> Option<String> {

@@ -121,10 +121,13 @@ impl<E: Embodiment> DsNode<E> {
         if let (_, Some(WatchdogEvent::Expired { silent_for })) = self.master.check(wall_ns) {
             said.push(format!("nothing on {} for {:.2} s: {}", E::MASTER, silent_for.as_secs_f64(), E::HOLDING));
         }
-        let mut needs = vec![Need { what: "/clock", has: self.ticked }];
-        needs.extend(self.embodiment.needs());
-        if let Some(overdue) = self.first.overdue(wall_ns, &needs) {
-            said.push(overdue);
+        // what the node has heard matters only while it waits (no list is built per pass after)
+        if self.first.waiting() {
+            let mut needs = vec![Need { what: "/clock", has: self.ticked }];
+            needs.extend(self.embodiment.needs());
+            if let Some(overdue) = self.first.overdue(wall_ns, &needs) {
+                said.push(overdue);
+            }
         }
         let Some(dt) = self.clock.tick(now_ns) else { return Tick { said, command: None } };
         self.ticked = true;
