@@ -14,149 +14,19 @@
 //!    down to it ([`super::grasp_side`]).
 //! 3. The segment the reach is in: via points, approach, grasp, lift ([`super::sequencer`]).
 
-use crate::types::HAND_DOF;
 use nalgebra::Point3;
 
+pub use super::cycle::{Plan, PlanError, PlannedObject, PlannerInputs, PlannerOutputs, Tag};
 use super::grasp_side::{choose_side, judge_ways_down};
-use super::occlusion::{Occlusion, OcclusionSettings};
+use super::occlusion::Occlusion;
 use super::prediction::ReachPredictor;
-use super::sequencer::SegmentSequencer;
+use super::sequencer::{Now, SegmentSequencer};
+pub use super::settings::PlannerSettings;
 use super::tag_memory::TagMemory;
-use crate::plan::grasp_choice::{GraspChoice, GraspChoiceParams};
+use crate::plan::grasp_choice::GraspChoice;
 pub use crate::plan::SeenObject;
-use crate::plan::{tag_objects, ArmModel, CollisionKind, ObjectCylinder, PassSide, TaggingError, TaggingParams};
-use crate::robot::grasp::Grasp;
-use crate::robot::grasp::{HAND_GRASP, HAND_OPEN};
-use crate::types::RetinalError;
+use crate::plan::{tag_objects, ArmModel, ObjectCylinder};
 pub use crate::types::{Segment, SegmentKind};
-
-/// The tag of one object (for `/planner/obstacles`).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Tag {
-    pub label: String,
-    pub kind: CollisionKind,
-    pub side: Option<PassSide>,
-    pub position: Point3<f64>,
-    pub via_point: Option<Point3<f64>>,
-    pub clearance: f64,
-    pub passed: bool,
-}
-
-/// One object a (re-)plan was made with, as the planner saw it (for `/planner/markers`).
-#[derive(Debug, Clone, PartialEq)]
-pub struct PlannedObject {
-    pub label: String,
-    /// The grasp target (never tagged).
-    pub target: bool,
-    /// The cylinder the tagging checks: the object's grown by the margin (radius + m,
-    /// height + 2m, same centre); the target's own cylinder, since it is not checked.
-    pub cylinder: ObjectCylinder,
-}
-
-/// The planner's view after a (re-)plan.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Plan {
-    pub tags: Vec<Tag>,
-    pub predicted_path: Vec<Point3<f64>>,
-    pub grasp_pose: Point3<f64>,
-    /// The side the target is grasped from, and how the arm fits it.
-    pub grasp: GraspChoice,
-    /// The objects of this plan (tracked estimates), in input order.
-    pub objects: Vec<PlannedObject>,
-}
-
-/// Settings (ROS parameters of `forward_planner`).
-#[derive(Debug, Clone, PartialEq)]
-pub struct PlannerSettings {
-    pub tagging: TaggingParams,
-    pub target_label: String,
-    /// The grasp from its preferred side: palm goal relative to the target's volume centre
-    /// and hand orientation.
-    pub grasp: Grasp,
-    /// From which other sides the grasp may be made.
-    pub grasp_choice: GraspChoiceParams,
-    pub lift_height: f64,
-    pub switch_distance: f64,
-    /// The closed hand starts the lift with the palm this near the grasp pose (m): the
-    /// fingers closing on the glass push the palm off it (1.9 cm measured, beyond
-    /// `switch_distance`, and the lift never began).
-    pub lift_distance: f64,
-    pub replan_distance: f64,
-    pub hand_preshape: [f64; HAND_DOF],
-    pub hand_grasp: [f64; HAND_DOF],
-    /// Objects closer than this to the palm keep their position (m) ...
-    pub hold_distance: f64,
-    /// ... unless the estimate jumps by more than this along the table (in x, y) from one
-    /// cycle to the next (m).
-    pub jump_distance: f64,
-    /// Objects this near the palm keep their position even when the estimate jumps (m).
-    pub grasp_distance: f64,
-}
-
-pub use crate::robot::grasp::GRASP_OFFSET;
-
-impl Default for PlannerSettings {
-    /// The values of `config/forward_planner.yaml`.
-    fn default() -> Self {
-        PlannerSettings {
-            tagging: TaggingParams::default(),
-            target_label: "target".into(),
-            grasp: Grasp::default(),
-            grasp_choice: GraspChoiceParams::default(),
-            lift_height: 0.05,
-            switch_distance: 0.012,
-            lift_distance: 0.03,
-            replan_distance: 0.01,
-            hand_preshape: HAND_OPEN,
-            hand_grasp: HAND_GRASP,
-            hold_distance: 0.12,
-            jump_distance: 0.035,
-            grasp_distance: 0.06,
-        }
-    }
-}
-
-impl PlannerSettings {
-    /// Where vision's estimates are held near the hand.
-    pub fn occlusion(&self) -> OcclusionSettings {
-        OcclusionSettings {
-            hold_distance: self.hold_distance,
-            jump_distance: self.jump_distance,
-            grasp_distance: self.grasp_distance,
-        }
-    }
-}
-
-/// What the planner needs each cycle.
-#[derive(Debug, Clone, Default)]
-pub struct PlannerInputs<'a> {
-    /// The latest estimate of every seen object (unseen ones left out).
-    pub objects: &'a [SeenObject],
-    /// The measured palm position.
-    pub palm: Option<Point3<f64>>,
-    /// The gaze state ξe of the target, for the prediction (0 when unknown).
-    pub eye: Option<RetinalError>,
-    /// The hand has reached its goal configuration (hand DS at its attractor).
-    pub hand_at_goal: bool,
-}
-
-/// What changed this cycle.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct PlannerOutputs {
-    pub plan: Option<Plan>,
-    pub segment: Option<Segment>,
-}
-
-/// Why there is no plan.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum PlanError {
-    #[error("the target `{0}` is not seen")]
-    NoTarget(String),
-    #[error("the target is out of reach by {distance:.3} m")]
-    Unreachable { distance: f64 },
-    #[error("tagging: {0}")]
-    Tagging(#[from] TaggingError),
-}
 
 /// The planner between cycles.
 pub struct PlannerCore<A: ArmModel> {
@@ -234,7 +104,8 @@ impl<A: ArmModel> PlannerCore<A> {
             out.plan = Some(self.plan(target, objects));
         }
         let grasp = self.grasp.map_or(self.settings.grasp, |g| g.grasp);
-        out.segment = self.sequencer.step(&self.settings, &mut self.memory, inputs, target, &grasp);
+        let now = Now { settings: &self.settings, inputs, target, chosen: &grasp };
+        out.segment = self.sequencer.step(&mut self.memory, &now);
         Ok(out)
     }
 
@@ -275,6 +146,8 @@ impl<A: ArmModel> PlannerCore<A> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::plan::{CollisionKind, PassSide, TaggingParams};
+    use crate::robot::grasp::Grasp;
     use nalgebra::Vector3;
 
     struct AlwaysReachable;

@@ -5,7 +5,7 @@
 //! posture keeps clear of the other objects ([`crate::plan::grasp_choice`]); the grasp pose
 //! and the hand orientation of the approach, grasp and lift segments follow it.
 
-use super::core::PlannerSettings;
+use super::settings::PlannerSettings;
 use super::tag_memory::TagMemory;
 use crate::plan::grasp_choice::{choose, GraspChoice};
 use crate::plan::{ArmModel, SeenObject};

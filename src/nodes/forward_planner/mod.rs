@@ -3,6 +3,7 @@
 
 pub mod adapter;
 pub mod core;
+pub mod cycle;
 pub mod give_up;
 pub mod grasp_side;
 pub mod log;
@@ -12,6 +13,7 @@ pub mod prediction;
 pub mod replay;
 pub mod resend;
 pub mod sequencer;
+pub mod settings;
 pub mod setup;
 pub mod shell;
 pub mod tag_memory;

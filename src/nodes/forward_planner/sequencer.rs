@@ -18,7 +18,8 @@
 
 use nalgebra::{Point3, UnitQuaternion, Vector3};
 
-use super::core::{PlannerInputs, PlannerSettings};
+use super::cycle::PlannerInputs;
+use super::settings::PlannerSettings;
 use super::tag_memory::TagMemory;
 use crate::plan::SeenObject;
 use crate::robot::grasp::Grasp;
@@ -39,6 +40,17 @@ const ABREAST_TOLERANCE: f64 = 0.003;
 const GOAL_RESOLUTION: f64 = 0.005;
 /// Nor a hand orientation that turns less than this (rad).
 const ORIENTATION_RESOLUTION: f64 = 1e-3;
+
+/// What the sequencer goes by in one cycle.
+#[derive(Clone, Copy)]
+pub struct Now<'a> {
+    pub settings: &'a PlannerSettings,
+    pub inputs: &'a PlannerInputs<'a>,
+    /// The target's estimate (tracked).
+    pub target: &'a SeenObject,
+    /// The grasp from the chosen side.
+    pub chosen: &'a Grasp,
+}
 
 /// The segment under way and how the palm is doing in it.
 #[derive(Debug, Clone)]
@@ -96,15 +108,8 @@ impl SegmentSequencer {
 
     /// One cycle: ends the current via or approach segment when the palm is done with it,
     /// and returns the segment the reach is in when it differs from the one sent.
-    pub fn step(
-        &mut self,
-        settings: &PlannerSettings,
-        memory: &mut TagMemory,
-        inputs: &PlannerInputs<'_>,
-        target: &SeenObject,
-        chosen: &Grasp,
-    ) -> Option<Segment> {
-        let mut seg = self.next_segment(settings, memory, inputs, target, chosen);
+    pub fn step(&mut self, memory: &mut TagMemory, now: &Now<'_>) -> Option<Segment> {
+        let mut seg = self.next_segment(memory, now);
         let changed = self.current.as_ref().is_none_or(|c| {
             c.kind != seg.kind
                 || c.visual_target != seg.visual_target
@@ -153,14 +158,8 @@ impl SegmentSequencer {
     /// The segment the reach is in: the first tagged obstacle not yet passed, else the
     /// approach point after it (if the way on needs one), else the target, else (hand closed
     /// at the grasp) the lift.
-    fn next_segment(
-        &mut self,
-        settings: &PlannerSettings,
-        memory: &mut TagMemory,
-        inputs: &PlannerInputs<'_>,
-        target: &SeenObject,
-        chosen: &Grasp,
-    ) -> Segment {
+    fn next_segment(&mut self, memory: &mut TagMemory, now: &Now<'_>) -> Segment {
+        let Now { settings, inputs, target, chosen } = *now;
         let tagging = &settings.tagging;
         let grasp = chosen.palm_goal(&target.centre);
         if let (Some(cur), Some(palm)) = (self.current.clone(), inputs.palm) {

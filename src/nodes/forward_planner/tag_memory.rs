@@ -12,7 +12,7 @@
 
 use nalgebra::Point3;
 
-use super::core::Tag;
+use super::cycle::Tag;
 use crate::plan::{
     approach_point, approach_point_between, via_point, CollisionKind, ObjectCylinder, ObstacleTag, PassSide,
     SeenObject, TaggingParams,
