@@ -567,7 +567,8 @@ fn compressed_images_of_the_simulator_are_recorded_read_by_third_parties_and_pla
                 data: v["data"].as_array().expect("data").iter().filter_map(|b| b.as_u64()).map(|b| b as u8).collect(),
                 ..Default::default()
             };
-            let image = cds_reach::ros::compressed_image::decompress_png(&msg).expect("a PNG frame");
+            let image =
+                cds_reach::ros::compressed_image::decompress_png(&msg, Default::default()).expect("a PNG frame");
             assert_eq!((image.width, image.height, image.encoding.as_str()), (320, 240, "rgb8"), "{reader}");
         }
     }

@@ -387,3 +387,83 @@ fn a_class_threshold_set_while_running_takes_effect() {
     log_in.drain(|m, _| logs.push(m.msg));
     assert!(logs.iter().filter(|l| l.contains("colour classes updated")).count() >= 2, "{logs:#?}");
 }
+
+/// A PNG bomb on the compressed image topics (issue 28: a 74-byte PNG declaring
+/// 100 000 × 100 000 pixels ended the node with "memory allocation of 30000000000 bytes
+/// failed"): refused before decoding, named once per camera, and good frames after it are
+/// processed.
+#[test]
+fn a_png_bomb_on_the_compressed_topics_is_refused_named_once_and_the_node_goes_on() {
+    use cds_reach::msgs::builtin_interfaces::Time;
+    use cds_reach::msgs::rcl_interfaces::Log;
+    use cds_reach::msgs::sensor_msgs::{CompressedImage, Image};
+    use cds_reach::msgs::std_msgs::Header;
+    use cds_reach::ros::compressed_image::compress_png;
+    let domain = 76;
+    let params = common::repo().join("config/vision_segmentation.yaml");
+    let mut vision = NodeProcess::spawn(
+        env!("CARGO_BIN_EXE_vision_segmentation"),
+        &["--ros-args", "--params-file", params.to_str().expect("utf8"), "-p", "image_transport:=compressed"],
+        domain,
+    );
+    let mut shell = NodeShell::start_on_domain(domain, "png_bomber", vec![], Vec::<String>::new()).expect("node");
+    let topic = |side: &str| format!("/icub/cam/{side}/image_raw/compressed");
+    let left = shell.publisher::<CompressedImage>(&topic("left"), QosPreset::SensorData).expect("pub");
+    let right = shell.publisher::<CompressedImage>(&topic("right"), QosPreset::SensorData).expect("pub");
+    let mut objects_in = shell.inbox::<ObjectEstimates>("/vision/objects", QosPreset::Command).expect("sub");
+    let mut log_in = shell.inbox::<Log>("/rosout", QosPreset::Rosout).expect("sub");
+    let stamp = |k: u32| Header::new(Time { sec: (k / 30) as i32, nanosec: (k % 30) * 33_000_000 }, "camera");
+    // the bomb: a PNG header of 100 000 × 100 000 colour pixels and one empty data chunk
+    let mut bomb = Vec::new();
+    {
+        let mut encoder = png::Encoder::new(&mut bomb, 100_000, 100_000);
+        encoder.set_color(png::ColorType::Rgb);
+        encoder.set_depth(png::BitDepth::Eight);
+        let mut writer = encoder.write_header().expect("header");
+        writer.write_chunk(png::chunk::IDAT, &[0x78, 0x9c, 0x03, 0x00, 0x00, 0x00, 0x00, 0x01]).expect("chunk");
+    }
+    assert!(bomb.len() < 100, "a bomb of {} bytes", bomb.len());
+    let good = compress_png(&Image {
+        height: 240,
+        width: 320,
+        encoding: "rgb8".into(),
+        step: 960,
+        data: vec![40; 320 * 240 * 3],
+        ..Default::default()
+    })
+    .expect("png");
+    let mut logs: Vec<String> = Vec::new();
+    let mut k = 0u32;
+    let mut run = |frames: u32, bad: bool| {
+        let mut statuses = std::collections::BTreeMap::<u8, u32>::new();
+        for _ in 0..frames {
+            let frame = if bad {
+                CompressedImage { header: stamp(k), format: "rgb8; png compressed rgb8".into(), data: bomb.clone() }
+            } else {
+                CompressedImage { header: stamp(k), ..good.clone() }
+            };
+            let _ = left.publish(frame.clone());
+            let _ = right.publish(frame);
+            k += 1;
+            objects_in.drain(|m, _| {
+                if let Some(o) = m.objects.first() {
+                    *statuses.entry(o.status).or_insert(0) += 1;
+                }
+            });
+            log_in.drain(|m, _| logs.push(m.msg));
+            std::thread::sleep(Duration::from_millis(33));
+        }
+        statuses
+    };
+    run(60, true);
+    let after = run(45, false);
+    std::thread::sleep(Duration::from_millis(300));
+    drop(run);
+    log_in.drain(|m, _| logs.push(m.msg));
+
+    assert!(vision.0.try_wait().expect("poll").is_none(), "vision_segmentation is still up");
+    let named = logs.iter().filter(|l| l.contains("declares 100000×100000 pixels")).count();
+    assert!((1..=2).contains(&named), "the bomb named once per camera: {logs:#?}");
+    let processed = after.get(&ObjectEstimate::STATUS_NO_CAMERA_POSE).copied().unwrap_or(0);
+    assert!(processed >= 20, "good frames after the bombs are processed: {after:?}");
+}

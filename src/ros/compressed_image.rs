@@ -22,6 +22,44 @@ pub enum CompressedImageError {
     Png(String),
     #[error("JPEG: {0}")]
     Jpeg(String),
+    #[error("the compressed image declares {width}×{height} pixels, more than the {max_width}×{max_height} this node decodes (refused before decoding)")]
+    TooLarge { width: u32, height: u32, max_width: u32, max_height: u32 },
+}
+
+/// The largest image a decoder may make. A compressed frame's header says how big the image
+/// is, and a few bytes can declare any size (a 74-byte PNG declaring 100 000 × 100 000 pixels
+/// would take 30 GB): a frame declaring more than this is refused before a pixel is allocated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct DecodeLimits {
+    pub max_width: u32,
+    pub max_height: u32,
+}
+
+impl DecodeLimits {
+    /// Room for frames up to twice the expected size along each side (a node that knows its
+    /// camera's image size).
+    pub fn for_expected(width: u32, height: u32) -> Self {
+        DecodeLimits { max_width: width.saturating_mul(2).max(1), max_height: height.saturating_mul(2).max(1) }
+    }
+
+    fn check(&self, width: u32, height: u32) -> Result<(), CompressedImageError> {
+        if width > self.max_width || height > self.max_height {
+            return Err(CompressedImageError::TooLarge {
+                width,
+                height,
+                max_width: self.max_width,
+                max_height: self.max_height,
+            });
+        }
+        Ok(())
+    }
+}
+
+impl Default for DecodeLimits {
+    /// 4096 × 4096 (64 MB of colour pixels), for readers that do not know the camera.
+    fn default() -> Self {
+        DecodeLimits { max_width: 4096, max_height: 4096 }
+    }
 }
 
 /// How `icub_sim` compresses its frames.
@@ -52,12 +90,12 @@ pub fn compress(image: &Image, codec: Codec) -> Result<CompressedImage, Compress
     }
 }
 
-/// The raw `Image` of a PNG or JPEG `CompressedImage`.
-pub fn decompress(compressed: &CompressedImage) -> Result<Image, CompressedImageError> {
+/// The raw `Image` of a PNG or JPEG `CompressedImage`, no larger than `limits`.
+pub fn decompress(compressed: &CompressedImage, limits: DecodeLimits) -> Result<Image, CompressedImageError> {
     if split_format(&compressed.format).1.starts_with("jpeg") {
-        decompress_jpeg(compressed)
+        decompress_jpeg(compressed, limits)
     } else {
-        decompress_png(compressed)
+        decompress_png(compressed, limits)
     }
 }
 
@@ -83,13 +121,24 @@ pub fn compress_jpeg(image: &Image, quality: u8) -> Result<CompressedImage, Comp
 }
 
 /// The raw `Image` of a JPEG `CompressedImage` (`rgb8` unless `format` names `bgr8` or `mono8`).
-pub fn decompress_jpeg(compressed: &CompressedImage) -> Result<Image, CompressedImageError> {
+pub fn decompress_jpeg(compressed: &CompressedImage, limits: DecodeLimits) -> Result<Image, CompressedImageError> {
     let (encoding, kind) = split_format(&compressed.format);
     if !kind.starts_with("jpeg") {
         return Err(CompressedImageError::UnsupportedFormat(compressed.format.clone()));
     }
-    let decoded = jpeg_codec::load_from_memory_with_format(&compressed.data, jpeg_codec::ImageFormat::Jpeg)
-        .map_err(|e| CompressedImageError::Jpeg(e.to_string()))?;
+    let jpeg_error = |e: jpeg_codec::ImageError| CompressedImageError::Jpeg(e.to_string());
+    let reader = || {
+        jpeg_codec::io::Reader::with_format(std::io::Cursor::new(&compressed.data[..]), jpeg_codec::ImageFormat::Jpeg)
+    };
+    // the header alone first: the declared size
+    let (w, h) = reader().into_dimensions().map_err(jpeg_error)?;
+    limits.check(w, h)?;
+    let mut decoder = reader();
+    let mut bounds = jpeg_codec::io::Limits::default();
+    bounds.max_image_width = Some(limits.max_width);
+    bounds.max_image_height = Some(limits.max_height);
+    decoder.limits(bounds);
+    let decoded = decoder.decode().map_err(jpeg_error)?;
     let encoding = encoding.unwrap_or("rgb8").to_string();
     let (w, h) = (decoded.width(), decoded.height());
     let grey = encoding == "mono8";
@@ -174,7 +223,7 @@ fn in_encoding(pixels: Vec<u8>, grey: bool, encoding: &str, format: &str) -> Res
 
 /// The raw `Image` of a PNG `CompressedImage` in the encoding its `format` names (a bare
 /// `"png"` decodes to `rgb8` or `mono8`), `step` = width × channels.
-pub fn decompress_png(compressed: &CompressedImage) -> Result<Image, CompressedImageError> {
+pub fn decompress_png(compressed: &CompressedImage, limits: DecodeLimits) -> Result<Image, CompressedImageError> {
     let (encoding, kind) = split_format(&compressed.format);
     if !kind.starts_with("png") {
         return Err(CompressedImageError::UnsupportedFormat(compressed.format.clone()));
@@ -183,6 +232,7 @@ pub fn decompress_png(compressed: &CompressedImage) -> Result<Image, CompressedI
     let mut decoder = png::Decoder::new(std::io::Cursor::new(&compressed.data[..]));
     decoder.set_transformations(png::Transformations::EXPAND | png::Transformations::STRIP_16);
     let mut reader = decoder.read_info().map_err(png_error)?;
+    limits.check(reader.info().width, reader.info().height)?;
     let size = reader.output_buffer_size().ok_or_else(|| CompressedImageError::Png("image too large".into()))?;
     let mut buf = vec![0; size];
     let info = reader.next_frame(&mut buf).map_err(png_error)?;
@@ -237,7 +287,7 @@ mod tests {
             let image = gradient(encoding, 32, 24, pad);
             let c = compress_png(&image).unwrap();
             assert!(c.format.starts_with(&format!("{encoding}; png compressed")), "{}", c.format);
-            let back = decompress_png(&c).unwrap();
+            let back = decompress_png(&c, DecodeLimits::default()).unwrap();
             assert_eq!((back.width, back.height, back.encoding.as_str()), (32, 24, encoding));
             assert_eq!(pixels(&back), pixels(&image), "{encoding}");
         }
@@ -252,7 +302,7 @@ mod tests {
         let c = compress(&image, Codec::parse("jpeg", 90).unwrap()).unwrap();
         assert!(c.format.starts_with("rgb8; jpeg compressed"), "{}", c.format);
         assert!(c.data.len() < image.data.len() / 3, "{} bytes", c.data.len());
-        let back = decompress(&c).unwrap();
+        let back = decompress(&c, DecodeLimits::default()).unwrap();
         assert_eq!((back.width, back.height, back.encoding.as_str()), (w, h, "rgb8"));
         let worst = back.data.iter().zip(&image.data).map(|(a, b)| a.abs_diff(*b)).max().unwrap();
         assert!(worst <= 16, "largest channel error {worst}");
@@ -283,13 +333,63 @@ mod tests {
         let yuv = Image { encoding: "yuv422".into(), ..gradient("rgb8", 4, 4, 0) };
         assert_eq!(compress_png(&yuv), Err(CompressedImageError::UnsupportedEncoding("yuv422".into())));
         let jpeg = CompressedImage { format: "rgb8; jpeg compressed bgr8".into(), ..Default::default() };
-        assert!(matches!(decompress_png(&jpeg), Err(CompressedImageError::UnsupportedFormat(_))));
-        assert!(matches!(decompress(&jpeg), Err(CompressedImageError::Jpeg(_))), "an empty JPEG");
+        assert!(matches!(
+            decompress_png(&jpeg, DecodeLimits::default()),
+            Err(CompressedImageError::UnsupportedFormat(_))
+        ));
+        assert!(
+            matches!(decompress(&jpeg, DecodeLimits::default()), Err(CompressedImageError::Jpeg(_))),
+            "an empty JPEG"
+        );
         let tiff = CompressedImage { format: "rgb8; tiff compressed bgr8".into(), ..Default::default() };
-        assert!(matches!(decompress(&tiff), Err(CompressedImageError::UnsupportedFormat(_))));
+        assert!(matches!(decompress(&tiff, DecodeLimits::default()), Err(CompressedImageError::UnsupportedFormat(_))));
         assert!(Codec::parse("webp", 90).is_err());
         let garbage =
             CompressedImage { format: "rgb8; png compressed bgr8".into(), data: vec![1, 2, 3], ..Default::default() };
-        assert!(matches!(decompress_png(&garbage), Err(CompressedImageError::Png(_))));
+        assert!(matches!(decompress_png(&garbage, DecodeLimits::default()), Err(CompressedImageError::Png(_))));
+    }
+
+    /// A PNG of `width` × `height` colour pixels whose one data chunk holds nothing (an
+    /// empty zlib stream).
+    fn png_header(width: u32, height: u32) -> CompressedImage {
+        let mut data = Vec::new();
+        let mut encoder = png::Encoder::new(&mut data, width, height);
+        encoder.set_color(png::ColorType::Rgb);
+        encoder.set_depth(png::BitDepth::Eight);
+        let mut writer = encoder.write_header().unwrap();
+        writer.write_chunk(png::chunk::IDAT, &[0x78, 0x9c, 0x03, 0x00, 0x00, 0x00, 0x00, 0x01]).unwrap();
+        drop(writer);
+        CompressedImage { format: "rgb8; png compressed rgb8".into(), data, ..Default::default() }
+    }
+
+    /// A JPEG start of frame declaring `width` × `height` grey pixels, and no image.
+    fn jpeg_header(width: u16, height: u16) -> CompressedImage {
+        let [h0, h1] = height.to_be_bytes();
+        let [w0, w1] = width.to_be_bytes();
+        let data = vec![0xFF, 0xD8, 0xFF, 0xC0, 0x00, 0x0B, 0x08, h0, h1, w0, w1, 0x01, 0x01, 0x11, 0x00, 0xFF, 0xD9];
+        CompressedImage { format: "mono8; jpeg compressed mono8".into(), data, ..Default::default() }
+    }
+
+    #[test]
+    fn a_frame_declaring_more_pixels_than_the_limits_is_refused_before_decoding() {
+        let limits = DecodeLimits::for_expected(320, 240);
+        // the confirmed crash: 100 000 × 100 000 declared in a few bytes
+        let bomb = png_header(100_000, 100_000);
+        assert!(bomb.data.len() < 100, "{} bytes", bomb.data.len());
+        let err = decompress(&bomb, limits).unwrap_err();
+        assert!(
+            matches!(
+                err,
+                CompressedImageError::TooLarge { width: 100_000, height: 100_000, max_width: 640, max_height: 480 }
+            ),
+            "{err}"
+        );
+        assert!(matches!(decompress(&png_header(641, 10), limits), Err(CompressedImageError::TooLarge { .. })));
+        // within the limits, the missing pixel data is an ordinary decoding error
+        assert!(matches!(decompress(&png_header(640, 480), limits), Err(CompressedImageError::Png(_))));
+        let jpeg = decompress(&jpeg_header(60_000, 60_000), limits).unwrap_err();
+        assert!(matches!(jpeg, CompressedImageError::TooLarge { width: 60_000, height: 60_000, .. }), "{jpeg}");
+        // the default limits still refuse the bomb
+        assert!(matches!(decompress(&bomb, DecodeLimits::default()), Err(CompressedImageError::TooLarge { .. })));
     }
 }

@@ -16,7 +16,7 @@ use crate::msgs::sensor_msgs::{CameraInfo, CompressedImage, Image, JointState};
 use crate::msgs::std_msgs::Header;
 use crate::nodes::fault_log::FaultLog;
 use crate::robot::{names, solve::gaze::GazeKinematics, Icub};
-use crate::ros::compressed_image::{decompress, CompressedImageError};
+use crate::ros::compressed_image::{decompress, CompressedImageError, DecodeLimits};
 use crate::ros::{spin::spin_every, Inbox, NodeShell, ParamSource, QosPreset};
 use crate::types::{PinholeCamera, Side, Stereo};
 use crate::vision::pipeline::StereoPipeline;
@@ -39,10 +39,10 @@ impl CameraInbox {
         })
     }
 
-    fn drain(&mut self, mut f: impl FnMut(Result<Image, CompressedImageError>)) -> usize {
+    fn drain(&mut self, limits: DecodeLimits, mut f: impl FnMut(Result<Image, CompressedImageError>)) -> usize {
         match self {
             CameraInbox::Raw(inbox) => inbox.drain(|m, _| f(Ok(m))),
-            CameraInbox::Compressed(inbox) => inbox.drain(|m, _| f(decompress(&m))),
+            CameraInbox::Compressed(inbox) => inbox.drain(|m, _| f(decompress(&m, limits))),
         }
     }
 }
@@ -59,6 +59,7 @@ fn log((level, text): (Level, String)) {
 pub fn run() -> anyhow::Result<()> {
     let mut shell = NodeShell::start("vision_segmentation", params::specs())?;
     let config = params::pipeline_config(&shell)?;
+    let limits = DecodeLimits::for_expected(config.image_width, config.image_height);
     let camera =
         PinholeCamera::from_fovy(config.image_width, config.image_height, shell.param_f64("fovy_deg").to_radians());
     let pipeline = StereoPipeline::new(config).map_err(|e| anyhow::anyhow!("pipeline: {e}"))?;
@@ -106,7 +107,7 @@ pub fn run() -> anyhow::Result<()> {
         }
         let mut reports = Vec::new();
         for side in Side::BOTH {
-            images[side].drain(|img| match img {
+            images[side].drain(limits, |img| match img {
                 Ok(img) => reports.extend(core.on_frame(side, adapter::frame(img))),
                 Err(e) => {
                     if faults.first(&format!("compressed/{side}")) {
