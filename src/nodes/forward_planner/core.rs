@@ -41,7 +41,12 @@ pub struct PlannerCore<A: ArmModel> {
     /// Vision's estimates near the hand, held where it hides them.
     occlusion: Occlusion,
     sequencer: SegmentSequencer,
+    /// The last goal whose reach was checked, and the answer.
+    reach_checked: Option<(Point3<f64>, Result<(), f64>)>,
 }
+
+/// A grasp pose that moved less than this since its reach was checked keeps the answer (m).
+const REACH_RECHECK: f64 = 0.001;
 
 impl<A: ArmModel> PlannerCore<A> {
     pub fn new(settings: PlannerSettings, predictor: ReachPredictor, arm: A) -> Self {
@@ -55,6 +60,7 @@ impl<A: ArmModel> PlannerCore<A> {
             predicted_path: Vec::new(),
             occlusion: Occlusion::default(),
             sequencer: SegmentSequencer::default(),
+            reach_checked: None,
         }
     }
 
@@ -81,10 +87,11 @@ impl<A: ArmModel> PlannerCore<A> {
             .target_estimate(inputs.objects, inputs.palm, &self.settings.target_label, held.hold_distance)
             .ok_or_else(|| PlanError::NoTarget(self.settings.target_label.clone()))?;
         let target = &target;
-        let preferred = self.settings.grasp.palm_goal(&target.centre);
+        // every cycle, not only when re-planning: an estimate that jitters across the arm's
+        // reach must not leave a plan made for a reachable one standing
+        self.check_reach(&self.settings.grasp.palm_goal(&target.centre))?;
         if self.needs_plan(inputs.objects) {
             let Some(palm) = inputs.palm else { return Ok(out) };
-            self.arm.check(&preferred).map_err(|distance| PlanError::Unreachable { distance })?;
             let grasping = (palm - target.centre).norm() < self.settings.hold_distance;
             let eye = inputs.eye.unwrap_or_default();
             // the path ends in the target (line 383); the grasp pose beside it is the arm's goal
@@ -107,6 +114,20 @@ impl<A: ArmModel> PlannerCore<A> {
         let now = Now { settings: &self.settings, inputs, target, chosen: &grasp };
         out.segment = self.sequencer.step(&mut self.memory, &now);
         Ok(out)
+    }
+
+    /// Whether the arm reaches `goal` (the preferred grasp pose); a goal within
+    /// `REACH_RECHECK` of the last one checked keeps its answer.
+    fn check_reach(&mut self, goal: &Point3<f64>) -> Result<(), PlanError> {
+        let answer = match self.reach_checked {
+            Some((at, answer)) if (at - goal).norm() < REACH_RECHECK => answer,
+            _ => {
+                let answer = self.arm.check(goal);
+                self.reach_checked = Some((*goal, answer));
+                answer
+            }
+        };
+        answer.map_err(|distance| PlanError::Unreachable { distance })
     }
 
     fn needs_plan(&self, objects: &[SeenObject]) -> bool {
@@ -435,6 +456,18 @@ mod tests {
         }
         let none: [SeenObject; 0] = [];
         assert!(matches!(p.step(&PlannerInputs { objects: &none, ..Default::default() }), Err(PlanError::NoTarget(_))));
+    }
+
+    #[test]
+    fn a_target_estimate_that_moves_out_of_reach_by_less_than_the_replan_distance_is_refused() {
+        let mut p = PlannerCore::new(settings(), super::super::prediction::tests::starter_predictor(), ReachOf(0.3));
+        let palm = Some(Point3::origin());
+        let near = [object("target", -0.295, 0.0)];
+        assert!(p.step(&PlannerInputs { objects: &near, palm, ..Default::default() }).is_ok_and(|o| o.plan.is_some()));
+        // 9.5 mm on: no re-plan (replan_distance 1 cm), but out of the arm's reach
+        let beyond = [object("target", -0.3045, 0.0)];
+        let err = p.step(&PlannerInputs { objects: &beyond, palm, ..Default::default() });
+        assert!(matches!(err, Err(PlanError::Unreachable { distance }) if (distance - 0.0045).abs() < 1e-9), "{err:?}");
     }
 
     #[test]
