@@ -48,6 +48,8 @@ pub struct RunReport {
     /// Why the planner stopped the reach, if its last segment was a stop (the target unseen
     /// past its deadline, or out of reach).
     pub stop_reason: Option<String>,
+    /// The simulator reported its physics diverged (the run is not judged on its motion).
+    pub sim_diverged: bool,
     pub duration_s: f64,
     pub time_to_grasp_s: Option<f64>,
     pub target_rise_m: f64,
@@ -160,6 +162,12 @@ fn gaze_exit_lead(
 /// Whether the grasp held through the lift: the palm rose by [`LIFT_RISE`] or more, the
 /// target rose with it within [`LIFT_TOLERANCE`], stayed upright, and the simulator saw it held
 /// off the table (rises from the grasp to the end of the run, m).
+/// Where `name` stands in one ground truth (None when this message does not carry it).
+fn position_of<'a>(g: &'a SimGroundTruth, name: &str) -> Option<&'a crate::msgs::geometry_msgs::Point> {
+    let k = g.object_names.iter().position(|n| n == name)?;
+    g.object_poses.get(k).map(|p| &p.position)
+}
+
 pub fn is_hold(target_rise: f64, palm_rise: f64, upright: bool, held: bool) -> bool {
     palm_rise >= LIFT_RISE && (target_rise - palm_rise).abs() <= LIFT_TOLERANCE && upright && held
 }
@@ -280,34 +288,34 @@ pub fn analyse(messages: &[BagMessage]) -> (RunReport, RunSeries) {
             None => from = Some((t, p)),
         }
     }
-    let obstacle_index = truth.first().and_then(|(_, g)| g.object_names.iter().position(|n| n != "target"));
-    let target_index = truth.first().and_then(|(_, g)| g.object_names.iter().position(|n| n == "target"));
+    // objects by name in every ground truth (a later one may carry other objects, or fewer)
+    let names = truth.first().map(|(_, g)| g.object_names.clone()).unwrap_or_default();
+    let obstacle = names.iter().find(|n| *n != "target").cloned();
     if let Some((_, g)) = truth.first() {
         s.objects =
             g.object_names.iter().zip(&g.object_poses).map(|(n, p)| (n.clone(), Point3::from(p.position))).collect();
     }
-    let min_palm_obstacle = obstacle_index.and_then(|k| {
+    let min_palm_obstacle = obstacle.as_ref().and_then(|name| {
         truth
             .iter()
-            .map(|(_, g)| {
-                let (o, p) = (&g.object_poses[k].position, &g.palm_pose.position);
-                ((o.x - p.x).powi(2) + (o.y - p.y).powi(2)).sqrt()
+            .filter_map(|(_, g)| {
+                let (o, p) = (position_of(g, name)?, &g.palm_pose.position);
+                Some(((o.x - p.x).powi(2) + (o.y - p.y).powi(2)).sqrt())
             })
             .reduce(f64::min)
     });
     let min_arm_obstacle =
         truth.iter().map(|(_, g)| g.arm_obstacle_distance).filter(|d| d.is_finite()).reduce(f64::min);
-    let gaze_exit_lead = obstacle_index.and_then(|k| {
-        let label = &truth.first()?.1.object_names[k];
-        gaze_exit_lead(&segments, &s.palm, &s.palm_goals, label)
-    });
+    let gaze_exit_lead = obstacle.as_ref().and_then(|label| gaze_exit_lead(&segments, &s.palm, &s.palm_goals, label));
     let time_to_grasp = truth.iter().find(|(_, g)| g.target_grasped).map(|(t, _)| *t);
     // The hold: from the grasp to the end, the target rose with the palm.
     let (mut target_rise, mut palm_rise, mut upright) = (0.0, 0.0, false);
-    if let (Some(k), Some(tg)) = (target_index, time_to_grasp) {
+    if let Some(tg) = time_to_grasp {
         let at_grasp = truth.iter().find(|(t, _)| *t >= tg);
         if let (Some((_, a)), Some((_, b))) = (at_grasp, truth.last()) {
-            target_rise = b.object_poses[k].position.z - a.object_poses[k].position.z;
+            if let (Some(ta), Some(tb)) = (position_of(a, "target"), position_of(b, "target")) {
+                target_rise = tb.z - ta.z;
+            }
             palm_rise = b.palm_pose.position.z - a.palm_pose.position.z;
             upright = b.target_upright;
         }
@@ -321,8 +329,11 @@ pub fn analyse(messages: &[BagMessage]) -> (RunReport, RunSeries) {
         .filter(|(p, _)| s.via_points.iter().any(|v| (v - p).norm() < NEAR_VIA))
         .map(|(_, v)| *v)
         .reduce(f64::min);
+    let divergence = truth.iter().find(|(_, g)| g.diverged).map(|(t, g)| (*t, g.divergence.clone()));
     let reason = if truth.is_empty() {
         "no ground truth recorded".to_string()
+    } else if let Some((at, why)) = &divergence {
+        format!("the simulation diverged at {at:.2} s: {why}")
     } else if let Some(why) = stop_reason.as_ref().filter(|_| time_to_grasp.is_none()) {
         format!("the planner stopped the reach: {why}")
     } else if time_to_grasp.is_none() {
@@ -337,7 +348,8 @@ pub fn analyse(messages: &[BagMessage]) -> (RunReport, RunSeries) {
         "grasped and lifted".to_string()
     };
     let report = RunReport {
-        success: lifted && !contact,
+        success: lifted && !contact && divergence.is_none(),
+        sim_diverged: divergence.is_some(),
         reason,
         stop_reason,
         duration_s: msgs.last().map_or(0.0, |m| t(m)),
@@ -419,5 +431,47 @@ mod tests {
         assert!((lead - 0.2).abs() < 1e-9, "{lead}");
         assert_eq!(gaze_exit_lead(&segments, &palm, &goals, "vase"), None, "no via segment for it");
         assert_eq!(gaze_exit_lead(&segments[..1], &palm, &goals, "obstacle"), None, "never left");
+    }
+
+    fn truth_message(at_ms: u64, objects: &[(&str, f64)], grasped: bool, diverged: bool) -> BagMessage {
+        use crate::msgs::geometry_msgs::{Point, Pose};
+        let pose = |x: f64, z: f64| Pose { position: Point::new(x, 0.0, z), ..Default::default() };
+        let g = SimGroundTruth {
+            object_names: objects.iter().map(|(n, _)| n.to_string()).collect(),
+            object_poses: objects.iter().map(|(_, z)| pose(-0.3, *z)).collect(),
+            palm_pose: pose(-0.25, 0.0),
+            target_grasped: grasped,
+            target_upright: true,
+            target_held: grasped,
+            diverged,
+            divergence: if diverged { "qacc NaN at step 812".into() } else { String::new() },
+            ..Default::default()
+        };
+        BagMessage {
+            topic: "/icub/sim/ground_truth".into(),
+            ros_type: "cds_reach_msgs/msg/SimGroundTruth".into(),
+            log_time_ns: at_ms * 1_000_000,
+            data: crate::ros::raw::to_raw(&g).expect("cdr").0,
+        }
+    }
+
+    #[test]
+    fn a_later_ground_truth_with_fewer_objects_is_read_by_name_and_a_divergence_fails_the_run() {
+        let both = [("target", 0.0), ("obstacle", 0.0)];
+        let messages = [
+            truth_message(0, &both, false, false),
+            // the obstacle no longer carried, and the target listed alone: no index of the first
+            truth_message(100, &[("target", 0.0)], true, false),
+            truth_message(200, &[("target", 0.05)], true, false),
+        ];
+        let (report, _) = analyse(&messages);
+        assert!((report.target_rise_m - 0.05).abs() < 1e-12, "{report:?}");
+        assert!((report.min_palm_obstacle_m.expect("from the first") - 0.05).abs() < 1e-12);
+        assert!(!report.sim_diverged);
+        let mut diverged = messages.to_vec();
+        diverged.push(truth_message(300, &[("target", 0.05)], true, true));
+        let (report, _) = analyse(&diverged);
+        assert!(report.sim_diverged && !report.success, "{report:?}");
+        assert!(report.reason.contains("diverged at 0.30 s: qacc NaN at step 812"), "{}", report.reason);
     }
 }
