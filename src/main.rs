@@ -73,7 +73,7 @@ fn main() {
         Command::Suite(a) => cli::suite::run(a),
     };
     if let Err(e) = result {
-        eprintln!("error: {e:#}");
+        eprintln!("error: {}", cli::error_text(&e));
         std::process::exit(1);
     }
 }

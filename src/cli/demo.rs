@@ -58,7 +58,7 @@ const HOLD_WATCH: f64 = 2.5;
 
 pub fn run(args: DemoArgs) -> anyhow::Result<()> {
     anyhow::ensure!(args.timeout.is_finite() && args.timeout > 0.0, "--timeout must be positive");
-    let mut scene_file = args.scene.clone().unwrap_or_else(Scene::default_file);
+    let mut scene_file = args.scene.as_deref().map_or_else(Scene::default_file, Scene::find);
     let mut scene = Scene::load(&scene_file)?;
     let seed_tag = args.seed.map(|s| format!("_seed{s}")).unwrap_or_default();
     let stamp = chrono::Utc::now().format("%Y%m%d_%H%M%S");

@@ -9,7 +9,7 @@ use super::workspace::Workspace;
 
 #[derive(Debug, Error)]
 pub enum SimError {
-    #[error("cannot read scene {file}: {source}")]
+    #[error("cannot read scene {file} (a path, or the name of a file in config/scenes/)")]
     SceneIo { file: PathBuf, source: std::io::Error },
     #[error("scene {file}: {reason}")]
     Scene { file: PathBuf, reason: String },

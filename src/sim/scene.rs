@@ -204,10 +204,30 @@ pub struct Scene {
 
 impl Scene {
     /// Reads and checks a scene file; a random target is placed with its seed.
+    /// The scene in `file`: a path, or a scene's bare name (`random` is
+    /// `config/scenes/random.yaml`).
     pub fn load(file: &Path) -> Result<Scene, SimError> {
+        let file = &Scene::find(file);
         let text =
             std::fs::read_to_string(file).map_err(|source| SimError::SceneIo { file: file.to_path_buf(), source })?;
         Scene::parse(&text, file)
+    }
+
+    /// Where the scene `given` is: the path itself (from here or the repository root), else,
+    /// for a bare name without an extension, `config/scenes/<name>.yaml`; else `given` (whose
+    /// read then fails with its name).
+    pub fn find(given: &Path) -> PathBuf {
+        let resolved = crate::paths::resolve(&given.display().to_string());
+        if resolved.exists() {
+            return resolved;
+        }
+        let bare = given.components().count() == 1 && given.extension().is_none();
+        let named = crate::paths::config_dir().join("scenes").join(given).with_extension("yaml");
+        if bare && named.exists() {
+            named
+        } else {
+            given.to_path_buf()
+        }
     }
 
     pub fn parse(text: &str, file: &Path) -> Result<Scene, SimError> {
