@@ -254,6 +254,12 @@ impl Scene {
             if o.name.is_empty() || !names.insert(o.name.clone()) {
                 return Err(bad(format!("objects[{i}]: name `{}` is empty or repeated", o.name)));
             }
+            if !is_object_name(&o.name) {
+                return Err(bad(format!(
+                    "objects[{i}]: name `{}` must be a letter then letters, digits or `_` (it names a simulator body and a vision label)",
+                    o.name.escape_debug()
+                )));
+            }
             if !finite(&o.xy) || !finite(&o.rgba) || !(o.mass.is_finite() && o.mass > 0.0) {
                 return Err(bad(format!("objects[{i}] ({}): xy, rgba and mass must be finite, mass > 0", o.name)));
             }
@@ -329,6 +335,13 @@ impl Scene {
     }
 }
 
+/// An object's name as the simulator's model and the topics carry it: an ASCII letter, then
+/// letters, digits or `_` (a ROS name token; nothing to escape in MJCF).
+pub fn is_object_name(name: &str) -> bool {
+    let mut chars = name.chars();
+    chars.next().is_some_and(|c| c.is_ascii_alphabetic()) && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -359,6 +372,17 @@ mod tests {
             let shares: f64 = shape.parts().iter().map(|p| p.mass_share).sum();
             assert!((shares - 1.0).abs() < 1e-12, "{shape:?}");
         }
+    }
+
+    #[test]
+    fn an_object_name_that_would_break_the_simulator_model_is_refused() {
+        for bad in [r#"a\" pos=\"9"#, "glass<1>", "2nd", "green glass", "é"] {
+            let text =
+                OK.replace("name: target", &format!("name: \"{bad}\"")).replace("role: target", "role: obstacle");
+            let err = Scene::parse(&text, Path::new("s.yaml")).unwrap_err().to_string();
+            assert!(err.contains("must be a letter then letters, digits or `_`"), "{bad}: {err}");
+        }
+        assert!(is_object_name("obstacle_2") && is_object_name("target"));
     }
 
     #[test]
