@@ -64,6 +64,12 @@ impl<A: ArmModel> PlannerCore<A> {
         }
     }
 
+    /// How many objects the planner keeps between cycles (its tag memory and its tracked
+    /// estimates): bounded whatever the network sends.
+    pub fn kept_objects(&self) -> usize {
+        self.memory.len() + self.occlusion.len()
+    }
+
     /// The current segment, if any.
     pub fn segment(&self) -> Option<&Segment> {
         self.sequencer.current()
@@ -468,6 +474,29 @@ mod tests {
         let beyond = [object("target", -0.3045, 0.0)];
         let err = p.step(&PlannerInputs { objects: &beyond, palm, ..Default::default() });
         assert!(matches!(err, Err(PlanError::Unreachable { distance }) if (distance - 0.0045).abs() < 1e-9), "{err:?}");
+    }
+
+    #[test]
+    fn a_flood_of_new_labels_leaves_the_planner_bounded_and_planning() {
+        use super::super::occlusion::{MAX_UNSEEN, UNSEEN_KEPT_CYCLES};
+        use super::super::tag_memory::MAX_REMEMBERED;
+        let mut p = planner();
+        let palm = Some(Point3::new(-0.1, 0.25, 0.0));
+        // 164 cycles of 300 new labels each (49 200 labels), far off the path, beside the target
+        for cycle in 0..164 {
+            let mut objects = vec![object("target", -0.25, 0.0)];
+            objects.extend((0..300).map(|k| object(&format!("flood_{cycle}_{k}"), -0.6 - 0.001 * k as f64, -0.4)));
+            let out = p.step(&PlannerInputs { objects: &objects, palm, ..Default::default() });
+            assert!(out.is_ok_and(|o| o.plan.is_some()), "still planning at cycle {cycle}");
+        }
+        // the current cycle's 301 plus what is kept of the past
+        assert!(p.kept_objects() <= 301 + MAX_REMEMBERED + MAX_UNSEEN, "{} kept", p.kept_objects());
+        // the labels gone for longer than they are kept are forgotten
+        let objects = [object("target", -0.25, 0.0)];
+        for _ in 0..UNSEEN_KEPT_CYCLES + 2 {
+            p.step(&PlannerInputs { objects: &objects, palm, ..Default::default() }).unwrap();
+        }
+        assert!(p.kept_objects() <= 1 + MAX_REMEMBERED, "{} kept", p.kept_objects());
     }
 
     #[test]

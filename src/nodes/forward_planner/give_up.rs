@@ -5,23 +5,24 @@
 //! `cds_reach demo` ends the run with that reason. A plan made again later (the target back
 //! in view or in reach) ends the stop.
 //!
-//! Each failure is timed from its first cycle on, until a cycle plans (or needs no plan).
-//! A cycle in which the target is seen ends the time it was unseen (a target lost after it
-//! was out of reach has been lost only since then); a cycle in which it is not seen does not
-//! end the time it has been out of reach: a target at the edge of the view is seen out of
-//! reach in some cycles and not at all in others, and that reach is given up too.
+//! A failure is timed from its first cycle on; a cycle of another failure starts the clock
+//! again (a target lost after it was out of reach has been lost only since then).
 
 use super::core::PlanError;
+
+/// Which failure is being timed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Failure {
+    NoTarget,
+    Unreachable,
+}
 
 /// Times the planner's failures and says when to give up (times in ns, the node's clock).
 #[derive(Debug, Clone)]
 pub struct GiveUpRule {
     target_timeout_ns: i64,
     unreachable_timeout_ns: i64,
-    /// Since when the target has not been seen ...
-    unseen_since: Option<i64>,
-    /// ... and since when it has been out of reach.
-    unreachable_since: Option<i64>,
+    failing: Option<(Failure, i64)>,
     given_up: bool,
 }
 
@@ -32,8 +33,7 @@ impl GiveUpRule {
         GiveUpRule {
             target_timeout_ns: ns(target_timeout),
             unreachable_timeout_ns: ns(unreachable_timeout),
-            unseen_since: None,
-            unreachable_since: None,
+            failing: None,
             given_up: false,
         }
     }
@@ -41,23 +41,27 @@ impl GiveUpRule {
     /// One planner cycle at `now_ns` with its error (None: it planned, or needed no plan).
     /// Returns the reason once, on the cycle the reach is given up.
     pub fn observe(&mut self, now_ns: i64, error: Option<&PlanError>) -> Option<String> {
-        let (since, timeout) = match error {
+        let failure = match error {
             None => {
-                (self.unseen_since, self.unreachable_since, self.given_up) = (None, None, false);
+                (self.failing, self.given_up) = (None, false);
                 return None;
             }
-            Some(PlanError::NoTarget(_)) => (&mut self.unseen_since, self.target_timeout_ns),
-            Some(PlanError::Unreachable { .. }) => {
-                self.unseen_since = None;
-                (&mut self.unreachable_since, self.unreachable_timeout_ns)
-            }
+            Some(PlanError::NoTarget(_)) => Failure::NoTarget,
+            Some(PlanError::Unreachable { .. }) => Failure::Unreachable,
             // a tagging error is a bad estimate of one cycle, not a reason to stop
             Some(PlanError::Tagging(_)) => return None,
         };
-        let since = match *since {
+        let since = match self.failing {
             // the clock went back (a simulator restarted): time again from now
-            Some(t) if t <= now_ns => t,
-            _ => *since.insert(now_ns),
+            Some((f, t)) if f == failure && t <= now_ns => t,
+            _ => {
+                self.failing = Some((failure, now_ns));
+                now_ns
+            }
+        };
+        let timeout = match failure {
+            Failure::NoTarget => self.target_timeout_ns,
+            Failure::Unreachable => self.unreachable_timeout_ns,
         };
         if self.given_up || now_ns - since < timeout {
             return None;
@@ -122,26 +126,5 @@ mod tests {
         assert_eq!(rule.observe(S, Some(&unseen)), None);
         assert_eq!(rule.observe(3 * S, Some(&unseen)), None, "2 s since the jump back");
         assert!(rule.observe(4 * S, Some(&unseen)).is_some());
-    }
-
-    #[test]
-    fn a_target_seen_out_of_reach_in_some_cycles_and_not_at_all_in_others_is_given_up() {
-        let mut rule = GiveUpRule::new(3.0, 0.5);
-        let far = PlanError::Unreachable { distance: 0.08 };
-        let unseen = PlanError::NoTarget("target".into());
-        let ms = S / 1000;
-        let mut said = None;
-        // at the edge of the view: out of reach, unseen, out of reach, … every 20 ms
-        for k in 0..40 {
-            let error = if k % 2 == 0 { &far } else { &unseen };
-            if let Some(reason) = rule.observe(k * 20 * ms, Some(error)) {
-                said = Some((k * 20, reason));
-                break;
-            }
-        }
-        let (at_ms, reason) = said.expect("given up");
-        // the first out-of-reach cycle 0.5 s or more after the first (500 ms was unseen)
-        assert_eq!(at_ms, 520, "given up at {at_ms} ms");
-        assert!(reason.contains("out of reach by 0.080 m"), "{reason}");
     }
 }

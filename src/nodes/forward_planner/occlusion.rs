@@ -29,10 +29,19 @@ pub struct OcclusionSettings {
     pub grasp_distance: f64,
 }
 
+/// An object vision lost keeps its held position for this many cycles (10 s at the default
+/// 50 Hz), for when it is seen again; then it is forgotten.
+pub const UNSEEN_KEPT_CYCLES: u64 = 500;
+/// At most this many unseen objects are kept (the longest unseen go first).
+pub const MAX_UNSEEN: usize = 64;
+
 /// The estimates as the planner keeps them between cycles.
 #[derive(Debug, Clone, Default)]
 pub struct Occlusion {
     tracked: Vec<SeenObject>,
+    /// The objects of `tracked` unseen now, with the cycle they were last seen at.
+    unseen: Vec<(SeenObject, u64)>,
+    cycle: u64,
     last_raw: Vec<SeenObject>,
     /// The target was within `hold_distance` of the palm when it was last seen: if it is
     /// unseen now, the hand may be hiding it.
@@ -55,7 +64,7 @@ impl Occlusion {
                 .iter()
                 .find(|r| r.label == o.label)
                 .is_some_and(|r| (r.centre - o.centre).xy().norm() > jump);
-            let kept = self.tracked.iter().find(|t| t.label == o.label).filter(|t| {
+            let kept = self.known().find(|t| t.label == o.label).filter(|t| {
                 let near = palm.map(|p| (p - t.centre).norm());
                 near.is_some_and(|d| d < grasp || (d < hold && !jumped))
             });
@@ -63,11 +72,39 @@ impl Occlusion {
         }
         self.last_raw = objects.to_vec();
         // an object vision lost for a while (hidden by the hand) keeps its held position for
-        // when it is seen again
-        let unseen: Vec<SeenObject> =
-            self.tracked.drain(..).filter(|t| !objects.iter().any(|o| o.label == t.label)).collect();
-        self.tracked = out.iter().cloned().chain(unseen).collect();
+        // when it is seen again, for UNSEEN_KEPT_CYCLES
+        self.cycle += 1;
+        let now = self.cycle;
+        let seen = |label: &str| objects.iter().any(|o| o.label == label);
+        let lost = self.tracked.drain(..).filter(|t| !seen(&t.label)).map(|t| (t, now));
+        let earlier = self.unseen.drain(..).filter(|(t, at)| !seen(&t.label) && now - at <= UNSEEN_KEPT_CYCLES);
+        let mut unseen: Vec<(SeenObject, u64)> = earlier.collect();
+        for (t, at) in lost {
+            if !unseen.iter().any(|(u, _)| u.label == t.label) {
+                unseen.push((t, at));
+            }
+        }
+        if unseen.len() > MAX_UNSEEN {
+            unseen.sort_by_key(|(_, at)| std::cmp::Reverse(*at));
+            unseen.truncate(MAX_UNSEEN);
+        }
+        self.unseen = unseen;
+        self.tracked = out.clone();
         out
+    }
+
+    /// How many objects are kept (seen now and unseen).
+    pub fn len(&self) -> usize {
+        self.tracked.len() + self.unseen.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Objects held or tracked: those seen now and the unseen ones kept.
+    fn known(&self) -> impl Iterator<Item = &SeenObject> {
+        self.tracked.iter().chain(self.unseen.iter().map(|(t, _)| t))
     }
 
     /// The target `label` as seen now among `objects` (the tracked estimates), or, hidden by
@@ -86,6 +123,6 @@ impl Occlusion {
             self.target_near_palm = near_palm(&seen.centre);
             return Some(seen.clone());
         }
-        self.tracked.iter().find(|t| t.label == label && self.target_near_palm && near_palm(&t.centre)).cloned()
+        self.known().find(|t| t.label == label && self.target_near_palm && near_palm(&t.centre)).cloned()
     }
 }

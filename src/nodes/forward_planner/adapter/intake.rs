@@ -13,6 +13,10 @@ use crate::nodes::ds_node::adapter::joints;
 use crate::nodes::forward_planner::core::{PlannerInputs, SeenObject};
 use crate::robot::{names, FixedChain, REACH_DOF};
 
+/// The most objects one message brings to the planner (a scene holds a handful; a flood of
+/// labels from the network is cut here).
+pub const MAX_OBJECTS: usize = 64;
+
 /// How the estimates become objects (ROS parameters of `forward_planner`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct IntakeSettings {
@@ -66,11 +70,19 @@ impl PlannerIntake {
         self.palm
     }
 
-    /// The objects with a fresh estimate, as volume centres with their sizes.
+    /// The objects with a fresh estimate, as volume centres with their sizes: the target and
+    /// at most [`MAX_OBJECTS`] − 1 others, in the message's order.
     pub fn seen(&self) -> Vec<SeenObject> {
         let s = &self.settings;
         let size = |label: &str| if label == s.target_label { s.target_size } else { s.obstacle_size };
-        seen_objects(&self.estimates, s.silhouette_offset, size)
+        let mut objects = seen_objects(&self.estimates, s.silhouette_offset, size);
+        if objects.len() > MAX_OBJECTS {
+            let target = objects.iter().position(|o| o.label == s.target_label);
+            let kept_target = target.map(|i| objects.remove(i));
+            objects.truncate(MAX_OBJECTS - usize::from(kept_target.is_some()));
+            objects.extend(kept_target);
+        }
+        objects
     }
 
     /// The core's inputs with `objects` (from [`PlannerIntake::seen`]).
@@ -81,5 +93,37 @@ impl PlannerIntake {
             eye: retinal_error(&self.estimates, &self.settings.target_label),
             hand_at_goal: self.hand_at_goal,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::msgs::cds_reach_msgs::ObjectEstimate;
+    use crate::msgs::geometry_msgs::Point;
+    use crate::robot::Icub;
+
+    #[test]
+    fn a_message_of_three_hundred_labels_brings_the_target_and_sixty_three_others() {
+        let settings = IntakeSettings {
+            target_label: "target".into(),
+            silhouette_offset: 0.0,
+            target_size: [0.02, 0.12],
+            obstacle_size: [0.02, 0.12],
+        };
+        let mut intake = PlannerIntake::new(settings, Icub::load_default().unwrap().right_reach_chain().unwrap());
+        let estimate = |label: String| ObjectEstimate {
+            label,
+            status: ObjectEstimate::STATUS_OK,
+            position: Point::new(-0.3, 0.0, 0.0),
+            ..Default::default()
+        };
+        let mut objects: Vec<ObjectEstimate> = (0..300).map(|k| estimate(format!("flood_{k}"))).collect();
+        objects.push(estimate("target".into()));
+        intake.objects(ObjectEstimates { objects, ..Default::default() });
+        let seen = intake.seen();
+        assert_eq!(seen.len(), MAX_OBJECTS);
+        assert!(seen.iter().any(|o| o.label == "target"), "the target is kept");
+        assert_eq!(seen[0].label, "flood_0", "the others in the message's order");
     }
 }
