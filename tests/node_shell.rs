@@ -90,3 +90,16 @@ fn forward_planner_refuses_a_malformed_hand_configurations_file_naming_it() {
     assert!(stderr.contains("hands_bad.yaml") && stderr.contains("grasp: 0"), "{stderr}");
     assert!(!stderr.contains("panicked"), "{stderr}");
 }
+
+/// How `cds_reach demo` picks its domain (issue 28: two demos on one LAN judged each other's
+/// robots on domain 0): a domain with a node on it is not quiet, one without is.
+#[test]
+fn a_domain_with_a_node_on_it_is_not_quiet_and_an_empty_one_is() {
+    let (busy, empty) = (78, 79);
+    let _shell = NodeShell::start_on_domain(busy, "occupant", vec![], Vec::<String>::new()).expect("node");
+    let listen = Duration::from_millis(1500);
+    assert!(!cds_reach::ros::domain::is_quiet(busy, listen).expect("probe"), "a node is on {busy}");
+    assert!(cds_reach::ros::domain::is_quiet(empty, listen).expect("probe"), "nobody is on {empty}");
+    let first = cds_reach::ros::domain::first_quiet([busy, empty], listen).expect("probe");
+    assert_eq!(first, Some(empty));
+}

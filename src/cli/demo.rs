@@ -51,6 +51,31 @@ pub struct DemoArgs {
     /// Folder of the five CDS model files (default: config/models/), e.g. from `train models --out`.
     #[arg(long)]
     pub models: Option<PathBuf>,
+    /// The ROS domain of the run (default: `ROS_DOMAIN_ID` if set, else the first of 100–199
+    /// where nobody is heard, so that two demos on one network do not judge each other's robots).
+    #[arg(long, value_parser = clap::value_parser!(u16).range(0..=232))]
+    pub domain: Option<u16>,
+}
+
+/// Domains a demo looks for a quiet one in (some tests use domains here too: a demo started
+/// beside a test run takes a quiet one).
+const DEMO_DOMAINS: std::ops::RangeInclusive<u16> = 100..=199;
+
+/// The demo's domain: `--domain`, else `ROS_DOMAIN_ID`, else the first quiet one of
+/// [`DEMO_DOMAINS`], starting at one drawn from the process id (two demos started together
+/// try different ones first).
+fn choose_domain(explicit: Option<u16>) -> anyhow::Result<u16> {
+    if let Some(d) = explicit {
+        return Ok(d);
+    }
+    if std::env::var_os("ROS_DOMAIN_ID").is_some_and(|v| !v.is_empty()) {
+        return Ok(crate::ros::domain::domain_id_from_env()?);
+    }
+    let (lo, n) = (*DEMO_DOMAINS.start(), DEMO_DOMAINS.len() as u16);
+    let start = (std::process::id() % u32::from(n)) as u16;
+    let candidates = (0..n).map(|k| lo + (start + k) % n);
+    crate::ros::domain::first_quiet(candidates, Duration::from_millis(1500))?
+        .ok_or_else(|| anyhow::anyhow!("no quiet ROS domain in {DEMO_DOMAINS:?}; give one with --domain"))
 }
 
 /// How long the hold is watched after the lift begins (s).
@@ -58,6 +83,11 @@ const HOLD_WATCH: f64 = 2.5;
 
 pub fn run(args: DemoArgs) -> anyhow::Result<()> {
     anyhow::ensure!(args.timeout.is_finite() && args.timeout > 0.0, "--timeout must be positive");
+    let domain = choose_domain(args.domain)?;
+    // every participant of the run (this process's, the recorder's, the eight nodes') is on it;
+    // set before any thread of this process starts
+    std::env::set_var("ROS_DOMAIN_ID", domain.to_string());
+    eprintln!("the run is on ROS domain {domain} (rclpy tools join it with ROS_DOMAIN_ID={domain})");
     let mut scene_file = args.scene.as_deref().map_or_else(Scene::default_file, Scene::find);
     let mut scene = Scene::load(&scene_file)?;
     let seed_tag = args.seed.map(|s| format!("_seed{s}")).unwrap_or_default();
@@ -74,7 +104,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
     let opts = SuiteOptions {
         bin_dir: sibling_bin_dir()?,
         scene: scene_file.clone(),
-        domain: None,
+        domain: Some(domain),
         margin: args.margin.or(scene.planner_margin),
         log_dir: Some(run_dir.join("logs")),
         real_time_factor: 1.0,

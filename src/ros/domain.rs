@@ -111,6 +111,32 @@ pub fn context_from_env() -> Result<Context, DomainError> {
     context_on(domain_id_from_env()?)
 }
 
+/// Whether nobody is on `domain`: a participant of its own listens for `listen` and hears no
+/// reader or writer of anyone else (every ROS 2 node has some: `/rosout`, its parameter
+/// services).
+pub fn is_quiet(domain: u16, listen: std::time::Duration) -> Result<bool, DomainError> {
+    let mut builder = DomainParticipantBuilder::new(domain);
+    if let Some(addresses) = DiscoveryRange::from_env()?.addresses() {
+        builder = builder.with_only_networks(addresses);
+    }
+    let participant = builder.build().map_err(|e| DomainError::Participant { domain, reason: e.to_string() })?;
+    std::thread::sleep(listen);
+    Ok(participant.discovered_writers().is_empty() && participant.discovered_readers().is_empty())
+}
+
+/// The first quiet domain of `candidates` (each listened to for `listen`).
+pub fn first_quiet(
+    candidates: impl IntoIterator<Item = u16>,
+    listen: std::time::Duration,
+) -> Result<Option<u16>, DomainError> {
+    for d in candidates {
+        if is_quiet(d, listen)? {
+            return Ok(Some(d));
+        }
+    }
+    Ok(None)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
