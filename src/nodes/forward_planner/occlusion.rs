@@ -39,7 +39,7 @@ pub const MAX_UNSEEN: usize = 64;
 #[derive(Debug, Clone, Default)]
 pub struct Occlusion {
     tracked: Vec<SeenObject>,
-    /// The objects of `tracked` unseen now, with the cycle they were last seen at.
+    /// Objects seen before and unseen now, each with the cycle it was lost at.
     unseen: Vec<(SeenObject, u64)>,
     cycle: u64,
     last_raw: Vec<SeenObject>,
