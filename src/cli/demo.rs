@@ -83,13 +83,13 @@ const HOLD_WATCH: f64 = 2.5;
 
 pub fn run(args: DemoArgs) -> anyhow::Result<()> {
     anyhow::ensure!(args.timeout.is_finite() && args.timeout > 0.0, "--timeout must be positive");
+    let mut scene_file = args.scene.as_deref().map_or_else(Scene::default_file, Scene::find);
+    let mut scene = Scene::load(&scene_file)?;
     let domain = choose_domain(args.domain)?;
     // every participant of the run (this process's, the recorder's, the eight nodes') is on it;
     // set before any thread of this process starts
     std::env::set_var("ROS_DOMAIN_ID", domain.to_string());
     eprintln!("the run is on ROS domain {domain} (rclpy tools join it with ROS_DOMAIN_ID={domain})");
-    let mut scene_file = args.scene.as_deref().map_or_else(Scene::default_file, Scene::find);
-    let mut scene = Scene::load(&scene_file)?;
     let seed_tag = args.seed.map(|s| format!("_seed{s}")).unwrap_or_default();
     let stamp = chrono::Utc::now().format("%Y%m%d_%H%M%S");
     let run_dir = args.out.join(format!("{}{seed_tag}_{stamp}", scene.name));

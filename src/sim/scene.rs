@@ -203,9 +203,8 @@ pub struct Scene {
 }
 
 impl Scene {
-    /// Reads and checks a scene file; a random target is placed with its seed.
-    /// The scene in `file`: a path, or a scene's bare name (`random` is
-    /// `config/scenes/random.yaml`).
+    /// Reads and checks the scene in `file`, a path or a scene's bare name (`random` is
+    /// `config/scenes/random.yaml`); a random target is placed with its seed.
     pub fn load(file: &Path) -> Result<Scene, SimError> {
         let file = &Scene::find(file);
         let text =
