@@ -8,7 +8,6 @@ use serde::Serialize;
 
 use crate::bag::reader::BagMessage;
 use crate::msgs::cds_reach_msgs::{DsState, ObstacleTag, ObstacleTags, SimGroundTruth, TaskSegment};
-use crate::ros::raw::{from_raw, RawCdr};
 
 /// A lift counts when the palm rose at least this much (the lift's 5 cm, within 1 cm) (m) ...
 pub const LIFT_RISE: f64 = 0.04;
@@ -127,10 +126,6 @@ fn reaction(goals: &[(f64, Point3<f64>)], at: f64) -> Option<f64> {
     goals.iter().find(|(t, g)| *t > at && (g - before).norm() > REACTION_MOVE).map(|(t, _)| t - at)
 }
 
-fn decode<M: serde::de::DeserializeOwned>(m: &BagMessage) -> Option<M> {
-    from_raw(&RawCdr(m.data.clone())).ok()
-}
-
 fn p3(p: &Point3<f64>) -> [f64; 3] {
     [p.x, p.y, p.z]
 }
@@ -189,19 +184,19 @@ pub fn analyse(messages: &[BagMessage]) -> (RunReport, RunSeries) {
         match m.topic.as_str() {
             "/icub/sim/ground_truth" => {
                 // names and poses side by side, as the simulator publishes them
-                if let Some(g) = decode::<SimGroundTruth>(m).filter(|g| g.object_poses.len() == g.object_names.len()) {
+                if let Some(g) = m.decode::<SimGroundTruth>().filter(|g| g.object_poses.len() == g.object_names.len()) {
                     truth.push((t(m), g));
                 }
             }
             "/planner/obstacles" => {
-                if let Some(o) = decode::<ObstacleTags>(m) {
+                if let Some(o) = m.decode::<ObstacleTags>() {
                     replans += 1;
                     s.predicted_paths.push(o.predicted_path.iter().map(|p| Point3::from(*p)).collect());
                     tags = Some(o);
                 }
             }
             "/planner/segment" => {
-                if let Some(seg) = decode::<TaskSegment>(m) {
+                if let Some(seg) = m.decode::<TaskSegment>() {
                     let kind = match (seg.kind, seg.final_segment) {
                         (TaskSegment::KIND_VIA_POINT, _) => "via",
                         (TaskSegment::KIND_APPROACH, _) => "approach",
@@ -238,7 +233,7 @@ pub fn analyse(messages: &[BagMessage]) -> (RunReport, RunSeries) {
                 }
             }
             topic @ ("/cds/eye_state" | "/cds/arm_state" | "/cds/hand_state") => {
-                if let Some(d) = decode::<DsState>(m) {
+                if let Some(d) = m.decode::<DsState>() {
                     let series = match topic {
                         "/cds/eye_state" => &mut s.eye,
                         "/cds/arm_state" => &mut s.arm,

@@ -14,13 +14,12 @@ use std::path::Path;
 
 use nalgebra::SVector;
 
-use crate::bag::reader::{BagMessage, BagReader};
+use crate::bag::reader::BagReader;
 use crate::data::demonstration::{GazeTarget, Recording, Sample, Segment, Trial};
 use crate::msgs::cds_reach_msgs::{DsState, ObjectEstimate, ObjectEstimates, TaskSegment};
 use crate::msgs::sensor_msgs::JointState;
 use crate::robot::icub::REACH_DOF;
 use crate::robot::{names, FixedChain};
-use crate::ros::raw::{from_raw, RawCdr};
 
 /// Why a bag gives no demonstration.
 #[derive(Debug, thiserror::Error)]
@@ -31,10 +30,6 @@ pub enum ImportError {
     Kinematics(#[from] crate::robot::KinError),
     #[error("{bag}: no sample: {missing} never heard before the lift")]
     Incomplete { bag: String, missing: String },
-}
-
-fn decode<M: serde::de::DeserializeOwned>(m: &BagMessage) -> Option<M> {
-    from_raw(&RawCdr(m.data.clone())).ok()
 }
 
 /// Least time between two samples [s].
@@ -71,7 +66,7 @@ pub fn import_bag(folder: &Path, chain: &FixedChain<REACH_DOF>) -> Result<Record
         let m = m?;
         match m.topic.as_str() {
             "/icub/joint_states" => {
-                if let Some(js) = decode::<JointState>(&m) {
+                if let Some(js) = m.decode::<JointState>() {
                     for (n, p) in js.name.iter().zip(&js.position) {
                         if p.is_finite() {
                             latest.joints.insert(n.clone(), *p);
@@ -80,7 +75,7 @@ pub fn import_bag(folder: &Path, chain: &FixedChain<REACH_DOF>) -> Result<Record
                 }
             }
             "/planner/segment" => {
-                if let Some(s) = decode::<TaskSegment>(&m) {
+                if let Some(s) = m.decode::<TaskSegment>() {
                     if s.final_segment || s.kind == TaskSegment::KIND_STOP {
                         break; // the reach is over: the lift or a stop is no demonstration
                     }
@@ -88,7 +83,7 @@ pub fn import_bag(folder: &Path, chain: &FixedChain<REACH_DOF>) -> Result<Record
                 }
             }
             "/vision/objects" => {
-                if let Some(o) = decode::<ObjectEstimates>(&m) {
+                if let Some(o) = m.decode::<ObjectEstimates>() {
                     for e in o.objects.iter().filter(|e| e.status == ObjectEstimate::STATUS_OK) {
                         let p = [e.position.x, e.position.y, e.position.z];
                         if p.iter().all(|v| v.is_finite()) {
@@ -104,7 +99,7 @@ pub fn import_bag(folder: &Path, chain: &FixedChain<REACH_DOF>) -> Result<Record
             }
             "/cds/eye_state" => {
                 eye_states += 1;
-                if decode::<DsState>(&m).is_none() {
+                if m.decode::<DsState>().is_none() {
                     continue;
                 }
                 let t0 = *t0.get_or_insert(m.log_time_ns);

@@ -32,6 +32,14 @@ pub struct BagMessage {
     pub data: Vec<u8>,
 }
 
+impl BagMessage {
+    /// The message as type `M`, or `None` when its bytes are not one (a damaged or
+    /// mistyped message is skipped, as a node's inbox skips what it cannot decode).
+    pub fn decode<M: serde::de::DeserializeOwned>(&self) -> Option<M> {
+        crate::ros::raw::from_raw(&crate::ros::raw::RawCdr(self.data.clone())).ok()
+    }
+}
+
 /// One storage file of a bag: where it is, how big, and its summary section.
 struct StorageFile {
     path: PathBuf,

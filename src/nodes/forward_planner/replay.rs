@@ -14,11 +14,10 @@ use super::adapter::intake::PlannerIntake;
 use super::core::{PlannerCore, Segment};
 use super::give_up::GiveUpRule;
 use super::{params, setup};
-use crate::bag::{BagError, BagMessage, BagReader};
+use crate::bag::{BagError, BagReader};
 use crate::msgs::cds_reach_msgs::{DsState, ObjectEstimates, TaskSegment};
 use crate::msgs::sensor_msgs::JointState;
 use crate::robot::Icub;
-use crate::ros::raw::{from_raw, RawCdr};
 use crate::ros::ParamSource;
 use crate::types::Gains;
 
@@ -104,22 +103,17 @@ pub fn replay(bag: &Path, params: &impl ParamSource) -> Result<Replay, ReplayErr
             next_cycle += period_ns;
         }
         match message.topic.as_str() {
-            "/vision/objects" => decode::<ObjectEstimates>(&message).map(|o| intake.objects(o)),
-            "/icub/joint_states" => decode::<JointState>(&message).map(|js| intake.joint_state(&js)),
-            "/cds/hand_state" => decode::<DsState>(&message).map(|h| intake.hand_state(&h)),
-            "/planner/segment" => decode::<TaskSegment>(&message)
+            "/vision/objects" => message.decode::<ObjectEstimates>().map(|o| intake.objects(o)),
+            "/icub/joint_states" => message.decode::<JointState>().map(|js| intake.joint_state(&js)),
+            "/cds/hand_state" => message.decode::<DsState>().map(|h| intake.hand_state(&h)),
+            "/planner/segment" => message
+                .decode::<TaskSegment>()
                 .and_then(|s| crate::nodes::ds_node::adapter::segment(&s))
                 .map(|segment| out.recorded.push(TimedSegment { time: seconds(t, t0), segment })),
             _ => None,
         };
     }
     Ok(out)
-}
-
-/// A message of the expected type, or `None` (a damaged one is skipped, as the node's inbox
-/// skips what it cannot decode).
-fn decode<M: serde::de::DeserializeOwned>(m: &BagMessage) -> Option<M> {
-    from_raw(&RawCdr(m.data.clone())).ok()
 }
 
 #[cfg(test)]

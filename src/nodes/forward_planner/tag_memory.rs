@@ -82,21 +82,8 @@ impl TagMemory {
         let now = self.replans;
         for tag in tags {
             let Some(o) = objects.get(tag.object) else { continue };
-            if let Some(m) = self.objects.iter_mut().find(|m| m.label == o.label) {
-                m.seen_at = now;
-            }
-            match self.objects.iter_mut().find(|m| m.label == o.label) {
-                Some(m) if m.passed => {}
-                Some(m) if m.in_the_way() => m.cylinder = o.cylinder(),
-                Some(m) if may_tag || tag.kind == CollisionKind::None => {
-                    m.kind = tag.kind;
-                    m.side = tag.side;
-                    m.cylinder = o.cylinder();
-                    m.clearance = tag.clearance;
-                    m.order = tag.closest_path_index;
-                }
-                Some(m) => m.cylinder = o.cylinder(),
-                None => self.objects.push(Remembered {
+            let Some(m) = self.objects.iter_mut().find(|m| m.label == o.label) else {
+                self.objects.push(Remembered {
                     label: o.label.clone(),
                     kind: tag.kind,
                     side: tag.side,
@@ -107,7 +94,20 @@ impl TagMemory {
                     passed_as: 0,
                     seen_at: now,
                     arm_blocked: false,
-                }),
+                });
+                continue;
+            };
+            m.seen_at = now;
+            if m.passed {
+                // where it stood when the palm went by
+            } else if m.in_the_way() || !(may_tag || tag.kind == CollisionKind::None) {
+                m.cylinder = o.cylinder();
+            } else {
+                m.kind = tag.kind;
+                m.side = tag.side;
+                m.cylinder = o.cylinder();
+                m.clearance = tag.clearance;
+                m.order = tag.closest_path_index;
             }
         }
         self.forget_beyond(MAX_REMEMBERED);
