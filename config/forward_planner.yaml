@@ -26,7 +26,7 @@ forward_planner:
     # least arm distance from the other objects wanted on the way down from a via point; nearer: by the approach point [m]
     way_clearance: 0.015
     # largest miss of the grasp's hand orientation by the grasp posture [deg]
-    max_orientation_error_deg: 8.0
+    max_orientation_error_deg: 16.0
     # how far the palm lifts after the grasp [m]
     lift_height: 0.05
     # a via segment ends within this distance of the via point [m]

@@ -207,6 +207,23 @@ fn an_obstacle_on_the_hand_target_line_is_tagged_and_passed_anterior() {
     assert!(clearance >= 0.071 - 0.01, "passed at {clearance:.3} m along x (palm {at})");
 }
 
+/// The human-study positions nearer the body than the hand–target line (obs1–3, seed 002
+/// Fig. 2; obs4 has its own test above): each glass grasped, lifted and held, and neither the
+/// hand nor the arm touches the obstacle (measured 2026-12-24: 3 of 3 in each of two runs,
+/// palm 6.7–7.2 cm and arm 2.1–2.3 cm from it; with the grasp side's orientation bound at 8°
+/// the hand's back touched it at obs1 and obs2, docs/results/loop.md).
+#[test]
+fn the_obstacles_nearer_the_body_are_passed_and_never_touched() {
+    let mut failed = Vec::new();
+    for (k, position) in ["human_obs1.yaml", "human_obs2.yaml", "human_obs3.yaml"].iter().enumerate() {
+        let (report, _, _) = run(position, 143 + k as u16, 14.0);
+        if !report.success || report.obstacle_contact {
+            failed.push(format!("{position}: {} (obstacle touched: {})", report.reason, report.obstacle_contact));
+        }
+    }
+    assert!(failed.is_empty(), "{failed:#?}");
+}
+
 #[test]
 fn an_obstacle_far_out_of_the_way_is_ignored_and_the_palm_reaches_the_target() {
     let (report, series, scene) = run("human_obs8.yaml", 92, 14.0);

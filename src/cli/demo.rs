@@ -55,6 +55,10 @@ pub struct DemoArgs {
     /// where nobody is heard, so that two demos on one network do not judge each other's robots).
     #[arg(long, value_parser = clap::value_parser!(u16).range(0..=232))]
     pub domain: Option<u16>,
+    /// A parameter of the forward planner, `name:=value` as after `-p` (repeatable), e.g.
+    /// `--planner-param max_orientation_error_deg:=12`.
+    #[arg(long = "planner-param", value_name = "NAME:=VALUE")]
+    pub planner_params: Vec<String>,
 }
 
 /// Domains a demo looks for a quiet one in (some tests use domains here too: a demo started
@@ -109,7 +113,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         log_dir: Some(run_dir.join("logs")),
         real_time_factor: 1.0,
         models: args.models.clone(),
-        planner_args: Vec::new(),
+        planner_args: args.planner_params.iter().flat_map(|p| ["-p".to_string(), p.clone()]).collect(),
     };
     let mut shell = NodeShell::start_with_args("cds_reach_demo", vec![], Vec::<String>::new())?;
     let mut truth_in = shell.inbox::<SimGroundTruth>("/icub/sim/ground_truth", QosPreset::Command)?;

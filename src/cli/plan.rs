@@ -11,7 +11,7 @@ use nalgebra::{Point3, SVector};
 
 use crate::nodes::forward_planner::core::{PlannerCore, PlannerInputs, PlannerSettings, SeenObject};
 use crate::nodes::forward_planner::setup;
-use crate::plan::{IkArm, TaggingParams};
+use crate::plan::{ArmModel, IkArm, TaggingParams};
 use crate::robot::{names, Icub};
 use crate::sim::scene::Role;
 use crate::sim::Scene;
@@ -63,7 +63,25 @@ pub fn plan_scene(args: &PlanArgs) -> anyhow::Result<serde_json::Value> {
         target_label: target.name.clone(),
         ..Default::default()
     };
-    let mut planner = PlannerCore::new(settings, predictor, IkArm::new(&icub)?);
+    let arm = IkArm::new(&icub)?;
+    let others: Vec<_> = objects.iter().filter(|o| o.label != target.name).map(SeenObject::cylinder).collect();
+    let target_centre = objects.iter().find(|o| o.label == target.name).map(|o| o.centre).context("no target")?;
+    let sides: Vec<serde_json::Value> = settings
+        .grasp_choice
+        .azimuths
+        .iter()
+        .map(|&azimuth| {
+            let grasp = settings.grasp.turned(azimuth);
+            let fit = arm.fit(&grasp.palm_goal(&target_centre), &grasp.hand, &others);
+            serde_json::json!({
+                "azimuth_deg": azimuth.to_degrees(),
+                "reachable": fit.is_some(),
+                "arm_clearance": fit.map(|f| f.clearance).filter(|c| c.is_finite()),
+                "orientation_error_deg": fit.map(|f| f.orientation_error.to_degrees()),
+            })
+        })
+        .collect();
+    let mut planner = PlannerCore::new(settings, predictor, arm);
     let out = planner.step(&PlannerInputs { objects: &objects, palm: Some(palm), ..Default::default() })?;
     let plan = out.plan.context("no plan")?;
     let p3 = |p: &Point3<f64>| [p.x, p.y, p.z];
@@ -88,6 +106,7 @@ pub fn plan_scene(args: &PlanArgs) -> anyhow::Result<serde_json::Value> {
             "palm_goal": p3(&s.palm_goal),
         })),
         "predicted_path": plan.predicted_path.iter().map(p3).collect::<Vec<_>>(),
+        "grasp_sides": sides,
     }))
 }
 
@@ -119,6 +138,11 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<()> {
         v["grasp_azimuth_deg"].as_f64().unwrap_or(f64::NAN),
         v["arm_clearance"].as_f64().map_or("-".to_string(), |c| format!("{c:.3} m"))
     );
+    println!("| grasp side [deg] | arm clearance [m] | hand orientation missed by [deg] |\n|---|---|---|");
+    for side in v["grasp_sides"].as_array().into_iter().flatten() {
+        let number = |key: &str, digits: usize| side[key].as_f64().map_or("-".to_string(), |x| format!("{x:.digits$}"));
+        println!("| {} | {} | {} |", number("azimuth_deg", 0), number("arm_clearance", 3), number("orientation_error_deg", 1));
+    }
     Ok(())
 }
 

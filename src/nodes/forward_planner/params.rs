@@ -51,7 +51,7 @@ pub fn specs() -> Vec<ParamSpec> {
         ).with_range(0.001, 0.3),
         ParamSpec::f64(
             "max_orientation_error_deg",
-            8.0,
+            16.0,
             "largest miss of the grasp's hand orientation by the grasp posture [deg]",
         ).with_range(0.1, 90.0),
         ParamSpec::f64("lift_height", 0.05, "how far the palm lifts after the grasp [m]").with_range(0.001, 0.5),
