@@ -44,9 +44,9 @@ impl Default for GraspChoiceParams {
         GraspChoiceParams {
             azimuths: GRASP_AZIMUTHS_DEG.iter().map(|a| a.to_radians()).collect(),
             arm_clearance: 0.04,
-            // 16°: at human_obs1–2 the arm clears the obstacle only from −20° … −40°, which the
-            // wrist reaches within 10–19°; those grasps held, and with 8° the hand's back
-            // touched the obstacle at the grasp
+            // 16°: at human_obs1–2 the arm keeps 3.8 cm from the obstacle only from −30° on,
+            // which the wrist reaches within 14.4°; those grasps held, and with 8° (−10°) the
+            // back of the hand touched the obstacle at the grasp (docs/results/loop.md)
             max_orientation_error: 16.0_f64.to_radians(),
             way_clearance: 0.015,
         }
