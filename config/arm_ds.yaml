@@ -20,6 +20,6 @@ arm_ds:
     # IK rest posture: `start` (the reach's first posture) or `home`
     rest_posture: start
     # rest-posture model P(x, q) file (seed 002 §3.3, `train models`); empty: none
-    posture_model: ''
+    posture_model: config/models/rest_posture.yaml
     # the simulator's /clock
     use_sim_time: true

@@ -92,6 +92,10 @@ pub fn nodes(opts: &SuiteOptions) -> Vec<(&'static str, Vec<String>)> {
                     if let Some(file) = model_of(cds) {
                         args.extend(p(format!("model:={file}")));
                     }
+                    // the arm's rest-posture model comes from the same folder
+                    if let (Some(file), "arm_ds") = (model_of("rest_posture"), cds) {
+                        args.extend(p(format!("posture_model:={file}")));
+                    }
                 }
             }
             (node.name, args)
@@ -290,6 +294,7 @@ mod tests {
             let a = args(node).expect("node");
             assert!(a.contains(&format!("model:=learned/{node}.yaml")), "{node}: {a}");
         }
+        assert!(args("arm_ds").expect("arm_ds").contains("posture_model:=learned/rest_posture.yaml"));
         let planner = args("forward_planner").expect("planner");
         for p in [
             "gaze_model:=learned/gaze_ds.yaml",

@@ -34,7 +34,7 @@ pub fn arm_specs() -> Vec<ParamSpec> {
     ));
     specs.push(ParamSpec::string(
         "posture_model",
-        "",
+        "config/models/rest_posture.yaml",
         "rest-posture model P(x, q) file (seed 002 §3.3, `train models`); empty: none",
     ));
     specs
@@ -126,7 +126,14 @@ pub fn arm_node(shell: &NodeShell) -> anyhow::Result<DsNode<ArmEmbodiment>> {
         "home" => Some(default_rest()),
         other => anyhow::bail!("parameter rest_posture: `{other}` is neither `start` nor `home`"),
     };
-    let core = ArmCore::new(level(shell)?, solver, rest, posture_model(shell)?);
+    let posture = posture_model(shell)?;
+    let from_model = if posture.is_some() {
+        format!(", torso pitch and yaw and the shoulder's abduction and flexion by {}", shell.param_string("posture_model"))
+    } else {
+        String::new()
+    };
+    tracing::info!("the IK's rest posture: {}{from_model}", shell.param_string("rest_posture"));
+    let core = ArmCore::new(level(shell)?, solver, rest, posture);
     Ok(node(shell, ArmEmbodiment::new(core)))
 }
 
