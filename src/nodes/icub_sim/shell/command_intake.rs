@@ -5,10 +5,14 @@
 //! were a tenth of the step thread's time. Here one thread waits on all of them at once
 //! (their async streams, woken by RustDDS) and forwards each message through a channel
 //! the step thread drains without a system call.
+//!
+//! The channel is bounded ([`CAPACITY`]): a step thread that falls behind (or has stopped
+//! after a divergence and only discards) never makes it grow; when it is full the oldest
+//! message gives way to the newest, counted and logged once.
 
 use std::thread::JoinHandle;
 
-use crossbeam_channel::{unbounded, Receiver};
+use crossbeam_channel::{bounded, Receiver, TrySendError};
 use futures::stream::{select_all, BoxStream, StreamExt};
 use ros2_client::Subscription;
 
@@ -25,6 +29,10 @@ pub enum Incoming {
     Perturbation(Perturbation),
 }
 
+/// Most messages waiting for the step thread: 2.5 s of the suite's commands (four parts at
+/// 100 Hz), where the step thread takes them every 1 ms step.
+pub const CAPACITY: usize = 1024;
+
 /// The reading thread and its channel.
 pub struct CommandIntake {
     incoming: Receiver<Incoming>,
@@ -38,7 +46,8 @@ impl CommandIntake {
         commands: Vec<(Part, Subscription<JointState>)>,
         perturbations: Subscription<Perturbation>,
     ) -> std::io::Result<Self> {
-        let (tx, rx) = unbounded();
+        let (tx, rx) = bounded(CAPACITY);
+        let oldest = rx.clone();
         let reader = std::thread::Builder::new().name("command intake".into()).spawn(move || {
             // an error names its topic
             type Item = Result<Incoming, (String, String)>;
@@ -57,14 +66,23 @@ impl CommandIntake {
             streams.push(perturb.boxed());
             let mut all = select_all(streams);
             let mut refused = std::collections::HashSet::new();
+            let mut dropped = 0_u64;
             futures::executor::block_on(async {
                 while let Some(item) = all.next().await {
                     match item {
-                        Ok(incoming) => {
-                            if tx.send(incoming).is_err() {
-                                return; // the step loop has ended
+                        Ok(incoming) => match push_newest(&tx, &oldest, incoming) {
+                            Some(0) => {}
+                            Some(n) => {
+                                if dropped == 0 {
+                                    tracing::warn!(
+                                        "commands arrive faster than the simulator takes them: \
+                                         {CAPACITY} waiting, the oldest dropped (logged once)"
+                                    );
+                                }
+                                dropped += n;
                             }
-                        }
+                            None => return, // the step loop has ended
+                        },
                         Err((topic, e)) => {
                             if refused.insert(topic.clone()) {
                                 tracing::warn!(
@@ -87,5 +105,41 @@ impl CommandIntake {
             n += 1;
         }
         n
+    }
+}
+
+/// Sends `message` on a bounded channel, taking the oldest waiting message off (through
+/// `oldest`, a receiver of the same channel) while it is full: how many gave way, or None when
+/// the receiving side has ended.
+fn push_newest<T>(tx: &crossbeam_channel::Sender<T>, oldest: &Receiver<T>, mut message: T) -> Option<u64> {
+    let mut dropped = 0;
+    loop {
+        match tx.try_send(message) {
+            Ok(()) => return Some(dropped),
+            Err(TrySendError::Full(back)) => {
+                // the step thread may have taken it first: then nothing is dropped here
+                if oldest.try_recv().is_ok() {
+                    dropped += 1;
+                }
+                message = back;
+            }
+            Err(TrySendError::Disconnected(_)) => return None,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_full_channel_keeps_the_newest_messages_and_counts_the_ones_dropped() {
+        let (tx, rx) = bounded(3);
+        let oldest = rx.clone();
+        let dropped: Vec<Option<u64>> = (0..5).map(|k| push_newest(&tx, &oldest, k)).collect();
+        assert_eq!(dropped, [Some(0), Some(0), Some(0), Some(1), Some(1)]);
+        assert_eq!(rx.try_iter().collect::<Vec<_>>(), [2, 3, 4], "the newest three, in order");
+        drop((rx, oldest));
+        assert_eq!(push_newest(&tx, &bounded(1).1, 9), None, "the receivers are gone");
     }
 }

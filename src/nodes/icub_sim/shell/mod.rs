@@ -110,7 +110,7 @@ pub fn run() -> anyhow::Result<()> {
 
         if let Err(e) = sim.step() {
             tracing::error!("{e}; the simulator holds the last good state and sim time stops");
-            return hold_after_divergence(&shell, &mut sim, &gt_pub, max_ns > 0, e);
+            return hold_after_divergence(&shell, &mut sim, &intake, &gt_pub, max_ns > 0, e);
         }
         steps += 1;
         let t = sim.time_ns();
@@ -167,11 +167,13 @@ pub fn run() -> anyhow::Result<()> {
     Ok(())
 }
 
-/// After a divergence: publishes the ground truth (with the divergence) once a second and
-/// keeps the node up until shut down; a run with a `max_duration` ends at once with the error.
+/// After a divergence: publishes the ground truth (with the divergence) once a second,
+/// discards the commands that still come, and keeps the node up until shut down; a run with
+/// a `max_duration` ends at once with the error.
 fn hold_after_divergence(
     shell: &NodeShell,
     sim: &mut IcubSim,
+    intake: &CommandIntake,
     gt_pub: &ros2_client::Publisher<SimGroundTruth>,
     timed_run: bool,
     error: crate::sim::SimError,
@@ -188,6 +190,7 @@ fn hold_after_divergence(
                 return Err(error.into());
             }
         }
+        intake.drain(|_| {});
         std::thread::sleep(Duration::from_millis(50));
     }
     Ok(())
