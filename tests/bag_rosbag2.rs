@@ -318,6 +318,89 @@ fn bad_bag_folders_are_refused_clearly() {
 /// A topic whose message definition cannot be found (a type no package here defines) is
 /// skipped and named, in the log and in the bag's metadata, and the other topics are recorded
 /// into a complete bag (before: the whole recording stopped, and no metadata.yaml was left).
+/// A bag of `count` camera images written by our writer (4 MiB chunks: ~18 images a chunk).
+fn write_image_bag(folder: &std::path::Path, count: u32) -> Vec<Vec<u8>> {
+    let mut w = BagWriter::create(folder).expect("create");
+    w.add_topic("/cam", "sensor_msgs/msg/Image", cds_reach::bag::metadata::qos_entry(false, false, 10)).expect("topic");
+    let data: Vec<Vec<u8>> = (0..count).map(|i| to_raw(&image(i)).expect("raw").0).collect();
+    for (i, d) in data.iter().enumerate() {
+        w.write("/cam", 1_000_000_000 + i as u64 * 33_000_000, d).expect("write");
+    }
+    w.finish().expect("finish");
+    data
+}
+
+/// A recording cut off (the recorder killed, the disk full) leaves no metadata.yaml, and its
+/// MCAP file without the summary: the bag is read as `ros2 bag reindex` rebuilds it, up to
+/// where it was cut off, and says so (issue 28; before, "cannot read metadata.yaml").
+#[test]
+fn a_bag_without_metadata_is_rebuilt_from_its_mcap_file_up_to_where_it_was_cut_off() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let bag = dir.path().join("cut");
+    let written = write_image_bag(&bag, 60);
+    std::fs::remove_file(bag.join("metadata.yaml")).expect("no metadata");
+    // the file whole: every message, the metadata counted from them
+    let reader = BagReader::open(&bag).expect("rebuilt");
+    let why = reader.rebuilt.clone().expect("says it was rebuilt");
+    assert!(!why.contains("cut off"), "{why}");
+    assert_eq!(reader.metadata.message_count, 60);
+    assert_eq!(reader.metadata.topics_with_message_count[0].topic_metadata.type_name, "sensor_msgs/msg/Image");
+    assert_eq!(reader.metadata.duration.nanoseconds, 59 * 33_000_000);
+    let all: Vec<Vec<u8>> = reader.messages().expect("reads").into_iter().map(|m| m.data).collect();
+    assert_eq!(all, written);
+    assert!(reader.info().contains("rebuilt"), "{}", reader.info());
+    // cut off in its third chunk: the two whole chunks' messages, in order, and the cut named
+    let mcap = bag.join("cut_0.mcap");
+    let bytes = std::fs::read(&mcap).expect("read");
+    std::fs::write(&mcap, &bytes[..bytes.len() * 3 / 4]).expect("truncate");
+    let reader = BagReader::open(&bag).expect("rebuilt");
+    assert!(reader.rebuilt.as_deref().is_some_and(|w| w.contains("cut_0.mcap cut off")), "{:?}", reader.rebuilt);
+    let kept: Vec<Vec<u8>> = reader.messages().expect("reads").into_iter().map(|m| m.data).collect();
+    let n = kept.len();
+    assert!((18..60).contains(&n), "{n} of 60 messages kept");
+    assert_eq!(kept[..], written[..n], "the messages before the cut, unchanged");
+    assert_eq!(reader.metadata.message_count, n as u64);
+    // a folder with neither: still not a bag
+    let empty = dir.path().join("empty");
+    std::fs::create_dir(&empty).expect("mkdir");
+    assert!(matches!(BagReader::open(&empty).err(), Some(BagError::NotRosbag2 { .. })));
+}
+
+/// `bag record` killed (SIGKILL) mid-recording: what it had written is still a bag our
+/// reader opens, every message whole.
+#[test]
+fn a_recorder_killed_mid_recording_leaves_a_bag_that_is_read_up_to_the_kill() {
+    let domain = 43;
+    let dir = tempfile::tempdir().expect("tempdir");
+    let bag = dir.path().join("killed");
+    let mut shell = NodeShell::start_on_domain(domain, "killed_source", vec![], Vec::<String>::new()).expect("node");
+    let cam = shell.publisher::<Image>("/killtest/cam", QosPreset::Command).expect("pub");
+    let mut rec = start_recorder(domain, &["--regex", "^/killtest/"], &bag, 60);
+    // 30 images a second (230 kB each, 4 MiB chunks: a chunk every ~0.6 s) until two chunks
+    // are on disk, then the kill
+    let start = Instant::now();
+    let mcap = bag.join("killed_0.mcap");
+    let mut i = 0;
+    while std::fs::metadata(&mcap).map_or(0, |m| m.len()) < 9 * 1024 * 1024 {
+        assert!(start.elapsed() < Duration::from_secs(40), "the recorder wrote {i} images' worth too slowly");
+        cam.publish(image(i)).expect("publish");
+        i += 1;
+        std::thread::sleep(Duration::from_millis(33));
+    }
+    rec.kill().expect("SIGKILL");
+    let _ = rec.wait();
+    assert!(!bag.join("metadata.yaml").exists(), "killed: no metadata.yaml");
+    let reader = BagReader::open(&bag).expect("the killed recording opens");
+    assert!(reader.rebuilt.as_deref().is_some_and(|w| w.contains("cut off")), "{:?}", reader.rebuilt);
+    let messages = reader.messages().expect("reads");
+    assert!(messages.len() >= 2 * 17, "{} images kept of {i} published", messages.len());
+    for m in &messages {
+        let img: Image = m.decode().expect("a whole image");
+        assert_eq!((img.width, img.height, img.data.len()), (320, 240, 320 * 240 * 3));
+    }
+    drop(shell);
+}
+
 #[test]
 fn a_topic_of_an_unknown_type_is_skipped_and_named_and_the_rest_is_recorded() {
     use cds_reach::ros::raw::{RawCdr, RawCdrAdapter};

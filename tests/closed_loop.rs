@@ -1,6 +1,6 @@
 //! The paper's system as separate processes against the simulated iCub (real DDS, real
 //! MuJoCo): icub_sim, vision_segmentation, forward_planner and the five CDS nodes, with a
-//! bag recorded and read back into a run report. Domains 91–97 and 100–143.
+//! bag recorded and read back into a run report. Domains 91–97 and 100–146.
 
 mod common;
 
@@ -216,7 +216,7 @@ fn an_obstacle_on_the_hand_target_line_is_tagged_and_passed_anterior() {
 fn the_obstacles_nearer_the_body_are_passed_and_never_touched() {
     let mut failed = Vec::new();
     for (k, position) in ["human_obs1.yaml", "human_obs2.yaml", "human_obs3.yaml"].iter().enumerate() {
-        let (report, _, _) = run(position, 143 + k as u16, 14.0);
+        let (report, _, _) = run(position, 144 + k as u16, 14.0);
         if !report.success || report.obstacle_contact {
             failed.push(format!("{position}: {} (obstacle touched: {})", report.reason, report.obstacle_contact));
         }

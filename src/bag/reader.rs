@@ -6,6 +6,13 @@
 //! memory bounded by its largest chunk (the writer's 4 MiB, `ros2 bag record`'s default
 //! alike) times the number of files. A split bag (several files in `relative_file_paths`)
 //! is read as one: the files' messages are merged in log-time order.
+//!
+//! A bag whose recording was cut off (the recorder killed, the disk full) has no
+//! metadata.yaml, and its last storage file no summary section. Such a folder is read as
+//! `ros2 bag reindex` would rebuild it: its `.mcap` files in name order, a file without a
+//! summary record by record from its start up to where it was cut off (the chunk being
+//! written then is lost), and the metadata counted from the messages themselves
+//! ([`BagReader::rebuilt`] says so).
 
 use std::fs::File;
 use std::io::{Read, Seek, SeekFrom};
@@ -13,10 +20,14 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use mcap::sans_io::indexed_reader::{IndexedReadEvent, IndexedReader, IndexedReaderOptions};
+use mcap::sans_io::message_reader::{MessageReadEvent, MessageReader};
 use mcap::sans_io::summary_reader::{SummaryReadEvent, SummaryReader, SummaryReaderOptions};
+use mcap::sans_io::LinearReaderOptions;
 
 use super::error::BagError;
-use super::metadata::BagMetadata;
+use super::metadata::{
+    BagMetadata, FileInfo, Nanoseconds, NanosecondsSinceEpoch, TopicMetadata, TopicWithCount, ROSBAG2_VERSION,
+};
 
 /// The longest record (chunk) a bag may hold: a damaged index cannot make the reader
 /// allocate more than this.
@@ -40,11 +51,12 @@ impl BagMessage {
     }
 }
 
-/// One storage file of a bag: where it is, how big, and its summary section.
+/// One storage file of a bag: where it is, how big, and its summary section (None: the file
+/// was cut off before it was written, and is read from its start).
 struct StorageFile {
     path: PathBuf,
     size: u64,
-    summary: Arc<mcap::Summary>,
+    summary: Option<Arc<mcap::Summary>>,
 }
 
 /// An opened bag: its metadata and the summaries of its storage files.
@@ -52,11 +64,18 @@ pub struct BagReader {
     pub folder: PathBuf,
     pub metadata: BagMetadata,
     files: Vec<StorageFile>,
+    /// Why the metadata was rebuilt from the storage files (no metadata.yaml), if it was.
+    pub rebuilt: Option<String>,
 }
 
 impl BagReader {
-    /// Opens the folder, checks metadata.yaml and every storage file's summary section.
+    /// Opens the folder, checks metadata.yaml and every storage file's summary section; a
+    /// folder without metadata.yaml but with `.mcap` files is rebuilt from them (see the
+    /// module doc).
     pub fn open(folder: &Path) -> Result<Self, BagError> {
+        if folder.is_dir() && !folder.join("metadata.yaml").exists() {
+            return Self::rebuild(folder);
+        }
         let metadata = BagMetadata::load(folder)?;
         if metadata.relative_file_paths.is_empty() {
             return Err(BagError::NotRosbag2 {
@@ -67,9 +86,39 @@ impl BagReader {
         let files = metadata
             .relative_file_paths
             .iter()
-            .map(|rel| StorageFile::open(&folder.join(rel)))
+            .map(|rel| StorageFile::open(&folder.join(rel), false))
             .collect::<Result<Vec<_>, _>>()?;
-        Ok(BagReader { folder: folder.to_path_buf(), metadata, files })
+        Ok(BagReader { folder: folder.to_path_buf(), metadata, files, rebuilt: None })
+    }
+
+    /// A folder without metadata.yaml: its `.mcap` files in name order, the metadata counted
+    /// from their messages.
+    fn rebuild(folder: &Path) -> Result<Self, BagError> {
+        let io = |source| BagError::Io { path: folder.to_path_buf(), source };
+        let mut names: Vec<String> = std::fs::read_dir(folder)
+            .map_err(io)?
+            .filter_map(|e| e.ok())
+            .filter(|e| e.path().is_file())
+            .filter_map(|e| e.file_name().into_string().ok())
+            .filter(|n| n.ends_with(".mcap"))
+            .collect();
+        names.sort();
+        if names.is_empty() {
+            return Err(BagError::NotRosbag2 {
+                path: folder.to_path_buf(),
+                reason: "no metadata.yaml and no .mcap file".into(),
+            });
+        }
+        let files = names.iter().map(|n| StorageFile::open(&folder.join(n), true)).collect::<Result<Vec<_>, _>>()?;
+        let cut_off: Vec<&str> =
+            names.iter().zip(&files).filter(|(_, f)| f.summary.is_none()).map(|(n, _)| n.as_str()).collect();
+        let rebuilt = Some(if cut_off.is_empty() {
+            "no metadata.yaml: rebuilt from the storage files".to_string()
+        } else {
+            format!("no metadata.yaml: rebuilt from the storage files, {} cut off", cut_off.join(", "))
+        });
+        let metadata = counted_metadata(&files, &names)?;
+        Ok(BagReader { folder: folder.to_path_buf(), metadata, files, rebuilt })
     }
 
     /// The bag's messages in log-time order, read as they are asked for.
@@ -98,6 +147,9 @@ impl BagReader {
     pub fn info(&self) -> String {
         let m = &self.metadata;
         let mut s = String::new();
+        if let Some(why) = &self.rebuilt {
+            s.push_str(&format!("Metadata:          {why}\n"));
+        }
         s.push_str(&format!("Files:             {}\n", m.relative_file_paths.join(", ")));
         s.push_str(&format!("Bag size:          {} B\n", self.size_bytes()));
         s.push_str(&format!("Storage id:        {}\n", m.storage_identifier));
@@ -125,10 +177,66 @@ impl BagReader {
     }
 }
 
+/// The metadata of storage files `files` named `names`, counted from their messages.
+fn counted_metadata(files: &[StorageFile], names: &[String]) -> Result<BagMetadata, BagError> {
+    let mut topics: Vec<TopicWithCount> = Vec::new();
+    let mut infos = Vec::new();
+    for (name, f) in names.iter().zip(files) {
+        let (mut first, mut last, mut count) = (u64::MAX, 0_u64, 0_u64);
+        let mut cursor = FileCursor::new(f)?;
+        while let Some(m) = cursor.next_message().transpose()? {
+            first = first.min(m.log_time_ns);
+            last = last.max(m.log_time_ns);
+            count += 1;
+            match topics.iter_mut().find(|t| t.topic_metadata.name == m.topic) {
+                Some(t) => t.message_count += 1,
+                None => topics.push(TopicWithCount {
+                    topic_metadata: TopicMetadata {
+                        name: m.topic.clone(),
+                        type_name: m.ros_type.clone(),
+                        serialization_format: "cdr".into(),
+                        offered_qos_profiles: serde_yaml::Value::Sequence(Vec::new()),
+                        type_description_hash: String::new(),
+                    },
+                    message_count: 1,
+                }),
+            }
+        }
+        let first = if count == 0 { 0 } else { first };
+        infos.push(FileInfo {
+            path: name.clone(),
+            starting_time: NanosecondsSinceEpoch { nanoseconds_since_epoch: first },
+            duration: Nanoseconds { nanoseconds: last.saturating_sub(first) },
+            message_count: count,
+        });
+    }
+    let start = infos.iter().filter(|f| f.message_count > 0).map(|f| f.starting_time.nanoseconds_since_epoch).min();
+    let end = infos
+        .iter()
+        .filter(|f| f.message_count > 0)
+        .map(|f| f.starting_time.nanoseconds_since_epoch + f.duration.nanoseconds)
+        .max();
+    let (start, end) = (start.unwrap_or(0), end.unwrap_or(0));
+    Ok(BagMetadata {
+        version: ROSBAG2_VERSION,
+        storage_identifier: "mcap".into(),
+        duration: Nanoseconds { nanoseconds: end.saturating_sub(start) },
+        starting_time: NanosecondsSinceEpoch { nanoseconds_since_epoch: start },
+        message_count: infos.iter().map(|f| f.message_count).sum(),
+        topics_with_message_count: topics,
+        compression_format: String::new(),
+        compression_mode: String::new(),
+        relative_file_paths: names.to_vec(),
+        files: infos,
+        custom_data: None,
+        ros_distro: String::new(),
+    })
+}
+
 impl StorageFile {
     /// Reads the file's footer and summary section; a file without one (a recording that
-    /// was cut off) is damaged.
-    fn open(path: &Path) -> Result<Self, BagError> {
+    /// was cut off) is damaged, unless `cut_off_allowed` (it is then read from its start).
+    fn open(path: &Path, cut_off_allowed: bool) -> Result<Self, BagError> {
         let damaged = |reason: String| BagError::Damaged { path: path.to_path_buf(), reason };
         let io = |source| BagError::Io { path: path.to_path_buf(), source };
         let mut file = File::open(path).map_err(io)?;
@@ -137,7 +245,12 @@ impl StorageFile {
             SummaryReaderOptions::default().with_file_size(size).with_record_length_limit(RECORD_LENGTH_LIMIT),
         );
         while let Some(event) = reader.next_event() {
-            match event.map_err(|e| damaged(e.to_string()))? {
+            let event = match event {
+                Ok(event) => event,
+                Err(_) if cut_off_allowed => return Ok(StorageFile { path: path.to_path_buf(), size, summary: None }),
+                Err(e) => return Err(damaged(e.to_string())),
+            };
+            match event {
                 SummaryReadEvent::ReadRequest(n) => {
                     let read = file.read(reader.insert(n)).map_err(io)?;
                     reader.notify_read(read);
@@ -148,16 +261,88 @@ impl StorageFile {
                 }
             }
         }
-        let summary = reader.finish().ok_or_else(|| damaged("no summary section (not finished?)".into()))?;
+        let Some(summary) = reader.finish() else {
+            if cut_off_allowed {
+                return Ok(StorageFile { path: path.to_path_buf(), size, summary: None });
+            }
+            return Err(damaged("no summary section (not finished?)".into()));
+        };
         if summary.chunk_indexes.is_empty() && summary.stats.as_ref().is_some_and(|s| s.message_count > 0) {
             return Err(damaged("messages outside chunks (an unchunked MCAP file is not read)".into()));
         }
-        Ok(StorageFile { path: path.to_path_buf(), size, summary: Arc::new(summary) })
+        Ok(StorageFile { path: path.to_path_buf(), size, summary: Some(Arc::new(summary)) })
     }
 }
 
-/// Reads one storage file's messages in log-time order, one chunk at a time.
-struct FileCursor {
+/// Reads one storage file's messages: by its chunk indexes in log-time order, or, a file cut
+/// off before its summary, in file order from its start.
+enum FileCursor {
+    Indexed(IndexedCursor),
+    CutOff(CutOffCursor),
+}
+
+impl FileCursor {
+    fn new(f: &StorageFile) -> Result<Self, BagError> {
+        let file = File::open(&f.path).map_err(|source| BagError::Io { path: f.path.clone(), source })?;
+        let Some(summary) = &f.summary else {
+            let options = LinearReaderOptions::default().with_record_length_limit(RECORD_LENGTH_LIMIT);
+            return Ok(FileCursor::CutOff(CutOffCursor { file, reader: MessageReader::new_with_options(options) }));
+        };
+        let reader = IndexedReader::new_with_options(
+            summary,
+            IndexedReaderOptions::new().with_record_length_limit(RECORD_LENGTH_LIMIT),
+        )
+        .map_err(|e| BagError::Damaged { path: f.path.clone(), reason: e.to_string() })?;
+        Ok(FileCursor::Indexed(IndexedCursor {
+            path: f.path.clone(),
+            file,
+            size: f.size,
+            summary: summary.clone(),
+            reader,
+            chunk: Vec::new(),
+        }))
+    }
+
+    fn next_message(&mut self) -> Option<Result<BagMessage, BagError>> {
+        match self {
+            FileCursor::Indexed(c) => c.next_message(),
+            FileCursor::CutOff(c) => c.next_message().map(Ok),
+        }
+    }
+}
+
+/// A cut-off file read record by record: its messages up to the first record it cannot read
+/// (where the recording stopped), then nothing.
+struct CutOffCursor {
+    file: File,
+    reader: MessageReader,
+}
+
+impl CutOffCursor {
+    fn next_message(&mut self) -> Option<BagMessage> {
+        loop {
+            match self.reader.next_event()? {
+                Ok(MessageReadEvent::ReadRequest(n)) => {
+                    let read = self.file.read(self.reader.insert(n)).unwrap_or(0);
+                    self.reader.notify_read(read);
+                }
+                Ok(MessageReadEvent::Message(m)) => {
+                    return Some(BagMessage {
+                        topic: m.channel.topic.clone(),
+                        ros_type: m.channel.schema.as_ref().map(|s| s.name.clone()).unwrap_or_default(),
+                        log_time_ns: m.log_time,
+                        data: m.data.into_owned(),
+                    });
+                }
+                // the end of what was written
+                Err(_) => return None,
+            }
+        }
+    }
+}
+
+/// An indexed file read one chunk at a time, in log-time order.
+struct IndexedCursor {
     path: PathBuf,
     file: File,
     size: u64,
@@ -166,24 +351,7 @@ struct FileCursor {
     chunk: Vec<u8>,
 }
 
-impl FileCursor {
-    fn new(f: &StorageFile) -> Result<Self, BagError> {
-        let file = File::open(&f.path).map_err(|source| BagError::Io { path: f.path.clone(), source })?;
-        let reader = IndexedReader::new_with_options(
-            &f.summary,
-            IndexedReaderOptions::new().with_record_length_limit(RECORD_LENGTH_LIMIT),
-        )
-        .map_err(|e| BagError::Damaged { path: f.path.clone(), reason: e.to_string() })?;
-        Ok(FileCursor {
-            path: f.path.clone(),
-            file,
-            size: f.size,
-            summary: f.summary.clone(),
-            reader,
-            chunk: Vec::new(),
-        })
-    }
-
+impl IndexedCursor {
     fn damaged(&self, reason: impl Into<String>) -> BagError {
         BagError::Damaged { path: self.path.clone(), reason: reason.into() }
     }

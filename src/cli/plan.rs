@@ -141,7 +141,12 @@ pub fn run(args: &PlanArgs) -> anyhow::Result<()> {
     println!("| grasp side [deg] | arm clearance [m] | hand orientation missed by [deg] |\n|---|---|---|");
     for side in v["grasp_sides"].as_array().into_iter().flatten() {
         let number = |key: &str, digits: usize| side[key].as_f64().map_or("-".to_string(), |x| format!("{x:.digits$}"));
-        println!("| {} | {} | {} |", number("azimuth_deg", 0), number("arm_clearance", 3), number("orientation_error_deg", 1));
+        println!(
+            "| {} | {} | {} |",
+            number("azimuth_deg", 0),
+            number("arm_clearance", 3),
+            number("orientation_error_deg", 1)
+        );
     }
     Ok(())
 }

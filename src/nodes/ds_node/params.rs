@@ -128,7 +128,10 @@ pub fn arm_node(shell: &NodeShell) -> anyhow::Result<DsNode<ArmEmbodiment>> {
     };
     let posture = posture_model(shell)?;
     let from_model = if posture.is_some() {
-        format!(", torso pitch and yaw and the shoulder's abduction and flexion by {}", shell.param_string("posture_model"))
+        format!(
+            ", torso pitch and yaw and the shoulder's abduction and flexion by {}",
+            shell.param_string("posture_model")
+        )
     } else {
         String::new()
     };
