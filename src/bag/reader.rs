@@ -52,7 +52,7 @@ impl BagMessage {
 }
 
 /// One storage file of a bag: where it is, how big, and its summary section (None: the file
-/// was cut off before it was written, and is read from its start).
+/// was cut off before its summary was written, and is read from its start).
 struct StorageFile {
     path: PathBuf,
     size: u64,

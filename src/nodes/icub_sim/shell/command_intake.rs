@@ -81,7 +81,8 @@ impl CommandIntake {
                                 }
                                 dropped += n;
                             }
-                            None => return, // the step loop has ended
+                            // not while this thread holds `oldest`: it ends with the process
+                            None => return,
                         },
                         Err((topic, e)) => {
                             if refused.insert(topic.clone()) {
