@@ -93,8 +93,10 @@ pub fn nodes(opts: &SuiteOptions) -> Vec<(&'static str, Vec<String>)> {
                         args.extend(p(format!("model:={file}")));
                     }
                     // the arm's rest-posture model comes from the same folder
-                    if let (Some(file), "arm_ds") = (model_of("rest_posture"), cds) {
-                        args.extend(p(format!("posture_model:={file}")));
+                    if cds == "arm_ds" {
+                        if let Some(file) = model_of("rest_posture") {
+                            args.extend(p(format!("posture_model:={file}")));
+                        }
                     }
                 }
             }
