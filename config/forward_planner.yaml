@@ -13,6 +13,8 @@ forward_planner:
     pass_height: 0.04
     # |obstacle x − path x| counted as on the line (passed anterior) [m]
     tie_band: 0.005
+    # tag the objects in the reach's way and pass them by via points; false: none is tagged, the palm goes straight to the grasp (seed 002 footnote 4)
+    avoid_obstacles: true
     # the object to grasp (never tagged)
     target_label: target
     # palm goal minus the target's volume centre, grasped from its preferred side (palm to -y, fingers to -x) [m]

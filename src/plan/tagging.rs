@@ -83,6 +83,16 @@ pub struct ObstacleTag {
     pub clearance: f64,
 }
 
+impl ObstacleTag {
+    /// Leaves the object untagged (no collision counted, no side, no via point), as a reach
+    /// made without avoidance would.
+    pub fn ignore(&mut self) {
+        self.kind = CollisionKind::None;
+        self.side = None;
+        self.via_point = None;
+    }
+}
+
 /// Invalid input to [`tag_objects`].
 #[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
 pub enum TaggingError {

@@ -25,7 +25,7 @@ pub use super::settings::PlannerSettings;
 use super::tag_memory::TagMemory;
 use crate::plan::grasp_choice::GraspChoice;
 pub use crate::plan::SeenObject;
-use crate::plan::{tag_objects, ArmModel, ObjectCylinder};
+use crate::plan::{tag_objects, ArmModel, ObjectCylinder, ObstacleTag};
 pub use crate::types::{Segment, SegmentKind};
 
 /// The planner between cycles.
@@ -105,7 +105,10 @@ impl<A: ArmModel> PlannerCore<A> {
             let objects = inputs.objects;
             let index = objects.iter().position(|o| o.label == self.settings.target_label);
             let cylinders: Vec<ObjectCylinder> = objects.iter().map(SeenObject::cylinder).collect();
-            let tags = tag_objects(&self.predicted_path, &cylinders, index, &self.settings.tagging)?;
+            let mut tags = tag_objects(&self.predicted_path, &cylinders, index, &self.settings.tagging)?;
+            if !self.settings.avoid_obstacles {
+                tags.iter_mut().for_each(ObstacleTag::ignore);
+            }
             // the grasp is under way: nothing is left to pass
             self.memory.update(&tags, objects, !grasping);
             if !grasping || self.grasp.is_none() {
@@ -244,6 +247,22 @@ mod tests {
         let seg = p.step(&inputs).unwrap().segment.expect("lift");
         assert_eq!(seg.kind, SegmentKind::Lift);
         assert!((seg.palm_goal.z - 0.05).abs() < 1e-12);
+    }
+
+    #[test]
+    fn without_avoidance_an_obstacle_on_the_line_is_left_untagged_and_the_palm_goes_to_the_grasp() {
+        let mut p = PlannerCore::new(
+            PlannerSettings { avoid_obstacles: false, ..settings() },
+            super::super::prediction::tests::starter_predictor(),
+            AlwaysReachable,
+        );
+        let objects = [object("target", -0.25, -0.10), object("obstacle", -0.25, 0.0)];
+        let inputs =
+            PlannerInputs { objects: &objects, palm: Some(Point3::new(-0.25, 0.125, 0.0)), ..Default::default() };
+        let out = p.step(&inputs).unwrap();
+        let tag = out.plan.expect("planned").tags.into_iter().find(|t| t.label == "obstacle").unwrap();
+        assert_eq!((tag.kind, tag.side, tag.via_point), (CollisionKind::None, None, None));
+        assert_eq!(out.segment.expect("segment").kind, SegmentKind::Grasp);
     }
 
     #[test]

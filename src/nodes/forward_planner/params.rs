@@ -23,6 +23,11 @@ pub fn specs() -> Vec<ParamSpec> {
             "via point height above the obstacle's top (the forearm passes over it) [m]",
         ).with_range(0.0, 0.3),
         ParamSpec::f64("tie_band", tagging.tie_band, "|obstacle x − path x| counted as on the line (passed anterior) [m]").with_range(0.0, 0.1),
+        ParamSpec::bool(
+            "avoid_obstacles",
+            true,
+            "tag the objects in the reach's way and pass them by via points; false: none is tagged, the palm goes straight to the grasp (seed 002 footnote 4)",
+        ),
         ParamSpec::string("target_label", "target", "the object to grasp (never tagged)"),
         ParamSpec::f64_array(
             "grasp_offset",
@@ -131,6 +136,7 @@ pub fn settings(params: &impl ParamSource) -> anyhow::Result<PlannerSettings> {
             tie_band: params.param_f64("tie_band"),
             pass_height: params.param_f64("pass_height"),
         },
+        avoid_obstacles: params.param_bool("avoid_obstacles"),
         target_label: params.param_string("target_label"),
         grasp: Grasp {
             offset: Vector3::from(array::<3>(params, "grasp_offset")?),

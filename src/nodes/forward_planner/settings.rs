@@ -10,6 +10,10 @@ use crate::types::HAND_DOF;
 #[derive(Debug, Clone, PartialEq)]
 pub struct PlannerSettings {
     pub tagging: TaggingParams,
+    /// Tag the objects in the predicted reach's way and pass them by via points (seed 002
+    /// §3.3); `false`: every object is left untagged and the palm goes straight to the grasp
+    /// (the study's condition without avoidance, seed 002 footnote 4).
+    pub avoid_obstacles: bool,
     pub target_label: String,
     /// The grasp from its preferred side: palm goal relative to the target's volume centre
     /// and hand orientation.
@@ -39,6 +43,7 @@ impl Default for PlannerSettings {
     fn default() -> Self {
         PlannerSettings {
             tagging: TaggingParams::default(),
+            avoid_obstacles: true,
             target_label: "target".into(),
             grasp: Grasp::default(),
             grasp_choice: GraspChoiceParams::default(),
