@@ -36,5 +36,6 @@ pub mod robot;
 pub mod ros;
 pub mod run_report;
 pub mod sim;
+pub mod study;
 pub mod types;
 pub mod vision;

@@ -47,6 +47,9 @@ enum Command {
     Suite(cli::suite::SuiteArgs),
     /// The main job: a smoke run of the suite against a real ROS 2 Jazzy peer.
     Demo(cli::demo::DemoArgs),
+    /// The human study of seed 002 on the robot: 8 obstacle positions × 8 trials, judged
+    /// from their bags, beside the paper's Fig. 3, 4 and 7.
+    Study(cli::study::StudyArgs),
     /// Transport probes for `cargo bench --bench transport`.
     #[command(subcommand, hide = true)]
     Probe(cli::probe::ProbeCommand),
@@ -68,6 +71,7 @@ fn main() {
         Command::Probe(c) => cli::probe::run(c),
         Command::Models(c) => cli::models::run(c),
         Command::Plan(a) => cli::plan::run(&a),
+        Command::Study(a) => cli::study::run(a),
         Command::Params(c) => cli::params::run(c),
         Command::Replay(c) => cli::replay::run(c),
         Command::Suite(a) => cli::suite::run(a),

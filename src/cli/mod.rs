@@ -12,6 +12,7 @@ pub mod plan;
 pub mod probe;
 pub mod progress;
 pub mod replay;
+pub mod study;
 pub mod suite;
 pub mod train_models;
 pub mod values;

@@ -6,6 +6,7 @@ use plotters::style::FontStyle;
 
 pub mod dynamics;
 pub mod reach;
+pub mod study;
 
 /// The font family text is drawn in.
 const FONT_FAMILY: &str = "sans-serif";
