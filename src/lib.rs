@@ -19,6 +19,8 @@
 //! - [`nodes`]: each node's pure core, parameters, message adapter and ROS shell; the suite's node list.
 //! - [`launch`]: the suite's processes, started and stopped together.
 //! - [`run_report`]: what a run did, read back from its bag (report.json, plot series).
+//! - [`study`]: the human study of seed 002 on the robot: trial scenes, a trial judged from its
+//!   bag as the paper judges people, the summary beside the paper's numbers, its figures.
 //! - [`cli`]: the `cds_reach` user commands.
 
 pub mod bag;

@@ -1,8 +1,9 @@
 //! The paper's system as separate processes against the simulated iCub (real DDS, real
 //! MuJoCo): icub_sim, vision_segmentation, forward_planner and the five CDS nodes, with a
-//! bag recorded and read back into a run report. Domains 91–97 and 100–146.
+//! bag recorded and read back into a run report. Domains 91–97 and 100–147.
 
 mod common;
+mod png_check;
 
 use std::path::{Path, PathBuf};
 use std::time::Duration;
@@ -506,4 +507,63 @@ fn bag_record_all_beside_the_suite_stops_on_time_and_on_sigint_with_readable_bag
             assert!(counts[topic].as_u64().unwrap_or(0) > 0, "{}: nothing on {topic}: {counts}", bag.display());
         }
     }
+}
+
+/// `cds_reach study` on a slice (issue 27, deliverable 5; the full study is
+/// `cds_reach study --without-avoidance`, docs/results/study.md): each trial its own demo,
+/// judged from its bag as the paper judges people. Obs3 is passed anteriorly with the obstacle
+/// fixated, at d_safety ± 1 cm, and grasped untouched (8, 8, 8 and 7 of 8 in the study of
+/// 2026-12-24; the one not held had seed 2); obs8's obstacle is passed ventrally and never
+/// fixated (people: 0 %, Fig. 3b; the study: 0 of 8); without avoidance the hand hits obs3
+/// (footnote 4: always; the study: 8 of 8). The figures show the robot's and the people's
+/// series. Domain 147.
+#[test]
+fn the_study_judges_its_trials_from_their_bags_as_the_paper_judges_people() {
+    let _alone = ONE_SUITE.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    let out = tempfile::tempdir().expect("tempdir").keep();
+    let status = std::process::Command::new(env!("CARGO_BIN_EXE_cds_reach"))
+        .args(["study", "--positions", "3,8", "--trials", "1", "--without-avoidance", "--out"])
+        .arg(&out)
+        .env("ROS_DOMAIN_ID", "147")
+        .status()
+        .expect("cds_reach study");
+    assert!(status.success(), "cds_reach study: {status}");
+    let dir = std::fs::read_dir(&out).unwrap().filter_map(Result::ok).map(|e| e.path()).next().expect("a study folder");
+    let study: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("study.json")).unwrap()).unwrap();
+    let trial = |position: u64, avoidance: bool| {
+        study["trials"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|t| t["position"] == position && t["avoidance"] == avoidance)
+            .unwrap_or_else(|| panic!("no trial of obs{position} (avoidance {avoidance}) in {}", dir.display()))
+            .clone()
+    };
+    let obs3 = trial(3, true);
+    let m = &obs3["measures"];
+    assert_eq!((m["side"].as_str(), m["obstacle_fixated"].as_bool()), (Some("anterior"), Some(true)), "obs3: {m}");
+    let least = m["least_palm_obstacle_m"].as_f64().expect("obs3: a least distance");
+    assert!((least - 0.071).abs() <= 0.01, "obs3 passed at {least:.3} m, d_safety 0.071 ± 0.01");
+    assert!(obs3["target_held"] == true && obs3["obstacle_contact"] == false, "obs3: {obs3}");
+    let obs8 = &trial(8, true)["measures"];
+    assert_eq!(
+        (obs8["side"].as_str(), obs8["obstacle_fixated"].as_bool()),
+        (Some("ventral"), Some(false)),
+        "obs8: {obs8}"
+    );
+    assert_eq!(trial(3, false)["obstacle_contact"], true, "without avoidance the hand hits obs3");
+    let md = std::fs::read_to_string(dir.join("study.md")).unwrap();
+    assert!(md.contains("| obs3 | 1 | 1 | 1 / 0 | anterior | 1 |") && md.contains("| obs3 | 1 of 1 |"), "{md}");
+    let fig3 = png_check::Plot::open(&dir.join("fig3.png"));
+    assert!(
+        fig3.pixels_of([40, 90, 180]) > 500 && fig3.pixels_of([160, 160, 160]) > 500,
+        "fig3: the robot's and the people's bars"
+    );
+    let fig4 = png_check::Plot::open(&dir.join("fig4.png"));
+    assert!(
+        fig4.pixels_of([200, 40, 40]) > 100 && fig4.pixels_of([40, 90, 180]) > 100,
+        "fig4: a fixated and an unfixated trial's speed"
+    );
+    assert!(png_check::Plot::open(&dir.join("fig7.png")).pixels_of([200, 40, 40]) > 20, "fig7: obs3's exits");
 }

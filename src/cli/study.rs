@@ -2,7 +2,7 @@
 //! obstacle position's scene varied by the trial's seed ([`crate::study::trial_scene`]) — as
 //! its own `cds_reach demo` (the suite's eight nodes as separate processes), judges each
 //! from its bag ([`crate::study::measures`]), and writes `study.md`, `study.json` and the
-//! figures in the style of Fig. 3, 4 and 7 ([`crate::plot::study`]) beside the paper's numbers.
+//! figures in the style of Fig. 3, 4 and 7 ([`crate::study::figures`]) beside the paper's numbers.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -58,9 +58,9 @@ fn positions(text: &str) -> Result<usize, String> {
 }
 
 /// The positions of `--positions`: comma-separated positions or ranges `a-b`.
-fn spread_positions(raw: &[String]) -> anyhow::Result<Vec<usize>> {
+fn spread_positions(raw: &str) -> anyhow::Result<Vec<usize>> {
     let mut out = Vec::new();
-    for part in raw.iter().flat_map(|r| r.split(',')) {
+    for part in raw.split(',') {
         match part.split_once('-') {
             Some((a, b)) => {
                 let (a, b) = (positions(a).map_err(anyhow::Error::msg)?, positions(b).map_err(anyhow::Error::msg)?);
@@ -176,7 +176,7 @@ fn write_results(dir: &Path, trials: &[TrialResult]) -> anyhow::Result<StudySumm
         serde_json::to_string_pretty(&serde_json::json!({ "summary": summary, "trials": trials }))?,
     )?;
     std::fs::write(dir.join("study.md"), markdown(&summary))?;
-    crate::plot::study::plot_study(&summary, trials, dir).context("the study's figures")?;
+    crate::study::figures::plot_study(&summary, trials, dir).context("the study's figures")?;
     Ok(summary)
 }
 
@@ -188,7 +188,7 @@ pub fn run(args: StudyArgs) -> anyhow::Result<()> {
             let stamp = chrono::Utc::now().format("%Y%m%d_%H%M%S");
             let dir = args.out.join(format!("study_{stamp}"));
             let conditions: &[bool] = if args.without_avoidance { &[true, false] } else { &[true] };
-            let positions = spread_positions(&[args.positions.clone()])?;
+            let positions = spread_positions(&args.positions)?;
             let mut todo = Vec::new();
             for &avoidance in conditions {
                 for &p in &positions {
@@ -227,9 +227,9 @@ mod tests {
 
     #[test]
     fn positions_are_ranges_or_lists_of_one_to_eight() {
-        assert_eq!(spread_positions(&["1-3".into(), "7".into()]).unwrap(), vec![1, 2, 3, 7]);
-        assert_eq!(spread_positions(&["2,8,2".into()]).unwrap(), vec![2, 8]);
-        assert!(spread_positions(&["0-3".into()]).is_err() && spread_positions(&["9".into()]).is_err());
+        assert_eq!(spread_positions("1-3,7").unwrap(), vec![1, 2, 3, 7]);
+        assert_eq!(spread_positions("2,8,2").unwrap(), vec![2, 8]);
+        assert!(spread_positions("0-3").is_err() && spread_positions("9").is_err());
         assert_eq!(trial_name(4, 3, false), "obs4_t3_no_avoidance");
     }
 }

@@ -6,10 +6,9 @@ use plotters::style::FontStyle;
 
 pub mod dynamics;
 pub mod reach;
-pub mod study;
 
 /// The font family text is drawn in.
-const FONT_FAMILY: &str = "sans-serif";
+pub(crate) const FONT_FAMILY: &str = "sans-serif";
 const FONT_PATHS: [&str; 3] = [
     "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
     "/usr/share/fonts/TTF/DejaVuSans.ttf",
@@ -18,7 +17,7 @@ const FONT_PATHS: [&str; 3] = [
 
 /// Registers a font for plotters once per process; false when none is available (plots
 /// are then drawn without text).
-fn font_available() -> bool {
+pub(crate) fn font_available() -> bool {
     static OK: OnceLock<bool> = OnceLock::new();
     *OK.get_or_init(|| {
         for p in FONT_PATHS {

@@ -83,6 +83,9 @@ mod tests {
         // on an object 1 m away straight ahead (radius 2 cm) and not on one 10° aside
         assert!(f[0].is_on(&Point3::new(0.0, 0.0, 1.0), 0.02));
         assert!(!f[0].is_on(&Point3::new(10f64.to_radians().sin(), 0.0, 10f64.to_radians().cos()), 0.02));
-        assert!(f[0].is_on(&Point3::new(3.5f64.to_radians().sin(), 0.0, 3.5f64.to_radians().cos()), 0.02), "3° + the object's own size");
+        assert!(
+            f[0].is_on(&Point3::new(3.5f64.to_radians().sin(), 0.0, 3.5f64.to_radians().cos()), 0.02),
+            "3° + the object's own size"
+        );
     }
 }

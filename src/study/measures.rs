@@ -88,11 +88,20 @@ pub struct TrialMeasures {
     pub fixations: Vec<FixationRecord>,
 }
 
+/// One ground truth as the measures need it.
+#[derive(Debug, Clone, Copy)]
+struct Truth {
+    t: f64,
+    palm: Point3<f64>,
+    /// Where the obstacle's axis meets the table.
+    obstacle: Option<Point3<f64>>,
+    grasped: bool,
+}
+
 /// The run's series that the measures need.
 #[derive(Debug, Default)]
 struct Series {
-    /// (t, palm, obstacle axis point, grasped)
-    truth: Vec<(f64, Point3<f64>, Option<Point3<f64>>, bool)>,
+    truth: Vec<Truth>,
     /// Where each object first stood (its axis on the table).
     first_places: Vec<(String, Point3<f64>)>,
     joint_states: Vec<JointState>,
@@ -113,8 +122,12 @@ fn read(messages: &[BagMessage], obstacle: &str) -> Series {
                 let stamp = g.header.stamp.to_nanos();
                 let t0 = *s.t0_ns.get_or_insert(stamp);
                 if s.first_places.is_empty() {
-                    s.first_places =
-                        g.object_names.iter().zip(&g.object_poses).map(|(n, p)| (n.clone(), Point3::from(p.position))).collect();
+                    s.first_places = g
+                        .object_names
+                        .iter()
+                        .zip(&g.object_poses)
+                        .map(|(n, p)| (n.clone(), Point3::from(p.position)))
+                        .collect();
                 }
                 let at = g
                     .object_names
@@ -122,7 +135,12 @@ fn read(messages: &[BagMessage], obstacle: &str) -> Series {
                     .position(|n| n == obstacle)
                     .and_then(|k| g.object_poses.get(k))
                     .map(|p| Point3::from(p.position));
-                s.truth.push(((stamp - t0) as f64 * 1e-9, Point3::from(g.palm_pose.position), at, g.target_grasped));
+                s.truth.push(Truth {
+                    t: (stamp - t0) as f64 * 1e-9,
+                    palm: Point3::from(g.palm_pose.position),
+                    obstacle: at,
+                    grasped: g.target_grasped,
+                });
             }
             "/icub/joint_states" => {
                 if let Some(js) = m.decode::<JointState>() {
@@ -146,10 +164,10 @@ fn read(messages: &[BagMessage], obstacle: &str) -> Series {
 }
 
 /// Palm speeds (t, m/s) from positions at least [`SPEED_MIN_DT`] apart, smoothed over three.
-fn speeds(truth: &[(f64, Point3<f64>, Option<Point3<f64>>, bool)]) -> Vec<(f64, f64)> {
+fn speeds(truth: &[Truth]) -> Vec<(f64, f64)> {
     let mut raw = Vec::new();
     let mut last: Option<(f64, Point3<f64>)> = None;
-    for (t, p, _, _) in truth {
+    for Truth { t, palm: p, .. } in truth {
         match last {
             Some((t1, p1)) if t - t1 >= SPEED_MIN_DT => {
                 raw.push(((t + t1) / 2.0, (p - p1).norm() / (t - t1)));
@@ -202,17 +220,16 @@ pub fn measure(messages: &[BagMessage], scene: &Scene, kinematics: &GazeKinemati
     let s = read(messages, &obstacle.name);
     let speed = speeds(&s.truth);
     let onset = speed.iter().find(|(_, v)| *v > ONSET_SPEED).map(|(t, _)| *t);
-    let end = s.truth.iter().find(|x| x.3).or(s.truth.last()).map(|x| x.0);
+    let end = s.truth.iter().find(|x| x.grasped).or(s.truth.last()).map(|x| x.t);
     let in_movement = |t: f64| onset.is_some_and(|o| t >= o) && end.is_some_and(|e| t <= e);
     // the closest pass: arm exit, side, least distance
-    let pass: Vec<(f64, Point3<f64>, Point3<f64>, f64)> = s
+    let closest = s
         .truth
         .iter()
-        .filter(|x| in_movement(x.0))
-        .filter_map(|(t, p, o, _)| o.map(|o| (*t, *p, o, horizontal(p, &o))))
+        .filter(|x| in_movement(x.t))
+        .filter_map(|x| x.obstacle.map(|o| (x.t, x.palm, o, horizontal(&x.palm, &o))))
         .take_while(|(_, p, o, _)| p.y >= o.y)
-        .collect();
-    let closest = pass.into_iter().min_by(|a, b| a.3.total_cmp(&b.3));
+        .min_by(|a, b| a.3.total_cmp(&b.3));
     let side = closest.map(|(_, p, o, _)| if p.x < o.x { Side::Anterior } else { Side::Ventral });
     // the gaze
     let track = gaze_track(&s.joint_states, kinematics, s.t0_ns.unwrap_or(0));
@@ -224,7 +241,8 @@ pub fn measure(messages: &[BagMessage], scene: &Scene, kinematics: &GazeKinemati
             f.is_on(&centre, o.shape.radius()).then(|| o.name.clone())
         })
     };
-    let records: Vec<FixationRecord> = all.iter().map(|f| FixationRecord { start_s: f.start, end_s: f.end, on: on(f) }).collect();
+    let records: Vec<FixationRecord> =
+        all.iter().map(|f| FixationRecord { start_s: f.start, end_s: f.end, on: on(f) }).collect();
     let on_obstacle: Vec<&FixationRecord> = records
         .iter()
         .filter(|f| s.task_start.is_none_or(|t| f.start_s >= t) && end.is_none_or(|e| f.start_s < e))
@@ -245,7 +263,12 @@ pub fn measure(messages: &[BagMessage], scene: &Scene, kinematics: &GazeKinemati
         let near: Vec<(f64, f64)> = moving
             .iter()
             .copied()
-            .filter(|(t, _)| s.truth.iter().min_by(|a, b| (a.0 - t).abs().total_cmp(&(b.0 - t).abs())).is_some_and(|x| (x.1 - via).norm() <= super::people::VIA_NEAR))
+            .filter(|(t, _)| {
+                s.truth
+                    .iter()
+                    .min_by(|a, b| (a.t - t).abs().total_cmp(&(b.t - t).abs()))
+                    .is_some_and(|x| (x.palm - via).norm() <= super::people::VIA_NEAR)
+            })
             .collect();
         let (t_min, v_min) = near.into_iter().min_by(|a, b| a.1.total_cmp(&b.1))?;
         let before = moving.iter().filter(|(t, _)| *t <= t_min).map(|x| x.1).fold(0.0, f64::max);
@@ -278,16 +301,24 @@ mod tests {
         let bell = |x: f64| (-(x * x) / 0.02).exp();
         let one: Vec<f64> = (0..=100).map(|k| bell(k as f64 / 100.0 - 0.5)).collect();
         assert_eq!(peaks(&one).len(), 1);
-        let two: Vec<f64> = (0..=100).map(|k| bell(k as f64 / 100.0 - 0.3) + 0.8 * bell(k as f64 / 100.0 - 0.7)).collect();
+        let two: Vec<f64> =
+            (0..=100).map(|k| bell(k as f64 / 100.0 - 0.3) + 0.8 * bell(k as f64 / 100.0 - 0.7)).collect();
         assert_eq!(peaks(&two).len(), 2);
         // a shallow shoulder is no peak of its own
-        let shoulder: Vec<f64> = (0..=100).map(|k| bell(k as f64 / 100.0 - 0.4) + 0.9 * bell(k as f64 / 100.0 - 0.55)).collect();
+        let shoulder: Vec<f64> =
+            (0..=100).map(|k| bell(k as f64 / 100.0 - 0.4) + 0.9 * bell(k as f64 / 100.0 - 0.55)).collect();
         assert_eq!(peaks(&shoulder).len(), 1);
     }
 
     #[test]
     fn speeds_are_taken_over_the_truths_period_and_smoothed() {
-        let truth: Vec<_> = (0..30).map(|k| (k as f64 / 30.0, Point3::new(0.1 * k as f64 / 30.0, 0.0, 0.0), None, false)).collect();
+        let at = |k: usize| Truth {
+            t: k as f64 / 30.0,
+            palm: Point3::new(0.1 * k as f64 / 30.0, 0.0, 0.0),
+            obstacle: None,
+            grasped: false,
+        };
+        let truth: Vec<Truth> = (0..30).map(at).collect();
         let v = speeds(&truth);
         assert_eq!(v.len(), 29);
         assert!(v.iter().all(|(_, s)| (s - 0.1).abs() < 1e-9), "{v:?}");

@@ -9,7 +9,9 @@
 //! - [`measures`]: one trial's side, fixation, exits, least distance and speed profile.
 //! - [`people`]: the study's own numbers.
 //! - [`summary`]: per position and over the study, each set against the paper's.
+//! - [`figures`]: Fig. 3, 4 and 7 as PNG.
 
+pub mod figures;
 pub mod fixation;
 pub mod gaze_track;
 pub mod measures;

@@ -205,11 +205,15 @@ pub fn summarise(trials: &[TrialResult]) -> StudySummary {
         let d = p.least_palm_obstacle_m;
         let (d_ok, d_people) = if TAGGED.contains(&p.position) {
             let ok = d.is_some_and(|d| {
-                (d.min - SAFETY_DISTANCE).abs() <= people::DISTANCE_BAND && (d.max - SAFETY_DISTANCE).abs() <= people::DISTANCE_BAND
+                (d.min - SAFETY_DISTANCE).abs() <= people::DISTANCE_BAND
+                    && (d.max - SAFETY_DISTANCE).abs() <= people::DISTANCE_BAND
             });
             (ok, format!("d_safety {:.1} ± {:.0} cm", SAFETY_DISTANCE * 100.0, people::DISTANCE_BAND * 100.0))
         } else {
-            (d.is_some_and(|d| d.min > SAFETY_DISTANCE), format!("more than d_safety {:.1} cm", SAFETY_DISTANCE * 100.0))
+            (
+                d.is_some_and(|d| d.min > SAFETY_DISTANCE),
+                format!("more than d_safety {:.1} cm", SAFETY_DISTANCE * 100.0),
+            )
         };
         checks.push(Check {
             what: format!("obs{}: least palm–obstacle distance [cm]", p.position),
@@ -281,7 +285,9 @@ pub fn markdown(s: &StudySummary) -> String {
     );
     for p in &s.positions {
         let spread = |d: Option<Spread>, k: f64, digits: usize| {
-            d.map_or("-".to_string(), |d| format!("{:.*} ({:.*}–{:.*})", digits, d.mean * k, digits, d.min * k, digits, d.max * k))
+            d.map_or("-".to_string(), |d| {
+                format!("{:.*} ({:.*}–{:.*})", digits, d.mean * k, digits, d.min * k, digits, d.max * k)
+            })
         };
         out.push_str(&format!(
             "| obs{} | {} | {} | {} / {} | {} | {} | {:.0} % ({}–{}) | {} | {} | {} | {} |\n",
@@ -302,9 +308,14 @@ pub fn markdown(s: &StudySummary) -> String {
         ));
     }
     if !s.without_avoidance.is_empty() {
-        out.push_str("\nWithout avoidance (footnote 4): obstacle hit in\n\n| position | ours | people |\n|---|---|---|\n");
+        out.push_str(
+            "\nWithout avoidance (footnote 4): obstacle hit in\n\n| position | ours | people |\n|---|---|---|\n",
+        );
         for &(p, n, hits) in &s.without_avoidance {
-            out.push_str(&format!("| obs{p} | {hits} of {n} | {:.0} % |\n", people::HIT_WITHOUT_AVOIDANCE[p - 1] * 100.0));
+            out.push_str(&format!(
+                "| obs{p} | {hits} of {n} | {:.0} % |\n",
+                people::HIT_WITHOUT_AVOIDANCE[p - 1] * 100.0
+            ));
         }
     }
     out.push_str("\n| check | ours | people | met |\n|---|---|---|---|\n");
@@ -351,7 +362,8 @@ mod tests {
 
     #[test]
     fn the_checks_follow_the_trials() {
-        let trials: Vec<TrialResult> = (0..4).map(|k| trial(1, true, (1.0 + 0.1 * k as f64, 1.2 + 0.1 * k as f64), Side::Anterior)).collect();
+        let trials: Vec<TrialResult> =
+            (0..4).map(|k| trial(1, true, (1.0 + 0.1 * k as f64, 1.2 + 0.1 * k as f64), Side::Anterior)).collect();
         let s = summarise(&trials);
         let check = |what: &str| s.checks.iter().find(|c| c.what.starts_with(what)).unwrap().pass;
         assert!(check("obs1: obstacle fixated") && check("obs1: side") && check("obs1: least"));

@@ -31,7 +31,8 @@ pub fn trial_scene(text: &str, file: &Path, seed: u64) -> Result<String, SimErro
         .iter_mut()
         .find(|o| o.get("role").and_then(|r| r.as_str()) == Some("target"))
         .ok_or_else(|| bad("no object with role target".into()))?;
-    let xy = target.get_mut("xy").and_then(|v| v.as_sequence_mut()).ok_or_else(|| bad("the target has no xy".into()))?;
+    let xy =
+        target.get_mut("xy").and_then(|v| v.as_sequence_mut()).ok_or_else(|| bad("the target has no xy".into()))?;
     for v in xy.iter_mut() {
         let x = v.as_f64().ok_or_else(|| bad("the target's xy is not two numbers".into()))?;
         *v = (x + rng.random_range(-TARGET_JITTER..=TARGET_JITTER)).into();

@@ -10,7 +10,7 @@
 //! * `fig7.png`: gaze exit against arm exit time over the fixated trials, with the line of
 //!   equal times and the people's mean lead (Fig. 7).
 //!
-//! Text is drawn only when a font is installed (see [`super::font_available`]).
+//! Text is drawn only when a font is installed (as in [`crate::plot`]).
 
 use std::path::Path;
 
@@ -18,9 +18,9 @@ use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
-use super::reach::PlotError;
-use super::{font_available, FONT_FAMILY};
 use crate::plan::passing::SAFETY_DISTANCE;
+use crate::plot::reach::PlotError;
+use crate::plot::{font_available, FONT_FAMILY};
 use crate::study::people::{self, PeopleSide};
 use crate::study::summary::{StudySummary, TrialResult};
 
@@ -49,7 +49,14 @@ fn chart<'a, 'b>(
     y: std::ops::Range<f64>,
     labels: (&str, &str),
     path: &Path,
-) -> Result<ChartContext<'b, BitMapBackend<'a>, Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>>, PlotError> {
+) -> Result<
+    ChartContext<
+        'b,
+        BitMapBackend<'a>,
+        Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+    >,
+    PlotError,
+> {
     let text = font_available();
     let mut b = ChartBuilder::on(area);
     b.margin(12).x_label_area_size(if text { 40 } else { 0 }).y_label_area_size(if text { 55 } else { 0 });
@@ -73,21 +80,33 @@ fn chart<'a, 'b>(
 }
 
 /// Two bars per position: ours (left) and people's (right), shares 0–1.
-fn bars(area: &Area<'_>, title: &str, ours: &[(usize, f64)], people: &[(usize, f64)], path: &Path) -> Result<(), PlotError> {
+fn bars(
+    area: &Area<'_>,
+    title: &str,
+    ours: &[(usize, f64)],
+    people: &[(usize, f64)],
+    path: &Path,
+) -> Result<(), PlotError> {
     let mut c = chart(area, title, 0.5..8.5, 0.0..1.05, ("obstacle position", "share of trials"), path)?;
     let e = |x| err(path, x);
     c.draw_series(ours.iter().map(|&(p, v)| Rectangle::new([(p as f64 - 0.38, 0.0), (p as f64, v)], OURS.filled())))
         .map_err(e)?
         .label("robot")
         .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], OURS.filled()));
-    c.draw_series(people.iter().map(|&(p, v)| Rectangle::new([(p as f64, 0.0), (p as f64 + 0.38, v)], PEOPLE.filled())))
-        .map_err(e)?
-        .label("people (seed 002)")
-        .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], PEOPLE.filled()));
+    c.draw_series(
+        people.iter().map(|&(p, v)| Rectangle::new([(p as f64, 0.0), (p as f64 + 0.38, v)], PEOPLE.filled())),
+    )
+    .map_err(e)?
+    .label("people (seed 002)")
+    .legend(|(x, y)| Rectangle::new([(x, y - 5), (x + 12, y + 5)], PEOPLE.filled()));
     if font_available() {
         c.configure_series_labels()
             .position(SeriesLabelPosition::UpperRight)
-            .label_font(style(13)).background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(e)?;
+            .label_font(style(13))
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(e)?;
     }
     Ok(())
 }
@@ -118,16 +137,29 @@ fn fig3(s: &StudySummary, path: &Path) -> Result<(), PlotError> {
         &pos.iter().map(|p| (p.position, p.people_fixated)).collect::<Vec<_>>(),
         path,
     )?;
-    let top = pos.iter().filter_map(|p| p.least_palm_obstacle_m.map(|d| d.max)).fold(SAFETY_DISTANCE + 0.02, f64::max) * 100.0;
-    let mut c = chart(&areas[2], "(c) least palm–obstacle distance", 0.5..8.5, 0.0..top * 1.1, ("obstacle position", "cm"), path)?;
+    let top = pos.iter().filter_map(|p| p.least_palm_obstacle_m.map(|d| d.max)).fold(SAFETY_DISTANCE + 0.02, f64::max)
+        * 100.0;
+    let mut c = chart(
+        &areas[2],
+        "(c) least palm–obstacle distance",
+        0.5..8.5,
+        0.0..top * 1.1,
+        ("obstacle position", "cm"),
+        path,
+    )?;
     let e = |x| err(path, x);
     let band = people::DISTANCE_BAND * 100.0;
     let d = SAFETY_DISTANCE * 100.0;
-    c.draw_series(std::iter::once(Rectangle::new([(0.5, d - band), (8.5, d + band)], PEOPLE.mix(0.3).filled()))).map_err(e)?;
+    c.draw_series(std::iter::once(Rectangle::new([(0.5, d - band), (8.5, d + band)], PEOPLE.mix(0.3).filled())))
+        .map_err(e)?;
     let spreads: Vec<(f64, crate::study::summary::Spread)> =
         pos.iter().filter_map(|p| Some((p.position as f64, p.least_palm_obstacle_m?))).collect();
-    c.draw_series(spreads.iter().map(|(x, s)| PathElement::new(vec![(*x, s.min * 100.0), (*x, s.max * 100.0)], OURS.stroke_width(2))))
-        .map_err(e)?;
+    c.draw_series(
+        spreads
+            .iter()
+            .map(|(x, s)| PathElement::new(vec![(*x, s.min * 100.0), (*x, s.max * 100.0)], OURS.stroke_width(2))),
+    )
+    .map_err(e)?;
     c.draw_series(spreads.iter().map(|(x, s)| Circle::new((*x, s.mean * 100.0), 5, OURS.filled()))).map_err(e)?;
     if panels == 4 {
         bars(
@@ -153,12 +185,22 @@ fn fig4(trials: &[TrialResult], path: &Path) -> Result<(), PlotError> {
         .fold(0.1, f64::max);
     for (k, area) in areas.iter().enumerate() {
         let position = k + 1;
-        let mut c = chart(area, &format!("obs{position}"), 0.0..1.0, 0.0..top * 1.05, ("share of the movement", "palm speed [m/s]"), path)?;
+        let mut c = chart(
+            area,
+            &format!("obs{position}"),
+            0.0..1.0,
+            0.0..top * 1.05,
+            ("share of the movement", "palm speed [m/s]"),
+            path,
+        )?;
         for t in trials.iter().filter(|t| t.avoidance && t.position == position) {
             let Some(m) = &t.measures else { continue };
             let colour = if m.obstacle_fixated { FIXATED } else { OURS };
-            c.draw_series(LineSeries::new(m.speed_profile.iter().copied().filter(|p| p.0.is_finite() && p.1.is_finite()), colour.stroke_width(2)))
-                .map_err(|e| err(path, e))?;
+            c.draw_series(LineSeries::new(
+                m.speed_profile.iter().copied().filter(|p| p.0.is_finite() && p.1.is_finite()),
+                colour.stroke_width(2),
+            ))
+            .map_err(|e| err(path, e))?;
         }
     }
     root.present().map_err(|e| err(path, e))
@@ -174,7 +216,9 @@ fn fig7(s: &StudySummary, trials: &[TrialResult], path: &Path) -> Result<(), Plo
         .collect();
     let root = BitMapBackend::new(path, (560, 520)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(path, e))?;
-    let (lo, hi) = exits.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), (g, a)| (lo.min(g.min(*a)), hi.max(g.max(*a))));
+    let (lo, hi) = exits
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), (g, a)| (lo.min(g.min(*a)), hi.max(g.max(*a))));
     let (lo, hi) = if lo.is_finite() { (lo - 0.2, hi + 0.2) } else { (0.0, 3.0) };
     let title = format!(
         "gaze vs arm exit: lead {} s, r {}",
@@ -185,8 +229,13 @@ fn fig7(s: &StudySummary, trials: &[TrialResult], path: &Path) -> Result<(), Plo
     let e = |x| err(path, x);
     c.draw_series(std::iter::once(PathElement::new(vec![(lo, lo), (hi, hi)], BLACK.stroke_width(1)))).map_err(e)?;
     let lead = people::GAZE_EXIT_LEAD.0;
-    c.draw_series(std::iter::once(DashedPathElement::new(vec![(lo, lo + lead), (hi - lead, hi)], 6, 4, PEOPLE.stroke_width(2))))
-        .map_err(e)?;
+    c.draw_series(std::iter::once(DashedPathElement::new(
+        vec![(lo, lo + lead), (hi - lead, hi)],
+        6,
+        4,
+        PEOPLE.stroke_width(2),
+    )))
+    .map_err(e)?;
     c.draw_series(exits.iter().map(|&(g, a)| Circle::new((g, a), 4, FIXATED.filled()))).map_err(e)?;
     root.present().map_err(|e| err(path, e))
 }
