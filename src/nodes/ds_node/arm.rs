@@ -11,6 +11,12 @@
 //! toward it as far as the palm position leaves it free, ahead of the rest posture: a grasp
 //! holds only for the hand orientation it was made for. A segment without one leaves the hand
 //! free (or to the solver's own orientation, if it was built with one).
+//!
+//! The hand turns with the reach, not before it ([`HandTurn`]): from the orientation it has
+//! when a new one is asked for to the new one, by the share of the way to the goal done,
+//! complete at [`TURNED_AT`] of it. Turned at once, the wrist swung 0.28 rad (pro-supination)
+//! and 0.37 rad (pitch) in the reach's first 0.1 s (human_obs7, 2026-12-24); turned with the
+//! reach, 0.13 and at most 0.19 rad over its first 0.3 s.
 
 use nalgebra::{Point3, SVector, UnitQuaternion, Vector3};
 
@@ -25,6 +31,38 @@ use crate::types::Segment;
 
 /// Rest weight of the joints a posture model sets (the others keep 1).
 const POSTURE_WEIGHT: f64 = 4.0;
+/// The hand has turned to a segment's orientation when this share of the way is done.
+pub const TURNED_AT: f64 = 0.7;
+/// A segment orientation this far from the one the hand turns to starts a new turn (rad).
+const NEW_TURN_ANGLE: f64 = 1e-3;
+
+/// The hand's turn from one orientation to another along the way: with `d` the share of the
+/// way done since the turn began (`1 − ‖ξa‖ / ‖ξa‖₀`, never going back) and `s = d / TURNED_AT`
+/// clamped to [0, 1], the orientation is `slerp(from, to, 3s² − 2s³)` (smooth at both ends).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HandTurn {
+    pub from: UnitQuaternion<f64>,
+    pub to: UnitQuaternion<f64>,
+    start_norm: f64,
+    done: f64,
+}
+
+impl HandTurn {
+    pub fn new(from: UnitQuaternion<f64>, to: UnitQuaternion<f64>, start_norm: f64) -> Self {
+        HandTurn { from, to, start_norm, done: 0.0 }
+    }
+
+    /// The orientation with the arm's state at `norm` = ‖ξa‖ (the share done only grows: a
+    /// farther goal of the next segment does not turn the hand back).
+    pub fn at(&mut self, norm: f64) -> UnitQuaternion<f64> {
+        let now = if self.start_norm > 0.0 { 1.0 - norm / self.start_norm } else { 1.0 };
+        if now.is_finite() {
+            self.done = self.done.max(now);
+        }
+        let s = (self.done / TURNED_AT).clamp(0.0, 1.0);
+        self.from.try_slerp(&self.to, s * s * (3.0 - 2.0 * s), 1e-9).unwrap_or(self.to)
+    }
+}
 
 /// What the arm core takes each cycle.
 #[derive(Debug, Clone, Copy, Default)]
@@ -58,6 +96,8 @@ pub struct ArmCore {
     last_q: Option<SVector<f64, REACH_DOF>>,
     /// The node's own hand orientation (the solver's at construction), for segments without one.
     own_orientation: Option<OrientationTask>,
+    /// The hand's turn to the segment's orientation.
+    turn: Option<HandTurn>,
 }
 
 impl ArmCore {
@@ -75,7 +115,7 @@ impl ArmCore {
             }
         }
         let own_orientation = solver.orientation;
-        ArmCore { level, solver, rest, posture, goal: None, last_q: None, own_orientation }
+        ArmCore { level, solver, rest, posture, goal: None, last_q: None, own_orientation, turn: None }
     }
 
     /// The current goal.
@@ -103,9 +143,13 @@ impl ArmCore {
         self.goal = Some(goal);
         self.solver.orientation = match inputs.hand_orientation {
             Some(hand) => {
-                Some(OrientationTask { target: hand, ..self.own_orientation.unwrap_or(OrientationTask::new(hand)) })
+                let target = self.turned(hand);
+                Some(OrientationTask { target, ..self.own_orientation.unwrap_or(OrientationTask::new(hand)) })
             }
-            None => self.own_orientation,
+            None => {
+                self.turn = None;
+                self.own_orientation
+            }
         };
         let xi = *self.level.step(dt)?;
         let palm_target = goal + xi;
@@ -117,6 +161,24 @@ impl ArmCore {
             IkOutcome::Reached { q, .. } => ArmCommand::Move { q, palm_target },
             IkOutcome::Unreachable { q, distance, .. } => ArmCommand::OutOfReach { q, palm_target, distance },
         })
+    }
+
+    /// The orientation the hand has turned to on its way to `hand` ([`HandTurn`]); a new
+    /// `hand` starts a turn from where the hand is (or is being turned to).
+    fn turned(&mut self, hand: UnitQuaternion<f64>) -> UnitQuaternion<f64> {
+        let norm = self.level.state().map_or(0.0, |x| x.norm());
+        let retarget = self.turn.as_ref().is_none_or(|t| t.to.angle_to(&hand) > NEW_TURN_ANGLE);
+        if retarget {
+            let from = match self.turn.as_mut() {
+                Some(t) => t.at(norm),
+                None => match self.last_q {
+                    Some(q) => self.solver.chain.fk(&q).rotation,
+                    None => hand,
+                },
+            };
+            self.turn = Some(HandTurn::new(from, hand, norm));
+        }
+        self.turn.as_mut().map_or(hand, |t| t.at(norm))
     }
 
     fn rest_for(&self, palm: &Point3<f64>, start: &SVector<f64, REACH_DOF>) -> SVector<f64, REACH_DOF> {
@@ -239,5 +301,33 @@ mod tests {
         assert!(with_segment.angle_to(&turned) < 0.5 * own.angle_to(&turned), "turned toward the segment's");
         let without = hand_after(&mut c, None, 200);
         assert!(without.angle_to(&own) < without.angle_to(&turned), "back toward the node's own");
+    }
+
+    #[test]
+    fn the_hand_turns_with_the_way_done_not_at_once() {
+        let own = Grasp::default().hand;
+        let mut c = core(own);
+        let q0 = default_rest();
+        let start = c.solver.chain.fk(&q0);
+        let turned = start.rotation * UnitQuaternion::from_euler_angles(0.0, 0.0, 0.6);
+        let goal = Some(Point3::from(start.translation.vector + Vector3::new(-0.08, -0.06, 0.0)));
+        let mut q = q0;
+        let mut angles = Vec::new();
+        for _ in 0..400 {
+            let inputs =
+                ArmInputs { goal, desired: Some(Vector3::zeros()), joints: Some(q), hand_orientation: Some(turned) };
+            if let Some(ArmCommand::Move { q: next, .. } | ArmCommand::OutOfReach { q: next, .. }) =
+                c.step(&inputs, 0.01)
+            {
+                q = next;
+            }
+            angles.push(c.solver.chain.fk(&q).rotation.angle_to(&turned));
+        }
+        assert!(angles[0] > 0.5, "the first command keeps most of the start's orientation: {:.3} rad off", angles[0]);
+        assert!(angles[399] < 0.5 * 0.6, "turned most of the way by the goal: {:.3} rad off", angles[399]);
+        let mut turn = HandTurn::new(start.rotation, turned, 0.1);
+        let half = turn.at(0.1 - 0.5 * TURNED_AT * 0.1).angle_to(&turned);
+        assert!((half - 0.3).abs() < 1e-6, "half the turn at half of TURNED_AT: {half}");
+        assert!((turn.at(0.2).angle_to(&turned) - half).abs() < 1e-12, "a farther goal does not turn it back");
     }
 }
