@@ -21,5 +21,7 @@ arm_ds:
     rest_posture: start
     # rest-posture model P(x, q) file (seed 002 §3.3, `train models`); empty: none
     posture_model: config/models/rest_posture.yaml
+    # largest change of the palm's commanded velocity ξ̇a per second [m/s²]; 0: none (Algorithm 1 as written)
+    max_acceleration: 1.0
     # the simulator's /clock
     use_sim_time: true

@@ -6,6 +6,14 @@
 //! perturbed object), the state moves the other way so that the point in task space is
 //! kept: `ξ ← ξ + (g_old − g_new)`; states are relative to the objects, so a jump changes
 //! them at once (seed 002 lines 458, 468).
+//!
+//! With a largest acceleration `a` (the arm's; none by default, as Algorithm 1), the velocity
+//! a step applies moves from the last one by at most `a Δt`:
+//! `ξ̇ₜ = ξ̇ₜ₋₁ + (α f̂(Δξ) − ξ̇ₜ₋₁) · min(1, a Δt / ‖α f̂(Δξ) − ξ̇ₜ₋₁‖)`, `ξ ← ξ + ξ̇ₜ Δt`. A SEDS
+//! model's velocity is largest where the reach starts (‖ξ̇‖ ≈ 1.9 s⁻¹ · ‖ξ‖ for the arm), so
+//! without a bound the palm is asked for its top speed in the first cycle; a person's speed
+//! rises from zero (seed 002 Fig. 4). A new segment (reset) starts from rest; a moved goal
+//! keeps the velocity.
 
 use nalgebra::SVector;
 
@@ -25,6 +33,8 @@ pub struct DsLevel<const D: usize> {
     desired: SVector<f64, D>,
     /// `‖ξ‖` when the current goal was set (for the phase).
     start_norm: f64,
+    /// Largest change of ξ̇ per second (units of ξ / s²), if bounded.
+    max_acceleration: Option<f64>,
 }
 
 impl<const D: usize> DsLevel<D> {
@@ -37,7 +47,14 @@ impl<const D: usize> DsLevel<D> {
             velocity: SVector::zeros(),
             desired: SVector::zeros(),
             start_norm: 0.0,
+            max_acceleration: None,
         }
+    }
+
+    /// Bounds the change of ξ̇ to `a` per second (`a` ≤ 0 or not finite: unbounded).
+    pub fn with_max_acceleration(mut self, a: f64) -> Self {
+        self.max_acceleration = (a.is_finite() && a > 0.0).then_some(a);
+        self
     }
 
     /// The state ξ, once set.
@@ -79,6 +96,7 @@ impl<const D: usize> DsLevel<D> {
     /// velocity that is not finite leaves the state and the last velocity as they were.
     pub fn step(&mut self, dt: f64) -> Option<&SVector<f64, D>> {
         let s = self.state.as_mut()?;
+        let before = *s;
         let (mut delta, mut v) = (SVector::<f64, D>::zeros(), SVector::<f64, D>::zeros());
         let ds = &self.ds;
         let f = |d: &[f64], v: &mut [f64]| v.copy_from_slice(ds.velocity(&SVector::from_column_slice(d)).as_slice());
@@ -91,6 +109,14 @@ impl<const D: usize> DsLevel<D> {
             v.as_mut_slice(),
             f,
         ) {
+            if let Some(a) = self.max_acceleration {
+                let change = v - self.velocity;
+                let most = a * dt;
+                if change.norm() > most {
+                    v = self.velocity + change * (most / change.norm());
+                    *s = before + v * dt;
+                }
+            }
             self.velocity = v;
         }
         Some(s)
@@ -139,6 +165,23 @@ mod tests {
             l.step(0.01);
         }
         assert!(l.at_attractor() && l.phase() > 0.99);
+    }
+
+    #[test]
+    fn a_bounded_acceleration_starts_the_level_from_rest_and_still_reaches_the_attractor() {
+        let mut free = level();
+        let mut bounded = level().with_max_acceleration(0.5);
+        for l in [&mut free, &mut bounded] {
+            l.reset(SVector::from([0.2, 0.0, 0.0]));
+            l.step(0.01);
+        }
+        assert!(free.velocity().norm() > 0.3, "the model's own start: {}", free.velocity().norm());
+        assert!((bounded.velocity().norm() - 0.005).abs() < 1e-12, "a Δt = 0.005: {}", bounded.velocity().norm());
+        for _ in 0..3000 {
+            bounded.step(0.01);
+        }
+        assert!(bounded.at_attractor(), "{:?}", bounded.state());
+        assert!(level().with_max_acceleration(0.0).max_acceleration.is_none());
     }
 
     #[test]

@@ -37,8 +37,20 @@ pub fn arm_specs() -> Vec<ParamSpec> {
         "config/models/rest_posture.yaml",
         "rest-posture model P(x, q) file (seed 002 §3.3, `train models`); empty: none",
     ));
+    specs.push(
+        ParamSpec::f64(
+            "max_acceleration",
+            MAX_ARM_ACCELERATION,
+            "largest change of the palm's commanded velocity ξ̇a per second [m/s²]; 0: none (Algorithm 1 as written)",
+        )
+        .with_range(0.0, 100.0),
+    );
     specs
 }
+
+/// `arm_ds`'s default `max_acceleration` [m/s²]: a person's minimum-jerk reach peaks at
+/// 5.77 D / T², 1.1 m/s² for the iCub's 12 cm in 0.8 s (half a person's 25 cm).
+pub const MAX_ARM_ACCELERATION: f64 = 1.0;
 
 /// `hand_ds`'s parameters: the shared ones, when the measured fingers are at rest.
 pub fn hand_specs() -> Vec<ParamSpec> {
@@ -136,7 +148,8 @@ pub fn arm_node(shell: &NodeShell) -> anyhow::Result<DsNode<ArmEmbodiment>> {
         String::new()
     };
     tracing::info!("the IK's rest posture: {}{from_model}", shell.param_string("rest_posture"));
-    let core = ArmCore::new(level(shell)?, solver, rest, posture);
+    let level = level(shell)?.with_max_acceleration(shell.param_f64("max_acceleration"));
+    let core = ArmCore::new(level, solver, rest, posture);
     Ok(node(shell, ArmEmbodiment::new(core)))
 }
 
