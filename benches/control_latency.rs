@@ -108,6 +108,7 @@ fn main() {
         real_time_factor: 1.0,
         models: None,
         planner_args: Vec::new(),
+        vision_args: Vec::new(),
     };
     let mut shell =
         NodeShell::start_on_domain(DOMAIN, "latency_watch", vec![], Vec::<String>::new()).expect("watcher node");

@@ -11,6 +11,10 @@ vision_segmentation:
     fovy_deg: 50.0
     # raw: image_raw (sensor_msgs/Image); compressed: image_raw/compressed (PNG or JPEG, sensor_msgs/CompressedImage)
     image_transport: raw
+    # noise added to every blob centroid, normal with this SD, for studies [px]; 0: none
+    centroid_noise_px: 0.0
+    # seed of the centroid noise
+    noise_seed: 0
     # largest image–joint-state stamp gap [s]
     pose_tolerance: 0.05
     # silence after which every class is reported not seen [s]

@@ -27,6 +27,8 @@ pub struct SuiteOptions {
     pub models: Option<PathBuf>,
     /// More `--ros-args` of the planner (e.g. `-p`, `--params-file` of the user's own).
     pub planner_args: Vec<String>,
+    /// More `--ros-args` of vision_segmentation.
+    pub vision_args: Vec<String>,
 }
 
 impl SuiteOptions {
@@ -44,6 +46,7 @@ impl SuiteOptions {
             real_time_factor: 1.0,
             models: None,
             planner_args: Vec::new(),
+            vision_args: Vec::new(),
         })
     }
 }
@@ -87,7 +90,7 @@ pub fn nodes(opts: &SuiteOptions) -> Vec<(&'static str, Vec<String>)> {
                     }
                     args.extend(opts.planner_args.iter().cloned());
                 }
-                "vision_segmentation" => {}
+                "vision_segmentation" => args.extend(opts.vision_args.iter().cloned()),
                 cds => {
                     if let Some(file) = model_of(cds) {
                         args.extend(p(format!("model:={file}")));
@@ -290,6 +293,7 @@ mod tests {
             real_time_factor: 1.0,
             models: Some(PathBuf::from("learned")),
             planner_args: Vec::new(),
+            vision_args: Vec::new(),
         };
         let args = |node: &str| nodes(&opts).into_iter().find(|(n, _)| *n == node).map(|(_, a)| a.join(" "));
         for node in ["gaze_ds", "eye_arm_coupling", "arm_ds", "arm_hand_coupling", "hand_ds"] {

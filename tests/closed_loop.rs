@@ -64,6 +64,7 @@ fn run_with(
         real_time_factor: 1.0,
         models: models(),
         planner_args: Vec::new(),
+        vision_args: Vec::new(),
     };
     let ctx = context_on(domain).expect("context");
     let bag = dir.join("bag");
@@ -445,6 +446,7 @@ fn bag_record_all_beside_the_suite_stops_on_time_and_on_sigint_with_readable_bag
         real_time_factor: 1.0,
         models: models(),
         planner_args: Vec::new(),
+        vision_args: Vec::new(),
     };
     let suite = Suite::start(&opts).expect("suite");
     let recorder = |bag: &Path, duration: Option<&str>| {

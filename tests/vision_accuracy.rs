@@ -319,3 +319,34 @@ fn writes_debug_drawings_of_the_log_polar_stage() {
         }
     }
 }
+
+/// Centroid noise for studies (`centroid_noise_px`, issue 27: 1–2 px): each centroid moves by
+/// a normal draw of the SD asked for, the same seed gives the same estimates, and without it
+/// the pipeline is as it was.
+#[test]
+fn centroid_noise_moves_each_centroid_by_its_sd_and_the_same_seed_repeats_it() {
+    let (intrinsics, pairs) = common::load_pairs();
+    let pair = &pairs[0];
+    let step = |p: &mut cds_reach::vision::StereoPipeline| {
+        let r = p.step(pair.left_view(), pair.right_view(), &pair.left_pose, &pair.right_pose, &intrinsics);
+        r.classes.iter().map(|c| (c.right.map(|b| b.centroid), c.left.map(|b| b.centroid))).collect::<Vec<_>>()
+    };
+    let clean = step(&mut common::pipeline());
+    let (mut a, mut b) =
+        (common::pipeline().with_centroid_noise(1.5, 7), common::pipeline().with_centroid_noise(1.5, 7));
+    let mut offsets = Vec::new();
+    for _ in 0..400 {
+        let (sa, sb) = (step(&mut a), step(&mut b));
+        assert_eq!(sa, sb, "the same seed, the same draws");
+        for (noisy, exact) in sa.iter().zip(&clean) {
+            for (n, e) in [(noisy.0, exact.0), (noisy.1, exact.1)] {
+                if let (Some(n), Some(e)) = (n, e) {
+                    offsets.extend([n.x - e.x, n.y - e.y]);
+                }
+            }
+        }
+    }
+    let sd = (offsets.iter().map(|d| d * d).sum::<f64>() / offsets.len() as f64).sqrt();
+    assert!(offsets.len() > 1000 && (sd - 1.5).abs() < 0.1, "SD {sd:.3} px over {} offsets", offsets.len());
+    assert_eq!(step(&mut common::pipeline().with_centroid_noise(0.0, 7)), clean, "SD 0: no noise");
+}

@@ -59,6 +59,10 @@ pub struct DemoArgs {
     /// `--planner-param max_orientation_error_deg:=12`.
     #[arg(long = "planner-param", value_name = "NAME:=VALUE")]
     pub planner_params: Vec<String>,
+    /// A parameter of vision_segmentation, `name:=value` (repeatable), e.g.
+    /// `--vision-param centroid_noise_px:=1.5`.
+    #[arg(long = "vision-param", value_name = "NAME:=VALUE")]
+    pub vision_params: Vec<String>,
 }
 
 /// Domains a demo looks for a quiet one in (some tests use domains here too: a demo started
@@ -114,6 +118,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         real_time_factor: 1.0,
         models: args.models.clone(),
         planner_args: args.planner_params.iter().flat_map(|p| ["-p".to_string(), p.clone()]).collect(),
+        vision_args: args.vision_params.iter().flat_map(|p| ["-p".to_string(), p.clone()]).collect(),
     };
     let mut shell = NodeShell::start_with_args("cds_reach_demo", vec![], Vec::<String>::new())?;
     let mut truth_in = shell.inbox::<SimGroundTruth>("/icub/sim/ground_truth", QosPreset::Command)?;

@@ -1,5 +1,6 @@
 //! `cds_reach study`: the human study of seed 002 (§2) on the robot. Runs each trial — an
-//! obstacle position's scene varied by the trial's seed ([`crate::study::trial_scene`]) — as
+//! obstacle position's scene (and with `--vision-noise` vision's centroid noise) varied by
+//! the trial's seed ([`crate::study::trial_scene`]) — as
 //! its own `cds_reach demo` (the suite's eight nodes as separate processes), judges each
 //! from its bag ([`crate::study::measures`]), and writes `study.md`, `study.json` and the
 //! figures in the style of Fig. 3, 4 and 7 ([`crate::study::figures`]) beside the paper's numbers.
@@ -17,7 +18,7 @@ use crate::robot::solve::gaze::GazeKinematics;
 use crate::sim::Scene;
 use crate::study::measures::measure;
 use crate::study::summary::{markdown, summarise, StudySummary, TrialResult};
-use crate::study::trial_scene::trial_scene;
+use crate::study::trial_scene::{centroid_noise_px, trial_scene};
 
 #[derive(Debug, Args)]
 pub struct StudyArgs {
@@ -33,6 +34,11 @@ pub struct StudyArgs {
     /// Also run every trial with avoidance off (seed 002 footnote 4: where the hand hits).
     #[arg(long)]
     pub without_avoidance: bool,
+    /// Noise of 1–2 px (drawn by the trial's seed) on vision's blob centroids, as issue 27's
+    /// subjects vary; off by default: with it the loop re-plans 70–590 times a reach and
+    /// grasps 4 of 16 (docs/results/study.md).
+    #[arg(long)]
+    pub vision_noise: bool,
     /// Longest trial, sim ≈ wall seconds.
     #[arg(long, default_value_t = 16.0, value_parser = values::seconds)]
     pub timeout: f64,
@@ -139,6 +145,10 @@ fn run_trial(args: &StudyArgs, dir: &Path, position: usize, seed: u64, avoidance
     cmd.arg("--timeout").arg(args.timeout.to_string());
     if let Some(m) = &args.models {
         cmd.arg("--models").arg(m);
+    }
+    if args.vision_noise {
+        cmd.arg("--vision-param").arg(format!("centroid_noise_px:={:.3}", centroid_noise_px(seed)));
+        cmd.arg("--vision-param").arg(format!("noise_seed:={seed}"));
     }
     if !avoidance {
         cmd.arg("--planner-param").arg("avoid_obstacles:=false");

@@ -1,7 +1,8 @@
 //! One trial's scene: the position's scene file with what varies between the study's
 //! subjects and trials drawn from the trial's seed — the target's place (within
 //! [`TARGET_JITTER`] in x and y) and the start posture (each arm and torso joint within
-//! [`POSTURE_JITTER`]). The same seed gives the same scene.
+//! [`POSTURE_JITTER`]) — and the noise on vision's blob centroids ([`centroid_noise_px`]).
+//! The same seed gives the same trial.
 
 use std::path::Path;
 
@@ -18,6 +19,13 @@ pub const POSTURE_JITTER: f64 = 0.03;
 /// The start joints that vary.
 const VARIED: [&str; 7] =
     ["torso_pitch", "torso_yaw", "r_shoulder_pitch", "r_shoulder_roll", "r_shoulder_yaw", "r_elbow", "r_wrist_pitch"];
+
+/// The SD of the noise on vision's blob centroids in trial `seed`: between 1 and 2 px (the
+/// issue's "1–2 px"), drawn from the seed (a generator of its own, apart from the scene's).
+pub fn centroid_noise_px(seed: u64) -> f64 {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5eed_0f_c3a7);
+    rng.random_range(1.0..=2.0)
+}
 
 /// The text of `file`'s scene varied by `seed` (checked as a scene), named `<name>_t<seed>`.
 pub fn trial_scene(text: &str, file: &Path, seed: u64) -> Result<String, SimError> {
@@ -72,5 +80,8 @@ mod tests {
         let elbow = |s: &Scene| s.posture["r_elbow"];
         assert!((elbow(&a) - elbow(&base)).abs() <= POSTURE_JITTER && elbow(&a) != elbow(&base));
         assert_eq!(a.objects[1].xy, base.objects[1].xy, "the obstacle stays");
+        let noise: Vec<f64> = (1..=8).map(centroid_noise_px).collect();
+        assert!(noise.iter().all(|n| (1.0..=2.0).contains(n)) && noise[0] != noise[1], "{noise:?}");
+        assert_eq!(centroid_noise_px(3), noise[2]);
     }
 }

@@ -28,10 +28,18 @@
 //!
 //! # Fixated
 //! `‖ξe‖ < fixation_threshold_px`; seed 002 §2 uses a 5-pixel tolerance.
+//!
+//! # Centroid noise (for studies)
+//! With [`StereoPipeline::with_centroid_noise`], every blob centroid of both cameras gets an
+//! independent draw of N(0, σ²) px in x and in y before anything uses it (the retinal error,
+//! the triangulation, the size cue), from a generator seeded once: the same seed, the same
+//! draws. Off by default.
 
 use std::fmt;
 
 use nalgebra::{Isometry3, Point3, Vector2};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use super::colour_class::{ColourClassConfig, ColourClassifier, KnownSize};
@@ -42,7 +50,7 @@ use super::log_polar::{LogPolarConfig, LogPolarMap};
 use super::morphology::{Morphology, MorphologyConfig};
 use super::triangulation::{triangulate, StereoIntrinsics, StereoPoint};
 use super::verification::{check_blob_size, SizeCheck, VerificationConfig};
-use crate::types::{PinholeCamera, Side, Stereo};
+use crate::types::{Normal, PinholeCamera, Side, Stereo};
 
 /// The node's parameters (one YAML document, see `config/vision_pipeline.yaml`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -222,6 +230,8 @@ pub struct StereoPipeline {
     blobs: [Vec<Option<Blob>>; 2],
     memory: Vec<ClassMemory>,
     result: StereoResult,
+    /// Noise on the centroids, and its generator.
+    centroid_noise: Option<(Normal, ChaCha8Rng)>,
 }
 
 impl StereoPipeline {
@@ -297,6 +307,7 @@ impl StereoPipeline {
             masks: [vec![0; k * n], vec![0; k * n]],
             blobs: [vec![None; k], vec![None; k]],
             memory: vec![ClassMemory::default(); k],
+            centroid_noise: None,
             weights: map.blob_weights(),
             map,
             result,
@@ -306,6 +317,14 @@ impl StereoPipeline {
 
     pub fn config(&self) -> &StereoPipelineConfig {
         &self.config
+    }
+
+    /// Noise of `sd_px` on every centroid, drawn from `seed` (see the module's doc); an
+    /// `sd_px` that is not above 0 (or not finite) leaves the centroids as found.
+    pub fn with_centroid_noise(mut self, sd_px: f64, seed: u64) -> Self {
+        self.centroid_noise =
+            (sd_px.is_finite() && sd_px > 0.0).then(|| (Normal::new(0.0, sd_px), ChaCha8Rng::seed_from_u64(seed)));
+        self
     }
 
     /// New colours, brightness thresholds and sizes for the classes, while running. The labels
@@ -375,6 +394,12 @@ impl StereoPipeline {
             match &views[cam.index()] {
                 Ok(view) => self.segment_camera(cam, view),
                 Err(_) => self.blobs[cam.index()].iter_mut().for_each(|b| *b = None),
+            }
+        }
+        if let Some((noise, rng)) = self.centroid_noise.as_mut() {
+            for blob in self.blobs.iter_mut().flatten().flatten() {
+                blob.centroid.x += noise.sample(rng);
+                blob.centroid.y += noise.sample(rng);
             }
         }
         self.result.cycle += 1;

@@ -19,6 +19,13 @@ pub fn specs() -> Vec<ParamSpec> {
             "raw",
             "raw: image_raw (sensor_msgs/Image); compressed: image_raw/compressed (PNG or JPEG, sensor_msgs/CompressedImage)",
         ),
+        ParamSpec::f64(
+            "centroid_noise_px",
+            0.0,
+            "noise added to every blob centroid, normal with this SD, for studies [px]; 0: none",
+        )
+        .with_range(0.0, 20.0),
+        ParamSpec::i64("noise_seed", 0, "seed of the centroid noise").with_range(0.0, 1e15),
         ParamSpec::f64("pose_tolerance", 0.05, "largest image–joint-state stamp gap [s]").with_range(1e-4, 1.0),
         ParamSpec::f64("image_timeout", 1.0, "silence after which every class is reported not seen [s]")
             .with_range(0.01, 60.0),

@@ -62,7 +62,13 @@ pub fn run() -> anyhow::Result<()> {
     let limits = DecodeLimits::for_expected(config.image_width, config.image_height);
     let camera =
         PinholeCamera::from_fovy(config.image_width, config.image_height, shell.param_f64("fovy_deg").to_radians());
-    let pipeline = StereoPipeline::new(config).map_err(|e| anyhow::anyhow!("pipeline: {e}"))?;
+    let noise = shell.param_f64("centroid_noise_px");
+    let pipeline = StereoPipeline::new(config)
+        .map_err(|e| anyhow::anyhow!("pipeline: {e}"))?
+        .with_centroid_noise(noise, shell.param_i64("noise_seed").unsigned_abs());
+    if noise > 0.0 {
+        tracing::info!("blob centroids get noise of SD {noise} px (seed {})", shell.param_i64("noise_seed"));
+    }
     let mut core = VisionCore::new(pipeline, GazeKinematics::new(&Icub::load_default()?)?, camera);
     core.pose_tolerance_ns = (shell.param_f64("pose_tolerance") * 1e9) as i64;
     let transport = shell.param_string("image_transport");

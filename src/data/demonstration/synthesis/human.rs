@@ -1,8 +1,9 @@
 //! The human numbers the synthesiser draws from, each with its source. Distributions given
 //! by quartiles are drawn as normals with the median as mean and σ = IQR / 1.349.
 
-use rand::Rng;
 use rand_chacha::ChaCha8Rng;
+
+use crate::types::Normal;
 
 /// A distribution known by its quartiles.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -19,11 +20,9 @@ impl Quartiles {
     }
 }
 
-/// A normal draw (Box–Muller; `rand` alone has no normal distribution).
+/// A normal draw ([`Normal`]).
 pub fn normal(rng: &mut ChaCha8Rng, mean: f64, sd: f64) -> f64 {
-    let u1: f64 = rng.random_range(f64::EPSILON..1.0);
-    let u2: f64 = rng.random_range(0.0..1.0);
-    mean + sd * (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+    Normal::new(mean, sd).sample(rng)
 }
 
 /// Duration of one fixation on an obstructing obstacle [s]: quartiles 80 / 120 / 160 ms
