@@ -116,6 +116,34 @@ pub struct Reaction {
 /// less its jitter.
 const SPEED_MIN_DT: f64 = 0.025;
 
+/// One palm speed: the distance from the sample at `from` to the one at `to` (where the palm
+/// is `at`) over their time.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PalmSpeed {
+    pub from: f64,
+    pub to: f64,
+    pub at: Point3<f64>,
+    pub speed: f64,
+}
+
+/// The palm's speeds along time-ordered samples, each a difference over at least
+/// [`SPEED_MIN_DT`] (the samples between are skipped).
+pub fn palm_speeds(palm: impl IntoIterator<Item = (f64, Point3<f64>)>) -> Vec<PalmSpeed> {
+    let mut out = Vec::new();
+    let mut from: Option<(f64, Point3<f64>)> = None;
+    for (t, p) in palm {
+        match from {
+            Some((t0, p0)) if t - t0 >= SPEED_MIN_DT => {
+                out.push(PalmSpeed { from: t0, to: t, at: p, speed: (p - p0).norm() / (t - t0) });
+                from = Some((t, p));
+            }
+            Some(_) => {}
+            None => from = Some((t, p)),
+        }
+    }
+    out
+}
+
 /// A goal that moved by more than this counts as a reaction (m).
 const REACTION_MOVE: f64 = 0.02;
 
@@ -269,19 +297,10 @@ pub fn analyse(messages: &[BagMessage]) -> (RunReport, RunSeries) {
     // times are the recorder's receive times: two samples delivered together arrive microseconds
     // apart (measured: 1.7 µs for a 0.1 mm step, "46 m/s"), so differences span at least
     // SPEED_MIN_DT
-    let mut from: Option<(f64, Point3<f64>)> = None;
     let mut speed_at = Vec::new();
-    for &(t, p) in &s.palm {
-        match from {
-            Some((t0, p0)) if t - t0 >= SPEED_MIN_DT => {
-                let v = (p - p0).norm() / (t - t0);
-                s.speed.push((t, v));
-                speed_at.push((p, v));
-                from = Some((t, p));
-            }
-            Some(_) => {}
-            None => from = Some((t, p)),
-        }
+    for d in palm_speeds(s.palm.iter().copied()) {
+        s.speed.push((d.to, d.speed));
+        speed_at.push((d.at, d.speed));
     }
     // objects by name in every ground truth (a later one may carry other objects, or fewer)
     let names = truth.first().map(|(_, g)| g.object_names.clone()).unwrap_or_default();

@@ -30,12 +30,11 @@ use crate::bag::reader::BagMessage;
 use crate::msgs::cds_reach_msgs::{SimGroundTruth, TaskSegment};
 use crate::msgs::sensor_msgs::JointState;
 use crate::robot::solve::gaze::GazeKinematics;
+use crate::run_report::palm_speeds;
 use crate::sim::scene::{Role, Scene};
 
 /// The palm is moving above this speed [m/s].
 pub const ONSET_SPEED: f64 = 0.02;
-/// Speeds are differences over at least this long [s] (the truth comes at 30 Hz).
-const SPEED_MIN_DT: f64 = 0.025;
 /// A local speed maximum counts as a peak at this share of the run's highest or more ...
 const PEAK_FLOOR: f64 = 0.25;
 /// ... and as a peak of its own when the speed between it and the last one falls below this
@@ -163,20 +162,10 @@ fn read(messages: &[BagMessage], obstacle: &str) -> Series {
     s
 }
 
-/// Palm speeds (t, m/s) from positions at least [`SPEED_MIN_DT`] apart, smoothed over three.
+/// Palm speeds (t at the middle of each difference, m/s; [`palm_speeds`]), smoothed over three.
 fn speeds(truth: &[Truth]) -> Vec<(f64, f64)> {
-    let mut raw = Vec::new();
-    let mut last: Option<(f64, Point3<f64>)> = None;
-    for Truth { t, palm: p, .. } in truth {
-        match last {
-            Some((t1, p1)) if t - t1 >= SPEED_MIN_DT => {
-                raw.push(((t + t1) / 2.0, (p - p1).norm() / (t - t1)));
-                last = Some((*t, *p));
-            }
-            None => last = Some((*t, *p)),
-            _ => {}
-        }
-    }
+    let raw: Vec<(f64, f64)> =
+        palm_speeds(truth.iter().map(|x| (x.t, x.palm))).iter().map(|d| ((d.from + d.to) / 2.0, d.speed)).collect();
     (0..raw.len())
         .map(|k| {
             let w = &raw[k.saturating_sub(1)..(k + 2).min(raw.len())];
