@@ -398,8 +398,9 @@ fn a_target_out_of_reach_is_refused_with_the_distance_and_every_node_holds() {
 /// the coupling is back.
 #[test]
 fn a_silent_coupling_makes_the_arm_hold_and_the_reach_resumes_when_it_is_back() {
-    let (report, series, _) = run_with(&repo().join("config/scenes/no_obstacle.yaml"), 142, 14.0, |suite, opts| {
-        std::thread::sleep(Duration::from_millis(KILL_AFTER_START_MS));
+    let domain = 142;
+    let (report, series, _) = run_with(&repo().join("config/scenes/no_obstacle.yaml"), domain, 14.0, |suite, opts| {
+        wait_until_the_arm_is_on_its_way(domain);
         suite.kill("eye_arm_coupling");
         std::thread::sleep(Duration::from_secs(2));
         suite.restart("eye_arm_coupling", opts).expect("the coupling starts again");
@@ -423,8 +424,38 @@ fn a_silent_coupling_makes_the_arm_hold_and_the_reach_resumes_when_it_is_back() 
     assert!(report.success, "{}", report.reason);
 }
 
-/// When the coupling is killed after the suite is up: the reach is under way by then.
-const KILL_AFTER_START_MS: u64 = 800;
+/// Blocks until the arm DS has covered [`ON_ITS_WAY`] of its first distance to the goal (as
+/// `/cds/arm_state` says), or [`ON_ITS_WAY_BOUND`] has passed: a fault then falls mid-reach
+/// whatever the load (a fixed wall-clock delay once fell after the grasp under CI's load).
+fn wait_until_the_arm_is_on_its_way(domain: u16) {
+    use cds_reach::msgs::cds_reach_msgs::DsState;
+    use cds_reach::ros::{NodeShell, QosPreset};
+    let mut shell = NodeShell::start_on_domain(domain, "fault_injector", vec![], Vec::<String>::new()).expect("node");
+    let mut states = shell.inbox::<DsState>("/cds/arm_state", QosPreset::Command).expect("arm states");
+    let started = std::time::Instant::now();
+    let mut first: Option<f64> = None;
+    while started.elapsed() < ON_ITS_WAY_BOUND {
+        let mut on_its_way = false;
+        states.drain(|s, _| {
+            let distance = s.state.iter().map(|x| x * x).sum::<f64>().sqrt();
+            if first.is_none() && distance < 0.02 {
+                return; // no goal yet
+            }
+            let from = *first.get_or_insert(distance);
+            on_its_way |= distance < (1.0 - ON_ITS_WAY) * from;
+        });
+        if on_its_way {
+            return;
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    panic!("the arm was not on its way {ON_ITS_WAY_BOUND:?} after the suite was up (first distance {first:?})");
+}
+
+/// The share of the arm's way after which a fault is injected.
+const ON_ITS_WAY: f64 = 0.25;
+/// How long a suite that is up may take to cover [`ON_ITS_WAY`].
+const ON_ITS_WAY_BOUND: Duration = Duration::from_secs(6);
 
 /// `bag record --all` beside the whole running suite (cameras, joint states, /clock, every
 /// node's topics: the traffic leaves no gaps) stops on time with `--duration` and at once on
