@@ -23,6 +23,8 @@ icub_sim:
     ground_truth_rate_hz: 30.0
     # render and publish the eye cameras
     cameras: true
+    # publish /robot_description and /tf_static (latched) and /tf with every joint state, from the urdf
+    publish_tf: true
     # also publish each camera's image_raw/compressed (image_transport's format), encoded off the step thread
     compressed_images: true
     # png (lossless) | jpeg

@@ -12,7 +12,7 @@ cd "$root"
 venv="$root/.venv"
 stamp="$venv/.cds_reach_setup"
 req="$root/launch_scripts/requirements.txt"
-want="$(cat "$req" launch_scripts/setup.sh $(ls msgs/msg/*.msg msgs/CMakeLists.txt msgs/package.xml 2>/dev/null) | sha256sum | cut -d' ' -f1)"
+want="$(cat "$req" launch_scripts/setup.sh $(ls msgs/msg/*.msg msgs/CMakeLists.txt msgs/package.xml msgs/cmake/* msgs_fallback/*/msg/*.msg msgs_fallback/*/CMakeLists.txt msgs_fallback/*/package.xml 2>/dev/null) | sha256sum | cut -d' ' -f1)"
 
 if [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$want" ] && [ -e "$root/.mujoco/libmujoco.so" ]; then
   exit 0
@@ -56,18 +56,30 @@ mkdir -p "$root/.mujoco"
 ln -sf "$lib" "$root/.mujoco/libmujoco.so"
 ln -sf "$lib" "$root/.mujoco/$(basename "$lib")"
 
-# cds_reach_msgs for rclpy.
-if [ -f msgs/package.xml ]; then
-  say "building cds_reach_msgs for rclpy"
-  build="$root/target/msgs_build"
+# An interface package built for rclpy into the venv: build_interfaces NAME SOURCE_DIR.
+build_interfaces() {
+  say "building $1 for rclpy"
+  local build="$root/target/msgs_build/$1"
   rm -rf "$build"
-  mkdir -p "$root/target"
+  mkdir -p "$build"
   export CMAKE_PREFIX_PATH="$venv" AMENT_PREFIX_PATH="$venv"
-  PATH="$venv/bin:$PATH" cmake -S msgs -B "$build" -DCMAKE_INSTALL_PREFIX="$venv" \
+  PATH="$venv/bin:$PATH" cmake -S "$2" -B "$build" -DCMAKE_INSTALL_PREFIX="$venv" \
       -DPython3_EXECUTABLE="$venv/bin/python" -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF >"$build.log" 2>&1 \
     && PATH="$venv/bin:$PATH" cmake --build "$build" -j2 >>"$build.log" 2>&1 \
     && PATH="$venv/bin:$PATH" cmake --install "$build" >>"$build.log" 2>&1 \
-    || { tail -40 "$build.log" >&2; fail "cds_reach_msgs did not build (log: $build.log)"; }
-fi
+    || { tail -40 "$build.log" >&2; fail "$1 did not build (log: $build.log)"; }
+}
+
+# cds_reach_msgs for rclpy.
+rm -rf "$root/target/msgs_build"
+[ -f msgs/package.xml ] && build_interfaces cds_reach_msgs msgs
+# Standard packages the wheels lack (msgs_fallback/: tf2_msgs), only where Python has none.
+for pkg in msgs_fallback/*/; do
+  name="$(basename "$pkg")"
+  if ! "$venv/bin/python" -c "import $name.msg" 2>/dev/null || [ -f "$venv/share/$name/cds_reach_fallback" ]; then
+    build_interfaces "$name" "$pkg"
+    touch "$venv/share/$name/cds_reach_fallback"
+  fi
+done
 echo "$want" > "$stamp"
 say "done"

@@ -100,6 +100,9 @@ fn mirrors_match_msg_definitions() {
     check::<msgs::geometry_msgs::Pose>(&mut errors);
     check::<msgs::geometry_msgs::PoseStamped>(&mut errors);
     check::<msgs::geometry_msgs::PointStamped>(&mut errors);
+    check::<msgs::geometry_msgs::Transform>(&mut errors);
+    check::<msgs::geometry_msgs::TransformStamped>(&mut errors);
+    check::<msgs::tf2_msgs::TFMessage>(&mut errors);
     check::<msgs::sensor_msgs::JointState>(&mut errors);
     check::<msgs::sensor_msgs::Image>(&mut errors);
     check::<msgs::sensor_msgs::CompressedImage>(&mut errors);

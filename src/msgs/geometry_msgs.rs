@@ -100,9 +100,33 @@ pub struct PointStamped {
     pub point: Point,
 }
 
+/// `geometry_msgs/msg/Transform`: a child frame in its parent frame.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct Transform {
+    pub translation: Vector3,
+    pub rotation: Quaternion,
+}
+
+impl From<nalgebra::Isometry3<f64>> for Transform {
+    fn from(iso: nalgebra::Isometry3<f64>) -> Self {
+        let t = iso.translation.vector;
+        Transform { translation: Vector3 { x: t.x, y: t.y, z: t.z }, rotation: Quaternion::from(iso.rotation) }
+    }
+}
+
+/// `geometry_msgs/msg/TransformStamped`: `child_frame_id`'s frame in `header.frame_id`'s.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct TransformStamped {
+    pub header: Header,
+    pub child_frame_id: String,
+    pub transform: Transform,
+}
+
 super::ros_message!(Point, "geometry_msgs", "Point");
 super::ros_message!(Vector3, "geometry_msgs", "Vector3");
 super::ros_message!(Quaternion, "geometry_msgs", "Quaternion");
 super::ros_message!(Pose, "geometry_msgs", "Pose");
 super::ros_message!(PoseStamped, "geometry_msgs", "PoseStamped");
 super::ros_message!(PointStamped, "geometry_msgs", "PointStamped");
+super::ros_message!(Transform, "geometry_msgs", "Transform");
+super::ros_message!(TransformStamped, "geometry_msgs", "TransformStamped");

@@ -171,11 +171,13 @@ fn parse_field_type(ty: &str, package: &str) -> Result<(BaseType, Arity), FieldT
 }
 
 /// Finds `.msg` files: this repository's `msgs/` for `cds_reach_msgs`, then each
-/// `share/<package>/msg/` under `AMENT_PREFIX_PATH` and the repository's `.venv`.
+/// `share/<package>/msg/` under `AMENT_PREFIX_PATH` and the repository's `.venv`, then the
+/// repository's `msgs_fallback/<package>/msg/` (standard packages the PyPI wheels lack).
 #[derive(Debug, Clone)]
 pub struct MsgResolver {
     own_package_dir: PathBuf,
     share_dirs: Vec<PathBuf>,
+    fallback_dir: PathBuf,
 }
 
 impl Default for MsgResolver {
@@ -193,7 +195,7 @@ impl MsgResolver {
             share_dirs.extend(std::env::split_paths(&prefixes).map(|p| p.join("share")));
         }
         share_dirs.push(repo.join(".venv").join("share"));
-        MsgResolver { own_package_dir: repo.join("msgs"), share_dirs }
+        MsgResolver { own_package_dir: repo.join("msgs"), share_dirs, fallback_dir: repo.join("msgs_fallback") }
     }
 
     fn candidates(&self, package: &str, name: &str) -> Vec<PathBuf> {
@@ -204,6 +206,7 @@ impl MsgResolver {
         for d in &self.share_dirs {
             c.push(d.join(package).join("msg").join(format!("{name}.msg")));
         }
+        c.push(self.fallback_dir.join(package).join("msg").join(format!("{name}.msg")));
         c
     }
 

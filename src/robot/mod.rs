@@ -12,6 +12,7 @@ pub mod fk;
 pub mod grasp;
 pub mod icub;
 pub mod jacobian;
+pub mod link_frames;
 pub mod link_shapes;
 pub mod names;
 pub mod parts;

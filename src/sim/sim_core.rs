@@ -479,6 +479,11 @@ impl IcubSim {
         self.objects.iter().find(|o| o.name == name).map(|o| self.body_pose(o.body))
     }
 
+    /// Every scene object's name and pose in the root frame.
+    pub fn object_poses(&self) -> impl Iterator<Item = (&str, Isometry3<f64>)> + '_ {
+        self.objects.iter().map(|o| (o.name.as_str(), self.body_pose(o.body)))
+    }
+
     /// The right palm pose in the root frame.
     pub fn palm_pose(&self) -> Isometry3<f64> {
         self.body_pose(self.palm_body)

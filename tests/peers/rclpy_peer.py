@@ -12,6 +12,10 @@ is the result. Modes:
                       with --decode, decode each sensor_msgs/CompressedImage with OpenCV
                       (as image_transport's compressed plugin does) and report the shapes.
   talk TOPIC TYPE     Publish test messages at --rate for --duration seconds (stamp = now).
+  tf BASE TIP         Listen to /tf, /tf_static, /robot_description and /icub/joint_states
+                      for --duration seconds as a tf2 listener would (tf2_ros is not on PyPI),
+                      compose BASE -> TIP from the last /tf whose stamp a joint state has,
+                      and report it with those joint values, the frames, rate and age.
 """
 import argparse
 import array
@@ -291,9 +295,96 @@ def mode_talk(node, args):
     emit({'result': {'sent': n}})
 
 
+def quat_mul(a, b):
+    ax, ay, az, aw = a
+    bx, by, bz, bw = b
+    return (aw * bx + ax * bw + ay * bz - az * by,
+            aw * by - ax * bz + ay * bw + az * bx,
+            aw * bz + ax * by - ay * bx + az * bw,
+            aw * bw - ax * bx - ay * by - az * bz)
+
+
+def quat_rotate(q, v):
+    x, y, z, _ = quat_mul(quat_mul(q, (v[0], v[1], v[2], 0.0)), (-q[0], -q[1], -q[2], q[3]))
+    return (x, y, z)
+
+
+def compose_tf(edges, base, tip):
+    """BASE's frame of TIP from child -> (parent, translation, rotation xyzw) edges, or None."""
+    t, q = (0.0, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0)
+    link, hops = tip, 0
+    while link != base:
+        if link not in edges or hops > 1000:
+            return None
+        parent, pt, pq = edges[link]
+        r = quat_rotate(pq, t)
+        t, q = (pt[0] + r[0], pt[1] + r[1], pt[2] + r[2]), quat_mul(pq, q)
+        link, hops = parent, hops + 1
+    return t, q
+
+
+def mode_tf(node, args):
+    import xml.etree.ElementTree as ET
+    from tf2_msgs.msg import TFMessage
+    from std_msgs.msg import String
+    from sensor_msgs.msg import JointState
+    from rosgraph_msgs.msg import Clock
+    ns = lambda m: m.sec * 1_000_000_000 + m.nanosec
+    tf_qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+    static_qos = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    state = {'static': [], 'description': None, 'tf': [], 'joints': {}, 'clock': None, 'ages_ms': []}
+
+    def on_tf(msg):
+        stamp = ns(msg.transforms[0].header.stamp) if msg.transforms else None
+        state['tf'].append((stamp, msg))
+        state['tf'] = state['tf'][-300:]
+        if stamp is not None and state['clock'] is not None:
+            state['ages_ms'].append((state['clock'] - stamp) / 1e6)
+
+    def on_joints(msg):
+        state['joints'][ns(msg.header.stamp)] = dict(zip(msg.name, msg.position))
+        if len(state['joints']) > 300:
+            del state['joints'][min(state['joints'])]
+
+    def on_clock(msg):
+        state['clock'] = ns(msg.clock)
+    node.create_subscription(TFMessage, '/tf', lambda m: on_tf(m), tf_qos)
+    node.create_subscription(TFMessage, '/tf_static', lambda m: state['static'].extend(m.transforms), static_qos)
+    node.create_subscription(String, '/robot_description', lambda m: state.update(description=m.data), static_qos)
+    node.create_subscription(JointState, '/icub/joint_states', on_joints, qos_profile_sensor_data)
+    node.create_subscription(Clock, '/clock', on_clock, QoSProfile(depth=1, reliability=ReliabilityPolicy.BEST_EFFORT))
+    emit({'ready': True})
+    end = time.time() + args.duration
+    while time.time() < end:
+        rclpy.spin_once(node, timeout_sec=0.01)
+    edge = lambda t: (t.header.frame_id, (t.transform.translation.x, t.transform.translation.y,
+                                          t.transform.translation.z),
+                      (t.transform.rotation.x, t.transform.rotation.y, t.transform.rotation.z, t.transform.rotation.w))
+    out = {'static_frames': [[t.header.frame_id, t.child_frame_id] for t in state['static']],
+           'tf_count': len(state['tf']), 'ages_ms': state['ages_ms']}
+    stamps = [s for s, _ in state['tf'] if s is not None]
+    if len(stamps) > 1:
+        out['tf_rate_hz_sim'] = (len(stamps) - 1) / max(1e-9, (stamps[-1] - stamps[0]) * 1e-9)
+    if state['description'] is not None:
+        root = ET.fromstring(state['description'])
+        out['description_links'] = len(root.findall('link'))
+        out['description_joints'] = len(root.findall('joint'))
+    matched = [(s, m) for s, m in state['tf'] if s in state['joints']]
+    if matched:
+        stamp, msg = matched[-1]
+        out['moving_frames'] = [t.child_frame_id for t in msg.transforms]
+        edges = {t.child_frame_id: edge(t) for t in state['static']}
+        edges.update({t.child_frame_id: edge(t) for t in msg.transforms})
+        composed = compose_tf(edges, args.base, args.tip)
+        if composed is not None:
+            out['composed'] = {'stamp_ns': stamp, 'position': list(composed[0]), 'quaternion_xyzw': list(composed[1])}
+        out['joints'] = state['joints'][stamp]
+    emit({'result': out})
+
+
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument('mode', choices=['interop', 'graph', 'listen', 'talk'])
+    ap.add_argument('mode', choices=['interop', 'graph', 'listen', 'talk', 'tf'])
     ap.add_argument('rest', nargs='*')
     ap.add_argument('--duration', type=float, default=10.0)
     ap.add_argument('--rate', type=float, default=30.0)
@@ -319,6 +410,9 @@ def main():
         elif args.mode == 'listen':
             args.topic, args.type = args.rest[0], args.rest[1]
             mode_listen(node, args)
+        elif args.mode == 'tf':
+            args.base, args.tip = args.rest[0], args.rest[1]
+            mode_tf(node, args)
         elif args.mode == 'talk':
             args.topic, args.type = args.rest[0], args.rest[1]
             mode_talk(node, args)

@@ -6,10 +6,12 @@ use nalgebra::Vector3;
 use super::commands::JointCommand;
 use crate::msgs::builtin_interfaces::Time;
 use crate::msgs::cds_reach_msgs::{Perturbation, SimGroundTruth};
-use crate::msgs::geometry_msgs::Pose;
+use crate::msgs::geometry_msgs::{Pose, Transform, TransformStamped};
 use crate::msgs::rosgraph_msgs::Clock;
 use crate::msgs::sensor_msgs::{CameraInfo, Image, JointState};
-use crate::msgs::std_msgs::Header;
+use crate::msgs::std_msgs::{Header, StringMsg};
+use crate::msgs::tf2_msgs::TFMessage;
+use crate::robot::link_frames::LinkTransform;
 use crate::robot::names;
 use crate::sim::{GroundTruth, JointReadings};
 use crate::types::{PinholeCamera, Side};
@@ -80,6 +82,44 @@ pub fn ground_truth(g: GroundTruth, t_ns: i64) -> SimGroundTruth {
         diverged: g.divergence.is_some(),
         divergence: g.divergence.unwrap_or_default(),
     }
+}
+
+/// The world frame of `/tf_static`: the simulator's world, in which `root_link` is fixed.
+pub const WORLD_FRAME: &str = "world";
+
+fn transform_stamped(parent: &str, child: &str, transform: nalgebra::Isometry3<f64>, t_ns: i64) -> TransformStamped {
+    TransformStamped {
+        header: header(t_ns, parent),
+        child_frame_id: child.into(),
+        transform: Transform::from(transform),
+    }
+}
+
+/// `/tf_static`: the fixed links (the cameras' optical frames among them) and `world →
+/// root_link` (MuJoCo's world is the root frame), all in one message as tf2's static
+/// broadcaster latches them.
+pub fn static_transforms(fixed: &[LinkTransform], t_ns: i64) -> TFMessage {
+    let world = transform_stamped(WORLD_FRAME, names::ROOT, nalgebra::Isometry3::identity(), t_ns);
+    let links = fixed.iter().map(|l| transform_stamped(&l.parent, &l.child, l.transform, t_ns));
+    TFMessage { transforms: std::iter::once(world).chain(links).collect() }
+}
+
+/// `/tf`: the moving links at the joint states of `t_ns`, and each scene object's frame
+/// (its name) in `root_link` from the simulator's poses (for views and tests; the suite's
+/// nodes never read them).
+pub fn transforms<'a>(
+    moving: &[LinkTransform],
+    objects: impl Iterator<Item = (&'a str, nalgebra::Isometry3<f64>)>,
+    t_ns: i64,
+) -> TFMessage {
+    let links = moving.iter().map(|l| transform_stamped(&l.parent, &l.child, l.transform, t_ns));
+    let objects = objects.map(|(name, pose)| transform_stamped(names::ROOT, name, pose, t_ns));
+    TFMessage { transforms: links.chain(objects).collect() }
+}
+
+/// `/robot_description`: the URDF text, as robot_state_publisher latches it.
+pub fn robot_description(urdf: String) -> StringMsg {
+    StringMsg { data: urdf }
 }
 
 /// A command message; names without a position are dropped.

@@ -25,6 +25,11 @@ pub fn specs() -> Vec<ParamSpec> {
         ParamSpec::f64("ground_truth_rate_hz", 30.0, "ground truth rate [Hz, sim time]").with_range(1.0, 1000.0),
         ParamSpec::bool("cameras", true, "render and publish the eye cameras"),
         ParamSpec::bool(
+            "publish_tf",
+            true,
+            "publish /robot_description and /tf_static (latched) and /tf with every joint state, from the urdf",
+        ),
+        ParamSpec::bool(
             "compressed_images",
             true,
             "also publish each camera's image_raw/compressed (image_transport's format), encoded off the step thread",

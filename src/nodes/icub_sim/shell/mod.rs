@@ -6,12 +6,14 @@
 pub mod camera_outlet;
 pub mod command_intake;
 pub mod compressor;
+pub mod tf_outlet;
 
 use std::time::{Duration, Instant};
 
 use self::camera_outlet::{CameraFrame, CameraOutlet, Picture};
 use self::command_intake::{CommandIntake, Incoming};
 use self::compressor::Compressor;
+use self::tf_outlet::TfOutlet;
 use super::commands::apply_command;
 use super::{adapter, lock_step::LockStep, pacing::Pacer, params, schedule::PublishSchedule};
 use crate::msgs::cds_reach_msgs::{Perturbation, SimGroundTruth};
@@ -34,6 +36,8 @@ pub fn run() -> anyhow::Result<()> {
 
     let clock_pub = shell.publisher::<Clock>("/clock", QosPreset::Clock)?;
     let js_pub = shell.publisher::<JointState>("/icub/joint_states", QosPreset::SensorData)?;
+    let mut tf =
+        if shell.param_bool("publish_tf") { Some(TfOutlet::start(&mut shell, &urdf, sim.time_ns())?) } else { None };
     let cam = |side: Side, what: &str| format!("/icub/cam/{side}/{what}");
     let image_pubs = Stereo {
         left: shell.publisher::<Image>(&cam(Side::Left, "image_raw"), QosPreset::SensorData)?,
@@ -119,7 +123,11 @@ pub fn run() -> anyhow::Result<()> {
             let _ = clock_pub.publish(adapter::clock(t));
         }
         if due.joint_states {
-            let _ = js_pub.publish(adapter::joint_state(sim.joint_readings(), t));
+            let readings = sim.joint_readings();
+            if let Some(tf) = tf.as_mut() {
+                tf.publish(&readings, sim.object_poses(), t);
+            }
+            let _ = js_pub.publish(adapter::joint_state(readings, t));
             lock_step.joint_state_published();
         }
         if due.cameras {
