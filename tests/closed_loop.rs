@@ -536,10 +536,55 @@ fn bag_record_all_beside_the_suite_stops_on_time_and_on_sigint_with_readable_bag
             "/vision/objects",
             "/cds/eye_state",
             "/planner/segment",
+            "/tf",
+            "/tf_static",
         ] {
             assert!(counts[topic].as_u64().unwrap_or(0) > 0, "{}: nothing on {topic}: {counts}", bag.display());
         }
+        for topic in view_config_topics() {
+            assert!(
+                counts[&topic].as_u64().unwrap_or(0) > 0,
+                "{}: the views show {topic}, not in {counts}",
+                bag.display()
+            );
+        }
     }
+}
+
+/// Every topic the RViz config and the Foxglove layout of `config/views/` show.
+fn view_config_topics() -> std::collections::BTreeSet<String> {
+    fn walk_yaml(v: &serde_yaml::Value, out: &mut std::collections::BTreeSet<String>) {
+        match v {
+            serde_yaml::Value::Mapping(m) => {
+                for (k, x) in m {
+                    if let (Some(k), Some(t)) = (k.as_str(), x.get("Value").and_then(|t| t.as_str())) {
+                        if k.ends_with("Topic") {
+                            out.insert(t.to_string());
+                        }
+                    }
+                    walk_yaml(x, out);
+                }
+            }
+            serde_yaml::Value::Sequence(s) => s.iter().for_each(|x| walk_yaml(x, out)),
+            _ => {}
+        }
+    }
+    let mut topics = std::collections::BTreeSet::new();
+    let rviz: serde_yaml::Value =
+        serde_yaml::from_str(&std::fs::read_to_string(repo().join("config/views/cds_reach.rviz")).unwrap()).unwrap();
+    walk_yaml(&rviz, &mut topics);
+    let layout: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(repo().join("config/views/cds_reach.foxglove.json")).unwrap())
+            .unwrap();
+    for panel in layout["configById"].as_object().expect("panels").values() {
+        topics.extend(panel["topics"].as_object().into_iter().flat_map(|t| t.keys().cloned()));
+        topics.extend(panel["imageMode"]["imageTopic"].as_str().map(str::to_string));
+        for path in panel["paths"].as_array().into_iter().flatten() {
+            topics.extend(path["value"].as_str().and_then(|v| v.split('.').next()).map(str::to_string));
+        }
+    }
+    assert!(topics.len() >= 8, "the views name {topics:?}");
+    topics
 }
 
 /// `cds_reach study` on a slice (issue 27, deliverable 5; the full study is
