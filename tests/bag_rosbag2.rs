@@ -709,3 +709,75 @@ fn a_reliable_rclpy_camera_is_recorded_whole() {
     let recorded = counts["rosbags_counts"]["/bagrel/image_raw"].as_u64().unwrap_or(0);
     assert_eq!(recorded, sent, "recorded {recorded} of {sent} reliable images");
 }
+
+/// rosbag2's player habits (issue 29, item 8): a zstd-compressed bag (`bag record
+/// --compression zstd` writes such chunks) that rosbags and the mcap tools read; `bag play`
+/// offers each topic with the QoS it was recorded with — the latched `/planner/segment` reaches
+/// an rclpy subscriber that joins after it was played — and takes `--topics`, `--remap` and
+/// `--loop` (the joint states come twice under their new name; the unnamed topic never).
+#[test]
+fn play_relatches_latched_topics_and_takes_topics_remap_and_loop() {
+    use cds_reach::bag::metadata::qos_entry;
+    use cds_reach::bag::ChunkCompression;
+    use cds_reach::msgs::cds_reach_msgs::TaskSegment;
+    let domain = 44;
+    let dir = tempfile::tempdir().expect("tempdir");
+    let bag = dir.path().join("latched_bag");
+    let mut w = BagWriter::create_compressed(&bag, ChunkCompression::Zstd).expect("create");
+    w.add_topic("/planner/segment", "cds_reach_msgs/msg/TaskSegment", qos_entry(true, true, 1)).expect("topic");
+    w.add_topic("/playtest/joint_states", "sensor_msgs/msg/JointState", qos_entry(true, false, 10)).expect("topic");
+    w.add_topic("/playtest/unnamed", "sensor_msgs/msg/JointState", qos_entry(true, false, 10)).expect("topic");
+    let t0 = 1_000_000_000_000u64;
+    let segment = TaskSegment { visual_target_label: "target".into(), ..Default::default() };
+    w.write("/planner/segment", t0, &to_raw(&segment).expect("raw").0).expect("write");
+    for i in 0..80u64 {
+        let js = JointState { header: Header::new(Time::now(), i.to_string()), ..Default::default() };
+        let raw = to_raw(&js).expect("raw").0;
+        w.write("/playtest/joint_states", t0 + (i + 1) * 100_000_000, &raw).expect("write");
+        w.write("/playtest/unnamed", t0 + (i + 1) * 100_000_000, &raw).expect("write");
+    }
+    w.finish().expect("finish");
+    let read = read_with_third_party(&bag);
+    for reader in ["rosbags", "mcap_ros2"] {
+        assert_eq!(read[reader].as_array().map(|a| a.len()), Some(161), "{reader} reads the zstd chunks");
+    }
+
+    let player = |extra: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_cds_reach"))
+            .args(["bag", "play"])
+            .arg(&bag)
+            .args(["--wait", "0.5", "--topics", "/planner/segment", "/playtest/joint_states"])
+            .args(["--remap", "/playtest/joint_states:=/replayed/joint_states"])
+            .args(extra)
+            .env("ROS_DOMAIN_ID", domain.to_string())
+            .spawn()
+            .expect("play")
+    };
+    let listen = |topic: &str, ty: &str, seconds: &str, qos: &str| {
+        Peer::spawn(domain, &["listen", topic, ty, "--duration", seconds, "--qos", qos])
+    };
+    const JS: &str = "sensor_msgs/msg/JointState";
+
+    // once through (8 s): the segment is played at once, this subscriber joins 3 s later
+    let mut once = player(&[]);
+    let unnamed = listen("/playtest/unnamed", JS, "6", "reliable");
+    std::thread::sleep(Duration::from_secs(3));
+    let late = listen("/planner/segment", "cds_reach_msgs/msg/TaskSegment", "3", "latched");
+    let (late, unnamed) = (late.result(Duration::from_secs(30)), unnamed.result(Duration::from_secs(30)));
+    let status = common::wait_for_exit(&mut once, Duration::from_secs(20));
+    assert!(status.is_some_and(|s| s.success()), "play once: {status:?}");
+    assert!(late["count"].as_u64().unwrap_or(0) >= 1, "the late subscriber got no latched segment: {late}");
+    assert_eq!(unnamed["count"].as_u64(), Some(0), "a topic not named by --topics was played: {unnamed}");
+
+    // looped at 4× (2 s a pass) until SIGINT: the remapped joint states come round again
+    let replayed = listen("/replayed/joint_states", JS, "6", "reliable");
+    replayed.wait_ready(Duration::from_secs(30));
+    let mut looped = player(&["--loop", "--rate", "4"]);
+    let replayed = replayed.result(Duration::from_secs(30));
+    common::interrupt(&looped);
+    let status = common::wait_for_exit(&mut looped, Duration::from_secs(10));
+    assert!(status.is_some_and(|s| s.success()), "a looping play ends on SIGINT: {status:?}");
+    let seqs: Vec<u64> = replayed["seqs"].as_array().expect("seqs").iter().filter_map(|v| v.as_u64()).collect();
+    let passes = 1 + seqs.windows(2).filter(|w| w[1] < w[0]).count();
+    assert!(seqs.len() >= 100 && passes >= 2, "remapped and looped: {passes} passes, {seqs:?}");
+}

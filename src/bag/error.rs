@@ -24,4 +24,6 @@ pub enum BagError {
     MsgDef(#[from] crate::msgs::msg_def::MsgDefError),
     #[error("DDS: {0}")]
     Dds(String),
+    #[error("{0}")]
+    Options(String),
 }

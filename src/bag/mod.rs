@@ -14,4 +14,4 @@ pub mod writer;
 pub use error::BagError;
 pub use metadata::BagMetadata;
 pub use reader::{BagMessage, BagReader, BagStream};
-pub use writer::BagWriter;
+pub use writer::{BagWriter, ChunkCompression};

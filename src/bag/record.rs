@@ -28,7 +28,7 @@ use rustdds::{QosPolicyBuilder, TopicKind};
 
 use super::error::BagError;
 use super::metadata::{qos_entry, BagMetadata};
-use super::writer::BagWriter;
+use super::writer::{BagWriter, ChunkCompression};
 use crate::msgs::builtin_interfaces::Time;
 use crate::msgs::msg_def::split_type_name;
 use crate::ros::raw::{RawCdr, RawCdrAdapter};
@@ -47,6 +47,8 @@ pub struct RecordOptions {
     pub duration: Option<Duration>,
     /// Stop after this many messages.
     pub max_messages: Option<u64>,
+    /// How the bag's chunks are compressed.
+    pub compression: ChunkCompression,
 }
 
 impl RecordOptions {
@@ -213,7 +215,7 @@ pub fn record(
     shutdown: &ShutdownFlag,
     mut progress: impl FnMut(u64),
 ) -> Result<BagMetadata, BagError> {
-    let mut writer = BagWriter::create(folder)?;
+    let mut writer = BagWriter::create_compressed(folder, options.compression)?;
     let (tx, rx) = crossbeam_channel::unbounded::<Received>();
     let budget = QueueBudget::new(MAX_QUEUED_BYTES);
     let runtime = tokio::runtime::Builder::new_multi_thread()

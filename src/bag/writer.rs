@@ -9,6 +9,37 @@ use super::error::BagError;
 use super::metadata::{self, BagMetadata, FileInfo, Nanoseconds, NanosecondsSinceEpoch, TopicMetadata, TopicWithCount};
 use crate::msgs::msg_def::MsgResolver;
 
+/// How the MCAP chunks of a bag are compressed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ChunkCompression {
+    #[default]
+    None,
+    Zstd,
+    Lz4,
+}
+
+impl ChunkCompression {
+    fn mcap(self) -> Option<mcap::Compression> {
+        match self {
+            ChunkCompression::None => None,
+            ChunkCompression::Zstd => Some(mcap::Compression::Zstd),
+            ChunkCompression::Lz4 => Some(mcap::Compression::Lz4),
+        }
+    }
+}
+
+impl std::str::FromStr for ChunkCompression {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "none" | "" => Ok(ChunkCompression::None),
+            "zstd" => Ok(ChunkCompression::Zstd),
+            "lz4" => Ok(ChunkCompression::Lz4),
+            other => Err(format!("compression `{other}` is not one of zstd, lz4, none")),
+        }
+    }
+}
+
 struct TopicEntry {
     channel_id: u16,
     metadata: TopicMetadata,
@@ -31,8 +62,14 @@ pub struct BagWriter {
 }
 
 impl BagWriter {
-    /// Creates the folder; refuses one that exists.
+    /// Creates the folder; refuses one that exists. Chunks are not compressed.
     pub fn create(folder: &Path) -> Result<Self, BagError> {
+        Self::create_compressed(folder, ChunkCompression::None)
+    }
+
+    /// As [`BagWriter::create`], each MCAP chunk compressed as `compression` says (what
+    /// rosbag2's MCAP storage presets do; `metadata.yaml` names no compression, as theirs).
+    pub fn create_compressed(folder: &Path, compression: ChunkCompression) -> Result<Self, BagError> {
         if folder.exists() {
             return Err(BagError::Exists(folder.to_path_buf()));
         }
@@ -44,7 +81,7 @@ impl BagWriter {
         let mcap = mcap::WriteOptions::new()
             .profile("ros2")
             .library("cds_reach")
-            .compression(None)
+            .compression(compression.mcap())
             .chunk_size(Some(4 * 1024 * 1024))
             .create(BufWriter::with_capacity(1 << 20, file))?;
         Ok(BagWriter {

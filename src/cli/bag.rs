@@ -7,9 +7,10 @@ use super::values;
 use clap::{Args, Subcommand};
 use regex::Regex;
 
-use crate::bag::play::{play, PlayOptions};
+use crate::bag::play::{parse_remap, play, PlayOptions};
 use crate::bag::record::{record, RecordOptions};
 use crate::bag::BagReader;
+use crate::bag::ChunkCompression;
 use crate::ros::shell::NodeShell;
 
 #[derive(Debug, Subcommand)]
@@ -41,6 +42,9 @@ pub struct RecordArgs {
     /// Stop after this many messages.
     #[arg(long)]
     pub max_messages: Option<u64>,
+    /// Compress each MCAP chunk: zstd, lz4 or none (rosbag2's MCAP storage presets).
+    #[arg(long, default_value = "none")]
+    pub compression: ChunkCompression,
     /// ROS arguments for the recorder node (`--ros-args …`).
     #[arg(last = true)]
     pub ros_args: Vec<String>,
@@ -58,9 +62,18 @@ pub struct PlayArgs {
     /// Seconds to wait for subscribers before the first message.
     #[arg(long, default_value_t = 1.0, value_parser = values::wait_seconds)]
     pub wait: f64,
-    /// Best-effort writers instead of reliable ones.
+    /// Best-effort writers on every topic (default: each topic with the QoS it was recorded with).
     #[arg(long)]
     pub best_effort: bool,
+    /// Play only these topics (as recorded, before any remapping).
+    #[arg(long, num_args = 1..)]
+    pub topics: Vec<String>,
+    /// Play the bag again and again until stopped.
+    #[arg(long = "loop")]
+    pub loop_playback: bool,
+    /// Publish a recorded topic under another name: `/from:=/to` (repeatable).
+    #[arg(long = "remap", value_name = "FROM:=TO")]
+    pub remaps: Vec<String>,
     #[arg(last = true)]
     pub ros_args: Vec<String>,
 }
@@ -92,6 +105,7 @@ pub fn run(cmd: BagCommand) -> anyhow::Result<()> {
                 all: a.all,
                 duration: a.duration.map(Duration::from_secs_f64),
                 max_messages: a.max_messages,
+                compression: a.compression,
             };
             let bar = indicatif::ProgressBar::new_spinner();
             bar.set_message(format!("recording into {}", a.output.display()));
@@ -115,7 +129,10 @@ pub fn run(cmd: BagCommand) -> anyhow::Result<()> {
                 rate: a.rate,
                 clock_hz: a.clock,
                 discovery_wait: Duration::from_secs_f64(a.wait.max(0.0)),
-                reliable: !a.best_effort,
+                best_effort: a.best_effort,
+                topics: (!a.topics.is_empty()).then_some(a.topics),
+                loop_playback: a.loop_playback,
+                remaps: a.remaps.iter().map(|r| parse_remap(r)).collect::<Result<_, _>>()?,
             };
             let n = play(shell.context(), &reader, &options, &shell.shutdown)?;
             println!("published {n} messages from {}", a.bag.display());
