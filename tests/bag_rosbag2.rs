@@ -75,7 +75,11 @@ fn recorded_bag_reads_back_identically_with_third_party_readers() {
     let domain = 31;
     let dir = tempfile::tempdir().expect("tempdir");
     let bag = dir.path().join("live_bag");
-    let mut recorder = start_recorder(domain, &["/bagtest/ds", "/bagtest/image", "/bagtest/joint_states"], &bag, 9);
+    // zstd chunks (issue 29, item 8), as rosbag2's MCAP storage presets write them
+    let mut recorder = recorder(domain, &["/bagtest/ds", "/bagtest/image", "/bagtest/joint_states"], &bag, 9)
+        .args(["--compression", "zstd"])
+        .spawn()
+        .expect("start recorder");
     let talker = Peer::spawn(
         domain,
         &[
@@ -118,6 +122,13 @@ fn recorded_bag_reads_back_identically_with_third_party_readers() {
         .collect();
     assert_eq!(counts.get("/bagtest/ds"), Some(&40), "{counts:?}");
     assert_eq!(counts.get("/bagtest/image"), Some(&10), "{counts:?}");
+    let mcap_file = std::fs::read(bag.join("live_bag_0.mcap")).expect("the mcap file");
+    let summary = mcap::Summary::read(&mcap_file).expect("summary").expect("a summary");
+    assert!(
+        !summary.chunk_indexes.is_empty() && summary.chunk_indexes.iter().all(|c| c.compression == "zstd"),
+        "chunks: {:?}",
+        summary.chunk_indexes.iter().map(|c| c.compression.clone()).collect::<Vec<_>>()
+    );
 
     let third = read_with_third_party(&bag);
     for reader in ["rosbags", "mcap_ros2"] {
