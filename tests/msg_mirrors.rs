@@ -103,6 +103,11 @@ fn mirrors_match_msg_definitions() {
     check::<msgs::geometry_msgs::Transform>(&mut errors);
     check::<msgs::geometry_msgs::TransformStamped>(&mut errors);
     check::<msgs::tf2_msgs::TFMessage>(&mut errors);
+    check::<msgs::std_msgs::MultiArrayDimension>(&mut errors);
+    check::<msgs::std_msgs::MultiArrayLayout>(&mut errors);
+    check::<msgs::std_msgs::Float64MultiArray>(&mut errors);
+    check::<msgs::trajectory_msgs::JointTrajectoryPoint>(&mut errors);
+    check::<msgs::trajectory_msgs::JointTrajectory>(&mut errors);
     check::<msgs::sensor_msgs::JointState>(&mut errors);
     check::<msgs::sensor_msgs::Image>(&mut errors);
     check::<msgs::sensor_msgs::CompressedImage>(&mut errors);

@@ -15,6 +15,7 @@ pub mod rosgraph_msgs;
 pub mod sensor_msgs;
 pub mod std_msgs;
 pub mod tf2_msgs;
+pub mod trajectory_msgs;
 pub mod visualization_msgs;
 
 use ros2_client::{Message, MessageTypeName};

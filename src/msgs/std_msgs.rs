@@ -1,4 +1,5 @@
-//! `std_msgs`: Header, ColorRGBA and the plain String used by smoke tests.
+//! `std_msgs`: Header, ColorRGBA, String, and Float64MultiArray (ros2_control's forward
+//! command controllers take it).
 
 use serde::{Deserialize, Serialize};
 
@@ -38,6 +39,31 @@ pub struct StringMsg {
     pub data: String,
 }
 
+/// `std_msgs/msg/MultiArrayDimension`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct MultiArrayDimension {
+    pub label: String,
+    pub size: u32,
+    pub stride: u32,
+}
+
+/// `std_msgs/msg/MultiArrayLayout`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct MultiArrayLayout {
+    pub dim: Vec<MultiArrayDimension>,
+    pub data_offset: u32,
+}
+
+/// `std_msgs/msg/Float64MultiArray`.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct Float64MultiArray {
+    pub layout: MultiArrayLayout,
+    pub data: Vec<f64>,
+}
+
 super::ros_message!(Header, "std_msgs", "Header");
+super::ros_message!(MultiArrayDimension, "std_msgs", "MultiArrayDimension");
+super::ros_message!(MultiArrayLayout, "std_msgs", "MultiArrayLayout");
+super::ros_message!(Float64MultiArray, "std_msgs", "Float64MultiArray");
 super::ros_message!(ColorRGBA, "std_msgs", "ColorRGBA");
 super::ros_message!(StringMsg, "std_msgs", "String");

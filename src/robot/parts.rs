@@ -33,6 +33,18 @@ impl Part {
         format!("/icub/{}/command", self.as_str())
     }
 
+    /// The part's joint trajectories (trajectory_msgs/JointTrajectory), as
+    /// joint_trajectory_controller's `~/joint_trajectory`.
+    pub fn trajectory_topic(self) -> String {
+        format!("/icub/{}/joint_trajectory", self.as_str())
+    }
+
+    /// The part's position commands in [`Part::joints`] order (std_msgs/Float64MultiArray), as
+    /// a forward_command_controller's `~/commands`.
+    pub fn forward_command_topic(self) -> String {
+        format!("/icub/{}/commands", self.as_str())
+    }
+
     /// The joints a command of this part may move.
     pub fn joints(self) -> &'static [&'static str] {
         match self {

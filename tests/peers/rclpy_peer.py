@@ -12,6 +12,8 @@ is the result. Modes:
                       with --decode, decode each sensor_msgs/CompressedImage with OpenCV
                       (as image_transport's compressed plugin does) and report the shapes.
   talk TOPIC TYPE     Publish test messages at --rate for --duration seconds (stamp = now).
+  send SPEC.json      For each entry {topic, type, value, at}: publish `value` once (reliable),
+                      `at` seconds after ready; then wait until --duration.
   tf BASE TIP         Listen to /tf, /tf_static, /robot_description and /icub/joint_states
                       for --duration seconds as a tf2 listener would (tf2_ros is not on PyPI),
                       compose BASE -> TIP from the last /tf whose stamp a joint state has,
@@ -323,6 +325,25 @@ def compose_tf(edges, base, tip):
     return t, q
 
 
+def mode_send(node, args):
+    spec = sorted(json.load(open(args.spec)), key=lambda e: e['at'])
+    pubs = {}
+    for e in spec:
+        if e['topic'] not in pubs:
+            pubs[e['topic']] = node.create_publisher(msg_class(e['type']), e['topic'], qos_for('reliable'))
+    emit({'ready': True})
+    start = time.time()
+    sent = 0
+    for e in spec:
+        while time.time() < start + e['at']:
+            rclpy.spin_once(node, timeout_sec=0.01)
+        pubs[e['topic']].publish(from_plain(msg_class(e['type']), e['value']))
+        sent += 1
+    while time.time() < start + args.duration:
+        rclpy.spin_once(node, timeout_sec=0.01)
+    emit({'result': {'sent': sent}})
+
+
 def mode_tf(node, args):
     import xml.etree.ElementTree as ET
     from tf2_msgs.msg import TFMessage
@@ -384,7 +405,7 @@ def mode_tf(node, args):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument('mode', choices=['interop', 'graph', 'listen', 'talk', 'tf'])
+    ap.add_argument('mode', choices=['interop', 'graph', 'listen', 'talk', 'tf', 'send'])
     ap.add_argument('rest', nargs='*')
     ap.add_argument('--duration', type=float, default=10.0)
     ap.add_argument('--rate', type=float, default=30.0)
@@ -410,6 +431,9 @@ def main():
         elif args.mode == 'listen':
             args.topic, args.type = args.rest[0], args.rest[1]
             mode_listen(node, args)
+        elif args.mode == 'send':
+            args.spec = args.rest[0]
+            mode_send(node, args)
         elif args.mode == 'tf':
             args.base, args.tip = args.rest[0], args.rest[1]
             mode_tf(node, args)

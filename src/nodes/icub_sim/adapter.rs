@@ -9,10 +9,11 @@ use crate::msgs::cds_reach_msgs::{Perturbation, SimGroundTruth};
 use crate::msgs::geometry_msgs::{Pose, Transform, TransformStamped};
 use crate::msgs::rosgraph_msgs::Clock;
 use crate::msgs::sensor_msgs::{CameraInfo, Image, JointState};
-use crate::msgs::std_msgs::{Header, StringMsg};
+use crate::msgs::std_msgs::{Float64MultiArray, Header, StringMsg};
 use crate::msgs::tf2_msgs::TFMessage;
+use crate::msgs::trajectory_msgs::JointTrajectory;
 use crate::robot::link_frames::LinkTransform;
-use crate::robot::names;
+use crate::robot::{names, Part};
 use crate::sim::{GroundTruth, JointReadings};
 use crate::types::{PinholeCamera, Side};
 
@@ -131,6 +132,31 @@ pub fn command(js: JointState) -> JointCommand {
     let mut positions = js.position;
     positions.truncate(n);
     JointCommand { names, positions, unpaired }
+}
+
+/// A trajectory's joint names, its points as (time_from_start [s], positions) and its stamp.
+pub fn trajectory(t: JointTrajectory) -> (Vec<String>, Vec<(f64, Vec<f64>)>, i64) {
+    let points = t
+        .points
+        .into_iter()
+        .map(|p| (p.time_from_start.sec as f64 + p.time_from_start.nanosec as f64 * 1e-9, p.positions))
+        .collect();
+    (t.joint_names, points, t.header.stamp.to_nanos())
+}
+
+/// A forward controller's positions as a command of every joint of `part`, in
+/// [`Part::joints`] order; refused unless there is one value per joint.
+pub fn forward_positions(part: Part, m: Float64MultiArray) -> Result<JointCommand, String> {
+    let joints = part.joints();
+    if m.data.len() != joints.len() {
+        return Err(format!(
+            "{} values for the {} joints of {part} ({})",
+            m.data.len(),
+            joints.len(),
+            joints.join(", ")
+        ));
+    }
+    Ok(JointCommand { names: joints.iter().map(|j| j.to_string()).collect(), positions: m.data, unpaired: 0 })
 }
 
 /// The object and displacement of a perturbation request.

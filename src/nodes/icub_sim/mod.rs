@@ -8,3 +8,4 @@ pub mod pacing;
 pub mod params;
 pub mod schedule;
 pub mod shell;
+pub mod trajectory;

@@ -18,6 +18,8 @@ use ros2_client::Subscription;
 
 use crate::msgs::cds_reach_msgs::Perturbation;
 use crate::msgs::sensor_msgs::JointState;
+use crate::msgs::std_msgs::Float64MultiArray;
+use crate::msgs::trajectory_msgs::JointTrajectory;
 use crate::robot::Part;
 
 /// One message for the simulator.
@@ -25,8 +27,21 @@ use crate::robot::Part;
 pub enum Incoming {
     /// A joint command of one part.
     Command(Part, JointState),
+    /// A joint trajectory for one part.
+    Trajectory(Part, JointTrajectory),
+    /// Positions of all of one part's joints, in [`Part::joints`] order.
+    Positions(Part, Float64MultiArray),
     /// A perturbation request.
     Perturbation(Perturbation),
+}
+
+/// The command subscriptions of one part: joint states by name, trajectories, and
+/// forward-controller position arrays.
+pub struct PartInputs {
+    pub part: Part,
+    pub joint_state: Subscription<JointState>,
+    pub trajectory: Subscription<JointTrajectory>,
+    pub positions: Subscription<Float64MultiArray>,
 }
 
 /// Most messages waiting for the step thread: 2.5 s of the suite's commands (four parts at
@@ -42,20 +57,27 @@ pub struct CommandIntake {
 impl CommandIntake {
     /// Starts the thread over the command subscriptions of each part and the perturbation
     /// subscription. It ends with the process.
-    pub fn start(
-        commands: Vec<(Part, Subscription<JointState>)>,
-        perturbations: Subscription<Perturbation>,
-    ) -> std::io::Result<Self> {
+    pub fn start(commands: Vec<PartInputs>, perturbations: Subscription<Perturbation>) -> std::io::Result<Self> {
         let (tx, rx) = bounded(CAPACITY);
         let oldest = rx.clone();
         let reader = std::thread::Builder::new().name("command intake".into()).spawn(move || {
             // an error names its topic
             type Item = Result<Incoming, (String, String)>;
             let mut streams: Vec<BoxStream<'_, Item>> = Vec::new();
-            for (part, sub) in &commands {
-                let (part, topic) = (*part, part.command_topic());
-                let stream = sub.async_stream().map(move |r| {
+            for inputs in &commands {
+                let part = inputs.part;
+                let (topic, t_topic, p_topic) =
+                    (part.command_topic(), part.trajectory_topic(), part.forward_command_topic());
+                let stream = inputs.joint_state.async_stream().map(move |r| {
                     r.map(|(m, _)| Incoming::Command(part, m)).map_err(|e| (topic.clone(), format!("{e:?}")))
+                });
+                streams.push(stream.boxed());
+                let stream = inputs.trajectory.async_stream().map(move |r| {
+                    r.map(|(m, _)| Incoming::Trajectory(part, m)).map_err(|e| (t_topic.clone(), format!("{e:?}")))
+                });
+                streams.push(stream.boxed());
+                let stream = inputs.positions.async_stream().map(move |r| {
+                    r.map(|(m, _)| Incoming::Positions(part, m)).map_err(|e| (p_topic.clone(), format!("{e:?}")))
                 });
                 streams.push(stream.boxed());
             }

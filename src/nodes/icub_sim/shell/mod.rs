@@ -11,14 +11,17 @@ pub mod tf_outlet;
 use std::time::{Duration, Instant};
 
 use self::camera_outlet::{CameraFrame, CameraOutlet, Picture};
-use self::command_intake::{CommandIntake, Incoming};
+use self::command_intake::{CommandIntake, Incoming, PartInputs};
 use self::compressor::Compressor;
 use self::tf_outlet::TfOutlet;
-use super::commands::apply_command;
+use super::commands::{apply_command, JointCommand};
+use super::trajectory::TrajectoryFollower;
 use super::{adapter, lock_step::LockStep, pacing::Pacer, params, schedule::PublishSchedule};
 use crate::msgs::cds_reach_msgs::{Perturbation, SimGroundTruth};
 use crate::msgs::rosgraph_msgs::Clock;
 use crate::msgs::sensor_msgs::{CameraInfo, CompressedImage, Image, JointState};
+use crate::msgs::std_msgs::Float64MultiArray;
+use crate::msgs::trajectory_msgs::JointTrajectory;
 use crate::nodes::fault_log::FaultLog;
 use crate::robot::Part;
 use crate::ros::compressed_image::Codec;
@@ -36,6 +39,8 @@ pub fn run() -> anyhow::Result<()> {
 
     let clock_pub = shell.publisher::<Clock>("/clock", QosPreset::Clock)?;
     let js_pub = shell.publisher::<JointState>("/icub/joint_states", QosPreset::SensorData)?;
+    // as robot_state_publisher-style tools and a default (reliable) rclpy subscriber expect them
+    let ros_js_pub = shell.publisher::<JointState>("/joint_states", QosPreset::Command)?;
     let mut tf =
         if shell.param_bool("publish_tf") { Some(TfOutlet::start(&mut shell, &urdf, sim.time_ns())?) } else { None };
     let cam = |side: Side, what: &str| format!("/icub/cam/{side}/{what}");
@@ -66,8 +71,14 @@ pub fn run() -> anyhow::Result<()> {
     let gt_pub = shell.publisher::<SimGroundTruth>("/icub/sim/ground_truth", QosPreset::Command)?;
     let mut commands = Vec::new();
     for part in Part::ALL {
-        commands.push((part, shell.subscription::<JointState>(&part.command_topic(), QosPreset::Command)?));
+        commands.push(PartInputs {
+            part,
+            joint_state: shell.subscription::<JointState>(&part.command_topic(), QosPreset::Command)?,
+            trajectory: shell.subscription::<JointTrajectory>(&part.trajectory_topic(), QosPreset::Command)?,
+            positions: shell.subscription::<Float64MultiArray>(&part.forward_command_topic(), QosPreset::Command)?,
+        });
     }
+    let mut trajectories: Vec<TrajectoryFollower> = Vec::new();
     let intake =
         CommandIntake::start(commands, shell.subscription::<Perturbation>("/icub/sim/perturb", QosPreset::Command)?)?;
 
@@ -89,8 +100,44 @@ pub fn run() -> anyhow::Result<()> {
             intake.drain(|incoming| match incoming {
                 Incoming::Command(part, cmd) => {
                     received += 1;
+                    if let Some(k) = trajectories.iter().position(|t| t.part == part) {
+                        trajectories.remove(k);
+                        tracing::info!("{}: a command ends the trajectory {part} was following", part.command_topic());
+                    }
                     apply_command(&mut sim, part, &adapter::command(cmd), &mut faults)
                 }
+                Incoming::Trajectory(part, t) => {
+                    let (names, points, stamp_ns) = adapter::trajectory(t);
+                    let now = sim.joint_readings();
+                    let current = |n: &str| now.names.iter().position(|m| *m == n).map_or(0.0, |i| now.position[i]);
+                    match TrajectoryFollower::new(part, names, &points, stamp_ns, sim.time_ns(), current) {
+                        Ok(follower) => {
+                            tracing::info!(
+                                "{}: following {} points over {:.2} s",
+                                part.trajectory_topic(),
+                                points.len(),
+                                points.last().map_or(0.0, |p| p.0)
+                            );
+                            trajectories.retain(|t| t.part != part);
+                            trajectories.push(follower);
+                        }
+                        Err(e) => tracing::warn!("{}: trajectory refused: {e}", part.trajectory_topic()),
+                    }
+                }
+                Incoming::Positions(part, m) => match adapter::forward_positions(part, m) {
+                    Ok(cmd) => {
+                        received += 1;
+                        apply_command(&mut sim, part, &cmd, &mut faults)
+                    }
+                    Err(e) => {
+                        if faults.first(&format!("{part}/positions/length")) {
+                            tracing::warn!(
+                                "{}: refused: {e} (further refusals like it not logged)",
+                                part.forward_command_topic()
+                            );
+                        }
+                    }
+                },
                 Incoming::Perturbation(p) => {
                     let (object, d) = adapter::perturbation(&p);
                     match sim.perturb(object, d) {
@@ -112,6 +159,15 @@ pub fn run() -> anyhow::Result<()> {
             pacer.restart(wall.elapsed(), sim.time_ns());
         }
 
+        let t_now = sim.time_ns();
+        for t in &trajectories {
+            if let Some(positions) = t.positions_at(t_now) {
+                let cmd = JointCommand { names: t.names().to_vec(), positions, unpaired: 0 };
+                apply_command(&mut sim, t.part, &cmd, &mut faults);
+            }
+        }
+        trajectories.retain(|t| !t.finished(t_now));
+
         if let Err(e) = sim.step() {
             tracing::error!("{e}; the simulator holds the last good state and sim time stops");
             return hold_after_divergence(&shell, &mut sim, &intake, &gt_pub, max_ns > 0, e);
@@ -127,7 +183,9 @@ pub fn run() -> anyhow::Result<()> {
             if let Some(tf) = tf.as_mut() {
                 tf.publish(&readings, sim.object_poses(), t);
             }
-            let _ = js_pub.publish(adapter::joint_state(readings, t));
+            let js = adapter::joint_state(readings, t);
+            let _ = ros_js_pub.publish(js.clone());
+            let _ = js_pub.publish(js);
             lock_step.joint_state_published();
         }
         if due.cameras {
