@@ -19,10 +19,12 @@ pub enum RosArgsError {
     NotAnAssignment { flag: String, arg: String },
     #[error("unknown ROS argument `{0}`")]
     Unknown(String),
+    #[error("`{flag} {value}`: {reason}")]
+    BadValue { flag: String, value: String, reason: String },
 }
 
 /// The ROS part of a node's command line.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct RosArgs {
     /// `-p name:=value`, in order (later ones win).
     pub params: Vec<(String, ParameterValue)>,
@@ -34,10 +36,34 @@ pub struct RosArgs {
     pub namespace: Option<String>,
     /// `-r __node:=name`.
     pub node_name: Option<String>,
-    /// `--log-level level`.
+    /// `--log-level level`: every logger's level.
     pub log_level: Option<String>,
+    /// `--log-level name:=level`: one logger's (the node's name, or a library's).
+    pub logger_levels: Vec<(String, String)>,
+    /// `--disable-rosout-logs` (false) / `--enable-rosout-logs`.
+    pub rosout_logs: bool,
+    /// `--disable-stdout-logs` (false) / `--enable-stdout-logs`: the console.
+    pub stdout_logs: bool,
     /// Arguments outside `--ros-args` blocks.
     pub rest: Vec<String>,
+}
+
+impl Default for RosArgs {
+    /// No arguments: logs to the console and `/rosout` at INFO.
+    fn default() -> Self {
+        RosArgs {
+            params: Vec::new(),
+            params_files: Vec::new(),
+            remaps: Vec::new(),
+            namespace: None,
+            node_name: None,
+            log_level: None,
+            logger_levels: Vec::new(),
+            rosout_logs: true,
+            stdout_logs: true,
+            rest: Vec::new(),
+        }
+    }
 }
 
 impl RosArgs {
@@ -81,16 +107,28 @@ impl RosArgs {
                 }
                 "--log-level" => {
                     let v = value_of(&arg)?;
-                    out.log_level = Some(v.rsplit_once(":=").map(|(_, l)| l.to_string()).unwrap_or(v));
+                    let level = |l: &str| match l.to_lowercase().as_str() {
+                        l @ ("debug" | "info" | "warn" | "error") => Ok(l.to_string()),
+                        "fatal" => Ok("error".to_string()),
+                        _ => Err(RosArgsError::BadValue {
+                            flag: arg.clone(),
+                            value: v.clone(),
+                            reason: "the level is not one of debug, info, warn, error, fatal".into(),
+                        }),
+                    };
+                    match v.split_once(":=") {
+                        Some((name, l)) => out.logger_levels.push((name.to_string(), level(l)?)),
+                        None => out.log_level = Some(level(&v)?),
+                    }
                 }
                 "-e" | "--enclave" => {
                     value_of(&arg)?;
                 }
-                "--disable-rosout-logs"
-                | "--disable-stdout-logs"
-                | "--enable-rosout-logs"
-                | "--enable-stdout-logs"
-                | "--disable-external-lib-logs" => {}
+                "--disable-rosout-logs" => out.rosout_logs = false,
+                "--enable-rosout-logs" => out.rosout_logs = true,
+                "--disable-stdout-logs" => out.stdout_logs = false,
+                "--enable-stdout-logs" => out.stdout_logs = true,
+                "--disable-external-lib-logs" | "--enable-external-lib-logs" => {}
                 other => return Err(RosArgsError::Unknown(other.to_string())),
             }
         }
@@ -168,6 +206,19 @@ mod tests {
         assert_eq!(a.namespace.as_deref(), Some("/robot"));
         assert_eq!(a.node_name.as_deref(), Some("eye"));
         assert_eq!(a.log_level.as_deref(), Some("debug"));
+        assert!(a.rosout_logs && a.stdout_logs);
+        let b = RosArgs::parse([
+            "--ros-args",
+            "--log-level",
+            "eye:=WARN",
+            "--log-level",
+            "rustdds:=debug",
+            "--disable-rosout-logs",
+            "--disable-stdout-logs",
+        ])
+        .unwrap();
+        assert_eq!(b.logger_levels, vec![("eye".into(), "warn".into()), ("rustdds".into(), "debug".into())]);
+        assert!(!b.rosout_logs && !b.stdout_logs && b.log_level.is_none());
     }
 
     #[test]
@@ -178,5 +229,9 @@ mod tests {
             RosArgsError::NotAnAssignment { .. }
         ));
         assert!(matches!(RosArgs::parse(["--ros-args", "--bogus"]).unwrap_err(), RosArgsError::Unknown(_)));
+        assert!(matches!(
+            RosArgs::parse(["--ros-args", "--log-level", "eye:=loud"]).unwrap_err(),
+            RosArgsError::BadValue { .. }
+        ));
     }
 }

@@ -26,19 +26,75 @@ fn sink() -> &'static Arc<Mutex<Option<RosoutSink>>> {
     SINK.get_or_init(|| Arc::new(Mutex::new(None)))
 }
 
-/// Installs the process's tracing subscriber: stderr (filtered by `RUST_LOG` or
-/// `level`) plus `/rosout` once [`attach_rosout`] is called. Safe to call twice.
-pub fn init_logging(level: Option<&str>) {
-    let filter = std::env::var("RUST_LOG")
-        .ok()
-        .or_else(|| level.map(|l| format!("{},rustdds=off,ros2_client=warn", l.to_lowercase())))
-        .unwrap_or_else(|| "info,rustdds=off,ros2_client=warn".to_string());
-    let fmt = tracing_subscriber::fmt::layer().with_writer(std::io::stderr).with_target(false);
+/// How a process logs (from its ROS arguments).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LogOptions {
+    /// Every logger's level (`--log-level level`); INFO if none.
+    pub level: Option<String>,
+    /// One logger's level (`--log-level name:=level`): the node's own name sets this
+    /// crate's records, any other name is a library's target (`rustdds`, `ros2_client`).
+    pub logger_levels: Vec<(String, String)>,
+    /// The names the node answers to (its default and `__node` names).
+    pub node_names: Vec<String>,
+    /// Records on the console (stderr), as rcutils prints them.
+    pub console: bool,
+}
+
+impl LogOptions {
+    /// The `tracing` filter: `RUST_LOG` if set, else the levels asked for, with the
+    /// transport quiet unless a level names it.
+    pub fn filter(&self) -> String {
+        if let Ok(env) = std::env::var("RUST_LOG") {
+            return env;
+        }
+        let level = self.level.as_deref().unwrap_or("info").to_lowercase();
+        let mut directives = vec![level, "rustdds=off".to_string(), "ros2_client=warn".to_string()];
+        for (name, level) in &self.logger_levels {
+            let target = if self.node_names.contains(name) { env!("CARGO_CRATE_NAME") } else { name.as_str() };
+            directives.push(format!("{target}={level}"));
+        }
+        directives.join(",")
+    }
+}
+
+/// Installs the process's tracing subscriber: the console (stderr, rcutils' format
+/// `[LEVEL] [seconds.nanoseconds] [node]: message`) unless disabled, plus `/rosout` once
+/// [`attach_rosout`] is called, both filtered by the levels asked for. Safe to call twice
+/// (the first call's options hold).
+pub fn init_logging(options: &LogOptions) {
+    if let Some(name) = options.node_names.last() {
+        let _ = LOGGER_NAME.set(name.clone());
+    }
+    let filter = options.filter();
+    let console = options.console.then_some(ConsoleLayer);
     let _ = tracing_subscriber::registry()
         .with(EnvFilter::try_new(&filter).unwrap_or_else(|_| EnvFilter::new("info")))
-        .with(fmt)
+        .with(console)
         .with(RosoutLayer)
         .try_init();
+}
+
+/// The logger name the console prints: the node's (set before the node exists).
+static LOGGER_NAME: OnceLock<String> = OnceLock::new();
+
+/// rcutils' console output: `[INFO] [1735040000.123456789] [icub_sim]: message`.
+struct ConsoleLayer;
+
+impl<S: Subscriber> Layer<S> for ConsoleLayer {
+    fn on_event(&self, event: &Event<'_>, _ctx: Context<'_, S>) {
+        let mut v = MessageVisitor(String::new());
+        event.record(&mut v);
+        let now = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).unwrap_or_default();
+        let severity = match *event.metadata().level() {
+            Level::ERROR => "ERROR",
+            Level::WARN => "WARN",
+            Level::INFO => "INFO",
+            _ => "DEBUG",
+        };
+        let name = LOGGER_NAME.get().map_or(env!("CARGO_CRATE_NAME"), String::as_str);
+        let line = format!("[{severity}] [{}.{:09}] [{name}]: {}\n", now.as_secs(), now.subsec_nanos(), v.0);
+        let _ = std::io::Write::write_all(&mut std::io::stderr().lock(), line.as_bytes());
+    }
 }
 
 /// Sends this process's log records at INFO and above to `publisher` from now on.

@@ -141,8 +141,13 @@ impl NodeShell {
         S: Into<String>,
     {
         let args = RosArgs::parse(argv)?;
-        rosout_layer::init_logging(args.log_level.as_deref());
         let name = args.node_name.clone().unwrap_or_else(|| default_name.to_string());
+        rosout_layer::init_logging(&rosout_layer::LogOptions {
+            level: args.log_level.clone(),
+            logger_levels: args.logger_levels.clone(),
+            node_names: vec![default_name.to_string(), name.clone()],
+            console: args.stdout_logs,
+        });
         let namespace = args.namespace.clone().unwrap_or_else(|| "/".to_string());
         let values = resolve_parameters(&specs, &args, &namespace, &name)?;
         let specs = Arc::new(specs);
@@ -190,9 +195,11 @@ impl NodeShell {
         if follow_clock {
             shell.follow_clock()?;
         }
-        match shell.publisher::<crate::msgs::rcl_interfaces::Log>("/rosout", QosPreset::Rosout) {
-            Ok(p) => rosout_layer::attach_rosout(&name, p),
-            Err(e) => tracing::warn!("no /rosout: {e}"),
+        if shell.args.rosout_logs {
+            match shell.publisher::<crate::msgs::rcl_interfaces::Log>("/rosout", QosPreset::Rosout) {
+                Ok(p) => rosout_layer::attach_rosout(&name, p),
+                Err(e) => tracing::warn!("no /rosout: {e}"),
+            }
         }
         tracing::info!("{} started on domain {}", shell.node.fully_qualified_name(), shell.node.domain_id());
         Ok(shell)
