@@ -409,8 +409,8 @@ fn rclpy_sees_node_topics_and_parameters() {
     )
     .expect("params");
     let specs = vec![
-        ParamSpec::f64("gain", 1.0, "a gain").live(),
-        ParamSpec::i64("rate_hz", 30, "a rate"),
+        ParamSpec::f64("gain", 1.0, "a gain").with_range(0.0, 5.0).live(),
+        ParamSpec::i64("rate_hz", 30, "a rate").with_range(1.0, 100.0),
         ParamSpec::string("label", "x", "a label"),
     ];
     let argv = [
@@ -474,6 +474,19 @@ fn rclpy_sees_node_topics_and_parameters() {
     assert!(r["set_readonly"][0]["reason"].as_str().unwrap_or("").contains("read-only"), "{r}");
     assert_eq!(shell.param_i64("rate_hz"), 50);
     assert_eq!(shell.param_f64("gain"), 2.5);
+    // describe_parameters carries the declarations (issue 29, item 6), as `ros2 param describe` shows them
+    let d = &r["param_descriptors"];
+    assert_eq!((d[0]["name"].as_str(), d[0]["description"].as_str()), (Some("gain"), Some("a gain")), "{r}");
+    assert_eq!((d[0]["type"].as_u64(), d[0]["read_only"].as_bool()), (Some(3), Some(false)), "{r}");
+    let range = &d[0]["floating_point_range"][0];
+    assert_eq!((range["from_value"].as_f64(), range["to_value"].as_f64()), (Some(0.0), Some(5.0)), "{r}");
+    assert_eq!((d[1]["description"].as_str(), d[1]["read_only"].as_bool()), (Some("a rate"), Some(true)), "{r}");
+    let range = &d[1]["integer_range"][0];
+    assert_eq!(
+        (range["from_value"].as_i64(), range["to_value"].as_i64(), range["step"].as_i64()),
+        (Some(1), Some(100), Some(1))
+    );
+    assert_eq!(d[2]["description"].as_str(), Some("a label"), "{r}");
 }
 
 #[test]

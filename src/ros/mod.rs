@@ -4,6 +4,7 @@
 pub mod compressed_image;
 pub mod domain;
 pub mod inbox;
+pub mod param_services;
 pub mod param_yaml;
 pub mod params;
 pub mod qos;

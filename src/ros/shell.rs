@@ -13,8 +13,9 @@ use ros2_client::{Context, Name, Node, NodeName, NodeOptions, ParameterValue, Pu
 use thiserror::Error;
 
 use super::domain::{self, DomainError};
+use super::param_services::{self, LiveParameters};
 use super::param_yaml::{self, ParamFileError};
-use super::params::{ParamRefused, ParamSource, ParamSpec, ParamType};
+use super::params::{ParamRefused, ParamSource, ParamSpec};
 use super::qos::QosPreset;
 use super::ros_args::{RosArgs, RosArgsError};
 use super::rosout_layer;
@@ -50,7 +51,9 @@ pub struct NodeShell {
     specs: Arc<Vec<ParamSpec>>,
     context: Context,
     sim_time_ns: Arc<AtomicI64>,
+    parameters: Arc<LiveParameters>,
     _spinner: Option<JoinHandle<()>>,
+    _parameter_services: JoinHandle<()>,
 }
 
 /// Resolves the declared parameters against the files and `-p` arguments.
@@ -153,26 +156,16 @@ impl NodeShell {
         let specs = Arc::new(specs);
 
         let context = domain::context_on(domain)?;
-        let validator_specs = specs.clone();
-        // ros2-client validates the declarations too: read-only parameters are refused only
-        // once the node is up
-        let running = Arc::new(std::sync::atomic::AtomicBool::new(false));
-        let validator_running = running.clone();
-        let mut options = NodeOptions::new().enable_rosout(false).start_parameter_services(true).parameter_validator(
-            Box::new(move |pname: &str, value: &ParameterValue| {
-                let live = validator_running.load(std::sync::atomic::Ordering::Acquire);
-                validate_set(&validator_specs, pname, value, live).map_err(|e| e.to_string())
-            }),
-        );
-        for (pname, value) in &values {
-            options = options.declare_parameter(pname, value.clone());
-        }
+        // the parameter services are ours (param_services): ros2-client's cannot describe
+        let options = NodeOptions::new().enable_rosout(false).start_parameter_services(false);
         let node_name = NodeName::new(&namespace, &name)
             .map_err(|e| ShellError::Node { name: name.clone(), reason: format!("{e}") })?;
         let mut node = context
             .new_node(node_name, options)
             .map_err(|e| ShellError::Node { name: name.clone(), reason: format!("{e:?}") })?;
-        running.store(true, std::sync::atomic::Ordering::Release);
+        let parameters = Arc::new(LiveParameters::new(specs.clone(), values));
+        let services = param_services::serve(&mut node, parameters.clone())
+            .map_err(|reason| ShellError::Node { name: name.clone(), reason })?;
         let spinner = node.spinner().map_err(|e| ShellError::Node { name: name.clone(), reason: format!("{e:?}") })?;
         let spin_thread = std::thread::Builder::new()
             .name(format!("{name}-spinner"))
@@ -190,7 +183,9 @@ impl NodeShell {
             specs,
             context,
             sim_time_ns: Arc::new(AtomicI64::new(0)),
+            parameters,
             _spinner: Some(spin_thread),
+            _parameter_services: services,
         };
         if follow_clock {
             shell.follow_clock()?;
@@ -257,8 +252,8 @@ impl NodeShell {
 
     /// The current value of a declared parameter (defaults to its declaration).
     fn current(&self, name: &str) -> ParameterValue {
-        self.node
-            .get_parameter(name)
+        self.parameters
+            .get(name)
             .or_else(|| self.specs.iter().find(|s| s.name == name).map(|s| s.default.clone()))
             .unwrap_or(ParameterValue::NotSet)
     }
@@ -307,28 +302,10 @@ impl ParamSource for NodeShell {
     }
 }
 
-/// The validator of the node's parameters: `running` false while they are declared (every
-/// parameter may be set then), true for a set over the parameter services.
-fn validate_set(specs: &[ParamSpec], name: &str, value: &ParameterValue, running: bool) -> Result<(), ParamRefused> {
-    if name == "use_sim_time" {
-        return match value {
-            ParameterValue::Boolean(_) => Ok(()),
-            _ => Err(ParamRefused::SimTimeNotBool),
-        };
-    }
-    let spec = specs.iter().find(|s| s.name == name).ok_or_else(|| ParamRefused::Unknown(name.into()))?;
-    if running && !spec.live {
-        return Err(ParamRefused::ReadOnly(name.into()));
-    }
-    if ParamType::of(value) != spec.param_type() {
-        return Err(spec.wrong_type(value));
-    }
-    spec.accept(value).map(|_| ())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::ros::param_services::validate_set;
 
     fn specs() -> Vec<ParamSpec> {
         vec![

@@ -185,6 +185,9 @@ def mode_graph(node, args):
     names = args.params.split(',') if args.params else []
     r = call(GetParameters, 'get_parameters', GetParameters.Request(names=names))
     out['param_values'] = [to_plain(v) for v in r.values] if r else None
+    from rcl_interfaces.srv import DescribeParameters
+    r = call(DescribeParameters, 'describe_parameters', DescribeParameters.Request(names=names))
+    out['param_descriptors'] = [to_plain(d) for d in r.descriptors] if r else None
     if args.set_name:
         if args.set_value.startswith('['):  # a double array, e.g. [0.0,-0.04,0.0]
             values = [float(x) for x in args.set_value.strip('[]').split(',') if x.strip()]
