@@ -29,6 +29,9 @@ pub struct SuiteOptions {
     pub planner_args: Vec<String>,
     /// More `--ros-args` of vision_segmentation.
     pub vision_args: Vec<String>,
+    /// Every node under this namespace (`-r __ns:=…`), the simulator's `/clock` too
+    /// (`<namespace>/clock`): two suites in one domain never hear each other.
+    pub namespace: Option<String>,
 }
 
 impl SuiteOptions {
@@ -47,6 +50,7 @@ impl SuiteOptions {
             models: None,
             planner_args: Vec::new(),
             vision_args: Vec::new(),
+            namespace: None,
         })
     }
 }
@@ -103,6 +107,10 @@ pub fn nodes(opts: &SuiteOptions) -> Vec<(&'static str, Vec<String>)> {
                     }
                 }
             }
+            if let Some(ns) = &opts.namespace {
+                let ns = ns.trim_end_matches('/');
+                args.extend(["-r".to_string(), format!("__ns:={ns}"), "-r".into(), format!("/clock:={ns}/clock")]);
+            }
             (node.name, args)
         })
         .collect()
@@ -126,6 +134,10 @@ impl Suite {
     /// and started again (measured: about one suite start in ten had a node hang before its
     /// DDS participant came up when all eight started at once; the cause is not found yet).
     pub fn start(opts: &SuiteOptions) -> anyhow::Result<Suite> {
+        if let Some(ns) = &opts.namespace {
+            ros2_client::NodeName::new(ns, "probe")
+                .map_err(|e| anyhow::anyhow!("namespace `{ns}` is not a valid ROS namespace: {e}"))?;
+        }
         let mut suite = Suite { children: Vec::new(), restarted: Vec::new() };
         if let Some(d) = &opts.log_dir {
             std::fs::create_dir_all(d).with_context(|| format!("creating {}", d.display()))?;
@@ -294,6 +306,7 @@ mod tests {
             models: Some(PathBuf::from("learned")),
             planner_args: Vec::new(),
             vision_args: Vec::new(),
+            namespace: None,
         };
         let args = |node: &str| nodes(&opts).into_iter().find(|(n, _)| *n == node).map(|(_, a)| a.join(" "));
         for node in ["gaze_ds", "eye_arm_coupling", "arm_ds", "arm_hand_coupling", "hand_ds"] {

@@ -670,15 +670,16 @@ fn compressed_images_of_the_simulator_are_recorded_read_by_third_parties_and_pla
 
     let listener = Peer::spawn(
         domain + 1,
-        // rclpy's default profile (reliable, depth 10) against bag play's reliable writers: a
-        // best-effort reader (depth 5) lost 4 of 235 frames while CI loaded both cores
+        // rclpy's default profile (reliable, depth 10) against `bag play --reliable` (the topic
+        // was recorded best effort): a best-effort reader (depth 5) lost 4 of 235 frames while
+        // CI loaded both cores
         &["listen", topic, "sensor_msgs/msg/CompressedImage", "--duration", "14", "--qos", "reliable", "--decode"],
     );
     listener.wait_ready(Duration::from_secs(30));
     let status = Command::new(env!("CARGO_BIN_EXE_cds_reach"))
         .args(["bag", "play"])
         .arg(&bag)
-        .args(["--wait", "2"])
+        .args(["--wait", "2", "--reliable"])
         .env("ROS_DOMAIN_ID", (domain + 1).to_string())
         .status()
         .expect("play");

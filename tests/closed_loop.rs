@@ -65,6 +65,7 @@ fn run_with(
         models: models(),
         planner_args: Vec::new(),
         vision_args: Vec::new(),
+        namespace: None,
     };
     let ctx = context_on(domain).expect("context");
     let bag = dir.join("bag");
@@ -478,6 +479,7 @@ fn bag_record_all_beside_the_suite_stops_on_time_and_on_sigint_with_readable_bag
         models: models(),
         planner_args: Vec::new(),
         vision_args: Vec::new(),
+        namespace: None,
     };
     let suite = Suite::start(&opts).expect("suite");
     let recorder = |bag: &Path, duration: Option<&str>| {
@@ -644,4 +646,63 @@ fn the_study_judges_its_trials_from_their_bags_as_the_paper_judges_people() {
         "fig4: a fixated and an unfixated trial's speed"
     );
     assert!(png_check::Plot::open(&dir.join("fig7.png")).pixels_of([200, 40, 40]) > 20, "fig7: obs3's exits");
+}
+
+/// Names follow the node (issue 29, item 5): two complete suites in one domain, one under
+/// `/left_robot` (no obstacle) and one under `/right_robot` (the default scene), each
+/// simulator's `/clock` remapped into its namespace, at half real time for two cores. Both
+/// grasp and hold their glass, and nothing is published on the suite's un-namespaced topics.
+/// Domain 148. The same by hand: `cds_reach suite --namespace /left_robot` beside another.
+#[test]
+fn two_suites_in_one_domain_under_their_own_namespaces_both_grasp_and_never_hear_each_other() {
+    use cds_reach::msgs::cds_reach_msgs::SimGroundTruth;
+    use cds_reach::msgs::sensor_msgs::JointState;
+    use cds_reach::ros::{NodeShell, QosPreset};
+    let _alone = ONE_SUITE.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
+    let domain = 148;
+    let dir = tempfile::tempdir().expect("tempdir").keep();
+    let opts = |ns: &str, scene: &str| SuiteOptions {
+        bin_dir: Path::new(env!("CARGO_BIN_EXE_icub_sim")).parent().expect("bin dir").to_path_buf(),
+        scene: repo().join("config/scenes").join(scene),
+        domain: Some(domain),
+        margin: None,
+        log_dir: Some(dir.join(ns.trim_start_matches('/'))),
+        real_time_factor: 0.5,
+        models: models(),
+        planner_args: Vec::new(),
+        vision_args: Vec::new(),
+        namespace: Some(ns.to_string()),
+    };
+    let mut shell = NodeShell::start_on_domain(domain, "namespace_test", vec![], Vec::<String>::new()).expect("node");
+    let mut left_in =
+        shell.inbox::<SimGroundTruth>("/left_robot/icub/sim/ground_truth", QosPreset::Command).expect("sub");
+    let mut right_in =
+        shell.inbox::<SimGroundTruth>("/right_robot/icub/sim/ground_truth", QosPreset::Command).expect("sub");
+    let mut global_in = shell.inbox::<JointState>("/icub/joint_states", QosPreset::SensorData).expect("sub");
+    let left = Suite::start(&opts("/left_robot", "no_obstacle.yaml")).expect("the left suite");
+    let right = Suite::start(&opts("/right_robot", "default.yaml")).expect("the right suite");
+    let (mut left_held, mut right_held, mut global) = (None, None, 0);
+    let started = std::time::Instant::now();
+    while started.elapsed() < Duration::from_secs(90) && (left_held.is_none() || right_held.is_none()) {
+        left_in.drain(|g, _| {
+            if g.target_held && left_held.is_none() {
+                left_held = Some(g.header.stamp.to_nanos() as f64 * 1e-9);
+            }
+        });
+        right_in.drain(|g, _| {
+            if g.target_held && right_held.is_none() {
+                right_held = Some(g.header.stamp.to_nanos() as f64 * 1e-9);
+            }
+        });
+        global += global_in.drain(|_, _| {});
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    left.stop(Duration::from_secs(3));
+    right.stop(Duration::from_secs(3));
+    eprintln!("held at sim time: left {left_held:?} s, right {right_held:?} s; logs {}", dir.display());
+    assert!(
+        left_held.is_some() && right_held.is_some(),
+        "both hold their glass: left {left_held:?}, right {right_held:?}"
+    );
+    assert_eq!(global, 0, "joint states on the un-namespaced /icub/joint_states");
 }

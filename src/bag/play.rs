@@ -25,8 +25,8 @@ pub struct PlayOptions {
     pub clock_hz: Option<f64>,
     /// Wait this long after creating the writers, so subscribers can match.
     pub discovery_wait: Duration,
-    /// Best-effort writers on every topic (else each topic's recorded QoS).
-    pub best_effort: bool,
+    /// Each topic's recorded reliability, or one for every topic.
+    pub reliability: PlayReliability,
     /// Only these recorded topics (`None`: all).
     pub topics: Option<Vec<String>>,
     /// Play again from the start until shut down.
@@ -41,12 +41,22 @@ impl Default for PlayOptions {
             rate: 1.0,
             clock_hz: None,
             discovery_wait: Duration::from_secs(1),
-            best_effort: false,
+            reliability: PlayReliability::AsRecorded,
             topics: None,
             loop_playback: false,
             remaps: Vec::new(),
         }
     }
+}
+
+/// The reliability of the player's writers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PlayReliability {
+    /// As each topic was recorded (a best-effort topic matches no reliable subscriber, as in rosbag2).
+    AsRecorded,
+    BestEffort,
+    /// Reliable everywhere: reaches reliable and best-effort subscribers alike.
+    Reliable,
 }
 
 /// `from:=to`, both absolute topic names.
@@ -99,9 +109,14 @@ impl RecordedQos {
         }
     }
 
-    fn policies(self, best_effort: bool) -> rustdds::QosPolicies {
+    fn policies(self, reliability: PlayReliability) -> rustdds::QosPolicies {
+        let reliable = match reliability {
+            PlayReliability::AsRecorded => self.reliable,
+            PlayReliability::BestEffort => false,
+            PlayReliability::Reliable => true,
+        };
         QosPolicyBuilder::new()
-            .reliability(if self.reliable && !best_effort {
+            .reliability(if reliable {
                 Reliability::Reliable { max_blocking_time: rustdds::Duration::from_millis(100) }
             } else {
                 Reliability::BestEffort
@@ -142,7 +157,7 @@ pub fn play(
         }
         let published = options.remaps.iter().find(|(from, _)| from == name).map_or(name, |(_, to)| to);
         let (pkg, ty) = split_type_name(&t.topic_metadata.type_name)?;
-        let qos = RecordedQos::from_profiles(&t.topic_metadata.offered_qos_profiles).policies(options.best_effort);
+        let qos = RecordedQos::from_profiles(&t.topic_metadata.offered_qos_profiles).policies(options.reliability);
         let dds_topic = participant
             .create_topic(format!("rt{published}"), format!("{pkg}::msg::dds_::{ty}_"), &qos, TopicKind::NoKey)
             .map_err(|e| BagError::Dds(e.to_string()))?;

@@ -7,7 +7,7 @@ use super::values;
 use clap::{Args, Subcommand};
 use regex::Regex;
 
-use crate::bag::play::{parse_remap, play, PlayOptions};
+use crate::bag::play::{parse_remap, play, PlayOptions, PlayReliability};
 use crate::bag::record::{record, RecordOptions};
 use crate::bag::BagReader;
 use crate::bag::ChunkCompression;
@@ -63,8 +63,11 @@ pub struct PlayArgs {
     #[arg(long, default_value_t = 1.0, value_parser = values::wait_seconds)]
     pub wait: f64,
     /// Best-effort writers on every topic (default: each topic with the QoS it was recorded with).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "reliable")]
     pub best_effort: bool,
+    /// Reliable writers on every topic: they reach reliable subscribers of topics recorded best effort.
+    #[arg(long)]
+    pub reliable: bool,
     /// Play only these topics (as recorded, before any remapping).
     #[arg(long, num_args = 1..)]
     pub topics: Vec<String>,
@@ -129,7 +132,11 @@ pub fn run(cmd: BagCommand) -> anyhow::Result<()> {
                 rate: a.rate,
                 clock_hz: a.clock,
                 discovery_wait: Duration::from_secs_f64(a.wait.max(0.0)),
-                best_effort: a.best_effort,
+                reliability: match (a.best_effort, a.reliable) {
+                    (true, _) => PlayReliability::BestEffort,
+                    (_, true) => PlayReliability::Reliable,
+                    _ => PlayReliability::AsRecorded,
+                },
                 topics: (!a.topics.is_empty()).then_some(a.topics),
                 loop_playback: a.loop_playback,
                 remaps: a.remaps.iter().map(|r| parse_remap(r)).collect::<Result<_, _>>()?,

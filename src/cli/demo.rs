@@ -119,6 +119,7 @@ pub fn run(args: DemoArgs) -> anyhow::Result<()> {
         models: args.models.clone(),
         planner_args: args.planner_params.iter().flat_map(|p| ["-p".to_string(), p.clone()]).collect(),
         vision_args: args.vision_params.iter().flat_map(|p| ["-p".to_string(), p.clone()]).collect(),
+        namespace: None,
     };
     let mut shell = NodeShell::start_with_args("cds_reach_demo", vec![], Vec::<String>::new())?;
     let mut truth_in = shell.inbox::<SimGroundTruth>("/icub/sim/ground_truth", QosPreset::Command)?;

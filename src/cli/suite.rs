@@ -21,6 +21,12 @@ pub struct SuiteArgs {
     /// Folder of the five CDS model files (default: config/models/).
     #[arg(long)]
     pub models: Option<PathBuf>,
+    /// Every node under this namespace, its simulator's `/clock` too (two suites in one domain).
+    #[arg(long)]
+    pub namespace: Option<String>,
+    /// Simulator real-time factor (0.5 lets two suites share two cores).
+    #[arg(long, default_value_t = 1.0, value_parser = values::speed)]
+    pub real_time_factor: f64,
     /// Prints each node's command line (JSON: [[binary, args…], …]) instead of starting them.
     #[arg(long)]
     pub print_commands: bool,
@@ -34,6 +40,8 @@ pub fn run(args: SuiteArgs) -> anyhow::Result<()> {
     opts.margin = args.margin.or(opts.margin);
     opts.models = args.models;
     opts.planner_args = args.planner_args;
+    opts.namespace = args.namespace;
+    opts.real_time_factor = args.real_time_factor;
     if args.print_commands {
         let commands: Vec<Vec<String>> = nodes(&opts)
             .into_iter()

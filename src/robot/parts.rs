@@ -30,19 +30,19 @@ impl Part {
 
     /// `/icub/<part>/command`.
     pub fn command_topic(self) -> String {
-        format!("/icub/{}/command", self.as_str())
+        format!("icub/{}/command", self.as_str())
     }
 
     /// The part's joint trajectories (trajectory_msgs/JointTrajectory), as
     /// joint_trajectory_controller's `~/joint_trajectory`.
     pub fn trajectory_topic(self) -> String {
-        format!("/icub/{}/joint_trajectory", self.as_str())
+        format!("icub/{}/joint_trajectory", self.as_str())
     }
 
     /// The part's position commands in [`Part::joints`] order (std_msgs/Float64MultiArray), as
     /// a forward_command_controller's `~/commands`.
     pub fn forward_command_topic(self) -> String {
-        format!("/icub/{}/commands", self.as_str())
+        format!("icub/{}/commands", self.as_str())
     }
 
     /// The joints a command of this part may move.
@@ -83,6 +83,6 @@ mod tests {
         unique.dedup();
         assert_eq!(all.len(), unique.len());
         assert!(Part::Head.has_joint("eyes_vergence") && !Part::Torso.has_joint("eyes_vergence"));
-        assert_eq!(Part::RightHand.command_topic(), "/icub/right_hand/command");
+        assert_eq!(Part::RightHand.command_topic(), "icub/right_hand/command");
     }
 }

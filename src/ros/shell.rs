@@ -206,13 +206,18 @@ impl NodeShell {
     }
 
     /// The absolute name `topic` resolves to after remapping and the namespace.
+    /// As rcl resolves: an absolute name as it is, `~/x` under the node (`/ns/node/x`), any
+    /// other under the node's namespace (`/ns/x`), so that `-r __ns:=/robot2` moves every
+    /// topic of the suite but the global ones (`/clock`, `/rosout`, `/parameter_events`).
     pub fn resolve_topic(&self, topic: &str) -> String {
         let t = self.args.remap(topic);
         if t.starts_with('/') {
             t.to_string()
+        } else if let Some(private) = t.strip_prefix("~/") {
+            format!("{}/{private}", self.node.fully_qualified_name().trim_end_matches('/'))
         } else {
             let ns = self.node.namespace().trim_end_matches('/');
-            format!("{ns}/{}", t.trim_start_matches("~/"))
+            format!("{ns}/{t}")
         }
     }
 

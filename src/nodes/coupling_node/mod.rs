@@ -9,8 +9,8 @@ pub use shell::CouplingNode;
 /// `eye_arm_coupling`: `ξ̃a = E[ξa | Ψ(ξe)]` for every `/cds/eye_state`, on `/cds/arm_desired`.
 pub const EYE_ARM: CouplingNode = CouplingNode {
     name: "eye_arm_coupling",
-    master_topic: "/cds/eye_state",
-    slave_topic: "/cds/arm_desired",
+    master_topic: "cds/eye_state",
+    slave_topic: "cds/arm_desired",
     slave_name: "arm",
     default_model: "config/models/eye_arm_coupling.yaml",
 };
@@ -18,8 +18,8 @@ pub const EYE_ARM: CouplingNode = CouplingNode {
 /// `arm_hand_coupling`: `ξ̃h = E[ξh | Ψ(ξa)]` for every `/cds/arm_state`, on `/cds/hand_desired`.
 pub const ARM_HAND: CouplingNode = CouplingNode {
     name: "arm_hand_coupling",
-    master_topic: "/cds/arm_state",
-    slave_topic: "/cds/hand_desired",
+    master_topic: "cds/arm_state",
+    slave_topic: "cds/hand_desired",
     slave_name: "hand",
     default_model: "config/models/arm_hand_coupling.yaml",
 };

@@ -176,7 +176,7 @@ pub trait DsMessages: Embodiment {
 impl DsMessages for GazeEmbodiment {
     type MasterMessage = ObjectEstimates;
     const LEVEL: &'static str = "eye";
-    const STATE_TOPIC: &'static str = "/cds/eye_state";
+    const STATE_TOPIC: &'static str = "cds/eye_state";
     const COMMANDS: &'static [Part] = &[Part::Head];
 
     fn master(m: &ObjectEstimates) -> Option<Vec<VisualTarget>> {
@@ -201,7 +201,7 @@ impl DsMessages for GazeEmbodiment {
 impl DsMessages for ArmEmbodiment {
     type MasterMessage = DsState;
     const LEVEL: &'static str = "arm";
-    const STATE_TOPIC: &'static str = "/cds/arm_state";
+    const STATE_TOPIC: &'static str = "cds/arm_state";
     const COMMANDS: &'static [Part] = &[Part::Torso, Part::RightArm];
 
     fn master(m: &DsState) -> Option<Vector3<f64>> {
@@ -227,7 +227,7 @@ impl DsMessages for ArmEmbodiment {
 impl DsMessages for HandEmbodiment {
     type MasterMessage = DsState;
     const LEVEL: &'static str = "hand";
-    const STATE_TOPIC: &'static str = "/cds/hand_state";
+    const STATE_TOPIC: &'static str = "cds/hand_state";
     const COMMANDS: &'static [Part] = &[Part::RightHand];
 
     fn master(m: &DsState) -> Option<SVector<f64, HAND_DOF>> {

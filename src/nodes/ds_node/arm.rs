@@ -218,7 +218,7 @@ impl Embodiment for ArmEmbodiment {
     type Reading = SVector<f64, REACH_DOF>;
     /// Torso + right arm joints, reach-chain order.
     type Command = SVector<f64, REACH_DOF>;
-    const MASTER: &'static str = "/cds/arm_desired";
+    const MASTER: &'static str = "cds/arm_desired";
     const HOLDING: &'static str = "the arm stops";
 
     fn take_segment(&mut self, s: &Segment) {

@@ -129,7 +129,7 @@ impl Embodiment for GazeEmbodiment {
     type Master = Vec<VisualTarget>;
     type Reading = HeadReading;
     type Command = GazeCommand;
-    const MASTER: &'static str = "/vision/objects";
+    const MASTER: &'static str = "vision/objects";
     const HOLDING: &'static str = "the gaze holds";
 
     fn take_segment(&mut self, s: &Segment) {

@@ -156,7 +156,7 @@ impl Embodiment for HandEmbodiment {
     type Master = SVector<f64, HAND_DOF>;
     type Reading = SVector<f64, HAND_DOF>;
     type Command = SVector<f64, HAND_DOF>;
-    const MASTER: &'static str = "/cds/hand_desired";
+    const MASTER: &'static str = "cds/hand_desired";
     const HOLDING: &'static str = "the hand keeps its posture";
 
     fn take_segment(&mut self, s: &Segment) {

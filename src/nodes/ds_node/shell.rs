@@ -32,9 +32,9 @@ pub const HAND: DsNodeKind<HandEmbodiment> =
 pub fn run<E: DsMessages>(kind: &DsNodeKind<E>) -> anyhow::Result<()> {
     let mut shell = NodeShell::start(kind.name, (kind.specs)())?;
     let mut node = (kind.build)(&shell)?;
-    let mut segment_in = shell.inbox::<TaskSegment>("/planner/segment", QosPreset::LatchedState)?;
+    let mut segment_in = shell.inbox::<TaskSegment>("planner/segment", QosPreset::LatchedState)?;
     let mut master_in = shell.inbox::<E::MasterMessage>(E::MASTER, QosPreset::Command)?;
-    let mut joints_in = shell.inbox::<JointState>("/icub/joint_states", QosPreset::SensorData)?;
+    let mut joints_in = shell.inbox::<JointState>("icub/joint_states", QosPreset::SensorData)?;
     let state_pub = shell.publisher::<DsState>(E::STATE_TOPIC, QosPreset::Command)?;
     let command_pubs = E::COMMANDS
         .iter()

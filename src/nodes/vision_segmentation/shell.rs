@@ -29,7 +29,7 @@ enum CameraInbox {
 
 impl CameraInbox {
     fn open(shell: &mut NodeShell, side: Side, transport: &str) -> anyhow::Result<Self> {
-        let topic = |what: &str| format!("/icub/cam/{side}/{what}");
+        let topic = |what: &str| format!("icub/cam/{side}/{what}");
         Ok(match transport {
             "raw" => CameraInbox::Raw(shell.inbox(&topic("image_raw"), QosPreset::SensorData)?),
             "compressed" => {
@@ -76,13 +76,13 @@ pub fn run() -> anyhow::Result<()> {
         left: CameraInbox::open(&mut shell, Side::Left, &transport)?,
         right: CameraInbox::open(&mut shell, Side::Right, &transport)?,
     };
-    let info = |side: Side| format!("/icub/cam/{side}/camera_info");
+    let info = |side: Side| format!("icub/cam/{side}/camera_info");
     let mut infos = Stereo {
         left: shell.inbox::<CameraInfo>(&info(Side::Left), QosPreset::SensorData)?,
         right: shell.inbox::<CameraInfo>(&info(Side::Right), QosPreset::SensorData)?,
     };
-    let mut joint_states = shell.inbox::<JointState>("/icub/joint_states", QosPreset::SensorData)?;
-    let out = shell.publisher::<ObjectEstimates>("/vision/objects", QosPreset::Command)?;
+    let mut joint_states = shell.inbox::<JointState>("icub/joint_states", QosPreset::SensorData)?;
+    let out = shell.publisher::<ObjectEstimates>("vision/objects", QosPreset::Command)?;
     let mut silence = PairSilence::new(Duration::from_secs_f64(shell.param_f64("image_timeout")));
     let mut live = LiveClasses::default();
     let wall_start = Instant::now();

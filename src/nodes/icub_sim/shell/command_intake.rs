@@ -39,6 +39,8 @@ pub enum Incoming {
 /// forward-controller position arrays.
 pub struct PartInputs {
     pub part: Part,
+    /// The resolved names of the three topics (for the logs).
+    pub topics: [String; 3],
     pub joint_state: Subscription<JointState>,
     pub trajectory: Subscription<JointTrajectory>,
     pub positions: Subscription<Float64MultiArray>,
@@ -57,7 +59,10 @@ pub struct CommandIntake {
 impl CommandIntake {
     /// Starts the thread over the command subscriptions of each part and the perturbation
     /// subscription. It ends with the process.
-    pub fn start(commands: Vec<PartInputs>, perturbations: Subscription<Perturbation>) -> std::io::Result<Self> {
+    pub fn start(
+        commands: Vec<PartInputs>,
+        perturbations: (Subscription<Perturbation>, String),
+    ) -> std::io::Result<Self> {
         let (tx, rx) = bounded(CAPACITY);
         let oldest = rx.clone();
         let reader = std::thread::Builder::new().name("command intake".into()).spawn(move || {
@@ -66,8 +71,7 @@ impl CommandIntake {
             let mut streams: Vec<BoxStream<'_, Item>> = Vec::new();
             for inputs in &commands {
                 let part = inputs.part;
-                let (topic, t_topic, p_topic) =
-                    (part.command_topic(), part.trajectory_topic(), part.forward_command_topic());
+                let [topic, t_topic, p_topic] = inputs.topics.clone();
                 let stream = inputs.joint_state.async_stream().map(move |r| {
                     r.map(|(m, _)| Incoming::Command(part, m)).map_err(|e| (topic.clone(), format!("{e:?}")))
                 });
@@ -81,9 +85,9 @@ impl CommandIntake {
                 });
                 streams.push(stream.boxed());
             }
+            let (perturbations, perturb_topic) = &perturbations;
             let perturb = perturbations.async_stream().map(|r| {
-                r.map(|(m, _)| Incoming::Perturbation(m))
-                    .map_err(|e| ("/icub/sim/perturb".to_string(), format!("{e:?}")))
+                r.map(|(m, _)| Incoming::Perturbation(m)).map_err(|e| (perturb_topic.clone(), format!("{e:?}")))
             });
             streams.push(perturb.boxed());
             let mut all = select_all(streams);

@@ -38,12 +38,12 @@ pub fn run() -> anyhow::Result<()> {
     tracing::info!("scene {} loaded: {} objects", scene.name, scene.objects.len());
 
     let clock_pub = shell.publisher::<Clock>("/clock", QosPreset::Clock)?;
-    let js_pub = shell.publisher::<JointState>("/icub/joint_states", QosPreset::SensorData)?;
+    let js_pub = shell.publisher::<JointState>("icub/joint_states", QosPreset::SensorData)?;
     // as robot_state_publisher-style tools and a default (reliable) rclpy subscriber expect them
-    let ros_js_pub = shell.publisher::<JointState>("/joint_states", QosPreset::Command)?;
+    let ros_js_pub = shell.publisher::<JointState>("joint_states", QosPreset::Command)?;
     let mut tf =
         if shell.param_bool("publish_tf") { Some(TfOutlet::start(&mut shell, &urdf, sim.time_ns())?) } else { None };
-    let cam = |side: Side, what: &str| format!("/icub/cam/{side}/{what}");
+    let cam = |side: Side, what: &str| format!("icub/cam/{side}/{what}");
     let image_pubs = Stereo {
         left: shell.publisher::<Image>(&cam(Side::Left, "image_raw"), QosPreset::SensorData)?,
         right: shell.publisher::<Image>(&cam(Side::Right, "image_raw"), QosPreset::SensorData)?,
@@ -68,19 +68,26 @@ pub fn run() -> anyhow::Result<()> {
         right: shell.publisher::<CameraInfo>(&cam(Side::Right, "camera_info"), QosPreset::SensorData)?,
     };
     let outlet = CameraOutlet::start(image_pubs, info_pubs, sim.intrinsics(), sim.detached_camera(), compressor)?;
-    let gt_pub = shell.publisher::<SimGroundTruth>("/icub/sim/ground_truth", QosPreset::Command)?;
+    let gt_pub = shell.publisher::<SimGroundTruth>("icub/sim/ground_truth", QosPreset::Command)?;
     let mut commands = Vec::new();
     for part in Part::ALL {
         commands.push(PartInputs {
             part,
+            topics: [part.command_topic(), part.trajectory_topic(), part.forward_command_topic()]
+                .map(|t| shell.resolve_topic(&t)),
             joint_state: shell.subscription::<JointState>(&part.command_topic(), QosPreset::Command)?,
             trajectory: shell.subscription::<JointTrajectory>(&part.trajectory_topic(), QosPreset::Command)?,
             positions: shell.subscription::<Float64MultiArray>(&part.forward_command_topic(), QosPreset::Command)?,
         });
     }
     let mut trajectories: Vec<TrajectoryFollower> = Vec::new();
-    let intake =
-        CommandIntake::start(commands, shell.subscription::<Perturbation>("/icub/sim/perturb", QosPreset::Command)?)?;
+    let intake = CommandIntake::start(
+        commands,
+        (
+            shell.subscription::<Perturbation>("icub/sim/perturb", QosPreset::Command)?,
+            shell.resolve_topic("icub/sim/perturb"),
+        ),
+    )?;
 
     let mut schedule = PublishSchedule::new(params::rates(&shell), shell.param_bool("cameras"));
     let max_ns = (shell.param_f64("max_duration").max(0.0) * 1e9) as i64;

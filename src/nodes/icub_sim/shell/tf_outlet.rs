@@ -29,9 +29,9 @@ impl TfOutlet {
         let text = std::fs::read_to_string(urdf).map_err(|e| anyhow::anyhow!("{}: {e}", urdf.display()))?;
         let model = RobotModel::from_urdf_str(&text, urdf.to_path_buf())?;
         let frames = LinkFrames::new(&model);
-        let description_pub = shell.publisher::<StringMsg>("/robot_description", QosPreset::LatchedState)?;
-        let static_pub = shell.publisher::<TFMessage>("/tf_static", QosPreset::LatchedState)?;
-        let tf_pub = shell.publisher::<TFMessage>("/tf", QosPreset::Command)?;
+        let description_pub = shell.publisher::<StringMsg>("robot_description", QosPreset::LatchedState)?;
+        let static_pub = shell.publisher::<TFMessage>("tf_static", QosPreset::LatchedState)?;
+        let tf_pub = shell.publisher::<TFMessage>("tf", QosPreset::Command)?;
         description_pub
             .publish(adapter::robot_description(text))
             .map_err(|e| anyhow::anyhow!("/robot_description: {e:?}"))?;
