@@ -109,6 +109,7 @@ fn main() {
         models: None,
         planner_args: Vec::new(),
         vision_args: Vec::new(),
+        namespace: None,
     };
     let mut shell =
         NodeShell::start_on_domain(DOMAIN, "latency_watch", vec![], Vec::<String>::new()).expect("watcher node");
