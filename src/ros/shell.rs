@@ -205,8 +205,7 @@ impl NodeShell {
         &self.context
     }
 
-    /// The absolute name `topic` resolves to after remapping and the namespace.
-    /// As rcl resolves: an absolute name as it is, `~/x` under the node (`/ns/node/x`), any
+    /// The absolute name `topic` resolves to after remapping, as rcl resolves: an absolute name as it is, `~/x` under the node (`/ns/node/x`), any
     /// other under the node's namespace (`/ns/x`), so that `-r __ns:=/robot2` moves every
     /// topic of the suite but the global ones (`/clock`, `/rosout`, `/parameter_events`).
     pub fn resolve_topic(&self, topic: &str) -> String {
